@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.16)
+project(poiplan VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Plugin-based UAV motion planning: POI-guided heuristic mapping and baselines")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(POIPLAN_BUILD_TESTS "Build the test suite" ON)
+option(POIPLAN_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+option(POIPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(POIPLAN_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+# Layout of the build tree mirrors the install tree so that the plugin search
+# (next to libpoiplan: <libdir>/poiplan/plugins) works in both.
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(POIPLAN_PLUGIN_SUBDIR poiplan/plugins)
+set(POIPLAN_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/${POIPLAN_PLUGIN_SUBDIR})
+set(POIPLAN_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${POIPLAN_PLUGIN_INSTALL_DIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+add_library(poiplan_warnings INTERFACE)
+target_compile_options(poiplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                       $<$<BOOL:${POIPLAN_WERROR}>:-Werror>)
+if(POIPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(poiplanPlugin)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+if(POIPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POIPLAN_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  endif()
+endif()
+
+# --- install: headers, library, poiplan, bundled plugins and a CMake package ---
+include(CMakePackageConfigHelpers)
+install(EXPORT poiplanTargets NAMESPACE poiplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+configure_package_config_file(cmake/poiplanConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/poiplanConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan
+  PATH_VARS POIPLAN_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/poiplanConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/poiplanConfig.cmake ${PROJECT_BINARY_DIR}/poiplanConfigVersion.cmake
+        cmake/poiplanPlugin.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/poiplan/configs)

@@ -1,0 +1,3 @@
+add_executable(poiplan poiplan_main.cpp)
+target_link_libraries(poiplan PRIVATE poiplan_framework poiplan_warnings CLI11::CLI11 spdlog::spdlog)
+install(TARGETS poiplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,198 @@
+// The `poiplan` command: a thin shell over the framework. It parses
+// arguments, prints, and maps exceptions to exit statuses:
+// 0 success, 1 planning failed, 2 bad input (configuration, files, arguments).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "poiplan/config.hpp"
+#include "poiplan/error.hpp"
+#include "poiplan/plugin_registry.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitPlanningFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct GlobalOptions {
+  std::vector<std::string> plugin_paths;
+  bool verbose = false;
+};
+
+poiplan::PluginRegistry makeRegistry(const GlobalOptions& g) {
+  poiplan::PluginRegistry registry(poiplan::defaultSearchDirs(g.plugin_paths));
+  for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
+  return registry;
+}
+
+std::string pad(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
+}
+
+int listPlugins(const GlobalOptions& g) {
+  const auto registry = makeRegistry(g);
+  std::cout << "plugin folders searched, in order:\n";
+  for (const auto& d : registry.searchDirs()) std::cout << "  " << d.path << "  (" << d.origin << ")\n";
+  std::cout << "\n" << pad("KIND", 10) << pad("NAME", 18) << pad("VERSION", 9) << "LIBRARY\n";
+  auto plugins = registry.plugins();
+  std::stable_sort(plugins.begin(), plugins.end(), [](const auto& a, const auto& b) {
+    return a.descriptor.kind < b.descriptor.kind;
+  });
+  for (const auto& p : plugins) {
+    std::cout << pad(poiplan::toString(p.descriptor.kind), 10) << pad(p.descriptor.name, 18)
+              << pad(p.descriptor.version, 9) << p.library_path << "\n";
+  }
+  if (plugins.empty()) std::cout << "(no plugins found; add a folder with --plugin-path)\n";
+  for (const auto& r : registry.rejected()) std::cout << "refused: " << r.reason << "\n";
+  return kExitOk;
+}
+
+int describePlugin(const GlobalOptions& g, const std::string& name) {
+  const auto registry = makeRegistry(g);
+  std::vector<std::string> names;
+  for (const auto& p : registry.plugins()) {
+    names.push_back(p.descriptor.name);
+    if (p.descriptor.name != name) continue;
+    const auto& d = p.descriptor;
+    std::cout << d.name << " (" << poiplan::toString(d.kind) << " plugin, version " << d.version
+              << ")\n  " << d.summary << "\n  library: " << p.library_path << "\n\n";
+    std::cout << pad("PARAMETER", 18) << pad("TYPE", 8) << pad("DEFAULT", 16) << pad("UNIT", 7)
+              << pad("RANGE", 22) << "MEANING\n";
+    for (const auto& s : d.schema.specs()) {
+      std::cout << pad(s.name, 18) << pad(poiplan::toString(s.type), 8)
+                << pad(poiplan::formatValue(s.default_value), 16) << pad(s.unit, 7)
+                << pad(s.rangeText(), 22) << s.description << "\n";
+    }
+    if (d.schema.specs().empty()) std::cout << "(no parameters)\n";
+    std::cout << "\nset one with: --set " << poiplan::toString(d.kind) << ".params.NAME=VALUE\n";
+    return kExitOk;
+  }
+  std::string msg = "no plugin named '" + name + "'";
+  if (auto guess = poiplan::didYouMean(name, names)) msg += "; did you mean '" + *guess + "'?";
+  msg += "; `poiplan plugins` lists the plugins found";
+  throw poiplan::PluginError(msg);
+}
+
+/// Loads, validates and builds every component a configuration names; runs nothing.
+int checkConfig(const GlobalOptions& g, const std::string& path,
+                const std::vector<std::string>& sets, bool print) {
+  const auto registry = makeRegistry(g);
+  const auto config = poiplan::Configuration::load(path, sets, registry);
+  const auto ctx = config.context();
+  // Building the objects runs each plugin's own cross-parameter validation.
+  auto map = registry.makeMap(config.map().plugin, config.map().params, ctx);
+  auto searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
+  auto optimizer =
+      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
+  if (print) std::cout << config.toYaml();
+  std::cerr << path << ": OK (map " << config.map().plugin << ", searcher "
+            << config.searcher().plugin << ", optimizer " << config.optimizer().plugin << ")\n";
+  return kExitOk;
+}
+
+int notYet(const GlobalOptions& g, const std::string& command, const std::string& path,
+           const std::vector<std::string>& sets, const std::string& needs) {
+  if (!path.empty()) {
+    const auto registry = makeRegistry(g);
+    (void)poiplan::Configuration::load(path, sets, registry);
+  }
+  spdlog::error("poiplan {}: not available in this build yet: it needs {}. "
+                "`poiplan check CONFIG` validates a configuration now.",
+                command, needs);
+  return kExitPlanningFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("poiplan");
+  logger->set_pattern("%^%l%$: %v");
+  spdlog::set_default_logger(logger);
+
+  CLI::App app{"poiplan: plugin-based UAV motion planning (POI-guided heuristic mapping)"};
+  app.require_subcommand(1);
+  GlobalOptions g;
+  app.add_option("--plugin-path", g.plugin_paths,
+                 "extra folder(s) to search for plugins first (repeatable, or colon-separated)")
+      ->take_all();
+  app.add_flag("-v,--verbose", g.verbose, "print debug messages");
+
+  std::string config_path, describe, out_dir, scene_path, start, goal;
+  std::vector<std::string> sets, configs;
+  bool print = false;
+  int trials = 0;
+
+  auto* plugins = app.add_subcommand("plugins", "list the plugins found, or describe one");
+  plugins->add_option("--describe", describe, "print the parameter table of plugin NAME");
+
+  auto* check = app.add_subcommand("check", "validate a configuration: load every plugin it names "
+                                            "and check every key; runs nothing");
+  check->add_option("config", config_path, "configuration file (YAML)")->required();
+  check->add_option("--set", sets, "override a key: --set map.params.d_map=0.5 (repeatable)")
+      ->take_all();
+  check->add_flag("--print", print, "print the resolved configuration (defaults filled in)");
+
+  auto* plan = app.add_subcommand("plan", "plan one trajectory and write trajectory.csv, "
+                                          "report.json, plan.png and the resolved configuration");
+  plan->add_option("config", config_path, "configuration file (YAML)")->required();
+  plan->add_option("--scene", scene_path, "point cloud (.pcd, .ply) instead of the configured scene");
+  plan->add_option("--start", start, "start position X,Y,Z");
+  plan->add_option("--goal", goal, "goal position X,Y,Z");
+  plan->add_option("--set", sets, "override a key (repeatable)")->take_all();
+  plan->add_option("--out", out_dir, "output folder");
+
+  auto* bench = app.add_subcommand("bench", "run configurations on paired scenes and queries");
+  bench->add_option("configs", configs, "configuration files")->required();
+  bench->add_option("--trials", trials, "trials per configuration");
+  bench->add_option("--set", sets, "override a key in every configuration (repeatable)")->take_all();
+  bench->add_option("--out", out_dir, "output folder");
+
+  auto* fly = app.add_subcommand("fly", "closed-loop flight with a simulated sensor");
+  fly->add_option("config", config_path, "configuration file (YAML)")->required();
+  fly->add_option("--out", out_dir, "output folder");
+
+  auto* scene = app.add_subcommand("scene", "write the configured scene as a point cloud");
+  scene->add_option("config", config_path, "configuration file (YAML)")->required();
+  scene->add_option("--out", out_dir, "output .pcd file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (g.verbose) spdlog::set_level(spdlog::level::debug);
+
+  try {
+    if (*plugins) return describe.empty() ? listPlugins(g) : describePlugin(g, describe);
+    if (*check) return checkConfig(g, config_path, sets, print);
+    if (*plan)
+      return notYet(g, "plan", config_path, sets,
+                    "the scenes and point-cloud loading (issue #3), the map plugins (#4), the "
+                    "searchers (#5) and the optimizers with the sequential planner (#6)");
+    if (*bench)
+      return notYet(g, "bench", "", sets, "`poiplan plan` (issues #3 to #6) and the bench runner (#7)");
+    if (*fly)
+      return notYet(g, "fly", config_path, {}, "`poiplan plan` (issues #3 to #6) and the simulated "
+                                               "sensors and flight loop (#8)");
+    if (*scene)
+      return notYet(g, "scene", config_path, {}, "the scene generators and PCD writer (issue #3)");
+  } catch (const poiplan::InputError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const poiplan::PlanningError& e) {
+    spdlog::error("planning failed: {}", e.what());
+    return kExitPlanningFailed;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {} (please report it with the command you ran)", e.what());
+    return kExitPlanningFailed;
+  }
+  return kExitOk;
+}

@@ -1,0 +1,93 @@
+// The Map interface (DESIGN.md "The three interfaces"; paper §3.2).
+//
+// A map is built empty from its parameters, then `reset(bounds)` allocates it
+// over a box of the world. It fuses sensor frames (`insertFrame`, raycasting)
+// or a known scene (`insertObstacles`), and answers occupancy and distance
+// questions. Maps that keep a short-term POI set (the heuristic map) use
+// `addPois`; the others ignore it, which makes the sequential planner run
+// a single pass for them.
+//
+// Thread safety: const queries may run concurrently with each other, never
+// with a mutating call.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "poiplan/component.hpp"
+#include "poiplan/types.hpp"
+
+namespace poiplan {
+
+enum class Occupancy : std::uint8_t { kUnknown, kFree, kOccupied, kOutOfBounds };
+const char* toString(Occupancy occupancy);
+
+/// One sensor measurement: sensor pose in the world and the measured end points.
+struct SensorFrame {
+  Eigen::Isometry3d T_W_S = Eigen::Isometry3d::Identity();
+  PointList points_W;       ///< ray end points in the world frame (hits)
+  double max_range = 5.0;   ///< [m] a point farther than this is a miss at max_range
+};
+
+/// Where a distance answer came from.
+enum class DistanceSource : std::uint8_t {
+  kNone,      ///< nothing known here: distance invalid, gradient zero
+  kLongTerm,  ///< the long-term band d_L (exact inside d_map)
+  kBlended,   ///< Eq. (3) blend of long-term and short-term
+  kShortTerm, ///< POI proxy d_S
+  kField,     ///< a full distance field (ESDF, point map)
+};
+const char* toString(DistanceSource source);
+
+struct DistanceResult {
+  double distance = 0.0;         ///< [m] distance to the nearest obstacle (when valid)
+  Vec3 gradient{Vec3::Zero()};   ///< d distance / d x, unit length where exact
+  bool valid = false;
+  DistanceSource source = DistanceSource::kNone;
+};
+
+/// Counters a map reports for benchmarks and reports.
+struct MapStats {
+  std::size_t voxels = 0;
+  std::size_t occupied_voxels = 0;
+  std::size_t pois = 0;
+  std::size_t memory_bytes = 0;
+  double last_update_ms = 0.0;
+};
+
+class Map : public Component {
+ public:
+  ~Map() override;
+
+  /// Allocates the map over `bounds_W`; everything unknown, no POIs.
+  /// @throw ConfigError when the box is empty or too large for the resolution.
+  virtual void reset(const Box3& bounds_W) = 0;
+  /// Fuses one sensor frame by raycasting from the sensor origin.
+  virtual void insertFrame(const SensorFrame& frame) = 0;
+  /// Marks the voxels containing `points_W` occupied (a known scene); others stay as they are.
+  virtual void insertObstacles(const PointList& points_W) = 0;
+
+  virtual Occupancy occupancy(const Vec3& p_W) const = 0;
+  /// True when p lies in an occupied voxel after inflation (the collision check).
+  virtual bool isInflatedOccupied(const Vec3& p_W) const = 0;
+  /// Distance and gradient the optimizer uses (for the heuristic map: d_hat, Eq. 2-3).
+  virtual DistanceResult distance(const Vec3& p_W) const = 0;
+  /// Distance known to the long-term map only (no POIs); defaults to distance().
+  virtual DistanceResult longTermDistance(const Vec3& p_W) const { return distance(p_W); }
+  /// Centre of the occupied voxel closest to p, where the map knows it (c_oc, inside the band).
+  virtual std::optional<Vec3> closestObstacle(const Vec3& p_W) const = 0;
+
+  /// Adds obstacle points to the short-term POI set; returns how many were new.
+  virtual std::size_t addPois(const PointList& /*pois_W*/) { return 0; }
+  virtual void clearPois() {}
+  virtual bool keepsPois() const { return false; }
+
+  virtual double resolution() const = 0;
+  virtual Box3 bounds() const = 0;
+  /// Width of the band where distances are known exactly (d_map); infinity for a full field.
+  virtual double bandWidth() const = 0;
+  virtual MapStats stats() const = 0;
+};
+
+}  // namespace poiplan

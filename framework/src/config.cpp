@@ -1,0 +1,462 @@
+#include "poiplan/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "poiplan/error.hpp"
+#include "poiplan/plugin_registry.hpp"
+
+namespace fs = std::filesystem;
+
+namespace poiplan {
+
+// ---------------------------------------------------------------- schemas ---
+
+const ParamSchema& sceneSchema() {
+  static const ParamSchema schema =
+      ParamSchema()
+          .addString("generator", "forest", {"forest", "buildings", "empty"},
+                     "scene generator; ignored when `file` is given")
+          .addString("file", "",
+                     {}, "point cloud (.pcd or .ply) to plan in instead of a generated scene; "
+                         "relative paths are relative to the configuration file")
+          .addString("density", "medium", {"low", "medium", "high"},
+                     "forest density: 40/30, 80/60, 120/90 cylinders/rings per 40 m x 40 m")
+          .addVec3("size", Vec3(40.0, 40.0, 5.0), 0.5, 1000.0, "m",
+                   "extent of a generated scene, centred on the origin in x and y, z from 0")
+          .addInt("seed", 7, 0, std::nullopt, "", "seed of the scene generator")
+          .addDouble("resolution", 0.1, 0.01, 2.0, "m", "spacing of the generated point cloud")
+          .addDouble("margin", 1.0, 0.0, 100.0, "m",
+                     "map bounds = the cloud's bounding box grown by this, for file scenes");
+  return schema;
+}
+
+const ParamSchema& vehicleSchema() {
+  static const ParamSchema schema =
+      ParamSchema()
+          .addDouble("max_vel", 3.0, 0.01, 100.0, "m/s", "speed limit")
+          .addDouble("max_acc", 2.0, 0.01, 100.0, "m/s^2", "acceleration limit")
+          .addDouble("radius", 0.15, 0.0, 5.0, "m", "body sphere radius for the safety check");
+  return schema;
+}
+
+const ParamSchema& plannerSchema() {
+  static const ParamSchema schema =
+      ParamSchema()
+          .addInt("max_loops", 8, 1, 100, "", "most optimisation loops of POI refinement")
+          .addDouble("time_budget_ms", 2000.0, 1.0, 600000.0, "ms",
+                     "wall-clock budget of one plan (search plus all loops)");
+  return schema;
+}
+
+const ParamSchema& querySchema() {
+  static const ParamSchema schema =
+      ParamSchema()
+          .addVec3("start", Vec3(-18.0, 0.0, 1.5), std::nullopt, std::nullopt, "m",
+                   "start position (at rest)")
+          .addVec3("goal", Vec3(18.0, 0.0, 1.5), std::nullopt, std::nullopt, "m",
+                   "goal position (at rest)")
+          .addInt("random_pairs", 0, 0, 100000, "",
+                  "when > 0: this many random start/goal pairs instead of start and goal")
+          .addDouble("distance", 10.0, 0.1, 10000.0, "m", "separation of random pairs")
+          .addDouble("min_clearance", 0.5, 0.0, 10.0, "m",
+                     "least true clearance of a random start or goal")
+          .addInt("seed", 1, 0, std::nullopt, "", "seed of the random pairs");
+  return schema;
+}
+
+// ---------------------------------------------------------------- parsing ---
+
+ConfigOverride parseOverride(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + text +
+                      "': expected KEY=VALUE with a dotted key, e.g. --set map.params.d_map=0.5");
+  }
+  ConfigOverride o;
+  o.text = text;
+  o.value = text.substr(eq + 1);
+  std::string key = text.substr(0, eq), part;
+  std::istringstream is(key);
+  while (std::getline(is, part, '.')) {
+    if (part.empty()) {
+      throw ConfigError("--set '" + text + "': the key '" + key +
+                        "' has an empty part; write it like map.params.d_map");
+    }
+    o.path.push_back(part);
+  }
+  return o;
+}
+
+namespace {
+
+const char* const kSections[] = {"scene", "vehicle", "map", "searcher", "optimizer", "planner",
+                                 "query"};
+
+std::string joinPath(const std::vector<std::string>& path, std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n && i < path.size(); ++i) s += (i ? "." : "") + path[i];
+  return s;
+}
+
+/// Knows where each value came from, for messages.
+class Locator {
+ public:
+  Locator(std::string source, std::vector<ConfigOverride> overrides)
+      : source_(std::move(source)), overrides_(std::move(overrides)) {}
+
+  /// "file.yaml:12" or "--set a.b=c" for the value at `key` (dotted), whose node is `node`.
+  std::string where(const std::string& key, const YAML::Node& node) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      const std::string k = joinPath(it->path, it->path.size());
+      if (key == k || key.rfind(k + ".", 0) == 0) return "--set " + it->text;
+    }
+    if (node && node.Mark().line >= 0) return source_ + ":" + std::to_string(node.Mark().line + 1);
+    return source_;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<ConfigOverride> overrides_;
+};
+
+[[noreturn]] void fail(const Locator& loc, const std::string& key, const YAML::Node& node,
+                       const std::string& problem) {
+  throw ConfigError(loc.where(key, node) + ": " + key + ": " + problem);
+}
+
+std::string describeNode(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "?";
+}
+
+bool parseDouble(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  // YAML's spellings of the special values, so that they reach the finiteness check.
+  for (const char* nan : {".nan", ".NaN", ".NAN"})
+    if (s == nan) return *out = std::numeric_limits<double>::quiet_NaN(), true;
+  for (const char* inf : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"})
+    if (s == inf) return *out = std::numeric_limits<double>::infinity(), true;
+  for (const char* inf : {"-.inf", "-.Inf", "-.INF"})
+    if (s == inf) return *out = -std::numeric_limits<double>::infinity(), true;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
+  *out = v;
+  return true;
+}
+
+bool parseInt(const std::string& s, std::int64_t* out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
+  *out = static_cast<std::int64_t>(v);
+  return true;
+}
+
+ParamValue convert(const Locator& loc, const std::string& key, const YAML::Node& node,
+                   const ParamSpec& spec) {
+  const std::string want = std::string("expected ") + toString(spec.type) + " " +
+                           spec.rangeText() + (spec.unit.empty() ? "" : " " + spec.unit);
+  if (!node || node.IsNull()) fail(loc, key, node, "has no value; " + want);
+  if (spec.type == ParamType::kVec3) {
+    if (!node.IsSequence() || node.size() != 3)
+      fail(loc, key, node, "is " + describeNode(node) + "; expected a list of 3 numbers [x, y, z]");
+    Vec3 v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const YAML::Node item = node[i];
+      if (!item.IsScalar() || !parseDouble(item.Scalar(), &v[static_cast<int>(i)]))
+        fail(loc, key, node, "component " + std::to_string(i) + " is " + describeNode(item) +
+                                 "; expected a number");
+    }
+    return v;
+  }
+  if (!node.IsScalar()) fail(loc, key, node, "is " + describeNode(node) + "; " + want);
+  const std::string& s = node.Scalar();
+  switch (spec.type) {
+    case ParamType::kBool: {
+      bool b = false;
+      if (!YAML::convert<bool>::decode(node, b))
+        fail(loc, key, node, "= '" + s + "' is not a boolean; write true or false");
+      return b;
+    }
+    case ParamType::kInt: {
+      std::int64_t i = 0;
+      if (!parseInt(s, &i)) fail(loc, key, node, "= '" + s + "' is not an integer; " + want);
+      return i;
+    }
+    case ParamType::kDouble: {
+      double d = 0;
+      if (!parseDouble(s, &d)) fail(loc, key, node, "= '" + s + "' is not a number; " + want);
+      return d;
+    }
+    case ParamType::kString: return s;
+    case ParamType::kVec3: break;
+  }
+  fail(loc, key, node, "has an unsupported type");
+}
+
+/// Resolves `node` (a mapping or absent) against `schema`; `prefix` is the dotted key of node.
+ParamSet resolve(const Locator& loc, const std::string& prefix, const YAML::Node& node,
+                 const ParamSchema& schema, const std::string& owner,
+                 const std::string& unknown_hint) {
+  ParamSet params = ParamSet::defaults(schema, owner);
+  if (!node || node.IsNull()) return params;
+  if (!node.IsMap())
+    fail(loc, prefix, node, "is " + describeNode(node) + "; expected a mapping of key: value");
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = prefix + "." + name;
+    const ParamSpec* spec = schema.find(name);
+    if (!spec) {
+      std::string msg = "unknown key for " + owner;
+      if (auto guess = didYouMean(name, schema.names())) msg += "; did you mean '" + *guess + "'?";
+      msg += " Known keys: ";
+      const auto names = schema.names();
+      for (std::size_t i = 0; i < names.size(); ++i) msg += (i ? ", " : "") + names[i];
+      if (names.empty()) msg += "none";
+      msg += unknown_hint;
+      fail(loc, key, kv.first, msg);
+    }
+    ParamValue value = convert(loc, key, kv.second, *spec);
+    if (auto problem = ParamSchema::checkValue(*spec, value))
+      fail(loc, key, kv.second, "= " + formatValue(value) + " " + *problem);
+    if (spec->type == ParamType::kDouble && std::holds_alternative<std::int64_t>(value))
+      value = static_cast<double>(std::get<std::int64_t>(value));
+    params.set(name, value);
+  }
+  return params;
+}
+
+void applyOverride(YAML::Node root, const ConfigOverride& o) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + o.text + ": the value is not valid YAML (" + e.msg +
+                      "); quote it or fix its syntax");
+  }
+  YAML::Node cur;
+  cur.reset(root);
+  for (std::size_t i = 0; i + 1 < o.path.size(); ++i) {
+    YAML::Node child = cur[o.path[i]];
+    if (!child || child.IsNull()) {
+      cur[o.path[i]] = YAML::Node(YAML::NodeType::Map);
+      child = cur[o.path[i]];
+    } else if (!child.IsMap()) {
+      throw ConfigError("--set " + o.text + ": '" + joinPath(o.path, i + 1) +
+                        "' is a value, not a section, so it has no key '" + o.path[i + 1] + "'");
+    }
+    cur.reset(child);
+  }
+  cur[o.path.back()] = value;
+}
+
+ComponentConfig resolveComponent(const Locator& loc, const YAML::Node& root,
+                                 const std::string& section, PluginKind kind,
+                                 const PluginRegistry& registry) {
+  const YAML::Node node = root[section];
+  if (!node || node.IsNull()) {
+    throw ConfigError(loc.source() + ": missing section '" + section + "'; add for example '" +
+                      section + ": {plugin: NAME}' (list plugins with `poiplan plugins`)");
+  }
+  if (!node.IsMap())
+    fail(loc, section, node, "is " + describeNode(node) + "; expected {plugin: NAME, params: {...}}");
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "plugin" && k != "params") {
+      std::string msg = "unknown key; a component section has only 'plugin' and 'params'";
+      if (auto guess = didYouMean(k, {"plugin", "params"})) msg += "; did you mean '" + *guess + "'?";
+      if (registry.plugins().size()) msg += " (plugin parameters go under '" + section + ".params')";
+      fail(loc, section + "." + k, kv.first, msg);
+    }
+  }
+  const YAML::Node plugin = node["plugin"];
+  if (!plugin || !plugin.IsScalar() || plugin.Scalar().empty())
+    fail(loc, section + ".plugin", plugin ? plugin : node,
+         "is missing; name the " + std::string(toString(kind)) + " plugin to use");
+  ComponentConfig c;
+  c.kind = kind;
+  c.plugin = plugin.Scalar();
+  const PluginInfo* info = nullptr;
+  try {
+    info = &registry.find(kind, c.plugin);
+  } catch (const PluginError& e) {
+    throw PluginError(loc.where(section + ".plugin", plugin) + ": " + section + ".plugin: " +
+                      e.what());
+  }
+  const std::string owner = std::string(toString(kind)) + " plugin '" + c.plugin + "'";
+  c.params = resolve(loc, section + ".params", node["params"], info->descriptor.schema, owner,
+                     " (see `poiplan plugins --describe " + c.plugin + "`)");
+  return c;
+}
+
+YAML::Node toNode(const ParamSet& params, const ParamSchema& schema) {
+  YAML::Node n(YAML::NodeType::Map);
+  for (const auto& spec : schema.specs()) {
+    if (!params.has(spec.name)) continue;
+    const ParamValue& v = params.values().at(spec.name);
+    if (const auto* x = std::get_if<Vec3>(&v)) {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      for (int i = 0; i < 3; ++i) seq.push_back(formatValue(ParamValue((*x)[i])));
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      n[spec.name] = seq;
+    } else {
+      n[spec.name] = formatValue(v);
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+Configuration Configuration::load(const std::string& path,
+                                  const std::vector<std::string>& overrides,
+                                  const PluginRegistry& registry) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw FileError("configuration '" + path + "' is a folder; give a .yaml file");
+  std::ifstream in(path);
+  if (!in) {
+    throw FileError("cannot read configuration '" + path + "': " + std::strerror(errno) +
+                    "; check the path (examples are in configs/)");
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path, overrides, registry);
+}
+
+Configuration Configuration::parse(const std::string& yaml_text, const std::string& source_name,
+                                   const std::vector<std::string>& override_texts,
+                                   const PluginRegistry& registry) {
+  std::vector<ConfigOverride> overrides;
+  for (const auto& t : override_texts) overrides.push_back(parseOverride(t));
+  const Locator loc(source_name, overrides);
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg +
+                      "; fix the syntax there");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ": malformed YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) {
+    if (overrides.empty())
+      throw ConfigError(source_name + ": the configuration is empty; it needs at least the "
+                        "sections map, searcher and optimizer (see configs/default.yaml)");
+    root = YAML::Node(YAML::NodeType::Map);
+  }
+  if (!root.IsMap()) {
+    throw ConfigError(loc.where("", root) + ": the configuration must be a mapping of sections "
+                      "(scene, vehicle, map, searcher, optimizer, planner, query), not " +
+                      describeNode(root));
+  }
+  for (const auto& o : overrides) applyOverride(root, o);
+
+  const std::vector<std::string> sections(std::begin(kSections), std::end(kSections));
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::find(sections.begin(), sections.end(), k) == sections.end()) {
+      std::string msg = "unknown section";
+      if (auto guess = didYouMean(k, sections)) msg += "; did you mean '" + *guess + "'?";
+      msg += " Sections: scene, vehicle, map, searcher, optimizer, planner, query";
+      fail(loc, k, kv.first, msg);
+    }
+  }
+
+  Configuration c;
+  c.source_name_ = source_name;
+  c.scene_ = resolve(loc, "scene", root["scene"], sceneSchema(), "section 'scene'", "");
+  c.vehicle_ = resolve(loc, "vehicle", root["vehicle"], vehicleSchema(), "section 'vehicle'", "");
+  c.planner_ = resolve(loc, "planner", root["planner"], plannerSchema(), "section 'planner'", "");
+  c.query_ = resolve(loc, "query", root["query"], querySchema(), "section 'query'", "");
+  c.map_ = resolveComponent(loc, root, "map", PluginKind::kMap, registry);
+  c.searcher_ = resolveComponent(loc, root, "searcher", PluginKind::kSearcher, registry);
+  c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
+
+  // Cross-key rules of the framework's own sections.
+  const YAML::Node scene = root["scene"];
+  if (scene && scene.IsMap() && scene["file"] && scene["generator"] &&
+      !c.scene_.getString("file").empty()) {
+    fail(loc, "scene.file", scene["file"],
+         "both 'scene.file' and 'scene.generator' are given; keep one of them");
+  }
+  const std::string file = c.scene_.getString("file");
+  if (!file.empty() && fs::path(file).is_relative() &&
+      loc.where("scene.file", scene["file"]).rfind("--set", 0) != 0) {
+    // Relative to the configuration file it was written in.
+    std::error_code ec;
+    if (fs::exists(source_name, ec))
+      c.scene_.set("file", (fs::absolute(source_name).parent_path() / file).lexically_normal().string());
+  }
+  return c;
+}
+
+Vehicle Configuration::vehicle() const {
+  Vehicle v;
+  v.max_vel = vehicle_.getDouble("max_vel");
+  v.max_acc = vehicle_.getDouble("max_acc");
+  v.radius = vehicle_.getDouble("radius");
+  return v;
+}
+
+PluginContext Configuration::context() const {
+  PluginContext ctx;
+  ctx.vehicle = vehicle();
+  ctx.seed = static_cast<std::uint64_t>(scene_.getInt("seed"));
+  return ctx;
+}
+
+std::string Configuration::toYaml() const {
+  YAML::Node root(YAML::NodeType::Map);
+  root["scene"] = toNode(scene_, sceneSchema());
+  root["vehicle"] = toNode(vehicle_, vehicleSchema());
+  const auto component = [](const ComponentConfig& cc) {
+    YAML::Node n(YAML::NodeType::Map);
+    n["plugin"] = cc.plugin;
+    YAML::Node params(YAML::NodeType::Map);
+    for (const auto& [name, value] : cc.params.values()) {
+      if (const auto* x = std::get_if<Vec3>(&value)) {
+        YAML::Node seq(YAML::NodeType::Sequence);
+        for (int i = 0; i < 3; ++i) seq.push_back(formatValue(ParamValue((*x)[i])));
+        seq.SetStyle(YAML::EmitterStyle::Flow);
+        params[name] = seq;
+      } else {
+        params[name] = formatValue(value);
+      }
+    }
+    n["params"] = params;
+    return n;
+  };
+  root["map"] = component(map_);
+  root["searcher"] = component(searcher_);
+  root["optimizer"] = component(optimizer_);
+  root["planner"] = toNode(planner_, plannerSchema());
+  root["query"] = toNode(query_, querySchema());
+  YAML::Emitter out;
+  out << YAML::Comment("resolved poiplan configuration (from " + source_name_ +
+                       ", defaults filled in)")
+      << YAML::Newline << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace poiplan

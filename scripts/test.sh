@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The whole test suite: installs what is missing, builds, runs ctest, then
+# builds once more with -fsanitize=address,undefined and runs the suite again.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+jobs=$(nproc 2>/dev/null || echo 2)
+poiplan_install_packages
+poiplan_build "$POIPLAN_ROOT/build"
+(cd "$POIPLAN_ROOT/build" && ctest -j "$jobs" --output-on-failure)
+if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
+  echo "poiplan: sanitizer build (address, undefined)" >&2
+  poiplan_build "$POIPLAN_ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOIPLAN_SANITIZE=ON \
+    -DPOIPLAN_BUILD_BENCHMARKS=OFF
+  # The install test rebuilds a plugin outside the tree; once, in the plain build, is enough.
+  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
+     ctest -j "$jobs" --output-on-failure -E '^install\.')
+fi

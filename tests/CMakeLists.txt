@@ -1,0 +1,68 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(plugins)
+
+# Shared helpers for every test executable (framework and plugins).
+add_library(poiplan_test_support INTERFACE)
+target_include_directories(poiplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(poiplan_test_support INTERFACE poiplan_framework GTest::gtest GTest::gtest_main)
+target_compile_definitions(poiplan_test_support INTERFACE
+  POIPLAN_TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
+  POIPLAN_TEST_BAD_PLUGIN_DIR="${TEST_BAD_PLUGIN_DIR}"
+  POIPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  POIPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  POIPLAN_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps")
+
+file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
+add_executable(framework_tests ${FRAMEWORK_TEST_SOURCES})
+target_link_libraries(framework_tests PRIVATE poiplan_test_support poiplan_warnings)
+add_dependencies(framework_tests test_components test_bad_version test_bad_size test_no_entry)
+gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Command-line contract: exit statuses and messages of the real `poiplan`.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set(POIPLAN_EXE $<TARGET_FILE:poiplan>)
+set(TP --plugin-path ${TEST_PLUGIN_DIR})
+function(poiplan_cli_test name code regex)
+  add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${code} "${regex}" -- ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 60)
+endfunction()
+poiplan_cli_test(plugins_lists_test_plugins 0 "test_map.*test_components" ${POIPLAN_EXE} ${TP} plugins)
+poiplan_cli_test(describe_prints_table 0 "d_map +double +0.5 +m +\\[0, 10\\]" ${POIPLAN_EXE} ${TP} plugins --describe test_map)
+poiplan_cli_test(describe_unknown 2 "no plugin named 'test_mpa'; did you mean 'test_map'" ${POIPLAN_EXE} ${TP} plugins --describe test_mpa)
+poiplan_cli_test(check_ok 0 "good.yaml: OK" ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml)
+poiplan_cli_test(check_misspelled_key 2 "--set map.params.d_mapp=0.3: map.params.d_mapp: unknown key for map plugin 'test_map'; did you mean 'd_map'"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.d_mapp=0.3)
+poiplan_cli_test(check_misspelled_key_in_file 2 "misspelled.yaml:6: map.params.d_mapp: unknown key.*did you mean 'd_map'"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/misspelled.yaml)
+poiplan_cli_test(check_wrong_type 2 "wrong_type.yaml:6: map.params.d_map: = 'half' is not a number; expected double \\[0, 10\\] m"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/wrong_type.yaml)
+poiplan_cli_test(check_out_of_range 2 "--set map.params.d_map=-1: map.params.d_map: = -1 is out of range: allowed \\[0, 10\\] m"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.d_map=-1)
+poiplan_cli_test(check_set_overrides 0 "d_map: 0.25"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.d_map=0.25 --print)
+poiplan_cli_test(check_missing_plugin 2 "map.plugin: no map plugin named 'test_mpa'; did you mean 'test_map'.*folders searched: .*--plugin-path"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.plugin=test_mpa)
+poiplan_cli_test(check_malformed_yaml 2 "malformed.yaml:[0-9]+:[0-9]+: malformed YAML"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/malformed.yaml)
+poiplan_cli_test(check_missing_file 2 "cannot read configuration '.*nope.yaml'"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/nope.yaml)
+poiplan_cli_test(check_unknown_section 2 "unknown section; did you mean 'vehicle'"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set vehicel.max_vel=2)
+poiplan_cli_test(check_plugin_validation 2 "map plugin 'test_map': label 'b' needs count > 0"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=b)
+poiplan_cli_test(check_bad_choice 2 "map.params.label: = c is not allowed: one of: a, b"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=c)
+poiplan_cli_test(check_bad_set_syntax 2 "--set 'd_map': expected KEY=VALUE"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set d_map)
+poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)
+poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 1"
+                 ${POIPLAN_EXE} --plugin-path ${TEST_BAD_PLUGIN_DIR} plugins)
+
+# An outside project builds a plugin with find_package(poiplan) against an installed copy.
+add_test(NAME install.out_of_tree_plugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
+set_tests_properties(install.out_of_tree_plugin PROPERTIES TIMEOUT 600)

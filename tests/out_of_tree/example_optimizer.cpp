@@ -1,0 +1,36 @@
+// A third-party optimizer: moves every interior control point a fraction of
+// the way towards the mean of its neighbours (Laplacian smoothing).
+#include <poiplan/plugin.hpp>
+
+namespace {
+
+class LaplacianSmoother final : public poiplan::Optimizer {
+ public:
+  LaplacianSmoother(const poiplan::ParamSet& p, const poiplan::PluginContext&)
+      : step_(p.getDouble("step")), iterations_(static_cast<int>(p.getInt("iterations"))) {}
+
+  poiplan::OptimizeResult optimize(const poiplan::Map&, const poiplan::BSplineTrajectory& initial,
+                                   const poiplan::Deadline& deadline) override {
+    poiplan::OptimizeResult r;
+    r.trajectory = initial;
+    auto& q = r.trajectory.mutableControlPoints();
+    for (; r.iterations < iterations_ && !deadline.expired(); ++r.iterations) {
+      for (std::size_t i = 3; i + 3 < q.size(); ++i) q[i] += step_ * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
+    }
+    r.status = poiplan::OptimizeStatus::kMaxIterations;
+    r.stop_reason = "fixed iteration count";
+    return r;
+  }
+
+ private:
+  double step_;
+  int iterations_;
+};
+
+}  // namespace
+
+POIPLAN_PLUGINS(poiplan::makeOptimizerPlugin<LaplacianSmoother>(
+    "example_smoother", "1.0.0", "Laplacian smoothing of control points (out-of-tree example)",
+    poiplan::ParamSchema()
+        .addDouble("step", 0.3, 0.0, 1.0, "", "fraction of the way to the neighbours' mean")
+        .addInt("iterations", 10, 1, 1000, "", "smoothing sweeps")))

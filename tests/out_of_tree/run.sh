@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# run.sh BUILD_DIR SOURCE_DIR: installs the build into a temporary prefix,
+# builds SOURCE_DIR's plugin against it with find_package(poiplan), and checks
+# that the installed `poiplan` lists the bundled plugins and the new one and
+# can describe it.
+set -euo pipefail
+build=$1; src=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+prefix=$work/prefix
+cmake --install "$build" --prefix "$prefix" >"$work/install.log"
+cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_INSTALL_PREFIX="$prefix" >"$work/configure.log" \
+  || { cat "$work/configure.log"; exit 1; }
+cmake --build "$work/build" -j2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
+plugin_dir=$work/build
+ls "$plugin_dir"/libpoiplan_example_optimizer.so
+out=$("$prefix/bin/poiplan" --plugin-path "$plugin_dir" plugins)
+echo "$out"
+grep -q "example_smoother.*$plugin_dir/libpoiplan_example_optimizer.so" <<<"$out" \
+  || { echo "FAIL: the out-of-tree plugin is not listed"; exit 1; }
+# The bundled plugins come from the install prefix, not from the build tree.
+if ls "$prefix"/lib/poiplan/plugins/*.so >/dev/null 2>&1; then
+  grep -q "$prefix/lib/poiplan/plugins/" <<<"$out" \
+    || { echo "FAIL: bundled plugins are not listed from the install prefix"; exit 1; }
+fi
+if grep -q "$build/lib/poiplan/plugins" <<<"$out"; then
+  echo "FAIL: the installed poiplan loaded plugins from the build tree"; exit 1
+fi
+desc=$("$prefix/bin/poiplan" --plugin-path "$plugin_dir" plugins --describe example_smoother)
+echo "$desc"
+grep -q "iterations" <<<"$desc" || { echo "FAIL: describe did not print the schema"; exit 1; }
+# Installing the plugin into the prefix makes it found without --plugin-path.
+cmake --install "$work/build" >/dev/null
+"$prefix/bin/poiplan" plugins | grep -q "example_smoother.*$prefix/lib/poiplan/plugins" \
+  || { echo "FAIL: the plugin installed into the prefix is not found"; exit 1; }
+echo PASS

@@ -1,0 +1,10 @@
+set(TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins CACHE INTERNAL "")
+set(TEST_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins CACHE INTERNAL "")
+poiplan_add_plugin(test_components SOURCES test_components.cpp NO_INSTALL
+                   OUTPUT_DIRECTORY ${TEST_PLUGIN_DIR})
+foreach(kind BAD_VERSION BAD_SIZE NO_ENTRY)
+  string(TOLOWER ${kind} lower)
+  poiplan_add_plugin(test_${lower} SOURCES test_bad_manifests.cpp NO_INSTALL
+                     OUTPUT_DIRECTORY ${TEST_BAD_PLUGIN_DIR})
+  target_compile_definitions(test_${lower} PRIVATE ${kind})
+endforeach()

@@ -1,0 +1,26 @@
+// Shared objects whose manifests the loader must refuse. Which one is built
+// is chosen by a compile definition: BAD_VERSION, BAD_SIZE, or NO_ENTRY.
+#include <vector>
+
+#include "poiplan/plugin.hpp"
+
+#if defined(BAD_VERSION) || defined(BAD_SIZE)
+static void describeNothing(std::vector<poiplan::PluginDescriptor>* out) {
+  // Must never run: the loader refuses the manifest first.
+  out->clear();
+  __builtin_trap();
+}
+
+extern "C" __attribute__((visibility("default"))) const PoiplanPluginManifest*
+poiplan_plugin_manifest() {
+  static PoiplanPluginManifest m = POIPLAN_MANIFEST_INITIALIZER(&describeNothing);
+#if defined(BAD_VERSION)
+  m.interface_version = 999;
+#else
+  m.sizeof_map += 8;
+#endif
+  return &m;
+}
+#else
+extern "C" __attribute__((visibility("default"))) int not_a_poiplan_plugin() { return 42; }
+#endif
