@@ -35,5 +35,7 @@ function(poiplan_add_plugin NAME)
       set(dest ${CMAKE_INSTALL_LIBDIR}/poiplan/plugins)
     endif()
     install(TARGETS ${NAME} LIBRARY DESTINATION ${dest})
+    # The bundled plugins, so that tests can depend on all of them.
+    set_property(GLOBAL APPEND PROPERTY POIPLAN_BUNDLED_PLUGINS ${NAME})
   endif()
 endfunction()

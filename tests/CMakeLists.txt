@@ -12,7 +12,23 @@ target_compile_definitions(poiplan_test_support INTERFACE
   POIPLAN_TEST_BAD_PLUGIN_DIR="${TEST_BAD_PLUGIN_DIR}"
   POIPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   POIPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  POIPLAN_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps")
+  POIPLAN_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps"
+  POIPLAN_BUILD_PLUGIN_DIR="${POIPLAN_PLUGIN_BUILD_DIR}")
+get_property(POIPLAN_BUNDLED_PLUGINS GLOBAL PROPERTY POIPLAN_BUNDLED_PLUGINS)
+
+# Contract suites: each tests/contracts/*_test.cpp is one executable that runs
+# every bundled plugin of a kind through the same checks, loaded with dlopen
+# from the build tree exactly as `poiplan` loads them.
+file(GLOB CONTRACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contracts/*_test.cpp)
+foreach(src ${CONTRACT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE poiplan_test_support poiplan_warnings)
+  if(POIPLAN_BUNDLED_PLUGINS)
+    add_dependencies(${name} ${POIPLAN_BUNDLED_PLUGINS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
 
 file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
 add_executable(framework_tests ${FRAMEWORK_TEST_SOURCES})

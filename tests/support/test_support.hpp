@@ -14,4 +14,10 @@ inline std::unique_ptr<PluginRegistry> testRegistry() {
       std::vector<SearchDir>{{POIPLAN_TEST_PLUGIN_DIR, "test"}});
 }
 
+/// A registry over the bundled plugins of the build tree only.
+inline std::unique_ptr<PluginRegistry> bundledRegistry() {
+  return std::make_unique<PluginRegistry>(
+      std::vector<SearchDir>{{POIPLAN_BUILD_PLUGIN_DIR, "build tree"}});
+}
+
 }  // namespace poiplan::test
