@@ -1,19 +1,5 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
 add_subdirectory(plugins)
 
-# Shared helpers for every test executable (framework and plugins).
-add_library(poiplan_test_support INTERFACE)
-target_include_directories(poiplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(poiplan_test_support INTERFACE poiplan_framework GTest::gtest GTest::gtest_main)
-target_compile_definitions(poiplan_test_support INTERFACE
-  POIPLAN_TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
-  POIPLAN_TEST_BAD_PLUGIN_DIR="${TEST_BAD_PLUGIN_DIR}"
-  POIPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  POIPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  POIPLAN_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps"
-  POIPLAN_BUILD_PLUGIN_DIR="${POIPLAN_PLUGIN_BUILD_DIR}")
 get_property(POIPLAN_BUNDLED_PLUGINS GLOBAL PROPERTY POIPLAN_BUNDLED_PLUGINS)
 
 # Contract suites: each tests/contracts/*_test.cpp is one executable that runs
@@ -22,19 +8,15 @@ get_property(POIPLAN_BUNDLED_PLUGINS GLOBAL PROPERTY POIPLAN_BUNDLED_PLUGINS)
 file(GLOB CONTRACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contracts/*_test.cpp)
 foreach(src ${CONTRACT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE poiplan_test_support poiplan_warnings)
+  poiplan_add_test(${name} SOURCES ${src})
   if(POIPLAN_BUNDLED_PLUGINS)
     add_dependencies(${name} ${POIPLAN_BUNDLED_PLUGINS})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 
 file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
-add_executable(framework_tests ${FRAMEWORK_TEST_SOURCES})
-target_link_libraries(framework_tests PRIVATE poiplan_test_support poiplan_warnings)
+poiplan_add_test(framework_tests SOURCES ${FRAMEWORK_TEST_SOURCES})
 add_dependencies(framework_tests test_components test_bad_version test_bad_size test_no_entry)
-gtest_discover_tests(framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Command-line contract: exit statuses and messages of the real `poiplan`.
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)

@@ -1,5 +1,3 @@
-set(TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins CACHE INTERNAL "")
-set(TEST_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins CACHE INTERNAL "")
 poiplan_add_plugin(test_components SOURCES test_components.cpp NO_INSTALL
                    OUTPUT_DIRECTORY ${TEST_PLUGIN_DIR})
 foreach(kind BAD_VERSION BAD_SIZE NO_ENTRY)

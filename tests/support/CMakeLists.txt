@@ -1,0 +1,25 @@
+# Test infrastructure shared by tests/ and by the tests that live beside each
+# plugin (plugins/<name>/tests). Added before plugins/ so its targets exist there.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+set(TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins CACHE INTERNAL "")
+set(TEST_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins CACHE INTERNAL "")
+
+add_library(poiplan_test_support INTERFACE)
+target_include_directories(poiplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(poiplan_test_support INTERFACE poiplan_framework GTest::gtest GTest::gtest_main)
+target_compile_definitions(poiplan_test_support INTERFACE
+  POIPLAN_TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
+  POIPLAN_TEST_BAD_PLUGIN_DIR="${TEST_BAD_PLUGIN_DIR}"
+  POIPLAN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  POIPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  POIPLAN_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps"
+  POIPLAN_BUILD_PLUGIN_DIR="${POIPLAN_PLUGIN_BUILD_DIR}")
+
+# poiplan_add_test(NAME SOURCES src... [LIBRARIES lib...]): one GoogleTest executable.
+function(poiplan_add_test NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_link_libraries(${NAME} PRIVATE poiplan_test_support poiplan_warnings ${ARG_LIBRARIES})
+  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
