@@ -10,11 +10,11 @@ class LaplacianSmoother final : public poiplan::Optimizer {
       : step_(p.getDouble("step")), iterations_(static_cast<int>(p.getInt("iterations"))) {}
 
   poiplan::OptimizeResult optimize(const poiplan::Map&, const poiplan::BSplineTrajectory& initial,
-                                   const poiplan::Deadline& deadline) override {
+                                   const poiplan::OptimizeRequest& request) override {
     poiplan::OptimizeResult r;
     r.trajectory = initial;
     auto& q = r.trajectory.mutableControlPoints();
-    for (; r.iterations < iterations_ && !deadline.expired(); ++r.iterations) {
+    for (; r.iterations < iterations_ && !request.deadline.expired(); ++r.iterations) {
       for (std::size_t i = 3; i + 3 < q.size(); ++i) q[i] += step_ * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
     }
     r.status = poiplan::OptimizeStatus::kMaxIterations;

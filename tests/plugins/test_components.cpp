@@ -106,7 +106,8 @@ class StraightLineSearcher final : public Searcher {
 class PassThroughOptimizer final : public Optimizer {
  public:
   PassThroughOptimizer(const ParamSet&, const PluginContext&) {}
-  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial, const Deadline&) override {
+  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
+                          const OptimizeRequest&) override {
     OptimizeResult r;
     r.trajectory = initial;
     r.status = OptimizeStatus::kConverged;

@@ -38,11 +38,25 @@ struct OptimizeResult {
   double time_ms = 0.0;
 };
 
+/// What the caller asks of one optimisation besides the trajectory.
+///
+/// The scales multiply the plugin's configured weights for this call only:
+/// the sequential planner raises `obstacle_weight_scale` when a result fails
+/// the safety check and `feasibility_weight_scale` when it breaks the limits.
+struct OptimizeRequest {
+  Deadline deadline;
+  double obstacle_weight_scale = 1.0;
+  double feasibility_weight_scale = 1.0;
+};
+
+/// Improves a trajectory. The first three and last three control points are
+/// kept fixed, so the start and end states (position, velocity, acceleration)
+/// of the input are those of the output.
 class Optimizer : public Component {
  public:
   ~Optimizer() override;
   virtual OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
-                                  const Deadline& deadline) = 0;
+                                  const OptimizeRequest& request) = 0;
 };
 
 }  // namespace poiplan
