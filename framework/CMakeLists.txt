@@ -15,7 +15,7 @@ target_compile_features(poiplan_framework PUBLIC cxx_std_17)
 target_link_libraries(poiplan_framework
   PUBLIC Eigen3::Eigen
   PRIVATE poiplan_warnings yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json nanoflann::nanoflann
-          PkgConfig::CAIRO Threads::Threads ${CMAKE_DL_LIBS})
+          PkgConfig::CAIRO fcl Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(poiplan_framework PRIVATE
   POIPLAN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_PLUGIN_SUBDIR="${POIPLAN_PLUGIN_SUBDIR}"

@@ -54,7 +54,15 @@ const ParamSchema& plannerSchema() {
       ParamSchema()
           .addInt("max_loops", 8, 1, 100, "", "most optimisation loops of POI refinement")
           .addDouble("time_budget_ms", 2000.0, 1.0, 600000.0, "ms",
-                     "wall-clock budget of one plan (search plus all loops)");
+                     "wall-clock budget of one plan (search plus all loops)")
+          .addDouble("control_point_spacing", 0.3, 0.02, 5.0, "m",
+                     "target spacing of B-spline control points; sets the knot interval")
+          .addInt("safety_retries", 2, 0, 10, "",
+                  "re-optimisations when the result fails the safety check")
+          .addDouble("obstacle_weight_growth", 4.0, 1.0, 100.0, "",
+                     "factor on lambda_o at each safety retry")
+          .addBool("check_body", true,
+                   "also sweep the vehicle's body sphere against occupied voxels (FCL)");
   return schema;
 }
 

@@ -85,6 +85,13 @@ class Map : public Component {
 
   virtual double resolution() const = 0;
   virtual Box3 bounds() const = 0;
+  /// Centre of the voxel containing p. The default assumes voxels of size
+  /// resolution() anchored at bounds().min(); a map with another layout overrides it.
+  virtual Vec3 voxelCenter(const Vec3& p_W) const {
+    const double r = resolution();
+    const Vec3 o = bounds().min();
+    return o + (((p_W - o) / r).array().floor() + 0.5).matrix() * r;
+  }
   /// Width of the band where distances are known exactly (d_map); infinity for a full field.
   virtual double bandWidth() const = 0;
   virtual MapStats stats() const = 0;

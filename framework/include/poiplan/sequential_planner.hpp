@@ -1,0 +1,102 @@
+// The sequential POI-refinement planner (paper Algorithm 1, DESIGN.md
+// "The pipeline"), for any Map, Searcher and Optimizer.
+//
+//   search (POIs -> map) -> fit B-spline -> loop { optimize; closest obstacles
+//   along the result -> map.addPois; stop when none is new or at max_loops }
+//   -> safety validation against the inflated long-term occupancy (retry with a
+//   larger obstacle weight, then fall back to the search trajectory) -> result.
+//
+// A map that keeps no POIs returns 0 from addPois, so the loop ends after one
+// pass: that is how the ESDF and point-map baselines run through it.
+// Thread safety: one plan at a time per instance (it mutates the map's POIs).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poiplan/map.hpp"
+#include "poiplan/optimizer.hpp"
+#include "poiplan/params.hpp"
+#include "poiplan/safety.hpp"
+#include "poiplan/searcher.hpp"
+
+namespace poiplan {
+
+struct PlannerOptions {
+  int max_loops = 8;                 ///< most optimisations in the refinement loop
+  double time_budget_ms = 2000.0;    ///< for search plus every loop
+  /// Target spacing of B-spline control points along the path [m]; sets the knot interval.
+  double control_point_spacing = 0.3;
+  int safety_retries = 2;            ///< re-optimisations when the safety check fails
+  double obstacle_weight_growth = 4.0;  ///< factor on lambda_o per safety retry
+  SafetyOptions safety;
+
+  /// From the configuration's `planner` section (plannerSchema()).
+  static PlannerOptions fromParams(const ParamSet& params);
+};
+
+enum class PlanStatus {
+  kSuccess,       ///< a validated trajectory (possibly the search fallback)
+  kSearchFailed,  ///< the searcher found no initial trajectory
+  kUnsafe,        ///< neither the optimised nor the search trajectory passed validation
+};
+const char* toString(PlanStatus status);
+
+/// One pass of the refinement loop.
+struct LoopRecord {
+  int index = 0;  ///< 1-based
+  OptimizeStatus status = OptimizeStatus::kFailed;
+  int iterations = 0;
+  CostTerms cost;
+  std::size_t new_pois = 0;  ///< POIs the optimised trajectory exposed
+  double optimize_ms = 0.0;
+  double poi_ms = 0.0;       ///< collecting closest obstacles and rebuilding the POI map
+};
+
+struct PlanTiming {
+  double search_ms = 0.0;
+  double fit_ms = 0.0;
+  double optimize_ms = 0.0;  ///< all loops and safety retries
+  double poi_ms = 0.0;
+  double safety_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kSearchFailed;
+  std::string message;  ///< why, when not kSuccess; notes (fallback) otherwise
+  SearchResult search;
+  std::shared_ptr<const BSplineTrajectory> initial;  ///< the fitted search trajectory
+  std::shared_ptr<const Trajectory> trajectory;      ///< the returned one
+  bool used_search_fallback = false;
+  std::vector<LoopRecord> loops;
+  int safety_retries = 0;
+  bool time_rescaled = false;
+  std::size_t pois_from_search = 0;        ///< new POIs the search contributed
+  std::size_t pois_from_optimization = 0;  ///< new POIs the loops contributed
+  PointList pois;                          ///< every POI candidate offered to the map
+  SafetyReport safety;
+  PlanTiming timing;
+  bool ok() const { return status == PlanStatus::kSuccess; }
+};
+
+class SequentialPlanner {
+ public:
+  /// The components must outlive the planner.
+  SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer, const Vehicle& vehicle,
+                    PlannerOptions options = {});
+  PlanResult plan(const State& start, const State& goal);
+
+  /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
+  static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);
+
+ private:
+  Map& map_;
+  Searcher& searcher_;
+  Optimizer& optimizer_;
+  Vehicle vehicle_;
+  PlannerOptions options_;
+};
+
+}  // namespace poiplan

@@ -1,0 +1,178 @@
+#include "poiplan/sequential_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "poiplan/bspline_fit.hpp"
+#include "poiplan/deadline.hpp"
+
+namespace poiplan {
+
+const char* toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess: return "success";
+    case PlanStatus::kSearchFailed: return "search_failed";
+    case PlanStatus::kUnsafe: return "unsafe";
+  }
+  return "?";
+}
+
+PlannerOptions PlannerOptions::fromParams(const ParamSet& p) {
+  PlannerOptions o;
+  o.max_loops = static_cast<int>(p.getInt("max_loops"));
+  o.time_budget_ms = p.getDouble("time_budget_ms");
+  o.control_point_spacing = p.getDouble("control_point_spacing");
+  o.safety_retries = static_cast<int>(p.getInt("safety_retries"));
+  o.obstacle_weight_growth = p.getDouble("obstacle_weight_growth");
+  o.safety.check_body = p.getBool("check_body");
+  return o;
+}
+
+SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer,
+                                     const Vehicle& vehicle, PlannerOptions options)
+    : map_(map), searcher_(searcher), optimizer_(optimizer), vehicle_(vehicle),
+      options_(std::move(options)) {}
+
+PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
+                                                   double spacing) {
+  PointList out;
+  for (const Vec3& p : traj.samplePositionsByArcLength(spacing)) {
+    if (auto c = map.closestObstacle(p)) out.push_back(*c);
+  }
+  return out;
+}
+
+namespace {
+bool atRest(const State& s) { return s.v.norm() < 1e-9 && s.a.norm() < 1e-9; }
+
+/// Stretches time so that the sampled limits hold; only for rest-to-rest
+/// trajectories, whose boundary states a uniform time scaling leaves unchanged.
+BSplineTrajectory stretchTime(const BSplineTrajectory& traj, const SafetyReport& report,
+                              const Vehicle& vehicle) {
+  const double ratio = std::max({1.0, report.max_speed / vehicle.max_vel,
+                                 std::sqrt(report.max_acc / vehicle.max_acc)});
+  return BSplineTrajectory(traj.controlPoints(), traj.knotInterval() * ratio * 1.01);
+}
+}  // namespace
+
+PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
+  PlanResult result;
+  const Stopwatch total;
+  const Deadline deadline = Deadline::inMs(options_.time_budget_ms);
+
+  // 1. Search: the initial trajectory and the first POIs.
+  result.search = searcher_.search(map_, start, goal, deadline);
+  result.timing.search_ms = result.search.time_ms > 0.0 ? result.search.time_ms : total.elapsedMs();
+  if (!result.search.ok()) {
+    result.status = PlanStatus::kSearchFailed;
+    result.message = std::string("search failed (") + toString(result.search.status) + ")" +
+                     (result.search.message.empty() ? "" : ": " + result.search.message);
+    result.timing.total_ms = total.elapsedMs();
+    return result;
+  }
+  Stopwatch sw;
+  result.pois = result.search.pois;
+  result.pois_from_search = map_.addPois(result.search.pois);
+  result.timing.poi_ms += sw.elapsedMs();
+
+  // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
+  sw.reset();
+  const auto& st = result.search.trajectory;
+  const double length = std::max(1e-3, [&] {
+    double l = 0.0;
+    const auto pts = st.samplePositionsByArcLength(0.05);
+    for (std::size_t i = 1; i < pts.size(); ++i) l += (pts[i] - pts[i - 1]).norm();
+    return l;
+  }());
+  const double knot = std::max(0.02, st.duration() * options_.control_point_spacing / length);
+  BSplineTrajectory current = fitBSpline(st, knot);
+  result.initial = std::make_shared<BSplineTrajectory>(current);
+  result.timing.fit_ms = sw.elapsedMs();
+
+  // 3. Refinement loop: optimise until the result exposes no new POI.
+  const double poi_spacing = map_.resolution();
+  for (int loop = 1; loop <= options_.max_loops; ++loop) {
+    LoopRecord rec;
+    rec.index = loop;
+    sw.reset();
+    OptimizeResult opt = optimizer_.optimize(map_, current, OptimizeRequest{deadline, 1.0, 1.0});
+    rec.optimize_ms = sw.elapsedMs();
+    rec.status = opt.status;
+    rec.iterations = opt.iterations;
+    rec.cost = opt.final_cost;
+    current = opt.trajectory;
+    sw.reset();
+    const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
+    rec.new_pois = map_.addPois(exposed);
+    rec.poi_ms = sw.elapsedMs();
+    if (rec.new_pois > 0) result.pois.insert(result.pois.end(), exposed.begin(), exposed.end());
+    result.pois_from_optimization += rec.new_pois;
+    result.timing.optimize_ms += rec.optimize_ms;
+    result.timing.poi_ms += rec.poi_ms;
+    result.loops.push_back(rec);
+    if (rec.new_pois == 0 || deadline.expired()) break;
+  }
+
+  // 4. Safety validation against the inflated long-term occupancy, with retries.
+  sw.reset();
+  result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+  result.timing.safety_ms += sw.elapsedMs();
+  double obstacle_scale = 1.0;
+  for (int retry = 0; retry < options_.safety_retries && !result.safety.safe(); ++retry) {
+    ++result.safety_retries;
+    if (!result.safety.collision_free) {
+      // Teach the map the obstacle it hit, then push harder.
+      if (auto c = map_.closestObstacle(result.safety.first_unsafe_p)) {
+        result.pois.push_back(*c);
+        result.pois_from_optimization += map_.addPois({*c});
+      }
+      obstacle_scale *= options_.obstacle_weight_growth;
+      sw.reset();
+      current = optimizer_.optimize(map_, current, OptimizeRequest{deadline, obstacle_scale, 1.0})
+                    .trajectory;
+      result.timing.optimize_ms += sw.elapsedMs();
+    } else if (atRest(start) && atRest(goal)) {
+      current = stretchTime(current, result.safety, vehicle_);
+      result.time_rescaled = true;
+    } else {
+      sw.reset();
+      current = optimizer_.optimize(map_, current, OptimizeRequest{deadline, obstacle_scale, 10.0})
+                    .trajectory;
+      result.timing.optimize_ms += sw.elapsedMs();
+    }
+    sw.reset();
+    result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+    result.timing.safety_ms += sw.elapsedMs();
+  }
+  if (result.safety.collision_free && !result.safety.dynamics_ok && atRest(start) && atRest(goal)) {
+    current = stretchTime(current, result.safety, vehicle_);
+    result.time_rescaled = true;
+    result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+  }
+
+  if (result.safety.safe()) {
+    result.status = PlanStatus::kSuccess;
+    result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
+  } else {
+    // 5. Fall back to the search trajectory when it is safe itself.
+    const SafetyReport optimized = result.safety;
+    const SafetyReport fallback = checkSafety(result.search.trajectory, map_, vehicle_, options_.safety);
+    if (fallback.safe()) {
+      result.status = PlanStatus::kSuccess;
+      result.used_search_fallback = true;
+      result.safety = fallback;
+      result.trajectory = std::make_shared<PolyTrajectory>(result.search.trajectory);
+      result.message = "the optimised trajectory failed validation (" + optimized.reason +
+                       "); returned the search trajectory";
+    } else {
+      result.status = PlanStatus::kUnsafe;
+      result.message = "no safe trajectory: optimised: " + optimized.reason +
+                       "; search: " + fallback.reason;
+      result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
+    }
+  }
+  result.timing.total_ms = total.elapsedMs();
+  return result;
+}
+
+}  // namespace poiplan

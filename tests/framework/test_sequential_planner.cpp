@@ -1,0 +1,69 @@
+#include <gtest/gtest.h>
+
+#include "poiplan/sequential_planner.hpp"
+#include "test_support.hpp"
+
+using namespace poiplan;
+
+namespace {
+struct Components {
+  std::unique_ptr<PluginRegistry> registry = test::testRegistry();
+  PluginPtr<Map> map;
+  PluginPtr<Searcher> searcher;
+  PluginPtr<Optimizer> optimizer;
+  Components() {
+    const auto params = [&](PluginKind k, const char* n) {
+      return ParamSet::defaults(registry->find(k, n).descriptor.schema, n);
+    };
+    map = registry->makeMap("test_map", params(PluginKind::kMap, "test_map"), {});
+    searcher = registry->makeSearcher("test_line", params(PluginKind::kSearcher, "test_line"), {});
+    optimizer = registry->makeOptimizer("test_pass", params(PluginKind::kOptimizer, "test_pass"), {});
+    map->reset(Box3(Vec3(-5, -5, 0), Vec3(5, 5, 3)));
+  }
+};
+}  // namespace
+
+TEST(SequentialPlanner, PlansAndValidatesInFreeSpace) {
+  Components c;
+  c.map->insertObstacles({Vec3(0, 3, 1)});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  const State start{Vec3(-3, 0, 1)}, goal{Vec3(3, 0, 1)};
+  const auto r = planner.plan(start, goal);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.loops.size(), 1u);  // the test map keeps no POIs: one pass
+  EXPECT_FALSE(r.used_search_fallback);
+  EXPECT_LT((r.trajectory->sample(0).p - start.p).norm(), 1e-9);
+  EXPECT_LT((r.trajectory->sample(r.trajectory->duration()).p - goal.p).norm(), 1e-9);
+  EXPECT_TRUE(r.safety.safe());
+  EXPECT_GT(r.timing.total_ms, 0.0);
+}
+
+TEST(SequentialPlanner, ReportsUnsafeWhenNothingAvoidsTheObstacle) {
+  Components c;
+  c.map->insertObstacles({Vec3(0.05, 0.05, 1.05)});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  const auto r = planner.plan(State{Vec3(-3, 0.05, 1.05)}, State{Vec3(3, 0.05, 1.05)});
+  EXPECT_EQ(r.status, PlanStatus::kUnsafe);
+  EXPECT_NE(r.message.find("no safe trajectory"), std::string::npos) << r.message;
+  EXPECT_EQ(r.safety_retries, 2);
+}
+
+TEST(SequentialPlanner, SearchFailureIsReported) {
+  Components c;
+  c.map->insertObstacles({Vec3(-3, 0, 1)});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  const auto r = planner.plan(State{Vec3(-3, 0, 1)}, State{Vec3(3, 0, 1)});
+  EXPECT_EQ(r.status, PlanStatus::kSearchFailed);
+  EXPECT_NE(r.message.find("start_infeasible"), std::string::npos) << r.message;
+}
+
+TEST(SequentialPlanner, RescalesTimeToMeetLimits) {
+  Components c;
+  Vehicle slow;
+  slow.max_vel = 1.0;  // the test searcher times its line for the default 3 m/s
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, slow);
+  const auto r = planner.plan(State{Vec3(-3, 0, 1)}, State{Vec3(3, 0, 1)});
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.time_rescaled);
+  EXPECT_LE(r.safety.max_speed, 1.0 * 1.02);
+}
