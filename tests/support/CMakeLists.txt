@@ -1,7 +1,5 @@
 # Test infrastructure shared by tests/ and by the tests that live beside each
 # plugin (plugins/<name>/tests). Added before plugins/ so its targets exist there.
-find_package(GTest REQUIRED)
-include(GoogleTest)
 set(TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins CACHE INTERNAL "")
 set(TEST_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins CACHE INTERNAL "")
 
