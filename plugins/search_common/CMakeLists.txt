@@ -1,0 +1,24 @@
+# Shared code of the searcher plugins (not a plugin itself): polynomial roots,
+# exact dynamic-limit checks of polynomial segments, the d_sear clearance check,
+# POI recording and the time parameterisation of geometric paths.
+#
+# Its users (grid_search, hybrid_astar, ompl_planners) are added before this
+# folder (alphabetical order); that is fine because CMake resolves the names in
+# target_link_libraries when it generates, after every folder was read.
+add_library(poiplan_search_common STATIC
+  src/polynomial.cpp
+  src/dynamic_limits.cpp
+  src/clearance.cpp
+  src/poi_recorder.cpp
+  src/time_parameterization.cpp
+  src/searcher_config.cpp)
+target_include_directories(poiplan_search_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(poiplan_search_common PUBLIC poiplan_framework PRIVATE poiplan_warnings)
+set_target_properties(poiplan_search_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(POIPLAN_BUILD_TESTS)
+  poiplan_add_test(search_common_tests
+    SOURCES tests/test_polynomial.cpp tests/test_dynamic_limits.cpp tests/test_time_parameterization.cpp
+            tests/test_poi_recorder.cpp tests/test_reference_map.cpp
+    LIBRARIES poiplan_search_common)
+endif()

@@ -1,0 +1,37 @@
+// POI recording (Algorithm 2, lines 11-13): the closest occupied voxel c_oc(x)
+// of every examined position inside the long-term band, each voxel once.
+#pragma once
+
+#include <cstdint>
+#include <unordered_set>
+
+#include "poiplan/map.hpp"
+
+namespace poiplan::search {
+
+/// Collects unique closest-obstacle voxels in the order they were first seen.
+/// Thread safety: none; one recorder per search.
+class PoiRecorder {
+ public:
+  explicit PoiRecorder(const Map& map);
+
+  /// Records c_oc(p) when the map knows it (p inside the band). Returns true when it was new.
+  bool recordNear(const Vec3& p);
+  /// Records an occupied voxel centre directly (already known to be c_oc of something).
+  bool recordVoxel(const Vec3& centre);
+
+  const PointList& pois() const { return pois_; }
+  PointList take() { return std::move(pois_); }
+  std::size_t size() const { return pois_.size(); }
+
+ private:
+  std::uint64_t key(const Vec3& centre) const;
+
+  const Map& map_;
+  Vec3 origin_;
+  double inv_resolution_;
+  std::unordered_set<std::uint64_t> seen_;
+  PointList pois_;
+};
+
+}  // namespace poiplan::search

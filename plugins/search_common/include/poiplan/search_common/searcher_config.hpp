@@ -1,0 +1,44 @@
+// Parameters every searcher shares, declared once so that the names, defaults
+// and meanings agree across plugins (DESIGN.md "Configuration").
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "poiplan/deadline.hpp"
+#include "poiplan/params.hpp"
+#include "poiplan/search_common/clearance.hpp"
+#include "poiplan/search_common/dynamic_limits.hpp"
+#include "poiplan/searcher.hpp"
+
+namespace poiplan::search {
+
+/// Default clearance: the paper's d_sear (§4.1.2).
+inline constexpr double kDefaultDSear = 0.2;
+
+/// The common part of every searcher's Config.
+struct CommonSearchConfig {
+  double d_sear = kDefaultDSear;   ///< [m] clearance every sample keeps in the long-term map
+  double time_budget_ms = 100.0;   ///< [ms] wall-clock budget of one search; 0 = no limit
+  void read(const ParamSet& params);
+  void validate(const std::string& owner) const;
+};
+
+/// Declares d_sear and time_budget_ms with the given budget default.
+ParamSchema& addCommonSearchParams(ParamSchema& schema, double default_budget_ms);
+
+/// The vehicle limits, checked: @throw ConfigError naming vehicle.max_vel / vehicle.max_acc.
+DynamicLimits checkedLimits(const Vehicle& vehicle, const std::string& owner);
+
+/// The earlier of the host's deadline and the searcher's own budget.
+Deadline searchDeadline(const Deadline& host, double time_budget_ms);
+
+/// A failed result with a status and message.
+SearchResult failure(SearchStatus status, std::string message);
+
+/// Start/goal screening shared by all searchers: bounds, clearance and dynamic limits of the
+/// two states. Returns a failed result, or nothing when both are acceptable.
+std::optional<SearchResult> screenEndpoints(const ClearanceChecker& checker, const State& start,
+                                            const State& goal, const DynamicLimits& limits);
+
+}  // namespace poiplan::search

@@ -1,0 +1,50 @@
+#include "poiplan/search_common/clearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace poiplan::search {
+namespace {
+Vec3 positionAt(const PolySegment& s, double t) {
+  const auto& c = s.coeffs;
+  return ((((c[5] * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+}
+}  // namespace
+
+ClearanceChecker::ClearanceChecker(const Map& map, double d_sear)
+    : map_(map),
+      d_sear_(std::min(std::max(0.0, d_sear), map.bandWidth())),
+      spacing_(0.5 * map.resolution()),
+      bounds_(map.bounds()) {}
+
+bool ClearanceChecker::isFree(const Vec3& p, PoiRecorder* pois) const {
+  if (!bounds_.contains(p)) return false;
+  const DistanceResult d = map_.longTermDistance(p);
+  // Inside the band: this sample approaches obstacles, so its closest voxel is a POI.
+  if (d.valid && pois) pois->recordNear(p);
+  if (map_.isInflatedOccupied(p)) return false;
+  if (d_sear_ > 0.0 && d.valid && d.distance < d_sear_) return false;
+  return true;
+}
+
+bool ClearanceChecker::isSegmentFree(const Vec3& a, const Vec3& b, PoiRecorder* pois) const {
+  const double length = (b - a).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(length / spacing_)));
+  for (int i = 0; i <= n; ++i) {
+    const double f = static_cast<double>(i) / n;
+    if (!isFree(a + f * (b - a), pois)) return false;
+  }
+  return true;
+}
+
+bool ClearanceChecker::isSegmentFree(const PolySegment& segment, double max_speed,
+                                     PoiRecorder* pois) const {
+  const double T = std::max(0.0, segment.duration);
+  const int n = std::max(1, static_cast<int>(std::ceil(max_speed * T / spacing_)));
+  for (int i = 0; i <= n; ++i) {
+    if (!isFree(positionAt(segment, T * static_cast<double>(i) / n), pois)) return false;
+  }
+  return true;
+}
+
+}  // namespace poiplan::search
