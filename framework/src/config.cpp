@@ -55,7 +55,7 @@ const ParamSchema& plannerSchema() {
           .addInt("max_loops", 8, 1, 100, "", "most optimisation loops of POI refinement")
           .addDouble("time_budget_ms", 2000.0, 1.0, 600000.0, "ms",
                      "wall-clock budget of one plan (search plus all loops)")
-          .addDouble("control_point_spacing", 0.3, 0.02, 5.0, "m",
+          .addDouble("control_point_spacing", 0.5, 0.02, 5.0, "m",
                      "target spacing of B-spline control points; sets the knot interval")
           .addInt("safety_retries", 2, 0, 10, "",
                   "re-optimisations when the result fails the safety check")

@@ -26,8 +26,11 @@ namespace poiplan {
 struct PlannerOptions {
   int max_loops = 8;                 ///< most optimisations in the refinement loop
   double time_budget_ms = 2000.0;    ///< for search plus every loop
-  /// Target spacing of B-spline control points along the path [m]; sets the knot interval.
-  double control_point_spacing = 0.3;
+  /// Target spacing of B-spline control points along the path [m]; sets the knot
+  /// interval. Much finer spacing makes the acceleration control points (q
+  /// differences over dt^2) stiff and slows L-BFGS down (measured in
+  /// plugins/nlopt_lbfgs/tests); 0.5 m is Fast-Planner's choice too.
+  double control_point_spacing = 0.5;
   int safety_retries = 2;            ///< re-optimisations when the safety check fails
   double obstacle_weight_growth = 4.0;  ///< factor on lambda_o per safety retry
   SafetyOptions safety;

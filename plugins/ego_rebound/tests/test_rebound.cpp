@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include "poiplan/bspline_fit.hpp"
+#include "rebound_optimizer.hpp"
+#include "test_support.hpp"
+
+using namespace poiplan;
+using namespace poiplan::optim;
+
+namespace {
+/// A box x in [4.9, 5.1], y in [-half_width, half_width], z in [0, 3] in the brute-force test map.
+PluginPtr<Map> wallMap(PluginRegistry& registry, double half_width = 1.5) {
+  const auto& info = registry.find(PluginKind::kMap, "test_map");
+  auto map = registry.makeMap("test_map", ParamSet::defaults(info.descriptor.schema, "m"), {});
+  map->reset(Box3(Vec3(-1, -5, 0), Vec3(11, 5, 3)));
+  PointList wall;
+  for (double x = 4.95; x < 5.1; x += 0.1)
+    for (double y = -half_width + 0.05; y < half_width; y += 0.1)
+      for (double z = 0.05; z < 3.0; z += 0.1) wall.emplace_back(x, y, z);
+  map->insertObstacles(wall);
+  return map;
+}
+
+/// Rest to rest along y = 0.2, z = 1.5, fitted as the planner fits a search result.
+BSplineTrajectory straightLine() {
+  PolyTrajectory line;
+  line.append(PolySegment::minimumJerk(State{Vec3(0, 0.2, 1.5)}, State{Vec3(10, 0.2, 1.5)}, 7.0));
+  return fitBSpline(line, 0.12);
+}
+}  // namespace
+
+TEST(ReboundPairs, AnchorOnSurfaceAndDirectionTowardsDetour) {
+  auto registry = test::testRegistry();
+  auto map = wallMap(*registry);
+  const auto traj = straightLine();
+  const auto& q = traj.controlPoints();
+  std::vector<std::vector<ReboundPair>> pairs;
+  const std::size_t added = addReboundPairs(*map, traj, &pairs, LocalAstarConfig{}, 1.0);
+  ASSERT_GT(added, 0u);
+  std::size_t with_pairs = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (std::abs(q[i].x() - 5.0) > 0.5) {
+      EXPECT_TRUE(pairs[i].empty()) << "control point " << i << " is far from the wall";
+      continue;
+    }
+    if (pairs[i].empty()) continue;
+    ++with_pairs;
+    const auto& pv = pairs[i].front();
+    EXPECT_NEAR(pv.v.norm(), 1.0, 1e-9);
+    EXPECT_FALSE(map->isInflatedOccupied(pv.p));                  // p is outside...
+    EXPECT_TRUE(map->isInflatedOccupied(pv.p - 0.05 * pv.v));     // ...right at the surface
+    EXPECT_LT((q[i] - pv.p).dot(pv.v), 0.05);                     // q is at or behind it
+    EXPECT_GT(std::abs(pv.v.y()) + std::abs(pv.v.z()), 0.5);     // escapes sideways or over, not along x
+  }
+  EXPECT_GE(with_pairs, 1u);
+  // Calling again adds nothing: those points have their pairs.
+  EXPECT_EQ(addReboundPairs(*map, traj, &pairs, LocalAstarConfig{}, 1.0), 0u);
+}
+
+TEST(ReboundOptimizer, PushesTheTrajectoryOutOfAPillar) {
+  auto registry = test::testRegistry();
+  auto map = wallMap(*registry, 0.3);  // a 0.2 x 0.6 m pillar the line cuts at y = 0.2
+  PluginContext ctx;
+  ReboundOptimizer opt(ParamSet::defaults(ReboundOptimizer::schema(), "ego"), ctx);
+  const auto initial = straightLine();
+  const auto collisions = [&](const BSplineTrajectory& t) {
+    int n = 0;
+    for (const auto& s : t.sampleEvery(0.01)) n += map->isInflatedOccupied(s.p) ? 1 : 0;
+    return n;
+  };
+  ASSERT_GT(collisions(initial), 0);
+  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline::inMs(5000), 1.0, 1.0});
+  EXPECT_EQ(collisions(r.trajectory), 0) << r.stop_reason << " it " << r.iterations << " cost " << r.initial_cost.total() << " -> " << r.final_cost.total() << " obst " << r.final_cost.obstacle;
+  EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-9);
+  EXPECT_LT(r.final_cost.obstacle, r.initial_cost.obstacle + 1e-12);
+}
+
+TEST(ReboundOptimizer, LeavesAFreeTrajectoryWithoutObstacleTerms) {
+  auto registry = test::testRegistry();
+  auto map = wallMap(*registry);
+  PluginContext ctx;
+  ReboundOptimizer opt(ParamSet::defaults(ReboundOptimizer::schema(), "ego"), ctx);
+  PointList q;  // passes the wall at y = 2.0: 0.45 m from its end, never colliding
+  for (int i = 0; i < 3; ++i) q.emplace_back(0, 2.0, 1.5);
+  for (int i = 1; i < 20; ++i) q.emplace_back(10.0 * i / 20, 2.0, 1.5);
+  for (int i = 0; i < 3; ++i) q.emplace_back(10, 2.0, 1.5);
+  const auto r = opt.optimize(*map, BSplineTrajectory(q, 0.2), OptimizeRequest{});
+  EXPECT_DOUBLE_EQ(r.final_cost.obstacle, 0.0);
+  // No distance information: the path is not pushed to d_opt = 1 m from the wall's end.
+  double min_y = 1e9;
+  for (const auto& s : r.trajectory.sampleEvery(0.01)) min_y = std::min(min_y, s.p.y());
+  EXPECT_LT(min_y, 2.05);
+}

@@ -1,0 +1,57 @@
+// `ipopt`: the problem of Eq. (6)/(13) with the dynamic limits as true
+// inequality constraints, |v_i|^2 <= v_max^2 and |a_i|^2 <= a_max^2 on the
+// control points of the velocity and acceleration splines (which bound the
+// curve by the convex hull property), solved by Ipopt's interior-point method
+// with exact gradients and constraint Jacobians and a limited-memory Hessian.
+// `lambda_f` adds the same violation penalty as nlopt_lbfgs on top (0 turns it
+// off); it is kept so that one `--set optimizer.params.lambda_f=...` means
+// the same for every optimizer.
+#pragma once
+
+#include "optimizer_params.hpp"
+#include "poiplan/optimizer.hpp"
+#include "spline_objective.hpp"
+
+namespace poiplan::optim {
+
+struct IpoptConfig {
+  ObjectiveWeights weights;
+  int max_iterations = 200;
+  double tol = 1e-3;           ///< Ipopt's `tol` (scaled NLP error)
+  double acceptable_tol = 1e-2;
+};
+
+/// Index sets of the constraints that involve at least one free control point.
+struct ConstraintLayout {
+  std::vector<std::size_t> velocity;      ///< i: constraint on (q_{i+1} - q_i) / dt
+  std::vector<std::size_t> acceleration;  ///< i: constraint on (q_{i+2} - 2 q_{i+1} + q_i) / dt^2
+  static ConstraintLayout of(std::size_t control_points);
+  std::size_t size() const { return velocity.size() + acceleration.size(); }
+};
+
+/// Constraint values g (|v_i|^2 then |a_i|^2) at control points q.
+std::vector<double> constraintValues(const PointList& q, double dt, const ConstraintLayout& layout);
+
+/// Sparsity of dg/dx: (row, column) of every non-zero, x being the free points' coordinates.
+void constraintJacobianStructure(const ConstraintLayout& layout, std::size_t control_points,
+                                 std::vector<int>* rows, std::vector<int>* cols);
+/// Values of dg/dx in the order of constraintJacobianStructure.
+std::vector<double> constraintJacobianValues(const PointList& q, double dt,
+                                             const ConstraintLayout& layout);
+
+class IpoptOptimizer final : public Optimizer {
+ public:
+  IpoptOptimizer(const ParamSet& params, const PluginContext& context);
+  static ParamSchema schema();
+  OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
+                          const OptimizeRequest& request) override;
+  /// The same on any obstacle term (used by tests with analytic obstacles).
+  OptimizeResult optimizeWith(const BSplineTrajectory& initial, const ObjectiveWeights& weights,
+                              ObstacleTerm obstacle, const Deadline& deadline);
+
+ private:
+  IpoptConfig config_;
+  Vehicle vehicle_;
+};
+
+}  // namespace poiplan::optim

@@ -1,0 +1,25 @@
+#include "optimizer_params.hpp"
+
+namespace poiplan::optim {
+
+ParamSchema& addCommonParams(ParamSchema& schema) {
+  // Defaults are the paper's §4.1.3 settings.
+  return schema
+      .addDouble("d_opt", 1.0, 0.0, 10.0, "m",
+                 "clearance target: phi(d) = (d - d_opt)^2 penalises d <= d_opt")
+      .addDouble("lambda_s", 2.0, 0.0, 1e6, "", "weight of the smoothness (jerk) term")
+      .addDouble("lambda_o", 1.0, 0.0, 1e6, "", "weight of the obstacle term")
+      .addDouble("lambda_f", 0.01, 0.0, 1e6, "", "weight of the velocity/acceleration penalties")
+      .addInt("max_iterations", 200, 1, 100000, "", "most solver iterations per optimisation");
+}
+
+ObjectiveWeights weightsFrom(const ParamSet& params) {
+  ObjectiveWeights w;
+  w.d_opt = params.getDouble("d_opt");
+  w.lambda_s = params.getDouble("lambda_s");
+  w.lambda_o = params.getDouble("lambda_o");
+  w.lambda_f = params.getDouble("lambda_f");
+  return w;
+}
+
+}  // namespace poiplan::optim

@@ -1,0 +1,15 @@
+// Parameters every optimizer shares, declared once so that one
+// `--set optimizer.params.d_opt=...` means the same for each of them.
+#pragma once
+
+#include "poiplan/params.hpp"
+#include "spline_objective.hpp"
+
+namespace poiplan::optim {
+
+/// Adds d_opt, lambda_s, lambda_o, lambda_f and max_iterations to `schema`.
+ParamSchema& addCommonParams(ParamSchema& schema);
+/// Reads them back.
+ObjectiveWeights weightsFrom(const ParamSet& params);
+
+}  // namespace poiplan::optim

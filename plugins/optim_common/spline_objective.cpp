@@ -1,0 +1,116 @@
+#include "spline_objective.hpp"
+
+#include <stdexcept>
+
+namespace poiplan::optim {
+
+ObstacleTerm distanceFieldTerm(const Map& map, double d_opt) {
+  return [&map, d_opt](std::size_t, const Vec3& q, Vec3* grad) {
+    const DistanceResult r = map.distance(q);
+    if (!r.valid || r.distance >= d_opt) return 0.0;
+    const double e = r.distance - d_opt;
+    *grad += 2.0 * e * r.gradient;
+    return e * e;
+  };
+}
+
+ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request) {
+  w.lambda_o *= request.obstacle_weight_scale;
+  w.lambda_f *= request.feasibility_weight_scale;
+  return w;
+}
+
+SplineObjective::SplineObjective(const BSplineTrajectory& initial, const ObjectiveWeights& weights,
+                                 const Vehicle& vehicle, ObstacleTerm obstacle)
+    : fixed_(initial.controlPoints()), dt_(initial.knotInterval()), w_(weights), vehicle_(vehicle),
+      obstacle_(std::move(obstacle)) {
+  if (fixed_.size() < 7) {
+    throw std::invalid_argument("the B-spline needs at least 7 control points to have a free one");
+  }
+  num_free_ = fixed_.size() - 6;
+}
+
+std::vector<double> SplineObjective::initialVariables() const {
+  std::vector<double> x(numVariables());
+  for (std::size_t i = 0; i < num_free_; ++i)
+    for (int k = 0; k < 3; ++k) x[3 * i + static_cast<std::size_t>(k)] = fixed_[3 + i][k];
+  return x;
+}
+
+PointList SplineObjective::controlPoints(const double* x) const {
+  PointList q = fixed_;
+  for (std::size_t i = 0; i < num_free_; ++i) q[3 + i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  return q;
+}
+
+BSplineTrajectory SplineObjective::trajectory(const double* x) const {
+  return BSplineTrajectory(controlPoints(x), dt_);
+}
+
+double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms) const {
+  return evaluate(x, grad, terms, true);
+}
+
+double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms,
+                                 bool with_feasibility) const {
+  const PointList q = controlPoints(x);
+  const std::size_t n = q.size();
+  PointList g(n, Vec3::Zero());  // gradient w.r.t. every control point; fixed ones dropped
+  CostTerms c;
+
+  // Smoothness: third differences.
+  for (std::size_t i = 0; i + 3 < n; ++i) {
+    const Vec3 j = q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i];
+    c.smoothness += w_.lambda_s * j.squaredNorm();
+    const Vec3 dj = 2.0 * w_.lambda_s * j;
+    g[i] -= dj;
+    g[i + 1] += 3.0 * dj;
+    g[i + 2] -= 3.0 * dj;
+    g[i + 3] += dj;
+  }
+
+  // Obstacles: at the free control points (the fixed ones cannot move).
+  if (w_.lambda_o > 0.0 && obstacle_) {
+    for (std::size_t i = 3; i + 3 < n; ++i) {
+      Vec3 dphi = Vec3::Zero();
+      const double phi = obstacle_(i, q[i], &dphi);
+      c.obstacle += w_.lambda_o * phi;
+      g[i] += w_.lambda_o * dphi;
+    }
+  }
+
+  if (with_feasibility && w_.lambda_f > 0.0) {
+    const double vmax2 = vehicle_.max_vel * vehicle_.max_vel;
+    const double amax2 = vehicle_.max_acc * vehicle_.max_acc;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const Vec3 v = (q[i + 1] - q[i]) / dt_;
+      const double excess = v.squaredNorm() - vmax2;
+      if (excess <= 0.0) continue;
+      c.feasibility += w_.lambda_f * excess * excess;
+      // d/dq_{i+1} of excess^2 = 2 excess * 2 v / dt.
+      const Vec3 dv = w_.lambda_f * 4.0 * excess * v / dt_;
+      g[i + 1] += dv;
+      g[i] -= dv;
+    }
+    const double dt2 = dt_ * dt_;
+    for (std::size_t i = 0; i + 2 < n; ++i) {
+      const Vec3 a = (q[i + 2] - 2.0 * q[i + 1] + q[i]) / dt2;
+      const double excess = a.squaredNorm() - amax2;
+      if (excess <= 0.0) continue;
+      c.feasibility += w_.lambda_f * excess * excess;
+      const Vec3 da = w_.lambda_f * 4.0 * excess * a / dt2;
+      g[i + 2] += da;
+      g[i + 1] -= 2.0 * da;
+      g[i] += da;
+    }
+  }
+
+  if (grad) {
+    for (std::size_t i = 0; i < num_free_; ++i)
+      for (int k = 0; k < 3; ++k) grad[3 * i + static_cast<std::size_t>(k)] = g[3 + i][k];
+  }
+  if (terms) *terms = c;
+  return c.total();
+}
+
+}  // namespace poiplan::optim

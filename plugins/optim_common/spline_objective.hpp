@@ -1,0 +1,76 @@
+// The discretised objective of Eq. (13) on the control points q_0..q_n of a
+// uniform cubic B-spline with knot interval dt:
+//
+//   F = lambda_s * sum_i |q_{i+3} - 3 q_{i+2} + 3 q_{i+1} - q_i|^2         (smoothness)
+//     + lambda_o * sum_i phi(d(q_i)),  phi(d) = (d - d_opt)^2 if d < d_opt  (obstacles)
+//     + lambda_f * sum_i [ max(0, |v_i|^2 - v_max^2)^2 + max(0, |a_i|^2 - a_max^2)^2 ]
+//
+// with v_i = (q_{i+1} - q_i) / dt and a_i = (q_{i+2} - 2 q_{i+1} + q_i) / dt^2,
+// the control points of the velocity and acceleration splines (by the convex
+// hull property, limits on them bound the curve). The jerk term uses control
+// point differences without the 1/dt^3 factor, so its scale does not depend on
+// the knot interval (as in Fast-Planner and EGO-Planner); the feasibility terms
+// are in physical units. Only violations are penalised (equations.md).
+//
+// The first and last three control points fix the boundary states and are not
+// variables: x holds q_3..q_{n-3} stacked as (x, y, z) triples.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "poiplan/map.hpp"
+#include "poiplan/optimizer.hpp"
+#include "poiplan/trajectory.hpp"
+
+namespace poiplan::optim {
+
+struct ObjectiveWeights {
+  double lambda_s = 2.0;
+  double lambda_o = 1.0;
+  double lambda_f = 0.01;
+  double d_opt = 1.0;
+};
+
+/// The obstacle term of one control point: cost phi and its gradient in q.
+/// Returns 0 (and leaves grad untouched) where nothing is known.
+using ObstacleTerm = std::function<double(std::size_t index, const Vec3& q, Vec3* grad)>;
+
+/// phi(d(q)) from a map's fused distance field (heuristic map, ESDF, point map).
+ObstacleTerm distanceFieldTerm(const Map& map, double d_opt);
+
+class SplineObjective {
+ public:
+  SplineObjective(const BSplineTrajectory& initial, const ObjectiveWeights& weights,
+                  const Vehicle& vehicle, ObstacleTerm obstacle);
+
+  std::size_t numVariables() const { return 3 * num_free_; }
+  std::size_t numControlPoints() const { return fixed_.size(); }
+  std::size_t firstFree() const { return 3; }
+  std::vector<double> initialVariables() const;
+
+  /// F(x) and, when grad is not null, dF/dx (numVariables() entries).
+  double evaluate(const double* x, double* grad, CostTerms* terms = nullptr) const;
+  /// Variant used by Ipopt: `with_feasibility` false leaves the limits to constraints.
+  double evaluate(const double* x, double* grad, CostTerms* terms, bool with_feasibility) const;
+
+  /// The full control point list for variables x.
+  PointList controlPoints(const double* x) const;
+  BSplineTrajectory trajectory(const double* x) const;
+  double knotInterval() const { return dt_; }
+  const ObjectiveWeights& weights() const { return w_; }
+  const Vehicle& vehicle() const { return vehicle_; }
+
+ private:
+  PointList fixed_;  // all control points; the free ones are overwritten from x
+  std::size_t num_free_;
+  double dt_;
+  ObjectiveWeights w_;
+  Vehicle vehicle_;
+  ObstacleTerm obstacle_;
+};
+
+/// Scales the obstacle and feasibility weights of `w` as `request` asks.
+ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request);
+
+}  // namespace poiplan::optim

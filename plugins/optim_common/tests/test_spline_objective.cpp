@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "spline_objective.hpp"
+
+using namespace poiplan;
+using namespace poiplan::optim;
+
+namespace {
+/// Distance to a ball of radius R at c: smooth everywhere outside the centre.
+ObstacleTerm ballTerm(const Vec3& c, double R, double d_opt) {
+  return [=](std::size_t, const Vec3& q, Vec3* grad) {
+    const double d = (q - c).norm() - R;
+    if (d >= d_opt) return 0.0;
+    *grad += 2.0 * (d - d_opt) * (q - c).normalized();
+    return (d - d_opt) * (d - d_opt);
+  };
+}
+
+BSplineTrajectory wigglyTrajectory(std::uint32_t seed, double dt) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  PointList q;
+  for (int i = 0; i < 14; ++i) q.emplace_back(0.5 * i + u(rng), u(rng), 1.0 + u(rng));
+  return BSplineTrajectory(q, dt);
+}
+
+void expectGradientMatchesFiniteDifferences(const SplineObjective& f, std::vector<double> x) {
+  std::vector<double> g(x.size());
+  f.evaluate(x.data(), g.data());
+  const double h = 1e-6;
+  double worst = 0.0, scale = 1e-12;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double x0 = x[k];
+    x[k] = x0 + h;
+    const double fp = f.evaluate(x.data(), nullptr);
+    x[k] = x0 - h;
+    const double fm = f.evaluate(x.data(), nullptr);
+    x[k] = x0;
+    const double fd = (fp - fm) / (2 * h);
+    worst = std::max(worst, std::abs(fd - g[k]));
+    scale = std::max(scale, std::abs(g[k]));
+  }
+  EXPECT_LT(worst / scale, 1e-5) << "max |fd - analytic| = " << worst << " (max |g| " << scale << ")";
+}
+}  // namespace
+
+TEST(SplineObjective, GradientMatchesFiniteDifferencesAllTerms) {
+  Vehicle v;
+  v.max_vel = 1.0;  // the wiggly curve at dt 0.2 is fast: feasibility terms active
+  v.max_acc = 1.0;
+  ObjectiveWeights w;
+  w.d_opt = 1.0;
+  const auto traj = wigglyTrajectory(5, 0.2);
+  SplineObjective f(traj, w, v, ballTerm(Vec3(3.0, 0.3, 1.0), 0.3, w.d_opt));
+  CostTerms terms;
+  const auto x = f.initialVariables();
+  f.evaluate(x.data(), nullptr, &terms);
+  EXPECT_GT(terms.smoothness, 0.0);
+  EXPECT_GT(terms.obstacle, 0.0);
+  EXPECT_GT(terms.feasibility, 0.0);
+  expectGradientMatchesFiniteDifferences(f, x);
+}
+
+TEST(SplineObjective, EachTermAloneMatchesFiniteDifferences) {
+  Vehicle v;
+  v.max_vel = 1.0;
+  v.max_acc = 1.0;
+  for (int term = 0; term < 3; ++term) {
+    ObjectiveWeights w;
+    w.lambda_s = term == 0 ? 1.0 : 0.0;
+    w.lambda_o = term == 1 ? 1.0 : 0.0;
+    w.lambda_f = term == 2 ? 1.0 : 0.0;
+    SplineObjective f(wigglyTrajectory(7 + term, 0.25), w, v, ballTerm(Vec3(2.5, 0, 1), 0.2, 1.0));
+    expectGradientMatchesFiniteDifferences(f, f.initialVariables());
+  }
+}
+
+TEST(SplineObjective, VariablesAreTheInteriorAndBoundariesStay) {
+  const auto traj = wigglyTrajectory(1, 0.3);
+  SplineObjective f(traj, ObjectiveWeights{}, Vehicle{}, nullptr);
+  EXPECT_EQ(f.numVariables(), 3u * (traj.controlPoints().size() - 6));
+  auto x = f.initialVariables();
+  for (auto& xi : x) xi += 0.7;  // move every free point
+  const auto moved = f.trajectory(x.data());
+  const State a = traj.startState(), b = moved.startState();
+  EXPECT_LT((a.p - b.p).norm(), 1e-12);
+  EXPECT_LT((a.v - b.v).norm(), 1e-12);
+  EXPECT_LT((a.a - b.a).norm(), 1e-12);
+  EXPECT_LT((traj.endState().p - moved.endState().p).norm(), 1e-12);
+  EXPECT_LT((traj.endState().v - moved.endState().v).norm(), 1e-12);
+  EXPECT_GT((traj.sample(1.0).p - moved.sample(1.0).p).norm(), 0.1);
+}
+
+TEST(SplineObjective, ObstacleTermOnlyPenalisesInsideDopt) {
+  ObjectiveWeights w;
+  w.lambda_s = 0.0;
+  w.lambda_f = 0.0;
+  PointList q;
+  for (int i = 0; i < 8; ++i) q.emplace_back(i, 5.0, 1.0);  // 5 m from the ball at the origin
+  SplineObjective far(BSplineTrajectory(q, 0.5), w, Vehicle{}, ballTerm(Vec3::Zero(), 0.5, 1.0));
+  const auto x = far.initialVariables();
+  EXPECT_DOUBLE_EQ(far.evaluate(x.data(), nullptr), 0.0);
+  for (auto& p : q) p.y() = 1.0;  // d = 0.5..: inside d_opt for points near x = 0
+  SplineObjective near(BSplineTrajectory(q, 0.5), w, Vehicle{}, ballTerm(Vec3(3, 0, 1), 0.5, 1.0));
+  const auto y = near.initialVariables();
+  EXPECT_GT(near.evaluate(y.data(), nullptr), 0.0);
+}
