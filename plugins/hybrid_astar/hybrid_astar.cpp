@@ -1,0 +1,277 @@
+#include "hybrid_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "poiplan/error.hpp"
+#include "poiplan/search_common/clearance.hpp"
+#include "poiplan/search_common/dynamic_limits.hpp"
+#include "poiplan/search_common/poi_recorder.hpp"
+#include "pontryagin_heuristic.hpp"
+
+namespace poiplan::hybrid_astar {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Energy of a segment's jerk, integral of |j(t)|^2: exact 3-point Gauss-Legendre (j is quadratic).
+double jerkEnergy(const PolySegment& s) {
+  const double T = s.duration;
+  if (!(T > 0.0)) return 0.0;
+  constexpr double kNodes[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+  constexpr double kWeights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) sum += kWeights[i] * s.sample(0.5 * T * (kNodes[i] + 1.0)).j.squaredNorm();
+  return 0.5 * T * sum;
+}
+
+// Heap order: smallest f first, then the older node (deterministic ties).
+struct HeapLess {
+  bool operator()(const std::pair<double, std::int32_t>& a,
+                  const std::pair<double, std::int32_t>& b) const {
+    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  }
+};
+
+}  // namespace
+
+HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) {
+  HybridAStarConfig c;
+  c.common.read(p);
+  c.max_jerk = p.getDouble("max_jerk");
+  c.jerk_levels = static_cast<int>(p.getInt("jerk_levels"));
+  c.max_duration = p.getDouble("max_duration");
+  c.duration_steps = static_cast<int>(p.getInt("duration_steps"));
+  c.time_weight = p.getDouble("time_weight");
+  c.heuristic_weight = p.getDouble("heuristic_weight");
+  c.one_shot_interval = static_cast<int>(p.getInt("one_shot_interval"));
+  c.max_nodes = p.getInt("max_nodes");
+  c.prune_resolution = p.getDouble("prune_resolution");
+  return c;
+}
+
+void HybridAStarConfig::validate(const std::string& owner) const {
+  common.validate(owner);
+  auto positive = [&](const char* name, double v, const char* fix) {
+    if (!(v > 0.0)) throw ConfigError(owner + ": " + name + " = " + fmt(v) + " must be > 0; " + fix);
+  };
+  positive("max_jerk", max_jerk, "try 20 m/s^3");
+  positive("max_duration", max_duration, "try 0.5 s");
+  positive("time_weight", time_weight,
+           "without a time term the heuristic has no finite optimal duration; try 10");
+  if (jerk_levels < 1 || jerk_levels > 4)
+    throw ConfigError(owner + ": jerk_levels = " + std::to_string(jerk_levels) +
+                      " must be in [1, 4] (each level adds (2 levels + 1)^3 primitives)");
+  if (duration_steps < 1 || duration_steps > 8)
+    throw ConfigError(owner + ": duration_steps = " + std::to_string(duration_steps) +
+                      " must be in [1, 8]");
+  if (!(heuristic_weight >= 1.0))
+    throw ConfigError(owner + ": heuristic_weight = " + fmt(heuristic_weight) +
+                      " must be >= 1 (1 is plain A*, larger trades optimality for speed)");
+  if (one_shot_interval < 1)
+    throw ConfigError(owner + ": one_shot_interval = " + std::to_string(one_shot_interval) +
+                      " must be >= 1");
+  if (max_nodes < 16)
+    throw ConfigError(owner + ": max_nodes = " + std::to_string(max_nodes) + " must be >= 16");
+  if (!(prune_resolution >= 0.0))
+    throw ConfigError(owner + ": prune_resolution = " + fmt(prune_resolution) +
+                      " must be >= 0 (0: the map's resolution)");
+}
+
+ParamSchema hybridAStarSchema() {
+  ParamSchema s;
+  search::addCommonSearchParams(s, 100.0);
+  const HybridAStarConfig d;
+  return s
+      .addDouble("max_jerk", d.max_jerk, 0.01, 1000.0, "m/s^3",
+                 "cap of the jerk per axis; each duration tau uses min(max_jerk, max_acc / tau)")
+      .addInt("jerk_levels", d.jerk_levels, 1, 4, "",
+              "jerk values per axis and sign: (2 levels + 1)^3 inputs per duration")
+      .addDouble("max_duration", d.max_duration, 0.01, 10.0, "s", "longest motion primitive")
+      .addInt("duration_steps", d.duration_steps, 1, 8, "",
+              "primitive durations max_duration * k / steps, k = 1..steps")
+      .addDouble("time_weight", d.time_weight, 1e-6, 1e6, "1/s",
+                 "rho: cost per second of flight, added to the jerk energy in g and in h")
+      .addDouble("heuristic_weight", d.heuristic_weight, 1.0, 100.0, "",
+                 "epsilon in f = g + epsilon h; 1 keeps A* optimal, larger expands fewer nodes")
+      .addInt("one_shot_interval", d.one_shot_interval, 1, 1000, "",
+              "expansions between attempts of the analytic connection to the goal")
+      .addInt("max_nodes", d.max_nodes, 16, 100000000, "", "node pool size")
+      .addDouble("prune_resolution", d.prune_resolution, 0.0, 10.0, "m",
+                 "voxel size of pruning (one node per voxel); 0 = the map's resolution");
+}
+
+HybridAStar::HybridAStar(HybridAStarConfig config, const Vehicle& vehicle)
+    : config_(std::move(config)), limits_(search::checkedLimits(vehicle, "searcher 'hybrid_astar'")) {
+  config_.validate("searcher 'hybrid_astar'");
+  const int m = config_.jerk_levels;
+  for (int k = config_.duration_steps; k >= 1; --k) {
+    const double tau = config_.max_duration * k / config_.duration_steps;
+    const double j = std::min(config_.max_jerk, limits_.max_acc / tau);
+    for (int x = -m; x <= m; ++x)
+      for (int y = -m; y <= m; ++y)
+        for (int z = -m; z <= m; ++z)
+          primitives_.push_back({Vec3(x, y, z) * (j / m), tau});
+  }
+}
+
+std::uint64_t HybridAStar::voxelKey(const Vec3& p) const {
+  auto axis = [&](int i) {
+    const auto v = static_cast<std::int64_t>(std::floor((p[i] - origin_[i]) * inv_prune_)) + (1 << 20);
+    return static_cast<std::uint64_t>(v) & ((std::uint64_t{1} << 21) - 1);
+  };
+  return axis(0) | (axis(1) << 21) | (axis(2) << 42);
+}
+
+double HybridAStar::trajectoryCost(const PolyTrajectory& trajectory) const {
+  double cost = config_.time_weight * trajectory.duration();
+  for (const auto& s : trajectory.segments()) cost += jerkEnergy(s);
+  return cost;
+}
+
+SearchResult HybridAStar::finish(std::int32_t node, const PolySegment& last, SearchResult r) const {
+  std::vector<PolySegment> chain{last};
+  PointList points{last.sample(last.duration).p};
+  for (std::int32_t i = node; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent) {
+    const Node& n = nodes_[static_cast<std::size_t>(i)];
+    points.push_back(n.state.p);
+    if (n.parent >= 0)
+      chain.push_back(PolySegment::constantJerk(nodes_[static_cast<std::size_t>(n.parent)].state,
+                                                n.jerk, n.tau));
+  }
+  std::reverse(chain.begin(), chain.end());
+  std::reverse(points.begin(), points.end());
+  r.trajectory = PolyTrajectory(std::move(chain));
+  r.waypoints = std::move(points);
+  r.cost = trajectoryCost(r.trajectory);
+  r.status = SearchStatus::kSuccess;
+  return r;
+}
+
+SearchResult HybridAStar::search(const Map& map, const State& start, const State& goal,
+                                 const Deadline& host_deadline) {
+  const Stopwatch watch;
+  const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
+  const search::ClearanceChecker checker(map, config_.common.d_sear);
+  search::PoiRecorder recorder(map);
+  auto done = [&](SearchResult r) {
+    r.pois = recorder.take();
+    r.time_ms = watch.elapsedMs();
+    return r;
+  };
+  if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
+
+  origin_ = map.bounds().min();
+  inv_prune_ = 1.0 / (config_.prune_resolution > 0.0 ? config_.prune_resolution : map.resolution());
+  nodes_.clear();
+  index_.clear();
+  open_.clear();
+  nodes_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(config_.max_nodes, 8192)));
+
+  const double rho = config_.time_weight;
+  const double eps = config_.heuristic_weight;
+  SearchResult result;
+  checker.isFree(start.p, &recorder);  // the start's own POI
+  {
+    Node n;
+    n.state = start;
+    const HeuristicValue h = pontryaginHeuristic(start, goal, rho);
+    n.f = eps * h.cost;
+    n.one_shot_T = h.duration;
+    nodes_.push_back(n);
+    index_.emplace(voxelKey(start.p), 0);
+    open_.emplace_back(n.f, 0);
+  }
+
+  // The analytic connection from a node to the goal, checked like a primitive.
+  auto oneShot = [&](const Node& n, PolySegment* out) {
+    const double T0 = std::max(0.05, n.one_shot_T);
+    for (double T = T0; T <= 3.0 * T0; T *= 1.1) {
+      const PolySegment seg = PolySegment::minimumJerk(n.state, goal, T);
+      if (search::maxAcceleration(seg) > limits_.max_acc * (1 + 1e-9)) continue;
+      const double vmax = search::maxSpeed(seg);
+      if (vmax > limits_.max_vel * (1 + 1e-9)) continue;
+      if (!checker.isSegmentFree(seg, vmax, &recorder)) return false;
+      *out = seg;
+      return true;
+    }
+    return false;
+  };
+
+  std::size_t expansions = 0;
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), HeapLess{});
+    const auto [f, idx] = open_.back();
+    open_.pop_back();
+    Node& cur = nodes_[static_cast<std::size_t>(idx)];
+    if (cur.closed || f != cur.f) continue;  // stale heap entry
+    cur.closed = true;
+    ++expansions;
+    result.expanded_nodes = expansions;
+    if (deadline.expired()) {
+      result.status = SearchStatus::kBudgetExceeded;
+      result.message = "time budget exceeded after " + std::to_string(expansions) + " expansions";
+      return done(result);
+    }
+    if ((expansions - 1) % static_cast<std::size_t>(config_.one_shot_interval) == 0) {
+      PolySegment last;
+      if (oneShot(cur, &last)) return done(finish(idx, last, result));
+    }
+    const State s = cur.state;  // `cur` may move when nodes_ grows
+    const double g = cur.g;
+    const std::uint64_t own_key = voxelKey(s.p);
+    for (const Primitive& prim : primitives_) {
+      const PolySegment seg = PolySegment::constantJerk(s, prim.jerk, prim.tau);
+      const TrajectorySample end = seg.sample(prim.tau);
+      if (!checker.inBounds(end.p)) continue;
+      if (end.a.norm() > limits_.max_acc * (1 + 1e-9)) continue;
+      const std::uint64_t key = voxelKey(end.p);
+      if (key == own_key) continue;
+      const double g_new = g + (prim.jerk.squaredNorm() + rho) * prim.tau;
+      const auto it = index_.find(key);
+      if (it != index_.end()) {
+        const Node& other = nodes_[static_cast<std::size_t>(it->second)];
+        if (other.closed || other.g <= g_new) continue;
+      }
+      const double vmax = search::maxSpeed(seg);
+      if (vmax > limits_.max_vel * (1 + 1e-9)) continue;
+      if (!checker.isSegmentFree(seg, vmax, &recorder)) continue;
+      const State end_state = end.state();
+      const HeuristicValue h = pontryaginHeuristic(end_state, goal, rho);
+      std::int32_t target;
+      if (it != index_.end()) {
+        target = it->second;
+      } else {
+        if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) {
+          result.status = SearchStatus::kBudgetExceeded;
+          result.message = "node pool of " + std::to_string(config_.max_nodes) + " nodes exhausted";
+          return done(result);
+        }
+        target = static_cast<std::int32_t>(nodes_.size());
+        nodes_.emplace_back();
+        index_.emplace(key, target);
+      }
+      Node& n = nodes_[static_cast<std::size_t>(target)];
+      n.state = end_state;
+      n.g = g_new;
+      n.f = g_new + eps * h.cost;
+      n.one_shot_T = h.duration;
+      n.jerk = prim.jerk;
+      n.tau = prim.tau;
+      n.parent = idx;
+      open_.emplace_back(n.f, target);
+      std::push_heap(open_.begin(), open_.end(), HeapLess{});
+      ++result.generated_nodes;
+    }
+  }
+  result.status = SearchStatus::kNoPath;
+  result.message = "open set exhausted after " + std::to_string(expansions) + " expansions";
+  return done(result);
+}
+
+}  // namespace poiplan::hybrid_astar

@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hybrid_astar.hpp"
+#include "pontryagin_heuristic.hpp"
+#include "reference_map.hpp"
+
+namespace poiplan::hybrid_astar {
+namespace {
+
+using test::ReferenceMap;
+
+constexpr double kRes = 0.1;
+
+std::unique_ptr<ReferenceMap> makeMap(const Box3& bounds) {
+  auto map = std::make_unique<ReferenceMap>(ReferenceMap::Config{kRes, 0.5, 0.0});
+  map->reset(bounds);
+  return map;
+}
+
+State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
+
+double minClearance(const PolyTrajectory& traj, const PointList& obstacles) {
+  double d = 1e9;
+  for (const auto& s : traj.sampleEvery(0.01))
+    for (const auto& o : obstacles) d = std::min(d, (s.p - o).norm());
+  return d;
+}
+
+void expectValid(const SearchResult& r, const State& start, const State& goal, const Vehicle& v) {
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  EXPECT_LT((r.trajectory.sample(0).p - start.p).norm(), 1e-9);
+  EXPECT_LT((r.trajectory.sample(0).v - start.v).norm(), 1e-9);
+  EXPECT_LT((r.trajectory.sample(0).a - start.a).norm(), 1e-9);
+  const auto end = r.trajectory.sample(r.trajectory.duration());
+  EXPECT_LT((end.p - goal.p).norm(), 1e-6);
+  EXPECT_LT((end.v - goal.v).norm(), 1e-6);
+  EXPECT_LT((end.a - goal.a).norm(), 1e-6);
+  for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+    EXPECT_LE(s.v.norm(), v.max_vel + 1e-6);
+    EXPECT_LE(s.a.norm(), v.max_acc + 1e-6);
+  }
+}
+
+TEST(HybridAStar, EmptyMapConnectsInOneShot) {
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(10, 4, 3)));
+  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  const State start = rest(Vec3(1, 2, 1.5)), goal = rest(Vec3(9, 2, 1.5));
+  const SearchResult r = search.search(*map, start, goal, Deadline());
+  expectValid(r, start, goal, Vehicle{});
+  EXPECT_EQ(r.expanded_nodes, 1u);
+  for (const auto& s : r.trajectory.sampleEvery(0.05)) EXPECT_NEAR(s.p.y(), 2.0, 1e-9);
+  EXPECT_TRUE(r.pois.empty());
+}
+
+TEST(HybridAStar, GoesAroundAWallWithClearanceAndRecordsItsPois) {
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
+  const PointList wall = map->boxPoints(Box3(Vec3(3.95, 1.5, 0.0), Vec3(4.05, 4.5, 2.0)));
+  map->insertObstacles(wall);
+  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  const State start = rest(Vec3(2, 3, 1)), goal = rest(Vec3(6, 3, 1));
+  const SearchResult r = search.search(*map, start, goal, Deadline());
+  expectValid(r, start, goal, Vehicle{});
+  EXPECT_GE(minClearance(r.trajectory, wall), 0.2 - 0.5 * std::sqrt(3.0) * kRes - 0.25 * kRes);
+  EXPECT_GT(r.expanded_nodes, 1u);
+  ASSERT_FALSE(r.pois.empty());
+  for (const auto& p : r.pois) EXPECT_EQ(map->occupancy(p), Occupancy::kOccupied);
+  // The reported cost is the cost of the returned trajectory, and no less than the heuristic.
+  EXPECT_NEAR(r.cost, search.trajectoryCost(r.trajectory), 1e-9 * r.cost);
+  EXPECT_GE(r.cost, pontryaginHeuristic(start, goal, search.config().time_weight).cost);
+}
+
+TEST(HybridAStar, StartsFromAMovingState) {
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
+  map->insertBox(Box3(Vec3(3.95, 1.5, 0.0), Vec3(4.05, 4.5, 2.0)));
+  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  const State start{Vec3(2, 3, 1), Vec3(1.5, -0.5, 0.2), Vec3(0.5, 0.3, 0.0)};
+  const State goal = rest(Vec3(6, 3, 1));
+  expectValid(search.search(*map, start, goal, Deadline()), start, goal, Vehicle{});
+}
+
+TEST(HybridAStar, ReportsInfeasibleEndpointsAndAnEnclosedGoal) {
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.5)));
+  // A closed box shell around the goal.
+  PointList shell;
+  const Box3 outer(Vec3(1.95, 1.95, 0.35), Vec3(2.65, 2.65, 1.05));
+  for (const auto& p : map->boxPoints(outer))
+    if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.25) shell.push_back(p);
+  map->insertObstacles(shell);
+  HybridAStarConfig config;
+  config.prune_resolution = 0.25;  // a small state space that the search exhausts quickly
+  HybridAStar search(config, Vehicle{});
+  const State free = rest(Vec3(0.5, 0.5, 0.7));
+  EXPECT_EQ(search.search(*map, rest(Vec3(2.0, 2.0, 0.4)), free, Deadline()).status,
+            SearchStatus::kStartInfeasible);
+  EXPECT_EQ(search.search(*map, free, rest(Vec3(5, 1, 1)), Deadline()).status,
+            SearchStatus::kGoalInfeasible);
+  const SearchResult r = search.search(*map, free, rest(outer.center()), Deadline());
+  EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;
+  EXPECT_GT(r.expanded_nodes, 10u);
+  const State too_fast{free.p, Vec3(5, 0, 0), Vec3::Zero()};
+  EXPECT_EQ(search.search(*map, too_fast, rest(Vec3(2.5, 0.5, 0.7)), Deadline()).status,
+            SearchStatus::kStartInfeasible);
+}
+
+TEST(HybridAStar, BudgetsEndTheSearch) {
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
+  map->insertBox(Box3(Vec3(3.95, 0.0, 0.0), Vec3(4.05, 5.5, 2.0)));
+  HybridAStarConfig small;
+  small.max_nodes = 16;
+  const State start = rest(Vec3(2, 3, 1)), goal = rest(Vec3(6, 3, 1));
+  EXPECT_EQ(HybridAStar(small, Vehicle{}).search(*map, start, goal, Deadline()).status,
+            SearchStatus::kBudgetExceeded);
+  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  Deadline past = Deadline::inMs(1e-6);
+  while (!past.expired()) {
+  }
+  EXPECT_EQ(search.search(*map, start, goal, past).status, SearchStatus::kBudgetExceeded);
+}
+
+TEST(HybridAStar, RejectsBadConfiguration) {
+  HybridAStarConfig c;
+  c.time_weight = 0.0;
+  EXPECT_THROW(HybridAStar(c, Vehicle{}), ConfigError);
+  Vehicle v;
+  v.max_vel = 0.0;
+  EXPECT_THROW(HybridAStar(HybridAStarConfig{}, v), ConfigError);
+  try {
+    HybridAStarConfig h;
+    h.heuristic_weight = 0.5;
+    HybridAStar bad(h, Vehicle{});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("heuristic_weight = 0.5"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace poiplan::hybrid_astar
