@@ -74,6 +74,119 @@ std::vector<double> constraintJacobianValues(const PointList& q, double dt,
 
 namespace {
 
+/// Position of each lower-triangular entry of the Hessian, keyed by
+/// (free point k, free point l <= k, coordinate a, coordinate b).
+class HessianIndex {
+ public:
+  explicit HessianIndex(std::size_t control_points)
+      : free_(control_points >= 7 ? control_points - 6 : 0) {
+    offset_.assign(free_ * 4, -1);
+    int e = 0;
+    for (std::size_t k = 0; k < free_; ++k) {
+      for (std::size_t d = 0; d <= 3 && d <= k; ++d) {
+        const std::size_t l = k - d;
+        offset_[k * 4 + d] = e;
+        e += d == 0 ? 6 : 9;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) {
+            if (d == 0 && b > a) continue;
+            rows_.push_back(static_cast<int>(3 * k) + a);
+            cols_.push_back(static_cast<int>(3 * l) + b);
+          }
+      }
+    }
+  }
+  /// Adds `w * m` to the block of control points (i, j) (indices of all control
+  /// points); blocks involving a fixed point are dropped.
+  void add(std::vector<double>* values, std::size_t i, std::size_t j, const Eigen::Matrix3d& m) const {
+    if (i < 3 || j < 3) return;
+    std::size_t k = i - 3, l = j - 3;
+    if (k >= free_ || l >= free_) return;
+    Eigen::Matrix3d block = m;
+    if (l > k) {
+      std::swap(k, l);
+      block.transposeInPlace();
+    }
+    const std::size_t d = k - l;
+    if (d > 3) return;
+    int e = offset_[k * 4 + d];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        if (d == 0 && b > a) continue;  // lower triangle only: each entry is stored once
+        (*values)[static_cast<std::size_t>(e++)] += block(a, b);
+      }
+  }
+  const std::vector<int>& rows() const { return rows_; }
+  const std::vector<int>& cols() const { return cols_; }
+
+ private:
+  std::size_t free_;
+  std::vector<int> offset_;
+  std::vector<int> rows_, cols_;
+};
+
+}  // namespace
+
+void hessianStructure(std::size_t control_points, std::vector<int>* rows, std::vector<int>* cols) {
+  const HessianIndex index(control_points);
+  *rows = index.rows();
+  *cols = index.cols();
+}
+
+std::vector<double> lagrangianHessian(const SplineObjective& f, const double* x, double sigma,
+                                      const double* lambda, const ConstraintLayout& layout,
+                                      bool with_feasibility) {
+  const HessianIndex index(f.numControlPoints());
+  std::vector<double> values(index.rows().size(), 0.0);
+  const PointList q = f.controlPoints(x);
+  const std::size_t n = q.size();
+  const double dt = f.knotInterval(), dt2 = dt * dt;
+  const ObjectiveWeights& w = f.weights();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // Adds coefficient c_a c_b * scale * M to every block (i + a, i + b) of a stencil.
+  const auto stencil = [&](std::size_t i, const std::vector<double>& c, const Eigen::Matrix3d& M) {
+    for (std::size_t a = 0; a < c.size(); ++a)
+      for (std::size_t b = 0; b <= a; ++b) {
+        const Eigen::Matrix3d block = c[a] * c[b] * M;
+        index.add(&values, i + a, i + b, block);
+      }
+  };
+  // Smoothness: 2 lambda_s c c^T per third difference.
+  for (std::size_t i = 0; i + 3 < n; ++i) stencil(i, {-1, 3, -3, 1}, sigma * 2.0 * w.lambda_s * I);
+  // Obstacles, Gauss-Newton.
+  if (w.lambda_o > 0.0) {
+    std::vector<double> phi;
+    PointList dphi;
+    f.obstacleTerms(x, &phi, &dphi);
+    for (std::size_t k = 0; k < phi.size(); ++k) {
+      if (phi[k] <= 1e-12) continue;
+      index.add(&values, k + 3, k + 3, sigma * w.lambda_o * dphi[k] * dphi[k].transpose() / (2.0 * phi[k]));
+    }
+  }
+  // Feasibility penalties lambda_f e^2, e = |u|^2 - u_max^2 > 0, u = sum_a c_a q_{i+a} / s.
+  const auto penalty = [&](std::size_t i, const std::vector<double>& c, double s, double umax) {
+    Vec3 u = Vec3::Zero();
+    for (std::size_t a = 0; a < c.size(); ++a) u += c[a] * q[i + a];
+    u /= s;
+    const double e = u.squaredNorm() - umax * umax;
+    if (e <= 0.0) return;
+    // Hess of e^2 = 2 grad e grad e^T + 2 e Hess e; grad_{q_{i+a}} e = 2 c_a u / s.
+    const Eigen::Matrix3d outer = (2.0 * u / s) * (2.0 * u / s).transpose();
+    stencil(i, c, sigma * w.lambda_f * (2.0 * outer + 2.0 * e * 2.0 / (s * s) * I));
+  };
+  if (with_feasibility && w.lambda_f > 0.0) {
+    for (std::size_t i = 0; i + 1 < n; ++i) penalty(i, {-1, 1}, dt, f.vehicle().max_vel);
+    for (std::size_t i = 0; i + 2 < n; ++i) penalty(i, {1, -2, 1}, dt2, f.vehicle().max_acc);
+  }
+  // Constraints: Hess |u|^2 = 2 c c^T / s^2 (x) I.
+  std::size_t j = 0;
+  for (auto i : layout.velocity) stencil(i, {-1, 1}, lambda[j++] * 2.0 / dt2 * I);
+  for (auto i : layout.acceleration) stencil(i, {1, -2, 1}, lambda[j++] * 2.0 / (dt2 * dt2) * I);
+  return values;
+}
+
+namespace {
+
 using Ipopt::Index;
 using Ipopt::Number;
 
@@ -87,6 +200,21 @@ class SplineNlp final : public Ipopt::TNLP {
     constraintJacobianStructure(layout_, objective.numControlPoints(), &rows, &cols);
     rows_.assign(rows.begin(), rows.end());
     cols_.assign(cols.begin(), cols.end());
+    hessianStructure(objective.numControlPoints(), &rows, &cols);
+    hrows_.assign(rows.begin(), rows.end());
+    hcols_.assign(cols.begin(), cols.end());
+  }
+
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
+              Index nele, Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      std::copy(hrows_.begin(), hrows_.begin() + nele, iRow);
+      std::copy(hcols_.begin(), hcols_.begin() + nele, jCol);
+      return true;
+    }
+    const auto h = lagrangianHessian(f_, x, obj_factor, lambda, layout_, true);
+    std::copy(h.begin(), h.begin() + nele, values);
+    return true;
   }
 
   const std::vector<double>& solution() const { return x_; }
@@ -97,7 +225,7 @@ class SplineNlp final : public Ipopt::TNLP {
     n = static_cast<Index>(f_.numVariables());
     m = static_cast<Index>(layout_.size());
     nnz_jac_g = static_cast<Index>(rows_.size());
-    nnz_h_lag = 0;  // limited-memory Hessian
+    nnz_h_lag = static_cast<Index>(hrows_.size());
     index_style = C_STYLE;
     return true;
   }
@@ -164,6 +292,7 @@ class SplineNlp final : public Ipopt::TNLP {
   std::vector<double> x_;
   double dt_;
   std::vector<Index> rows_, cols_;
+  std::vector<Index> hrows_, hcols_;
   int iterations_ = 0;
 };
 
@@ -213,7 +342,6 @@ OptimizeResult IpoptOptimizer::optimizeWith(const BSplineTrajectory& initial,
   auto options = app->Options();
   options->SetIntegerValue("print_level", 0);
   options->SetStringValue("sb", "yes");  // no banner
-  options->SetStringValue("hessian_approximation", "limited-memory");
   options->SetStringValue("mu_strategy", "adaptive");
   options->SetNumericValue("tol", config_.tol);
   options->SetNumericValue("acceptable_tol", config_.acceptable_tol);

@@ -2,7 +2,8 @@
 // inequality constraints, |v_i|^2 <= v_max^2 and |a_i|^2 <= a_max^2 on the
 // control points of the velocity and acceleration splines (which bound the
 // curve by the convex hull property), solved by Ipopt's interior-point method
-// with exact gradients and constraint Jacobians and a limited-memory Hessian.
+// with exact gradients, constraint Jacobians and an exact Hessian of the
+// Lagrangian (Gauss-Newton for the obstacle term).
 // `lambda_f` adds the same violation penalty as nlopt_lbfgs on top (0 turns it
 // off); it is kept so that one `--set optimizer.params.lambda_f=...` means
 // the same for every optimizer.
@@ -38,6 +39,19 @@ void constraintJacobianStructure(const ConstraintLayout& layout, std::size_t con
 /// Values of dg/dx in the order of constraintJacobianStructure.
 std::vector<double> constraintJacobianValues(const PointList& q, double dt,
                                              const ConstraintLayout& layout);
+
+/// Lower-triangular sparsity of the Lagrangian's Hessian: full 3x3 blocks for
+/// free control points at most 3 apart (the reach of the jerk term).
+void hessianStructure(std::size_t control_points, std::vector<int>* rows, std::vector<int>* cols);
+
+/// Values of sigma * Hess(F) + sum_j lambda_j Hess(g_j) in the order of
+/// hessianStructure. Exact for the smoothness and feasibility terms and the
+/// constraints; Gauss-Newton for the obstacle term (2 lambda_o grad d grad d^T,
+/// recovered from phi and dphi as dphi dphi^T / (2 phi)), which drops the
+/// distance field's own curvature and stays positive semi-definite.
+std::vector<double> lagrangianHessian(const SplineObjective& objective, const double* x,
+                                      double sigma, const double* lambda,
+                                      const ConstraintLayout& layout, bool with_feasibility);
 
 class IpoptOptimizer final : public Optimizer {
  public:

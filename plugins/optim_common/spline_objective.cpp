@@ -37,6 +37,15 @@ std::vector<double> SplineObjective::initialVariables() const {
   return x;
 }
 
+void SplineObjective::obstacleTerms(const double* x, std::vector<double>* phi,
+                                    PointList* dphi) const {
+  const PointList q = controlPoints(x);
+  phi->assign(num_free_, 0.0);
+  dphi->assign(num_free_, Vec3::Zero());
+  if (!obstacle_) return;
+  for (std::size_t k = 0; k < num_free_; ++k) (*phi)[k] = obstacle_(k + 3, q[k + 3], &(*dphi)[k]);
+}
+
 PointList SplineObjective::controlPoints(const double* x) const {
   PointList q = fixed_;
   for (std::size_t i = 0; i < num_free_; ++i) q[3 + i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);

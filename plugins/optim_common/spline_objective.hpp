@@ -54,6 +54,9 @@ class SplineObjective {
   /// Variant used by Ipopt: `with_feasibility` false leaves the limits to constraints.
   double evaluate(const double* x, double* grad, CostTerms* terms, bool with_feasibility) const;
 
+  /// The unweighted obstacle term at each free control point: phi_k and dphi_k/dq.
+  void obstacleTerms(const double* x, std::vector<double>* phi, PointList* dphi) const;
+
   /// The full control point list for variables x.
   PointList controlPoints(const double* x) const;
   BSplineTrajectory trajectory(const double* x) const;

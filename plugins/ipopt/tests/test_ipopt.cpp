@@ -61,6 +61,64 @@ TEST(IpoptConstraints, JacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(IpoptHessian, MatchesFiniteDifferencesOfTheLagrangianGradient) {
+  // Without the obstacle term (whose Hessian is Gauss-Newton) everything is exact.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointList q;
+  for (int i = 0; i < 12; ++i) q.emplace_back(0.6 * i + u(rng), u(rng), 1 + u(rng));
+  const BSplineTrajectory traj(q, 0.2);  // fast: feasibility penalties active
+  ObjectiveWeights w;
+  w.lambda_f = 0.5;
+  Vehicle v;
+  v.max_vel = 1.5;
+  v.max_acc = 1.0;
+  const SplineObjective f(traj, w, v, nullptr);
+  const auto layout = ConstraintLayout::of(q.size());
+  std::vector<double> lambda(layout.size());
+  for (auto& l : lambda) l = 0.3 + u(rng);
+  const double sigma = 0.7;
+  auto x = f.initialVariables();
+  const std::size_t n = x.size();
+  // Gradient of the Lagrangian, via the objective and the sparse Jacobian.
+  std::vector<int> jr, jc;
+  constraintJacobianStructure(layout, q.size(), &jr, &jc);
+  const auto lagrangianGradient = [&](const std::vector<double>& xv) {
+    std::vector<double> g(n);
+    f.evaluate(xv.data(), g.data());
+    for (auto& gi : g) gi *= sigma;
+    const auto jv = constraintJacobianValues(f.controlPoints(xv.data()), 0.2, layout);
+    for (std::size_t e = 0; e < jv.size(); ++e) g[static_cast<std::size_t>(jc[e])] += lambda[static_cast<std::size_t>(jr[e])] * jv[e];
+    return g;
+  };
+  std::vector<int> hr, hc;
+  hessianStructure(q.size(), &hr, &hc);
+  const auto hv = lagrangianHessian(f, x.data(), sigma, lambda.data(), layout, true);
+  ASSERT_EQ(hv.size(), hr.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(static_cast<long>(n), static_cast<long>(n));
+  for (std::size_t e = 0; e < hv.size(); ++e) {
+    EXPECT_GE(hr[e], hc[e]);  // lower triangle
+    H(hr[e], hc[e]) += hv[e];
+    if (hr[e] != hc[e]) H(hc[e], hr[e]) += hv[e];
+  }
+  // Gradients reach 1e4 here: a larger step keeps round-off below the tolerance;
+  // the pieces are polynomials, so the truncation error stays small.
+  const double h = 1e-4;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    auto xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    const auto gp = lagrangianGradient(xp), gm = lagrangianGradient(xm);
+    for (std::size_t r = 0; r < n; ++r) {
+      const double fd = (gp[r] - gm[r]) / (2 * h);
+      worst = std::max(worst, std::abs(fd - H(static_cast<long>(r), static_cast<long>(k))) /
+                                  std::max(1.0, std::abs(fd)));
+    }
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
 TEST(IpoptOptimizer, SolutionSatisfiesTheLimits) {
   Vehicle v;  // 3 m/s, 2 m/s^2
   PluginContext ctx;
