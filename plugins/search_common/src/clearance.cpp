@@ -17,9 +17,11 @@ ClearanceChecker::ClearanceChecker(const Map& map, double d_sear)
       spacing_(0.5 * map.resolution()),
       bounds_(map.bounds()) {}
 
-bool ClearanceChecker::isFree(const Vec3& p, PoiRecorder* pois) const {
+bool ClearanceChecker::isFree(const Vec3& p, PoiRecorder* pois, bool* in_band) const {
+  if (in_band) *in_band = false;
   if (!bounds_.contains(p)) return false;
   const DistanceResult d = map_.longTermDistance(p);
+  if (in_band) *in_band = d.valid;
   // Inside the band: this sample approaches obstacles, so its closest voxel is a POI.
   if (d.valid && pois) pois->recordNear(p);
   if (map_.isInflatedOccupied(p)) return false;

@@ -22,8 +22,9 @@ class ClearanceChecker {
  public:
   ClearanceChecker(const Map& map, double d_sear);
 
-  /// The feasibility test of one position; records c_oc(p) into `pois` when p is in the band.
-  bool isFree(const Vec3& p, PoiRecorder* pois = nullptr) const;
+  /// The feasibility test of one position; records c_oc(p) into `pois` when p is in the band,
+  /// and tells whether it is in `in_band`.
+  bool isFree(const Vec3& p, PoiRecorder* pois = nullptr, bool* in_band = nullptr) const;
   /// Every sample of the straight segment (spacing() apart, ends included) is free.
   /// Stops at the first sample that is not (its POI is still recorded).
   bool isSegmentFree(const Vec3& a, const Vec3& b, PoiRecorder* pois = nullptr) const;

@@ -1,0 +1,297 @@
+#include "grid_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "jps_rules.hpp"
+#include "poiplan/error.hpp"
+#include "poiplan/search_common/poi_recorder.hpp"
+
+namespace poiplan::grid_search {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Heap order: smallest f, then largest g (deeper first), then oldest node.
+struct HeapLess {
+  bool operator()(const std::pair<std::pair<float, float>, std::int32_t>& a,
+                  const std::pair<std::pair<float, float>, std::int32_t>& b) const {
+    if (a.first.first != b.first.first) return a.first.first > b.first.first;
+    if (a.first.second != b.first.second) return a.first.second < b.first.second;
+    return a.second > b.second;
+  }
+};
+
+constexpr std::size_t kDeadlineCheckEvery = 64;
+
+}  // namespace
+
+const char* toString(Algorithm a) { return a == Algorithm::kAStar ? "astar" : "jps"; }
+
+GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) {
+  GridSearchConfig c;
+  c.common.read(p);
+  c.heuristic_weight = p.getDouble("heuristic_weight");
+  c.max_nodes = p.getInt("max_nodes");
+  c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
+  return c;
+}
+
+void GridSearchConfig::validate(const std::string& owner) const {
+  common.validate(owner);
+  timing.validate(owner);
+  if (!(heuristic_weight >= 1.0))
+    throw ConfigError(owner + ": heuristic_weight = " + fmt(heuristic_weight) +
+                      " must be >= 1 (1 finds shortest grid paths)");
+  if (max_nodes < 16)
+    throw ConfigError(owner + ": max_nodes = " + std::to_string(max_nodes) + " must be >= 16");
+}
+
+ParamSchema gridSearchSchema() {
+  ParamSchema s;
+  const GridSearchConfig d;
+  search::addCommonSearchParams(s, d.common.time_budget_ms);
+  return s
+      .addDouble("heuristic_weight", d.heuristic_weight, 1.0, 100.0, "",
+                 "w in f = g + w h with the octile heuristic; 1 finds shortest grid paths")
+      .addInt("max_nodes", d.max_nodes, 16, 1000000000, "", "node budget")
+      .addDouble("corner_speed_ratio", d.timing.corner_speed_ratio, 0.0, 1.0, "",
+                 "time parameterisation: speed at a straight-through vertex as a fraction of "
+                 "max_vel (0 stops at every vertex)");
+}
+
+GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle)
+    : algorithm_(algorithm),
+      config_(std::move(config)),
+      owner_(std::string("searcher '") + toString(algorithm) + "'"),
+      limits_(search::checkedLimits(vehicle, std::string("searcher '") + toString(algorithm) + "'")) {
+  config_.validate(owner_);
+}
+
+double GridSearch::heuristic(const Vec3i& c) const {
+  Vec3i d = (goal_cell_ - c).cwiseAbs();
+  std::sort(d.data(), d.data() + 3);  // d[0] <= d[1] <= d[2]
+  static const double kS2 = std::sqrt(2.0), kS3 = std::sqrt(3.0);
+  return grid_.resolution() * (kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]));
+}
+
+bool GridSearch::hasForced(const Vec3i& c, int dir) {
+  const Directions& dirs = Directions::get();
+  for (const ForcedCandidate& f : jpsRules()[static_cast<std::size_t>(dir)].forced) {
+    bool all_blocked = true;
+    for (const auto& cells : f.blockers) {
+      const bool blocked_path = grid_.blocked(c + dirs.offset[cells[0]]) ||
+                                (cells[1] >= 0 && grid_.blocked(c + dirs.offset[cells[1]]));
+      if (!blocked_path) {
+        all_blocked = false;
+        break;
+      }
+    }
+    if (all_blocked && !grid_.blocked(c + dirs.offset[f.direction])) return true;
+  }
+  return false;
+}
+
+GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
+                                      const Deadline& deadline) {
+  const Directions& dirs = Directions::get();
+  const Vec3i step = dirs.offset[dir];
+  const bool diagonal = dirs.nonzero[dir] > 1;
+  Vec3i c = from;
+  for (;;) {
+    c += step;
+    if ((++jump_steps_ & 1023) == 0 && deadline.expired()) return JumpStop::kBudget;
+    if (c != goal_cell_ && grid_.blocked(c)) return JumpStop::kNone;
+    if (c == goal_cell_ || hasForced(c, dir)) {
+      *found = c;
+      return JumpStop::kFound;
+    }
+    if (diagonal) {
+      for (int sub : jpsRules()[static_cast<std::size_t>(dir)].sub_directions) {
+        Vec3i unused;
+        const JumpStop s = jump(c, sub, &unused, deadline);
+        if (s == JumpStop::kBudget) return s;
+        if (s == JumpStop::kFound) {
+          *found = c;
+          return JumpStop::kFound;
+        }
+      }
+    }
+  }
+}
+
+SearchResult GridSearch::searchGridPath(const Map& map, const State& start, const State& goal,
+                                        const Deadline& host_deadline) {
+  const Stopwatch watch;
+  const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
+  const search::ClearanceChecker checker(map, config_.common.d_sear);
+  search::PoiRecorder recorder(map);
+  auto done = [&](SearchResult r) {
+    r.pois = recorder.take();
+    r.time_ms = watch.elapsedMs();
+    return r;
+  };
+  if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
+
+  grid_.reset(checker);
+  table_.clear();
+  nodes_.clear();
+  open_.clear();
+  jump_steps_ = 0;
+  const Directions& dirs = Directions::get();
+  const Vec3i start_cell = grid_.cellOf(start.p);
+  goal_cell_ = grid_.cellOf(goal.p);
+  const double w = config_.heuristic_weight;
+  const double r = grid_.resolution();
+
+  // Node positions: cell centres, but the start and goal nodes sit at the exact endpoints.
+  auto position = [&](const Node& n) {
+    if (n.cell == start_cell && n.parent < 0) return start.p;
+    if (n.cell == goal_cell_) return goal.p;
+    return grid_.centre(n.cell);
+  };
+  auto push = [&](const Vec3i& cell, double g, std::int32_t parent, int dir) -> bool {
+    bool inserted = false;
+    std::int32_t& slot = table_.at(grid_.linear(cell), &inserted);
+    if (inserted) {
+      if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) return false;
+      slot = static_cast<std::int32_t>(nodes_.size());
+      nodes_.push_back(Node{cell, static_cast<float>(std::numeric_limits<float>::infinity()), -1,
+                            -1, false});
+    }
+    Node& n = nodes_[static_cast<std::size_t>(slot)];
+    if (n.closed || !(g < n.g)) return true;
+    n.g = static_cast<float>(g);
+    n.parent = parent;
+    n.dir = static_cast<std::int8_t>(dir);
+    const float f = static_cast<float>(g + w * heuristic(cell));
+    open_.push_back({{f, n.g}, slot});
+    std::push_heap(open_.begin(), open_.end(), HeapLess{});
+    return true;
+  };
+
+  SearchResult result;
+  push(start_cell, 0.0, -1, -1);
+  std::int32_t reached = -1;
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), HeapLess{});
+    const std::int32_t idx = open_.back().second;
+    open_.pop_back();
+    if (nodes_[static_cast<std::size_t>(idx)].closed) continue;
+    nodes_[static_cast<std::size_t>(idx)].closed = true;
+    const Node cur = nodes_[static_cast<std::size_t>(idx)];
+    ++result.expanded_nodes;
+    // Expanded nodes near obstacles contribute their closest occupied voxel.
+    if (grid_.inBand(cur.cell) || cur.parent < 0) recorder.recordNear(position(cur));
+    if (cur.cell == goal_cell_) {
+      reached = idx;
+      break;
+    }
+    if (result.expanded_nodes % kDeadlineCheckEvery == 0 && deadline.expired()) {
+      result.status = SearchStatus::kBudgetExceeded;
+      result.message = "time budget exceeded after " + std::to_string(result.expanded_nodes) +
+                       " expansions";
+      return done(result);
+    }
+    bool budget = false;
+    auto successor = [&](const Vec3i& cell, int dir) {
+      const double g = cur.g + r * (cell - cur.cell).cast<double>().norm();
+      if (!push(cell, g, idx, dir)) budget = true;
+      ++result.generated_nodes;
+    };
+    if (algorithm_ == Algorithm::kAStar) {
+      for (int d = 0; d < 26 && !budget; ++d) {
+        const Vec3i n = cur.cell + dirs.offset[d];
+        if (n != goal_cell_ && grid_.blocked(n)) continue;
+        if (!grid_.inside(n)) continue;
+        successor(n, d);
+      }
+    } else {
+      auto tryDirection = [&](int d) {
+        const Vec3i n = cur.cell + dirs.offset[d];
+        if (n != goal_cell_ && grid_.blocked(n)) return true;
+        if (!grid_.inside(n)) return true;
+        Vec3i found;
+        const JumpStop s = jump(cur.cell, d, &found, deadline);
+        if (s == JumpStop::kBudget) return false;
+        if (s == JumpStop::kFound) successor(found, d);
+        return true;
+      };
+      bool in_time = true;
+      if (cur.dir < 0) {
+        for (int d = 0; d < 26 && in_time && !budget; ++d) in_time = tryDirection(d);
+      } else {
+        const DirectionRules& rules = jpsRules()[static_cast<std::size_t>(cur.dir)];
+        for (int d : rules.natural) {
+          if (!in_time || budget) break;
+          in_time = tryDirection(d);
+        }
+        for (const ForcedCandidate& f : rules.forced) {
+          if (!in_time || budget) break;
+          bool all_blocked = true;
+          for (const auto& cells : f.blockers)
+            if (!(grid_.blocked(cur.cell + dirs.offset[cells[0]]) ||
+                  (cells[1] >= 0 && grid_.blocked(cur.cell + dirs.offset[cells[1]])))) {
+              all_blocked = false;
+              break;
+            }
+          if (all_blocked) in_time = tryDirection(f.direction);
+        }
+      }
+      if (!in_time) {
+        result.status = SearchStatus::kBudgetExceeded;
+        result.message = "time budget exceeded while jumping";
+        return done(result);
+      }
+    }
+    if (budget) {
+      result.status = SearchStatus::kBudgetExceeded;
+      result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
+      return done(result);
+    }
+  }
+  if (reached < 0) {
+    result.status = SearchStatus::kNoPath;
+    result.message = "open set exhausted after " + std::to_string(result.expanded_nodes) +
+                     " expansions: the goal is not reachable on the grid";
+    return done(result);
+  }
+  PointList path;
+  for (std::int32_t i = reached; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
+    path.push_back(position(nodes_[static_cast<std::size_t>(i)]));
+  std::reverse(path.begin(), path.end());
+  if (path.size() == 1) path.push_back(goal.p);  // start and goal in one cell
+  path.front() = start.p;
+  path.back() = goal.p;
+  result.cost = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) result.cost += (path[i + 1] - path[i]).norm();
+  result.waypoints = std::move(path);
+  result.status = SearchStatus::kSuccess;
+  return done(result);
+}
+
+SearchResult GridSearch::search(const Map& map, const State& start, const State& goal,
+                                const Deadline& host_deadline) {
+  const Stopwatch watch;
+  SearchResult r = searchGridPath(map, start, goal, host_deadline);
+  if (!r.ok()) return r;
+  const search::ClearanceChecker checker(map, config_.common.d_sear);
+  const PointList shortcut = search::shortcutPath(r.waypoints, checker);
+  std::string why;
+  auto traj = search::parameterizePath(shortcut, start, goal, limits_, checker, config_.timing, &why);
+  if (!traj) {
+    r.status = SearchStatus::kNoPath;
+    r.message = "grid path found, but no feasible trajectory along it: " + why;
+  } else {
+    r.trajectory = std::move(*traj);
+  }
+  r.time_ms = watch.elapsedMs();
+  return r;
+}
+
+}  // namespace poiplan::grid_search

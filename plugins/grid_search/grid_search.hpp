@@ -1,0 +1,77 @@
+// Grid A* and 3-D jump point search over the searchers' voxel grid, followed
+// by the shared time parameterisation (search_common).
+//
+// Both search 26-connected cells of the map's resolution; a cell is blocked
+// when its centre is inflated-occupied or closer than d_sear in the long-term
+// map (search::ClearanceChecker). Moves may cut corners (only the target cell
+// must be free); the time parameterisation re-checks every edge it uses at
+// half-voxel samples. Step costs are Euclidean; the heuristic is the 3-D
+// octile distance (consistent), weighted by heuristic_weight (1: optimal).
+// POIs: the closest occupied voxel of every expanded node inside the band
+// (A*: every popped cell; JPS: every popped jump point).
+// Thread safety: one search at a time per object (buffers are reused).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "poiplan/search_common/searcher_config.hpp"
+#include "poiplan/search_common/time_parameterization.hpp"
+#include "poiplan/searcher.hpp"
+#include "search_grid.hpp"
+
+namespace poiplan::grid_search {
+
+enum class Algorithm { kAStar, kJps };
+const char* toString(Algorithm a);
+
+struct GridSearchConfig {
+  search::CommonSearchConfig common{search::kDefaultDSear, 1000.0};
+  double heuristic_weight = 1.0;            ///< f = g + w h; 1 finds shortest grid paths
+  std::int64_t max_nodes = 4000000;         ///< node budget
+  search::TimeParameterizationConfig timing;
+
+  static GridSearchConfig fromParams(const ParamSet& params);
+  void validate(const std::string& owner) const;
+};
+
+ParamSchema gridSearchSchema();
+
+class GridSearch {
+ public:
+  GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle);
+  SearchResult search(const Map& map, const State& start, const State& goal,
+                      const Deadline& deadline);
+  /// The grid path only (cell centres; first and last replaced by start.p and goal.p), for
+  /// tests comparing A* and JPS; `cost` is its length in metres.
+  SearchResult searchGridPath(const Map& map, const State& start, const State& goal,
+                              const Deadline& deadline);
+
+ private:
+  struct Node {
+    Vec3i cell;
+    float g = 0.0f;
+    std::int32_t parent = -1;
+    std::int8_t dir = -1;  ///< direction index of the move from the parent (JPS pruning)
+    bool closed = false;
+  };
+  enum class JumpStop { kFound, kNone, kBudget };
+
+  double heuristic(const Vec3i& c) const;
+  JumpStop jump(const Vec3i& from, int dir, Vec3i* found, const Deadline& deadline);
+  bool hasForced(const Vec3i& c, int dir);
+
+  Algorithm algorithm_;
+  GridSearchConfig config_;
+  std::string owner_;
+  search::DynamicLimits limits_;
+  SearchGrid grid_;
+  CellTable table_;
+  std::vector<Node> nodes_;
+  std::vector<std::pair<std::pair<float, float>, std::int32_t>> open_;
+  Vec3i goal_cell_{Vec3i::Zero()};
+  std::size_t jump_steps_ = 0;
+};
+
+}  // namespace poiplan::grid_search

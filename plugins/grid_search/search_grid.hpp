@@ -1,0 +1,86 @@
+// The voxel grid the A* and JPS searchers walk: cells of the map's resolution
+// over the map's bounds, each blocked when its centre is not free for
+// search::ClearanceChecker (inflated-occupied, or closer than d_sear), with
+// the answers cached for the duration of one search.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "poiplan/search_common/clearance.hpp"
+
+namespace poiplan::grid_search {
+
+/// Offsets of the 26 neighbours, indexed 0..25 (dx, dy, dz in {-1, 0, 1}, not all 0).
+struct Directions {
+  Vec3i offset[26];
+  double length[26];  ///< in cells: 1, sqrt 2 or sqrt 3
+  int nonzero[26];    ///< how many components are non-zero
+  /// The index of an offset, or -1 for (0, 0, 0) or out of range.
+  static int indexOf(const Vec3i& d);
+  static const Directions& get();
+};
+
+/// Thread safety: none; one search at a time.
+class SearchGrid {
+ public:
+  /// Sizes the grid to the map and forgets every cached answer (cheaply, by a generation count).
+  void reset(const search::ClearanceChecker& checker);
+
+  bool inside(const Vec3i& c) const {
+    return c.x() >= 0 && c.y() >= 0 && c.z() >= 0 && c.x() < dims_.x() && c.y() < dims_.y() &&
+           c.z() < dims_.z();
+  }
+  std::int64_t linear(const Vec3i& c) const {
+    return (static_cast<std::int64_t>(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
+  }
+  Vec3i cellOf(const Vec3& p) const;
+  Vec3 centre(const Vec3i& c) const {
+    return origin_ + (c.cast<double>() + Vec3::Constant(0.5)) * resolution_;
+  }
+  double resolution() const { return resolution_; }
+  const Vec3i& dims() const { return dims_; }
+
+  /// Outside the grid, or the centre is not free. Cached.
+  bool blocked(const Vec3i& c) {
+    if (!inside(c)) return true;
+    return (lookup(c) & kBlocked) != 0;
+  }
+  /// The centre lies inside the map's distance band (its closest obstacle is a POI candidate).
+  bool inBand(const Vec3i& c) { return inside(c) && (lookup(c) & kInBand) != 0; }
+
+ private:
+  static constexpr std::uint8_t kBlocked = 1, kInBand = 2;
+  std::uint8_t lookup(const Vec3i& c) {
+    std::uint8_t& s = state_[static_cast<std::size_t>(linear(c))];
+    if ((s >> 2) != generation_) s = evaluate(c);
+    return s;
+  }
+  std::uint8_t evaluate(const Vec3i& c) const;
+
+  const search::ClearanceChecker* checker_ = nullptr;
+  Vec3 origin_{Vec3::Zero()};
+  double resolution_ = 0.1;
+  Vec3i dims_{Vec3i::Zero()};
+  std::vector<std::uint8_t> state_;  ///< generation << 2 | kInBand | kBlocked
+  std::uint8_t generation_ = 0;      ///< 1..63
+};
+
+/// Open-addressing map from a cell's linear index to a node index; cleared in O(entries).
+class CellTable {
+ public:
+  /// Slot of `key`, inserting -1 when absent; `inserted` tells which.
+  std::int32_t& at(std::int64_t key, bool* inserted);
+  void clear();
+  std::size_t size() const { return used_.size(); }
+
+ private:
+  std::size_t slotOf(std::int64_t key) const;
+  void grow();
+  std::vector<std::int64_t> keys_;
+  std::vector<std::int32_t> values_;
+  std::vector<std::size_t> used_;
+  std::size_t mask_ = 0;
+};
+
+}  // namespace poiplan::grid_search
