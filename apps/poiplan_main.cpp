@@ -6,7 +6,9 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -14,6 +16,9 @@
 #include "poiplan/config.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
+#include "poiplan/pointcloud_io.hpp"
+#include "poiplan/render.hpp"
+#include "poiplan/scene.hpp"
 
 namespace {
 
@@ -97,6 +102,41 @@ int checkConfig(const GlobalOptions& g, const std::string& path,
   return kExitOk;
 }
 
+/// `poiplan scene`: generates (or loads) the configured scene and writes it as a
+/// point cloud (.ply by extension, binary PCD otherwise) and, with --png, a top view.
+int writeScene(const GlobalOptions& g, const std::string& path,
+               const std::vector<std::string>& sets, const std::string& out_cloud,
+               const std::string& out_png) {
+  const auto registry = makeRegistry(g);
+  const auto config = poiplan::Configuration::load(path, sets, registry);
+  const auto t0 = std::chrono::steady_clock::now();
+  const poiplan::Scene scene = poiplan::makeScene(config.scene(), config.query());
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const std::string ext = std::filesystem::path(out_cloud).extension().string();
+  if (ext == ".ply" || ext == ".PLY")
+    poiplan::writePly(out_cloud, scene.points);
+  else
+    poiplan::writePcd(out_cloud, scene.points);
+  if (!out_png.empty()) {
+    // The slice at the configured flight height (the start's), else mid-height.
+    const bool fixed_query = config.query().getInt("random_pairs") == 0;
+    const poiplan::Vec3 start = config.query().getVec3("start"), goal = config.query().getVec3("goal");
+    const bool start_inside = fixed_query && scene.bounds.contains(start);
+    const double z = start_inside ? start.z() : scene.bounds.center().z();
+    poiplan::TopView view(scene.bounds, scene.description);
+    view.drawFootprint(scene.points, scene.resolution);
+    view.drawObstacles(scene.points, z, 0.0, scene.resolution);
+    if (start_inside && scene.bounds.contains(goal)) view.drawStartGoal(start, goal);
+    view.save(out_png);
+  }
+  std::cerr << "wrote " << scene.points.size() << " points to " << out_cloud
+            << (out_png.empty() ? "" : " and a top view to " + out_png) << ": "
+            << scene.description << " (" << std::fixed << std::setprecision(0) << ms
+            << " ms to make)\n";
+  return kExitOk;
+}
+
 int notYet(const GlobalOptions& g, const std::string& command, const std::string& path,
            const std::vector<std::string>& sets, const std::string& needs) {
   if (!path.empty()) {
@@ -160,7 +200,11 @@ int main(int argc, char** argv) {
 
   auto* scene = app.add_subcommand("scene", "write the configured scene as a point cloud");
   scene->add_option("config", config_path, "configuration file (YAML)")->required();
-  scene->add_option("--out", out_dir, "output .pcd file")->required();
+  scene->add_option("--out", out_dir, "output point cloud: binary .pcd (or .ply)")->required();
+  std::string png_path;
+  scene->add_option("--png", png_path, "also write a top view of the obstacles as PNG");
+  scene->add_option("--set", sets, "override a key: --set scene.density=high (repeatable)")
+      ->take_all();
 
   try {
     app.parse(argc, argv);
@@ -182,8 +226,7 @@ int main(int argc, char** argv) {
     if (*fly)
       return notYet(g, "fly", config_path, {}, "`poiplan plan` (issues #3 to #6) and the simulated "
                                                "sensors and flight loop (#8)");
-    if (*scene)
-      return notYet(g, "scene", config_path, {}, "the scene generators and PCD writer (issue #3)");
+    if (*scene) return writeScene(g, config_path, sets, out_dir, png_path);
   } catch (const poiplan::InputError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;

@@ -64,3 +64,4 @@ add_test(NAME install.out_of_tree_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
 set_tests_properties(install.out_of_tree_plugin PROPERTIES TIMEOUT 600)
+include(cli/scene_tests.cmake)
