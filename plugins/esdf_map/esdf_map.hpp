@@ -1,0 +1,95 @@
+// The ESDF baseline (Fast-Planner style): the shared log-odds occupancy grid
+// plus an exact Euclidean distance field from the Felzenszwalb-Huttenlocher
+// transform (edt.hpp), truncated at d_map (untruncated when d_map <= 0).
+//
+// What is recomputed per insert: nothing when no voxel flipped; otherwise,
+// truncated, the box around the flipped voxels grown by d_map (the only voxels
+// whose truncated distance can change), transformed over that box grown by
+// d_map once more (every obstacle within d_map of it); untruncated, the whole map.
+//
+// The field stores one distance per voxel centre, to the nearest occupied voxel
+// centre. distance(p) interpolates it trilinearly with the analytic gradient of
+// the interpolant (not unit length); it is valid everywhere in the grid: beyond the
+// truncation it reads d_map with zero gradient, a lower bound of the truth, as a
+// truncated ESDF does. Untruncated with no obstacle at all: invalid. Out of the
+// grid: invalid.
+//
+// closestObstacle(p) searches the occupancy grid around p within the field's
+// distance; it is known inside the truncation (untruncated: within
+// kMaxClosestSearch voxels).
+//
+// Memory: 3 bytes of occupancy + 4 bytes of distance per voxel, plus the
+// transform's scratch box while it runs.
+//
+// Thread safety: const queries may run concurrently with each other, never with
+// a mutating call.
+#pragma once
+
+#include <optional>
+
+#include "edt.hpp"
+#include "map_params.hpp"
+#include "occupancy_grid.hpp"
+#include "poiplan/map.hpp"
+#include "poiplan/params.hpp"
+
+namespace poiplan::esdf_map {
+
+struct EsdfMapConfig {
+  map_common::OccupancyConfig occupancy;
+  double d_map = 1.0;      ///< [m] truncation; Fast-Planner sets it to the optimizer's d_opt (1.0)
+  double inflation = 0.1;  ///< [m] collision-check inflation, one voxel
+
+  bool truncated() const { return d_map > 0.0; }
+  /// @throw ConfigError naming the values that do not fit together and the fix.
+  void validate() const;
+};
+
+ParamSchema esdfMapSchema();
+EsdfMapConfig esdfMapConfig(const ParamSet& params);
+
+class EsdfMap final : public Map {
+ public:
+  /// Half-size of the search cube of closestObstacle() in an untruncated field [voxels].
+  static constexpr int kMaxClosestSearch = 20;
+
+  EsdfMap(const ParamSet& params, const PluginContext& context);
+  explicit EsdfMap(const EsdfMapConfig& config);
+
+  void reset(const Box3& bounds_W) override;
+  void insertFrame(const SensorFrame& frame) override;
+  void insertObstacles(const PointList& points_W) override;
+
+  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
+  bool isInflatedOccupied(const Vec3& p_W) const override;
+  DistanceResult distance(const Vec3& p_W) const override;
+  std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
+
+  double resolution() const override { return config_.occupancy.resolution; }
+  Box3 bounds() const override { return occupancy_.grid().bounds(); }
+  double bandWidth() const override;
+  MapStats stats() const override;
+
+  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
+  /// Distance stored for a voxel centre [m].
+  float voxelDistance(std::uint32_t index) const { return distance_[index]; }
+  /// Voxels transformed by the last insert (0 when nothing flipped).
+  std::size_t lastRecomputedVoxels() const { return last_recomputed_; }
+
+ private:
+  void applyChanges();
+  /// Recomputes the field over voxels [lo, hi] (inclusive), reading obstacles in [in_lo, in_hi].
+  void recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, const Vec3i& in_hi);
+
+  EsdfMapConfig config_;
+  map_common::OccupancyGrid occupancy_;
+  std::vector<float> distance_;  ///< [m] per voxel
+  std::vector<float> box_;       ///< scratch: squared distances over the transformed box
+  EdtScratch scratch_;
+  map_common::OccupancyChanges changes_;
+  int inflation_sq_ = 0;
+  std::size_t last_recomputed_ = 0;
+  double last_update_ms_ = 0.0;
+};
+
+}  // namespace poiplan::esdf_map

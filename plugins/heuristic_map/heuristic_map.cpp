@@ -1,0 +1,217 @@
+#include "heuristic_map.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <sstream>
+
+#include "poiplan/error.hpp"
+
+namespace poiplan::heuristic_map {
+
+void HeuristicMapConfig::validate() const {
+  occupancy.validate();
+  std::ostringstream s;
+  if (!(d_map >= 0.0)) s << "d_map = " << d_map << " m must be >= 0; ";
+  if (const auto why = DistanceBand::checkRadius(d_map, occupancy.resolution)) s << *why << "; ";
+  if (!(blend_width >= 0.0)) s << "blend_width = " << blend_width << " m must be >= 0; ";
+  if (blend_width > d_map)
+    s << "blend_width = " << blend_width << " m exceeds d_map = " << d_map
+      << " m: the blend of Eq. (3) runs inside the band, from d_map - blend_width to d_map; "
+         "set blend_width <= d_map (e.g. one voxel) or raise d_map; ";
+  if (!(inflation >= 0.0)) s << "inflation = " << inflation << " m must be >= 0; ";
+  if (inflation > d_map)
+    s << "inflation = " << inflation << " m exceeds d_map = " << d_map
+      << " m: collision checks read the inflation from the distance band; set inflation <= "
+         "d_map or raise d_map; ";
+  const std::string text = s.str();
+  if (!text.empty()) throw ConfigError(text.substr(0, text.size() - 2));
+}
+
+ParamSchema heuristicMapSchema() {
+  const HeuristicMapConfig d;
+  ParamSchema s;
+  map_common::addOccupancyParams(s)
+      .addDouble("d_map", d.d_map, 0.0, 12.0, "m",
+                 "width of the long-term distance band: exact distances within d_map of an "
+                 "obstacle, updated incrementally (at most 126 voxels)")
+      .addDouble("blend_width", d.blend_width, 0.0, 12.0, "m",
+                 "w of Eq. (3): long-term and POI distance are blended over [d_map - w, d_map]; "
+                 "0 gives the hard switch of Eq. (2); at most d_map")
+      .addInt("poi_scan_max", std::int64_t(d.poi_scan_max), 0, 1e7, "",
+              "POI counts up to this use the vectorised linear scan, larger ones the k-d tree "
+              "(the measured crossover, docs/maps.md)");
+  return s;
+}
+
+HeuristicMapConfig heuristicMapConfig(const ParamSet& params) {
+  HeuristicMapConfig c;
+  c.occupancy = map_common::occupancyConfig(params);
+  c.d_map = params.getDouble("d_map");
+  c.blend_width = params.getDouble("blend_width");
+  c.inflation = params.getDouble("inflation");
+  c.poi_scan_max = std::size_t(params.getInt("poi_scan_max"));
+  c.validate();
+  return c;
+}
+
+HeuristicMap::HeuristicMap(const ParamSet& params, const PluginContext&)
+    : HeuristicMap(heuristicMapConfig(params)) {}
+
+HeuristicMap::HeuristicMap(const HeuristicMapConfig& config)
+    : config_(config), occupancy_(config.occupancy), pois_(config.poi_scan_max) {
+  config_.validate();
+  inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
+}
+
+void HeuristicMap::reset(const Box3& bounds_W) {
+  occupancy_.reset(bounds_W);
+  band_.reset(occupancy_.grid(), config_.d_map);
+  pois_.reset(occupancy_.grid().origin());
+  changes_.clear();
+  last_update_ms_ = 0.0;
+}
+
+void HeuristicMap::applyChanges() {
+  for (const std::uint32_t i : changes_.freed) band_.removeObstacle(i);
+  for (const std::uint32_t i : changes_.occupied) band_.setObstacle(i);
+  band_.update();
+  changes_.clear();
+}
+
+void HeuristicMap::insertFrame(const SensorFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertFrame(frame, &changes_);
+  applyChanges();
+  last_update_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void HeuristicMap::insertObstacles(const PointList& points_W) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertObstacles(points_W, &changes_);
+  applyChanges();
+  last_update_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
+  const std::uint32_t i = occupancy_.grid().indexOf(p_W);
+  if (i == map_common::kNoVoxel) return false;
+  const DistanceBand::Cell& c = band_.cell(i);
+  return c.known() && c.sqDistance() <= inflation_sq_;
+}
+
+std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
+  const map_common::VoxelGrid& g = occupancy_.grid();
+  if (g.indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
+  // The voxels whose centres are the corners of the cell around p (clamped at the border).
+  const Vec3 u = g.toVoxelUnits(p_W);
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::clamp(int(std::floor(u[a] - 0.5)), 0, std::max(g.dims()[a] - 2, 0));
+    hi[a] = std::min(lo[a] + 1, g.dims()[a] - 1);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_o = Vec3::Zero();
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const DistanceBand::Cell& c = band_.cell(g.index(x, y, z));
+        if (!c.known()) continue;
+        // Obstacle centre in voxel units: its coordinates + 0.5.
+        const Vec3 o(x + c.dx + 0.5, y + c.dy + 0.5, z + c.dz + 0.5);
+        const double sq = (u - o).squaredNorm();
+        if (sq < best) {
+          best = sq;
+          best_o = o;
+        }
+      }
+    }
+  }
+  const double r = g.resolution();
+  const double d = std::sqrt(best) * r;
+  // The tolerance keeps a voxel centre exactly d_map from an obstacle inside the band
+  // whatever the rounding of its coordinates.
+  if (!(d <= config_.d_map + kBandEdgeTolerance)) return std::nullopt;
+  return BandHit{d, g.origin() + best_o * r};
+}
+
+namespace {
+Vec3 unitFrom(const Vec3& p, const Vec3& c, double d) {
+  return d > 0.0 ? Vec3((p - c) / d) : Vec3::Zero();
+}
+}  // namespace
+
+DistanceResult HeuristicMap::longTermDistance(const Vec3& p_W) const {
+  DistanceResult r;
+  const auto hit = nearestInBand(p_W);
+  if (!hit) return r;
+  r.distance = hit->distance;
+  r.gradient = unitFrom(p_W, hit->obstacle, hit->distance);
+  r.valid = true;
+  r.source = DistanceSource::kLongTerm;
+  return r;
+}
+
+DistanceResult HeuristicMap::shortTermDistance(const Vec3& p_W) const {
+  DistanceResult r;
+  PoiSet::Nearest n;
+  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel || !pois_.nearest(p_W, &n))
+    return r;
+  r.distance = std::sqrt(n.sq_distance);
+  r.gradient = unitFrom(p_W, n.point, r.distance);
+  r.valid = true;
+  r.source = DistanceSource::kShortTerm;
+  return r;
+}
+
+DistanceResult HeuristicMap::distance(const Vec3& p_W) const {
+  const DistanceResult lt = longTermDistance(p_W);
+  if (!lt.valid) return shortTermDistance(p_W);
+  const double w = config_.blend_width;
+  const double alpha = w > 0.0 ? std::clamp((config_.d_map - lt.distance) / w, 0.0, 1.0) : 1.0;
+  if (alpha >= 1.0 || pois_.empty()) return lt;
+  const DistanceResult st = shortTermDistance(p_W);
+  if (alpha <= 0.0) return st;
+  DistanceResult r;
+  r.distance = alpha * lt.distance + (1.0 - alpha) * st.distance;
+  // Product rule through alpha = (d_map - d_L) / w: grad alpha = -grad d_L / w.
+  r.gradient = alpha * lt.gradient + (1.0 - alpha) * st.gradient -
+               (lt.distance - st.distance) / w * lt.gradient;
+  r.valid = true;
+  r.source = DistanceSource::kBlended;
+  return r;
+}
+
+std::optional<Vec3> HeuristicMap::closestObstacle(const Vec3& p_W) const {
+  const auto hit = nearestInBand(p_W);
+  if (!hit) return std::nullopt;
+  return hit->obstacle;
+}
+
+std::size_t HeuristicMap::addPois(const PointList& pois_W) {
+  const map_common::VoxelGrid& g = occupancy_.grid();
+  std::size_t added = 0;
+  for (const Vec3& p : pois_W) {
+    const std::uint32_t i = g.indexOf(p);
+    if (i != map_common::kNoVoxel && pois_.insert(i, g.centre(i))) ++added;
+  }
+  if (added > 0) pois_.commit();
+  return added;
+}
+
+MapStats HeuristicMap::stats() const {
+  MapStats s;
+  s.voxels = occupancy_.grid().size();
+  s.occupied_voxels = occupancy_.occupiedCount();
+  s.pois = pois_.size();
+  s.memory_bytes = occupancy_.memoryBytes() + band_.memoryBytes() + pois_.memoryBytes() +
+                   (changes_.occupied.capacity() + changes_.freed.capacity()) *
+                       sizeof(std::uint32_t);
+  s.last_update_ms = last_update_ms_;
+  return s;
+}
+
+}  // namespace poiplan::heuristic_map

@@ -1,0 +1,103 @@
+// The paper's heuristic map (§3.2): a long-term log-odds occupancy grid with an
+// incrementally updated distance band of width d_map (DistanceBand), and a
+// short-term set of POIs (PoiSet) that supplies distance beyond the band.
+//
+// distance(p) is the fused d_hat of Eq. (2) with the blend of Eq. (3):
+//   d_L(p) = min |p - c_oc(v)| over the 8 voxels v whose centres surround p, where
+//            c_oc(v) is the closest obstacle voxel centre the band stores for v; it
+//            exists where d_L(p) <= d_map (source kLongTerm);
+//   alpha  = clip((d_map - d_L) / w, 0, 1); d_hat = alpha d_L + (1 - alpha) d_S where
+//            d_S is the distance to the nearest POI (kBlended, or kLongTerm when
+//            alpha = 1 or there are no POIs);
+//   beyond the band d_hat = d_S (kShortTerm); with no POIs nothing is known there:
+//            invalid, zero gradient, kNone. Out of the grid: invalid too.
+// Gradients are analytic everywhere: (p - c) / |p - c| for each part, and the
+// product rule through alpha inside the blend (grad alpha = -grad d_L / w).
+//
+// Memory: 3 bytes of occupancy + 4 bytes of band per voxel = 7 bytes.
+//
+// Thread safety: const queries may run concurrently with each other, never with
+// a mutating call (as every Map).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+
+#include "distance_band.hpp"
+#include "map_params.hpp"
+#include "occupancy_grid.hpp"
+#include "poi_set.hpp"
+#include "poiplan/map.hpp"
+#include "poiplan/params.hpp"
+
+namespace poiplan::heuristic_map {
+
+/// Parameters of the heuristic map (declared in heuristicMapSchema(); docs/maps.md).
+struct HeuristicMapConfig {
+  map_common::OccupancyConfig occupancy;
+  double d_map = 0.5;        ///< [m] band width: the paper's value (Table 1)
+  double blend_width = 0.1;  ///< [m] w of Eq. (3): one voxel, the narrowest band that blends
+  double inflation = 0.1;    ///< [m] collision-check inflation, one voxel
+  /// POI counts up to this are answered by the scan, larger ones by the k-d tree.
+  std::size_t poi_scan_max = 1024;
+
+  /// @throw ConfigError naming the values that do not fit together and the fix.
+  void validate() const;
+};
+
+ParamSchema heuristicMapSchema();
+/// @throw ConfigError from validate().
+HeuristicMapConfig heuristicMapConfig(const ParamSet& params);
+
+class HeuristicMap final : public Map {
+ public:
+  static constexpr double kBandEdgeTolerance = 1e-9;  ///< [m]
+
+  HeuristicMap(const ParamSet& params, const PluginContext& context);
+  explicit HeuristicMap(const HeuristicMapConfig& config);
+
+  void reset(const Box3& bounds_W) override;
+  void insertFrame(const SensorFrame& frame) override;
+  void insertObstacles(const PointList& points_W) override;
+
+  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
+  bool isInflatedOccupied(const Vec3& p_W) const override;
+  DistanceResult distance(const Vec3& p_W) const override;
+  DistanceResult longTermDistance(const Vec3& p_W) const override;
+  std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
+
+  std::size_t addPois(const PointList& pois_W) override;
+  void clearPois() override { pois_.clear(); }
+  bool keepsPois() const override { return true; }
+
+  double resolution() const override { return config_.occupancy.resolution; }
+  Box3 bounds() const override { return occupancy_.grid().bounds(); }
+  double bandWidth() const override { return config_.d_map; }
+  MapStats stats() const override;
+
+  /// d_S of Eq. (1) alone: the nearest POI (kShortTerm), invalid without POIs.
+  DistanceResult shortTermDistance(const Vec3& p_W) const;
+  const HeuristicMapConfig& config() const { return config_; }
+  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
+  const DistanceBand& band() const { return band_; }
+  const PoiSet& pois() const { return pois_; }
+
+ private:
+  struct BandHit {
+    double distance = 0.0;  ///< [m]
+    Vec3 obstacle{Vec3::Zero()};
+  };
+  /// d_L(p) and its c_oc where d_L(p) <= d_map.
+  std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  void applyChanges();
+
+  HeuristicMapConfig config_;
+  map_common::OccupancyGrid occupancy_;
+  DistanceBand band_;
+  PoiSet pois_;
+  map_common::OccupancyChanges changes_;
+  int inflation_sq_ = 0;
+  double last_update_ms_ = 0.0;
+};
+
+}  // namespace poiplan::heuristic_map

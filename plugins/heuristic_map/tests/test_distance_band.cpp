@@ -1,0 +1,157 @@
+// The incremental band against brute force and against a rebuild from scratch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <climits>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "distance_band.hpp"
+#include "poiplan/error.hpp"
+
+namespace poiplan::heuristic_map {
+namespace {
+
+/// Squared voxel distance from every voxel to the nearest obstacle, or INT_MAX.
+std::vector<int> bruteForce(const VoxelGrid& g, const std::set<std::uint32_t>& obstacles,
+                            int band_sq) {
+  std::vector<int> sq(g.size(), INT_MAX);
+  std::vector<Vec3i> obs;
+  for (const auto i : obstacles) obs.push_back(g.coord(i));
+  for (std::uint32_t i = 0; i < g.size(); ++i) {
+    const Vec3i c = g.coord(i);
+    for (const Vec3i& o : obs) sq[i] = std::min(sq[i], (c - o).squaredNorm());
+    if (sq[i] > band_sq) sq[i] = INT_MAX;
+  }
+  return sq;
+}
+
+std::vector<int> bandOf(const DistanceBand& band) {
+  std::vector<int> sq(band.grid().size());
+  for (std::uint32_t i = 0; i < sq.size(); ++i)
+    sq[i] = band.cell(i).known() ? band.cell(i).sqDistance() : INT_MAX;
+  return sq;
+}
+
+/// Random boxes and single voxels: the shapes a scene has, and thin ones that stress the waves.
+std::set<std::uint32_t> randomObstacles(const VoxelGrid& g, std::mt19937& rng, int boxes,
+                                        int singles) {
+  std::set<std::uint32_t> s;
+  std::uniform_int_distribution<int> ux(0, g.dims().x() - 1), uy(0, g.dims().y() - 1),
+      uz(0, g.dims().z() - 1), ext(0, 3);
+  for (int b = 0; b < boxes; ++b) {
+    const Vec3i lo(ux(rng), uy(rng), uz(rng)), e(ext(rng), ext(rng), ext(rng));
+    for (int z = lo.z(); z <= lo.z() + e.z(); ++z)
+      for (int y = lo.y(); y <= lo.y() + e.y(); ++y)
+        for (int x = lo.x(); x <= lo.x() + e.x(); ++x)
+          if (g.contains(x, y, z)) s.insert(g.index(x, y, z));
+  }
+  for (int k = 0; k < singles; ++k) s.insert(g.index(ux(rng), uy(rng), uz(rng)));
+  return s;
+}
+
+class DistanceBandTest : public ::testing::Test {
+ protected:
+  DistanceBandTest() : grid_(Box3(Vec3(0, 0, 0), Vec3(2.4, 2.0, 1.2)), 0.1) {}
+  VoxelGrid grid_;
+};
+
+TEST_F(DistanceBandTest, MatchesBruteForceEveryVoxel) {
+  for (const double d_map : {0.3, 0.5, 0.8}) {
+    std::mt19937 rng(11);
+    DistanceBand band;
+    band.reset(grid_, d_map);
+    const auto obstacles = randomObstacles(grid_, rng, 12, 20);
+    for (const auto i : obstacles) band.setObstacle(i);
+    band.update();
+    const auto expect = bruteForce(grid_, obstacles, band.bandSq());
+    const auto got = bandOf(band);
+    int mismatches = 0;
+    for (std::uint32_t i = 0; i < grid_.size(); ++i) mismatches += got[i] != expect[i];
+    EXPECT_EQ(mismatches, 0) << "d_map " << d_map;
+    // The stored offset really points at an obstacle.
+    for (std::uint32_t i = 0; i < grid_.size(); ++i) {
+      const auto& c = band.cell(i);
+      if (!c.known()) continue;
+      const Vec3i o = grid_.coord(i) + Vec3i(c.dx, c.dy, c.dz);
+      ASSERT_TRUE(grid_.contains(o));
+      EXPECT_TRUE(obstacles.count(grid_.index(o)));
+    }
+  }
+}
+
+TEST_F(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
+  std::mt19937 rng(5);
+  DistanceBand band;
+  band.reset(grid_, 0.5);
+  std::set<std::uint32_t> current;
+  for (int batch = 0; batch < 12; ++batch) {
+    // Remove about a third of the obstacles and add new ones in the same batch.
+    std::vector<std::uint32_t> removed;
+    for (const auto i : current)
+      if (rng() % 3 == 0) removed.push_back(i);
+    const auto added = randomObstacles(grid_, rng, 3, 6);
+    for (const auto i : removed) {
+      current.erase(i);
+      band.removeObstacle(i);
+    }
+    for (const auto i : added) {
+      if (current.insert(i).second) band.setObstacle(i);
+    }
+    band.update();
+
+    DistanceBand fresh;
+    fresh.reset(grid_, 0.5);
+    for (const auto i : current) fresh.setObstacle(i);
+    fresh.update();
+    const auto got = bandOf(band), rebuilt = bandOf(fresh);
+    const auto truth = bruteForce(grid_, current, band.bandSq());
+    int vs_rebuild = 0, vs_truth = 0;
+    for (std::uint32_t i = 0; i < grid_.size(); ++i) {
+      vs_rebuild += got[i] != rebuilt[i];
+      vs_truth += got[i] != truth[i];
+    }
+    EXPECT_EQ(vs_rebuild, 0) << "batch " << batch;
+    EXPECT_EQ(vs_truth, 0) << "batch " << batch;
+  }
+}
+
+TEST_F(DistanceBandTest, RemovingEverythingEmptiesTheBand) {
+  std::mt19937 rng(8);
+  DistanceBand band;
+  band.reset(grid_, 0.4);
+  const auto obstacles = randomObstacles(grid_, rng, 8, 10);
+  for (const auto i : obstacles) band.setObstacle(i);
+  band.update();
+  for (const auto i : obstacles) band.removeObstacle(i);
+  band.update();
+  for (std::uint32_t i = 0; i < grid_.size(); ++i) ASSERT_FALSE(band.cell(i).known()) << i;
+}
+
+TEST_F(DistanceBandTest, WorkIsLocalToTheChange) {
+  DistanceBand band;
+  band.reset(grid_, 0.5);
+  const std::uint32_t centre = grid_.index(12, 10, 6);
+  band.setObstacle(centre);
+  const std::size_t added = band.update();
+  // A single obstacle reaches the voxels of a ball of radius 5: 515 of them.
+  EXPECT_LE(added, 515u);
+  EXPECT_GE(added, 400u);
+  band.removeObstacle(centre);
+  EXPECT_LE(band.update(), 2 * 515u);
+}
+
+TEST(DistanceBandConfig, RefusesBandsTheOffsetsCannotHold) {
+  DistanceBand band;
+  const VoxelGrid g(Box3(Vec3(0, 0, 0), Vec3(1, 1, 1)), 0.01);
+  try {
+    band.reset(g, 2.0);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("d_map = 2 m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace poiplan::heuristic_map

@@ -1,0 +1,181 @@
+// POI fusion (Eq. 1-3) of the heuristic map at known points, Eq. (5), and its parameters.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "heuristic_map.hpp"
+#include "poiplan/error.hpp"
+
+namespace poiplan::heuristic_map {
+namespace {
+
+HeuristicMapConfig config(double d_map, double w) {
+  HeuristicMapConfig c;
+  c.d_map = d_map;
+  c.blend_width = w;
+  return c;
+}
+
+class FusionTest : public ::testing::Test {
+ protected:
+  FusionTest() : map_(config(0.5, 0.2)) {
+    map_.reset(Box3(Vec3(0, 0, 0), Vec3(3, 3, 2)));
+    map_.insertObstacles({obstacle_});
+  }
+  const Vec3 obstacle_{1.05, 1.05, 1.05};
+  const Vec3 poi_{2.55, 1.05, 1.05};
+  HeuristicMap map_;
+};
+
+TEST_F(FusionTest, NothingKnownBeyondTheBandWithoutPois) {
+  const DistanceResult r = map_.distance(obstacle_ + Vec3(0, 0.7, 0));
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.source, DistanceSource::kNone);
+  EXPECT_EQ(r.gradient, Vec3::Zero());
+  EXPECT_FALSE(map_.closestObstacle(obstacle_ + Vec3(0, 0.7, 0)));
+  // Inside the blend, without POIs the long-term distance is all there is.
+  const DistanceResult b = map_.distance(obstacle_ + Vec3(0, 0.45, 0));
+  EXPECT_TRUE(b.valid);
+  EXPECT_EQ(b.source, DistanceSource::kLongTerm);
+  EXPECT_NEAR(b.distance, 0.45, 1e-12);
+}
+
+TEST_F(FusionTest, Equations2And3AtKnownPoints) {
+  ASSERT_EQ(map_.addPois({poi_}), 1u);
+  const auto ds = [&](double dl) { return std::hypot(1.5, dl); };
+  // Well inside the band: d_L alone (alpha = 1).
+  DistanceResult r = map_.distance(obstacle_ + Vec3(0, 0.2, 0));
+  EXPECT_EQ(r.source, DistanceSource::kLongTerm);
+  EXPECT_NEAR(r.distance, 0.2, 1e-12);
+  EXPECT_NEAR((r.gradient - Vec3(0, 1, 0)).norm(), 0.0, 1e-12);
+  // In the blend: alpha = (0.5 - 0.4) / 0.2 = 0.5.
+  r = map_.distance(obstacle_ + Vec3(0, 0.4, 0));
+  EXPECT_EQ(r.source, DistanceSource::kBlended);
+  EXPECT_NEAR(r.distance, 0.5 * 0.4 + 0.5 * ds(0.4), 1e-12);
+  r = map_.distance(obstacle_ + Vec3(0, 0.48, 0));
+  EXPECT_NEAR(r.distance, 0.1 * 0.48 + 0.9 * ds(0.48), 1e-12);
+  // Beyond the band: d_S alone.
+  r = map_.distance(obstacle_ + Vec3(0, 0.7, 0));
+  EXPECT_EQ(r.source, DistanceSource::kShortTerm);
+  EXPECT_NEAR(r.distance, ds(0.7), 1e-12);
+  EXPECT_NEAR(r.gradient.norm(), 1.0, 1e-12);
+  // The long-term part alone ignores the POIs.
+  EXPECT_NEAR(map_.longTermDistance(obstacle_ + Vec3(0, 0.4, 0)).distance, 0.4, 1e-12);
+  EXPECT_FALSE(map_.longTermDistance(obstacle_ + Vec3(0, 0.7, 0)).valid);
+}
+
+TEST_F(FusionTest, BlendGradientMatchesFiniteDifferences) {
+  map_.addPois({poi_});
+  const double h = 1e-6;
+  for (const Vec3& off : {Vec3(0.03, 0.37, 0.02), Vec3(-0.2, 0.3, 0.1), Vec3(0.1, -0.1, 0.42)}) {
+    const Vec3 p = obstacle_ + off;
+    const DistanceResult r = map_.distance(p);
+    ASSERT_EQ(r.source, DistanceSource::kBlended) << off.transpose();
+    Vec3 fd;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3 e = Vec3::Unit(a) * h;
+      fd[a] = (map_.distance(p + e).distance - map_.distance(p - e).distance) / (2 * h);
+    }
+    EXPECT_NEAR((r.gradient - fd).norm(), 0.0, 1e-5) << off.transpose();
+  }
+}
+
+TEST_F(FusionTest, HardSwitchWithZeroBlendWidth) {
+  HeuristicMap m(config(0.5, 0.0));
+  m.reset(Box3(Vec3(0, 0, 0), Vec3(3, 3, 2)));
+  m.insertObstacles({obstacle_});
+  m.addPois({poi_});
+  EXPECT_NEAR(m.distance(obstacle_ + Vec3(0, 0.49, 0)).distance, 0.49, 1e-12);
+  EXPECT_NEAR(m.distance(obstacle_ + Vec3(0, 0.51, 0)).distance, std::hypot(1.5, 0.51), 1e-12);
+}
+
+TEST_F(FusionTest, AddPoisCountsNewVoxelsOnly) {
+  EXPECT_EQ(map_.addPois({poi_, poi_ + Vec3(0.01, 0.02, -0.03), Vec3(2.05, 0.55, 0.55)}), 2u);
+  EXPECT_EQ(map_.addPois({poi_}), 0u);
+  EXPECT_EQ(map_.addPois({Vec3(-5, 0, 0), Vec3(NAN, 0, 0)}), 0u);
+  EXPECT_EQ(map_.stats().pois, 2u);
+  map_.clearPois();
+  EXPECT_EQ(map_.stats().pois, 0u);
+  EXPECT_FALSE(map_.distance(obstacle_ + Vec3(0, 0.7, 0)).valid);
+  EXPECT_EQ(map_.addPois({poi_}), 1u);
+}
+
+TEST(HeuristicMap, ShortTermDistanceFallsMonotonicallyTowardTheTruth) {
+  std::mt19937 rng(9);
+  HeuristicMap map(config(0.3, 0.1));
+  const Box3 bounds(Vec3(0, 0, 0), Vec3(3, 3, 1.5));
+  map.reset(bounds);
+  std::uniform_real_distribution<double> ux(0.0, 3.0), uz(0.0, 1.5);
+  PointList obstacles;
+  for (int b = 0; b < 6; ++b) {
+    const Vec3 lo(ux(rng), ux(rng), uz(rng));
+    for (double x = 0; x < 0.3; x += 0.1)
+      for (double y = 0; y < 0.2; y += 0.1)
+        for (double z = 0; z < 0.4; z += 0.1) {
+          const Vec3 p = lo + Vec3(x, y, z);
+          if (bounds.contains(p)) obstacles.push_back(p);
+        }
+  }
+  map.insertObstacles(obstacles);
+  PointList centres;
+  for (const Vec3& p : obstacles) centres.push_back(map.voxelCenter(p));
+  PointList queries;
+  for (int q = 0; q < 60; ++q) queries.emplace_back(ux(rng), ux(rng), uz(rng));
+  const auto truth = [&](const Vec3& p) {
+    double d = INFINITY;
+    for (const Vec3& c : centres) d = std::min(d, (p - c).norm());
+    return d;
+  };
+  std::vector<double> last(queries.size(), INFINITY);
+  std::shuffle(centres.begin(), centres.end(), rng);
+  for (const Vec3& poi : centres) {
+    map.addPois({poi});
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      const DistanceResult s = map.shortTermDistance(queries[q]);
+      ASSERT_TRUE(s.valid);
+      EXPECT_LE(s.distance, last[q] + 1e-12);             // monotone in |I|
+      EXPECT_GE(s.distance, truth(queries[q]) - 1e-12);   // Eq. (5): d_S >= d_O
+      last[q] = s.distance;
+    }
+  }
+  for (std::size_t q = 0; q < queries.size(); ++q) EXPECT_NEAR(last[q], truth(queries[q]), 1e-12);
+}
+
+TEST(HeuristicMap, RefusesBadParameterCombinations) {
+  ParamSet p = ParamSet::defaults(heuristicMapSchema(), "map 'heuristic_map'");
+  EXPECT_NO_THROW(heuristicMapConfig(p));
+  p.set("blend_width", 0.6);
+  try {
+    heuristicMapConfig(p);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("blend_width = 0.6 m"), std::string::npos) << m;
+    EXPECT_NE(m.find("d_map = 0.5 m"), std::string::npos) << m;
+    EXPECT_NE(m.find("set blend_width <= d_map"), std::string::npos) << m;
+  }
+  p = ParamSet::defaults(heuristicMapSchema(), "");
+  p.set("inflation", 0.8);
+  EXPECT_THROW(heuristicMapConfig(p), ConfigError);
+  p = ParamSet::defaults(heuristicMapSchema(), "");
+  p.set("resolution", 0.02);
+  p.set("d_map", 3.0);
+  p.set("blend_width", 0.1);
+  EXPECT_THROW(heuristicMapConfig(p), ConfigError);  // 150 voxels do not fit 8-bit offsets
+}
+
+TEST(HeuristicMap, AtMostEightBytesPerVoxel) {
+  EXPECT_LE(map_common::OccupancyGrid::kBytesPerVoxel + DistanceBand::kBytesPerVoxel, 8u);
+  HeuristicMap map{HeuristicMapConfig{}};
+  map.reset(Box3(Vec3(0, 0, 0), Vec3(10, 10, 3)));
+  PointList pts;
+  for (double z = 0.05; z < 3; z += 0.1) pts.emplace_back(5.05, 5.05, z);
+  map.insertObstacles(pts);
+  const MapStats s = map.stats();
+  EXPECT_EQ(s.voxels, 100u * 100u * 30u);
+  EXPECT_LE(double(s.memory_bytes) / double(s.voxels), 8.0);
+}
+
+}  // namespace
+}  // namespace poiplan::heuristic_map

@@ -1,0 +1,139 @@
+#include "occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "poiplan/error.hpp"
+#include "raycast.hpp"
+
+namespace poiplan::map_common {
+
+namespace {
+double logit(double p) { return std::log(p / (1.0 - p)); }
+int quantise(double log_odds) {
+  return int(std::lround(log_odds * OccupancyGrid::kLogOddsScale));
+}
+}  // namespace
+
+void OccupancyConfig::validate() const {
+  std::ostringstream s;
+  if (!(p_hit > 0.5 && p_hit < 1.0))
+    s << "p_hit = " << p_hit << " must be in (0.5, 1): a hit has to raise the occupancy; ";
+  if (!(p_miss > 0.0 && p_miss < 0.5))
+    s << "p_miss = " << p_miss << " must be in (0, 0.5): a miss has to lower the occupancy; ";
+  if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0))
+    s << "clamp_min = " << clamp_min << " and clamp_max = " << clamp_max
+      << " must satisfy 0 < clamp_min < 0.5 < clamp_max < 1; ";
+  if (!(p_occupied > clamp_min && p_occupied < clamp_max))
+    s << "p_occupied = " << p_occupied << " must lie strictly between clamp_min = " << clamp_min
+      << " and clamp_max = " << clamp_max << ", or no voxel could ever be "
+      << (p_occupied >= clamp_max ? "occupied" : "free") << "; ";
+  if (!(max_range > 0.0)) s << "max_range = " << max_range << " m must be positive; ";
+  if (!(resolution > 0.0)) s << "resolution = " << resolution << " m must be positive; ";
+  const std::string text = s.str();
+  if (!text.empty()) throw ConfigError(text.substr(0, text.size() - 2));
+}
+
+OccupancyGrid::OccupancyGrid(const OccupancyConfig& config) : config_(config) {
+  config_.validate();
+  hit_ = quantise(logit(config_.p_hit));
+  miss_ = quantise(logit(config_.p_miss));
+  min_ = quantise(logit(config_.clamp_min));
+  max_ = quantise(logit(config_.clamp_max));
+  occupied_above_ = quantise(logit(config_.p_occupied));
+}
+
+void OccupancyGrid::reset(const Box3& bounds_W) {
+  VoxelGrid grid(bounds_W, config_.resolution);
+  // Release before allocating, so that a reset never holds two grids at once.
+  log_odds_ = {};
+  flags_ = {};
+  grid_ = grid;
+  log_odds_.assign(grid_.size(), 0);
+  flags_.assign(grid_.size(), 0);
+  occupied_count_ = 0;
+  frame_touched_.clear();
+}
+
+Occupancy OccupancyGrid::occupancyAt(std::uint32_t index) const {
+  const std::uint8_t f = flags_[index];
+  if (f & kOccupied) return Occupancy::kOccupied;
+  return (f & kObserved) ? Occupancy::kFree : Occupancy::kUnknown;
+}
+
+Occupancy OccupancyGrid::occupancy(const Vec3& p_W) const {
+  const std::uint32_t i = grid_.indexOf(p_W);
+  return i == kNoVoxel ? Occupancy::kOutOfBounds : occupancyAt(i);
+}
+
+std::size_t OccupancyGrid::memoryBytes() const {
+  return log_odds_.capacity() * sizeof(std::int16_t) + flags_.capacity() +
+         frame_touched_.capacity() * sizeof(std::uint32_t);
+}
+
+void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges* changes) {
+  log_odds_[index] = std::int16_t(log_odds);
+  std::uint8_t& f = flags_[index];
+  f |= kObserved;
+  const bool occupied = log_odds > occupied_above_;
+  if (occupied == ((f & kOccupied) != 0)) return;
+  f ^= kOccupied;
+  if (occupied) {
+    ++occupied_count_;
+    changes->occupied.push_back(index);
+  } else {
+    --occupied_count_;
+    changes->freed.push_back(index);
+  }
+}
+
+void OccupancyGrid::update(std::uint32_t index, int delta, OccupancyChanges* changes) {
+  setState(index, std::clamp(log_odds_[index] + delta, min_, max_), changes);
+}
+
+void OccupancyGrid::insertObstacles(const PointList& points_W, OccupancyChanges* changes) {
+  for (const Vec3& p : points_W) {
+    const std::uint32_t i = grid_.indexOf(p);
+    if (i != kNoVoxel) setState(i, max_, changes);
+  }
+}
+
+void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* changes) {
+  if (grid_.empty()) return;
+  const Vec3 origin = frame.T_W_S.translation();
+  const double range = std::min(frame.max_range, config_.max_range);
+  if (!origin.allFinite() || !(range > 0.0)) return;
+
+  // Hits first, so that no ray of this frame clears a voxel another ray ends in.
+  for (const Vec3& p : frame.points_W) {
+    if (!p.allFinite() || (p - origin).squaredNorm() > range * range) continue;
+    const std::uint32_t i = grid_.indexOf(p);
+    if (i == kNoVoxel || (flags_[i] & kFrameHit)) continue;
+    markFrame(i, kFrameHit);
+    update(i, hit_, changes);
+  }
+  const auto miss = [&](std::uint32_t i) {
+    if (flags_[i] & (kFrameHit | kFrameMiss)) return;
+    markFrame(i, kFrameMiss);
+    update(i, miss_, changes);
+  };
+  for (const Vec3& p : frame.points_W) {
+    if (!p.allFinite()) continue;
+    const Vec3 ray = p - origin;
+    const double length = ray.norm();
+    if (!(length > 0.0)) continue;
+    const bool hit = length <= range;
+    const Vec3 end = hit ? p : Vec3(origin + ray * (range / length));
+    const std::uint32_t e = grid_.indexOf(end);
+    if (e != kNoVoxel) {
+      if (flags_[e] & kFrameRay) continue;  // one ray per end voxel
+      markFrame(e, kFrameRay);
+    }
+    traverseSegment(grid_, origin, end, /*include_last=*/!hit, miss);
+  }
+  for (const std::uint32_t i : frame_touched_) flags_[i] &= std::uint8_t(~kFrameAny);
+  frame_touched_.clear();
+}
+
+}  // namespace poiplan::map_common

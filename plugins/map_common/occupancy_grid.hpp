@@ -1,0 +1,109 @@
+// Log-odds occupancy on a dense voxel grid, shared by the three map plugins.
+//
+// Each voxel holds a 16-bit quantised log-odds value and one byte of flags:
+// 3 bytes per voxel. A voxel is unknown until it is first updated; then it is
+// occupied while its log-odds exceeds logit(p_occupied), free otherwise.
+//
+// insertFrame() raycasts every point of a frame from the sensor origin
+// (raycast.hpp) with at most one update per voxel per frame: all hits are
+// applied first, then the free space along the rays, skipping voxels already
+// updated in this frame, so a voxel that any ray ends in is never cleared by
+// another ray of the same frame. One ray is cast per distinct end voxel (the
+// first point that lands in it); points of a depth image crowd into the same
+// far voxels, and their rays differ by less than a voxel there.
+//
+// Every insert reports the voxels whose occupied state flipped
+// (OccupancyChanges): that is all the distance layers need to update.
+//
+// Thread safety: const methods may run concurrently; inserts need exclusive access.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "poiplan/map.hpp"
+#include "voxel_grid.hpp"
+
+namespace poiplan::map_common {
+
+/// Sensor model and grid settings, in probabilities (as OctoMap's API; defaults as Fast-Planner's).
+struct OccupancyConfig {
+  double resolution = 0.1;  ///< [m] voxel edge
+  double p_hit = 0.7;       ///< probability of occupancy after a hit, from 0.5
+  double p_miss = 0.35;     ///< probability after a miss, from 0.5
+  double clamp_min = 0.12;  ///< lower clamp: four hits turn a long-free voxel occupied again
+  double clamp_max = 0.97;  ///< upper clamp: four misses clear a long-occupied voxel
+  double p_occupied = 0.8;  ///< occupied above this: two hits from unknown
+  double max_range = 10.0;  ///< [m] cap on a frame's own max_range
+
+  /// @throw ConfigError naming the values that do not fit together and how to fix them.
+  void validate() const;
+};
+
+/// Voxels whose occupied state flipped during inserts (each listed once per insert).
+struct OccupancyChanges {
+  std::vector<std::uint32_t> occupied;  ///< turned occupied
+  std::vector<std::uint32_t> freed;     ///< were occupied, are not any more
+  bool empty() const { return occupied.empty() && freed.empty(); }
+  void clear() {
+    occupied.clear();
+    freed.clear();
+  }
+};
+
+class OccupancyGrid {
+ public:
+  static constexpr std::size_t kBytesPerVoxel = sizeof(std::int16_t) + sizeof(std::uint8_t);
+  /// Log-odds are stored as round(l * kLogOddsScale) in 16 bits.
+  static constexpr double kLogOddsScale = 1024.0;
+
+  /// @throw ConfigError when the configuration is invalid.
+  explicit OccupancyGrid(const OccupancyConfig& config);
+
+  /// Allocates the grid over `bounds_W`, every voxel unknown.
+  /// @throw ConfigError for an empty or too large box.
+  void reset(const Box3& bounds_W);
+
+  /// Raycasts one frame (see the file comment); appends flipped voxels to `changes`.
+  void insertFrame(const SensorFrame& frame, OccupancyChanges* changes);
+  /// Sets the voxels containing `points_W` to the upper clamp (a known scene); points
+  /// outside the grid or not finite are skipped.
+  void insertObstacles(const PointList& points_W, OccupancyChanges* changes);
+
+  const VoxelGrid& grid() const { return grid_; }
+  const OccupancyConfig& config() const { return config_; }
+  Occupancy occupancy(const Vec3& p_W) const;
+  Occupancy occupancyAt(std::uint32_t index) const;
+  bool isOccupied(std::uint32_t index) const { return (flags_[index] & kOccupied) != 0; }
+  /// Log-odds of a voxel (0 while unknown).
+  double logOdds(std::uint32_t index) const { return log_odds_[index] / kLogOddsScale; }
+  std::size_t occupiedCount() const { return occupied_count_; }
+  std::size_t memoryBytes() const;
+
+ private:
+  enum Flag : std::uint8_t {
+    kObserved = 1,
+    kOccupied = 2,
+    kFrameHit = 4,   ///< updated as a hit in the current frame
+    kFrameMiss = 8,  ///< updated as a miss in the current frame
+    kFrameRay = 16,  ///< a ray ending in this voxel was cast in the current frame
+    kFrameAny = kFrameHit | kFrameMiss | kFrameRay,
+  };
+  void update(std::uint32_t index, int delta, OccupancyChanges* changes);
+  void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
+  void markFrame(std::uint32_t index, std::uint8_t flag) {
+    if ((flags_[index] & kFrameAny) == 0) frame_touched_.push_back(index);
+    flags_[index] |= flag;
+  }
+
+  OccupancyConfig config_;
+  VoxelGrid grid_;
+  int hit_ = 0, miss_ = 0, min_ = 0, max_ = 0, occupied_above_ = 0;  ///< quantised log-odds
+  std::vector<std::int16_t> log_odds_;
+  std::vector<std::uint8_t> flags_;
+  std::size_t occupied_count_ = 0;
+  std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
+};
+
+}  // namespace poiplan::map_common

@@ -1,0 +1,126 @@
+#include "point_map.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_set>
+
+#include "poiplan/error.hpp"
+
+namespace poiplan::point_map {
+
+void PointMapConfig::validate() const {
+  occupancy.validate();
+  if (!(inflation >= 0.0))
+    throw ConfigError("inflation = " + std::to_string(inflation) + " m must be >= 0");
+}
+
+ParamSchema pointMapSchema() {
+  ParamSchema s;
+  map_common::addOccupancyParams(s);
+  return s;
+}
+
+PointMapConfig pointMapConfig(const ParamSet& params) {
+  PointMapConfig c;
+  c.occupancy = map_common::occupancyConfig(params);
+  c.inflation = params.getDouble("inflation");
+  c.validate();
+  return c;
+}
+
+PointMap::PointMap(const ParamSet& params, const PluginContext&)
+    : PointMap(pointMapConfig(params)) {}
+
+PointMap::PointMap(const PointMapConfig& config) : config_(config), occupancy_(config.occupancy) {
+  config_.validate();
+  inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
+}
+
+double PointMap::bandWidth() const { return std::numeric_limits<double>::infinity(); }
+
+void PointMap::reset(const Box3& bounds_W) {
+  occupancy_.reset(bounds_W);
+  occupied_.clear();
+  tree_.clear();
+  changes_.clear();
+  last_update_ms_ = 0.0;
+}
+
+void PointMap::insertFrame(const SensorFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertFrame(frame, &changes_);
+  applyChanges();
+  last_update_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void PointMap::insertObstacles(const PointList& points_W) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertObstacles(points_W, &changes_);
+  applyChanges();
+  last_update_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void PointMap::applyChanges() {
+  if (changes_.empty()) return;
+  if (!changes_.freed.empty()) {
+    const std::unordered_set<std::uint32_t> freed(changes_.freed.begin(), changes_.freed.end());
+    occupied_.erase(std::remove_if(occupied_.begin(), occupied_.end(),
+                                   [&](std::uint32_t i) { return freed.count(i) != 0; }),
+                    occupied_.end());
+  }
+  occupied_.insert(occupied_.end(), changes_.occupied.begin(), changes_.occupied.end());
+  changes_.clear();
+  PointList centres;
+  centres.reserve(occupied_.size());
+  for (const std::uint32_t i : occupied_) centres.push_back(occupancy_.grid().centre(i));
+  tree_.build(std::move(centres));
+}
+
+std::optional<Vec3> PointMap::nearest(const Vec3& p_W) const {
+  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
+  std::uint32_t i = 0;
+  double sq = 0.0;
+  if (!tree_.nearest(p_W, &i, &sq)) return std::nullopt;
+  return tree_.points()[i];
+}
+
+bool PointMap::isInflatedOccupied(const Vec3& p_W) const {
+  const map_common::VoxelGrid& g = occupancy_.grid();
+  const std::uint32_t i = g.indexOf(p_W);
+  if (i == map_common::kNoVoxel) return false;
+  if (inflation_sq_ == 0) return occupancy_.isOccupied(i);
+  const Vec3 c = g.centre(i);
+  const auto o = nearest(c);
+  if (!o) return false;
+  const double sq = (c - *o).squaredNorm() / (g.resolution() * g.resolution());
+  return sq <= inflation_sq_ + 1e-6;
+}
+
+DistanceResult PointMap::distance(const Vec3& p_W) const {
+  DistanceResult r;
+  const auto o = nearest(p_W);
+  if (!o) return r;
+  r.distance = (p_W - *o).norm();
+  if (r.distance > 0.0) r.gradient = (p_W - *o) / r.distance;
+  r.valid = true;
+  r.source = DistanceSource::kField;
+  return r;
+}
+
+std::optional<Vec3> PointMap::closestObstacle(const Vec3& p_W) const { return nearest(p_W); }
+
+MapStats PointMap::stats() const {
+  MapStats s;
+  s.voxels = occupancy_.grid().size();
+  s.occupied_voxels = occupancy_.occupiedCount();
+  s.memory_bytes =
+      occupancy_.memoryBytes() + occupied_.capacity() * sizeof(std::uint32_t) + tree_.memoryBytes();
+  s.last_update_ms = last_update_ms_;
+  return s;
+}
+
+}  // namespace poiplan::point_map

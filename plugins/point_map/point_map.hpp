@@ -1,0 +1,71 @@
+// The point-based baseline: the shared log-odds occupancy grid plus one
+// nanoflann k-d tree over the centres of all occupied voxels, rebuilt after
+// every insert that flips a voxel. distance(p) is the exact distance to the
+// nearest occupied voxel centre with the unit gradient away from it, valid
+// everywhere in the grid once anything is occupied (source kField); out of the
+// grid, or with nothing occupied, invalid.
+//
+// Memory: 3 bytes of occupancy per voxel, plus about 32 bytes per occupied voxel
+// (its centre, index and tree share).
+//
+// Thread safety: const queries may run concurrently with each other, never with
+// a mutating call.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "map_params.hpp"
+#include "occupancy_grid.hpp"
+#include "point_kdtree.hpp"
+#include "poiplan/map.hpp"
+#include "poiplan/params.hpp"
+
+namespace poiplan::point_map {
+
+struct PointMapConfig {
+  map_common::OccupancyConfig occupancy;
+  double inflation = 0.1;  ///< [m] collision-check inflation, one voxel
+  /// @throw ConfigError naming the bad value.
+  void validate() const;
+};
+
+ParamSchema pointMapSchema();
+PointMapConfig pointMapConfig(const ParamSet& params);
+
+class PointMap final : public Map {
+ public:
+  PointMap(const ParamSet& params, const PluginContext& context);
+  explicit PointMap(const PointMapConfig& config);
+
+  void reset(const Box3& bounds_W) override;
+  void insertFrame(const SensorFrame& frame) override;
+  void insertObstacles(const PointList& points_W) override;
+
+  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
+  bool isInflatedOccupied(const Vec3& p_W) const override;
+  DistanceResult distance(const Vec3& p_W) const override;
+  std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
+
+  double resolution() const override { return config_.occupancy.resolution; }
+  Box3 bounds() const override { return occupancy_.grid().bounds(); }
+  double bandWidth() const override;
+  MapStats stats() const override;
+
+  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
+
+ private:
+  void applyChanges();
+  /// The nearest occupied voxel centre to p within the grid.
+  std::optional<Vec3> nearest(const Vec3& p_W) const;
+
+  PointMapConfig config_;
+  map_common::OccupancyGrid occupancy_;
+  std::vector<std::uint32_t> occupied_;  ///< occupied voxels, in the tree's order
+  map_common::PointKdTree tree_;
+  map_common::OccupancyChanges changes_;
+  int inflation_sq_ = 0;
+  double last_update_ms_ = 0.0;
+};
+
+}  // namespace poiplan::point_map

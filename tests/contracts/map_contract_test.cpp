@@ -1,0 +1,408 @@
+// The Map contract, run over every bundled map plugin loaded with dlopen from
+// the build tree (heuristic_map, esdf_map, point_map).
+//
+// References are brute force over the occupied voxel centres (the paper's d_O,
+// Eq. 4). "Inside the band" means d_O(p) <= bandWidth() - resolution, where the
+// heuristic and ESDF maps promise distances within half a voxel outside occupied
+// voxels (inside one, d_O <= sqrt(3)/2 voxel and an interpolating field may read 0
+// there); the point map promises exact distances everywhere.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+#include "poiplan/error.hpp"
+#include "test_support.hpp"
+
+namespace poiplan {
+namespace {
+
+constexpr double kRes = 0.1;
+const Box3 kBounds(Vec3(0, 0, 0), Vec3(3.2, 2.4, 1.6));
+
+const PluginRegistry& registry() {
+  static const auto r = test::bundledRegistry();
+  return *r;
+}
+
+struct Truth {
+  PointList centres;
+  /// Distance to the nearest occupied centre, and that centre.
+  double nearest(const Vec3& p, Vec3* at = nullptr) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec3& c : centres) {
+      const double d = (p - c).squaredNorm();
+      if (d < best) {
+        best = d;
+        if (at) *at = c;
+      }
+    }
+    return std::sqrt(best);
+  }
+};
+
+Vec3 centreOf(const Vec3i& c) { return (c.cast<double>() + Vec3::Constant(0.5)) * kRes; }
+
+/// Random small boxes and single voxels, as voxel coordinates.
+std::set<std::tuple<int, int, int>> randomVoxels(std::mt19937& rng, int boxes, int singles) {
+  const Vec3i n(32, 24, 16);
+  std::uniform_int_distribution<int> ux(0, n.x() - 1), uy(0, n.y() - 1), uz(0, n.z() - 1),
+      ext(0, 3);
+  std::set<std::tuple<int, int, int>> s;
+  for (int b = 0; b < boxes; ++b) {
+    const Vec3i lo(ux(rng), uy(rng), uz(rng)), e(ext(rng), ext(rng), ext(rng));
+    for (int z = lo.z(); z <= std::min(lo.z() + e.z(), n.z() - 1); ++z)
+      for (int y = lo.y(); y <= std::min(lo.y() + e.y(), n.y() - 1); ++y)
+        for (int x = lo.x(); x <= std::min(lo.x() + e.x(), n.x() - 1); ++x) s.insert({x, y, z});
+  }
+  for (int k = 0; k < singles; ++k) s.insert({ux(rng), uy(rng), uz(rng)});
+  return s;
+}
+
+PointList centresOf(const std::set<std::tuple<int, int, int>>& voxels) {
+  PointList pts;
+  for (const auto& [x, y, z] : voxels) pts.push_back(centreOf(Vec3i(x, y, z)));
+  return pts;
+}
+
+class MapContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  ParamSet params() const {
+    const PluginInfo& info = registry().find(PluginKind::kMap, GetParam());
+    ParamSet p = ParamSet::defaults(info.descriptor.schema, "map '" + GetParam() + "'");
+    p.set("resolution", kRes);
+    if (info.descriptor.schema.find("d_map")) p.set("d_map", 0.5);
+    return p;
+  }
+  PluginPtr<Map> make(const ParamSet& p) const { return registry().makeMap(GetParam(), p, {}); }
+  PluginPtr<Map> make() const {
+    auto m = make(params());
+    m->reset(kBounds);
+    return m;
+  }
+  bool exactEverywhere() const { return std::isinf(make()->bandWidth()); }
+  /// Where the map promises its accuracy.
+  bool inBand(const Map& m, double d_true) const {
+    return d_true <= m.bandWidth() - m.resolution();
+  }
+  double tolerance() const { return exactEverywhere() ? 1e-9 : 0.5 * kRes; }
+};
+
+TEST_P(MapContract, DistanceMatchesBruteForce) {
+  std::mt19937 rng(21);
+  const auto m = make();
+  Truth truth{centresOf(randomVoxels(rng, 10, 30))};
+  m->insertObstacles(truth.centres);
+  EXPECT_EQ(m->stats().occupied_voxels, truth.centres.size());
+  // Half a voxel in from the faces: there the ESDF's interpolation cell is complete.
+  std::uniform_real_distribution<double> ux(0.05, 3.15), uy(0.05, 2.35), uz(0.05, 1.55);
+  int checked = 0;
+  double worst = 0.0;
+  for (int q = 0; q < 4000; ++q) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    const double d = truth.nearest(p);
+    if (!inBand(*m, d)) continue;
+    const DistanceResult r = m->distance(p);
+    ASSERT_TRUE(r.valid) << p.transpose() << " true distance " << d;
+    if (m->occupancy(p) == Occupancy::kOccupied) {
+      EXPECT_NEAR(r.distance, d, exactEverywhere() ? 1e-9 : 0.5 * std::sqrt(3.0) * kRes);
+      continue;
+    }
+    worst = std::max(worst, std::abs(r.distance - d));
+    EXPECT_NEAR(r.distance, d, tolerance()) << p.transpose();
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+  RecordProperty("worst_distance_error_m", std::to_string(worst));
+}
+
+TEST_P(MapContract, GradientPointsAwayFromTheNearestObstacle) {
+  std::mt19937 rng(22);
+  const auto m = make();
+  Truth truth{centresOf(randomVoxels(rng, 8, 20))};
+  m->insertObstacles(truth.centres);
+  std::uniform_real_distribution<double> ux(0.05, 3.15), uy(0.05, 2.35), uz(0.05, 1.55);
+  int checked = 0;
+  double sum_cos = 0.0, min_cos = 1.0;
+  for (int q = 0; q < 4000; ++q) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    Vec3 o = Vec3::Zero();
+    const double d = truth.nearest(p, &o);
+    if (d < 1.5 * kRes || !inBand(*m, d)) continue;
+    // Near the medial axis the direction is not defined at the scale of a voxel: skip
+    // points with an obstacle almost as near in a direction more than 30 degrees off.
+    const Vec3 g = (p - o) / d;
+    const bool ambiguous = std::any_of(truth.centres.begin(), truth.centres.end(), [&](const Vec3& c) {
+      return (p - c).norm() <= d + kRes && (p - c).normalized().dot(g) < std::cos(M_PI / 6);
+    });
+    if (ambiguous) continue;
+    const DistanceResult r = m->distance(p);
+    ASSERT_TRUE(r.valid);
+    ASSERT_GT(r.gradient.norm(), 0.0) << p.transpose();
+    const double c = r.gradient.normalized().dot(g);
+    sum_cos += c;
+    min_cos = std::min(min_cos, c);
+    ++checked;
+  }
+  ASSERT_GT(checked, 500);
+  EXPECT_GT(sum_cos / checked, 0.97);
+  EXPECT_GT(min_cos, 0.5);  // never toward the obstacle (e_g < 0.5 everywhere)
+}
+
+TEST_P(MapContract, DistanceIsLipschitz) {
+  std::mt19937 rng(23);
+  const auto m = make();
+  Truth truth{centresOf(randomVoxels(rng, 10, 30))};
+  m->insertObstacles(truth.centres);
+  std::uniform_real_distribution<double> ux(0.0, 3.2), uy(0.0, 2.4), uz(0.0, 1.6), step(-0.2, 0.2);
+  const double tol = exactEverywhere() ? 1e-9 : kRes;
+  int checked = 0;
+  for (int q = 0; q < 4000; ++q) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng)), dq(step(rng), step(rng), step(rng));
+    const DistanceResult a = m->distance(p), b = m->distance(p + dq);
+    if (!a.valid || !b.valid) continue;
+    EXPECT_LE(std::abs(a.distance - b.distance), dq.norm() + tol) << p.transpose();
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST_P(MapContract, ClosestObstacleIsWhereTheDistanceIsMeasured) {
+  std::mt19937 rng(24);
+  const auto m = make();
+  Truth truth{centresOf(randomVoxels(rng, 10, 30))};
+  m->insertObstacles(truth.centres);
+  std::uniform_real_distribution<double> ux(0.05, 3.15), uy(0.05, 2.35), uz(0.05, 1.55);
+  const double tol = GetParam() == "esdf_map" ? 0.5 * kRes : 1e-9;
+  int known = 0;
+  for (int q = 0; q < 2000; ++q) {
+    const Vec3 p(ux(rng), uy(rng), uz(rng));
+    const auto c = m->closestObstacle(p);
+    if (!c) {
+      EXPECT_FALSE(inBand(*m, truth.nearest(p))) << p.transpose();
+      continue;
+    }
+    ++known;
+    EXPECT_EQ(m->occupancy(*c), Occupancy::kOccupied);
+    EXPECT_NEAR((m->voxelCenter(*c) - *c).norm(), 0.0, 1e-9);
+    EXPECT_LE((p - *c).norm(), truth.nearest(p) + 0.5 * kRes);
+    const DistanceResult r = m->distance(p);
+    ASSERT_TRUE(r.valid);
+    // An interpolated field agrees only where it promises its accuracy.
+    if (tol < 1e-6 || (inBand(*m, truth.nearest(p)) && m->occupancy(p) != Occupancy::kOccupied)) {
+      EXPECT_NEAR(r.distance, (p - *c).norm(), tol) << p.transpose();
+    }
+  }
+  EXPECT_GT(known, 500);
+}
+
+TEST_P(MapContract, IncrementalFramesEqualARebuild) {
+  std::mt19937 rng(25);
+  const auto m = make();
+  const Vec3 sensor(1.65, 1.25, 0.85);
+  std::set<std::tuple<int, int, int>> previous;
+  for (int epoch = 0; epoch < 5; ++epoch) {
+    // A new scene each epoch, clear of the sensor; part of the last one stays.
+    std::set<std::tuple<int, int, int>> scene;
+    for (const auto& v : previous)
+      if (rng() % 2 == 0) scene.insert(v);
+    for (const auto& v : randomVoxels(rng, 6, 10))
+      if ((centreOf(Vec3i(std::get<0>(v), std::get<1>(v), std::get<2>(v))) - sensor).norm() > 0.4)
+        scene.insert(v);
+    SensorFrame f;
+    f.T_W_S.translation() = sensor;
+    f.max_range = 10.0;
+    f.points_W = centresOf(scene);
+    for (const Vec3& gone : centresOf(previous)) {
+      // A ray through each removed voxel, ending beyond range: free space only.
+      if (!scene.count({int(gone.x() / kRes), int(gone.y() / kRes), int(gone.z() / kRes)}))
+        f.points_W.push_back(sensor + (gone - sensor).normalized() * 12.0);
+    }
+    for (int k = 0; k < 5; ++k) m->insertFrame(f);
+    for (const Vec3& c : centresOf(scene)) ASSERT_EQ(m->occupancy(c), Occupancy::kOccupied);
+    previous = scene;
+
+    // Rebuild from scratch with the voxels the incremental map holds occupied.
+    PointList occupied;
+    for (int z = 0; z < 16; ++z)
+      for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 32; ++x)
+          if (m->occupancy(centreOf(Vec3i(x, y, z))) == Occupancy::kOccupied)
+            occupied.push_back(centreOf(Vec3i(x, y, z)));
+    EXPECT_EQ(occupied.size(), scene.size()) << "epoch " << epoch;
+    const auto fresh = make();
+    fresh->insertObstacles(occupied);
+    const Truth truth{occupied};
+    int compared = 0;
+    for (int z = 0; z < 16; ++z)
+      for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 32; ++x) {
+          const Vec3 c = centreOf(Vec3i(x, y, z));
+          const DistanceResult a = m->distance(c), b = fresh->distance(c);
+          ASSERT_EQ(a.valid, b.valid) << "epoch " << epoch << " at " << c.transpose();
+          if (!a.valid) continue;
+          ASSERT_NEAR(a.distance, b.distance, 1e-9) << "epoch " << epoch << " at " << c.transpose();
+          const double d = truth.nearest(c);
+          if (inBand(*m, d) || exactEverywhere()) {
+            ASSERT_NEAR(a.distance, d, 1e-6) << "epoch " << epoch << " at " << c.transpose();
+          }
+          ++compared;
+        }
+    EXPECT_GT(compared, 500);
+  }
+}
+
+TEST_P(MapContract, RaycastingClearsFreeSpaceAndMarksHits) {
+  const auto m = make();
+  const Vec3 sensor(0.37, 0.41, 0.33);
+  const PointList hits = {Vec3(2.93, 0.52, 0.41), Vec3(1.21, 2.13, 1.37), Vec3(2.47, 1.86, 0.22),
+                          Vec3(0.52, 1.95, 1.41)};
+  SensorFrame f;
+  f.T_W_S.translation() = sensor;
+  f.points_W = hits;
+  m->insertFrame(f);
+  m->insertFrame(f);
+  std::set<Vec3, bool (*)(const Vec3&, const Vec3&)> hit_voxels(
+      [](const Vec3& a, const Vec3& b) {
+        return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+      });
+  for (const Vec3& h : hits) {
+    EXPECT_EQ(m->occupancy(h), Occupancy::kOccupied) << h.transpose();
+    hit_voxels.insert(m->voxelCenter(h));
+    const DistanceResult r = m->distance(h);
+    ASSERT_TRUE(r.valid);
+    EXPECT_LE(r.distance, 0.5 * std::sqrt(3.0) * kRes + 1e-9);
+  }
+  for (const Vec3& h : hits)
+    for (double t = 0.0; t <= 1.0; t += 0.002) {
+      const Vec3 p = sensor + t * (h - sensor);
+      if (!hit_voxels.count(m->voxelCenter(p))) {
+        EXPECT_EQ(m->occupancy(p), Occupancy::kFree) << p.transpose();
+      }
+    }
+  EXPECT_EQ(m->occupancy(Vec3(3.1, 2.3, 1.5)), Occupancy::kUnknown);
+  EXPECT_EQ(m->stats().occupied_voxels, hits.size());
+}
+
+TEST_P(MapContract, RepeatedMissesClearAnObstacle) {
+  const auto m = make();
+  const Vec3 obstacle(1.55, 1.25, 0.75);
+  m->insertObstacles({obstacle});
+  ASSERT_EQ(m->occupancy(obstacle), Occupancy::kOccupied);
+  ASSERT_TRUE(m->isInflatedOccupied(obstacle));
+  ASSERT_NEAR(m->distance(obstacle).distance, 0.0, 1e-9);
+  SensorFrame f;
+  f.T_W_S.translation() = Vec3(0.35, 1.25, 0.75);
+  f.max_range = 2.0;
+  f.points_W = {Vec3(3.15, 1.25, 0.75)};  // beyond range: a ray of free space through the obstacle
+  int misses = 0;
+  while (m->occupancy(obstacle) == Occupancy::kOccupied && misses < 20) {
+    m->insertFrame(f);
+    ++misses;
+  }
+  EXPECT_EQ(m->occupancy(obstacle), Occupancy::kFree);
+  EXPECT_EQ(misses, 4);  // from the upper clamp 0.97 down through 0.8 with p_miss 0.35
+  EXPECT_FALSE(m->isInflatedOccupied(obstacle));
+  EXPECT_FALSE(m->closestObstacle(obstacle));
+  const DistanceResult r = m->distance(obstacle);
+  EXPECT_TRUE(!r.valid || r.distance >= m->bandWidth() - 1e-6);
+  EXPECT_EQ(m->stats().occupied_voxels, 0u);
+}
+
+TEST_P(MapContract, InflationCoversOneVoxelByDefault) {
+  const auto m = make();
+  const Vec3 c(1.55, 1.25, 0.75);
+  m->insertObstacles({c});
+  EXPECT_TRUE(m->isInflatedOccupied(c));
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_TRUE(m->isInflatedOccupied(c + kRes * Vec3::Unit(a)));
+    EXPECT_TRUE(m->isInflatedOccupied(c - kRes * Vec3::Unit(a)));
+    EXPECT_FALSE(m->isInflatedOccupied(c + 2 * kRes * Vec3::Unit(a)));
+  }
+  EXPECT_FALSE(m->isInflatedOccupied(c + kRes * Vec3(1, 1, 0)));  // sqrt(2) voxels
+  EXPECT_EQ(m->occupancy(c + kRes * Vec3::UnitX()), Occupancy::kUnknown);
+}
+
+TEST_P(MapContract, OutOfBoundsQueriesAnswerUnknownAndNeverCrash) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const PointList outside = {Vec3(-0.01, 1, 1), Vec3(3.2, 1, 1), Vec3(1, 1, 1.6),
+                             Vec3(1e12, 0, 0), Vec3(nan, 1, 1), Vec3(1, inf, 1)};
+  const auto check = [&](const Map& m) {
+    for (const Vec3& p : outside) {
+      EXPECT_EQ(m.occupancy(p), Occupancy::kOutOfBounds) << p.transpose();
+      EXPECT_FALSE(m.distance(p).valid);
+      EXPECT_EQ(m.distance(p).source, DistanceSource::kNone);
+      EXPECT_FALSE(m.longTermDistance(p).valid);
+      EXPECT_FALSE(m.closestObstacle(p));
+      EXPECT_FALSE(m.isInflatedOccupied(p));
+    }
+  };
+  const auto unset = make(params());  // never reset: nothing is in bounds
+  EXPECT_EQ(unset->occupancy(Vec3(1, 1, 1)), Occupancy::kOutOfBounds);
+  unset->insertObstacles({Vec3(1, 1, 1)});
+  SensorFrame f;
+  f.points_W = {Vec3(1, 1, 1)};
+  unset->insertFrame(f);
+  unset->addPois({Vec3(1, 1, 1)});
+  check(*unset);
+
+  const auto m = make();
+  m->insertObstacles({Vec3(0.05, 0.05, 0.05), Vec3(-1, 0, 0), Vec3(nan, 0, 0)});
+  f.T_W_S.translation() = Vec3(-2, -2, -2);  // sensor outside the map
+  f.points_W = {Vec3(5, 5, 5), Vec3(1, 1, 1), Vec3(nan, 0, 0)};
+  m->insertFrame(f);
+  m->addPois(outside);
+  check(*m);
+  EXPECT_EQ(m->stats().voxels, 32u * 24u * 16u);
+  EXPECT_TRUE(m->bounds().isApprox(kBounds));
+  // Just inside the faces everything answers.
+  EXPECT_NE(m->occupancy(Vec3(3.1999, 2.3999, 1.5999)), Occupancy::kOutOfBounds);
+  EXPECT_TRUE(m->distance(Vec3(0.0, 0.0, 0.0)).valid);
+}
+
+TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
+  const auto refused = [&](const std::string& key, double value, const std::string& expect) {
+    ParamSet p = params();
+    p.set(key, value);
+    try {
+      make(p);
+      ADD_FAILURE() << key << " = " << value << " was accepted";
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(GetParam()), std::string::npos) << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+    }
+  };
+  refused("p_hit", 0.4, "p_hit = 0.4");
+  refused("p_occupied", 0.98, "p_occupied = 0.98");
+  refused("clamp_max", 0.75, "clamp_max = 0.75");
+  if (registry().find(PluginKind::kMap, GetParam()).descriptor.schema.find("blend_width"))
+    refused("blend_width", 0.7, "blend_width = 0.7 m exceeds d_map = 0.5 m");
+
+  const auto m = make(params());
+  try {
+    m->reset(Box3(Vec3(0, 0, 0), Vec3(1, 1, 0)));
+    ADD_FAILURE() << "an empty box was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+  }
+  try {
+    m->reset(Box3(Vec3(0, 0, 0), Vec3(2000, 2000, 100)));
+    ADD_FAILURE() << "a grid of 4e10 voxels was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("voxels"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledMaps, MapContract,
+                         ::testing::Values("heuristic_map", "esdf_map", "point_map"),
+                         [](const ::testing::TestParamInfo<std::string>& plugin) {
+                           return plugin.param;
+                         });
+
+}  // namespace
+}  // namespace poiplan
