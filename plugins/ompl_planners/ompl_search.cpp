@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <mutex>
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -68,6 +69,37 @@ Vec3 toVec(const ob::State* s) {
   const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
   return {r->values[0], r->values[1], r->values[2]};
 }
+
+// Motions checked exactly like every other searcher's segments (half-voxel samples, d_sear), so
+// that every edge OMPL accepts is accepted again by the time parameterisation.
+class ClearanceMotionValidator final : public ob::MotionValidator {
+ public:
+  ClearanceMotionValidator(const ob::SpaceInformationPtr& si, const search::ClearanceChecker& checker)
+      : ob::MotionValidator(si), checker_(checker) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = checker_.isSegmentFree(toVec(s1), toVec(s2));
+    ++(ok ? valid_ : invalid_);
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const Vec3 a = toVec(s1), b = toVec(s2);
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / checker_.spacing())));
+    for (int i = 1; i <= n; ++i) {
+      if (checker_.isFree(a + (static_cast<double>(i) / n) * (b - a))) continue;
+      const double t = static_cast<double>(i - 1) / n;
+      if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
+      last_valid.second = t;
+      ++invalid_;
+      return false;
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  const search::ClearanceChecker& checker_;
+};
 
 }  // namespace
 
@@ -153,6 +185,8 @@ SearchResult OmplSearch::search(const Map& map, const State& start, const State&
   ss.setStateValidityChecker([&checker](const ob::State* s) { return checker.isFree(toVec(s)); });
   ss.getSpaceInformation()->setStateValidityCheckingResolution(
       std::min(1.0, checker.spacing() / space->getMaximumExtent()));
+  ss.getSpaceInformation()->setMotionValidator(
+      std::make_shared<ClearanceMotionValidator>(ss.getSpaceInformation(), checker));
   ob::ScopedState<> s0(space), s1(space);
   for (int i = 0; i < 3; ++i) {
     s0[static_cast<unsigned>(i)] = start.p[i];

@@ -1,0 +1,402 @@
+// The Searcher contract, run over every bundled searcher loaded with dlopen
+// from the build tree: hybrid_astar, astar, jps, and ompl with each planner.
+//
+// Maps: the header-only reference map (tests/support/reference_map.hpp) and,
+// when it is among the bundled plugins, heuristic_map. Scenes are small and
+// their obstacles sit on voxel centres, so the ground truth is brute force over
+// the obstacle points (= the occupied voxel centres).
+//
+// Clearance tolerance. A searcher keeps d_sear at samples spaced at most half a
+// voxel apart in travel, as measured by the map, which answers for the voxel
+// containing the sample (exact at its centre, within sqrt(3)/2 voxel
+// elsewhere; the map contract allows half a voxel). Between samples the
+// distance can dip by a quarter voxel. So the ground-truth clearance of every
+// dense sample must be at least d_sear - (sqrt(3)/2 + 1/4) voxel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+
+#include "poiplan/error.hpp"
+#include "reference_map.hpp"
+#include "test_support.hpp"
+
+namespace poiplan {
+namespace {
+
+constexpr double kRes = 0.1;
+constexpr double kDMap = 0.5;
+constexpr double kDSear = 0.2;
+const double kClearanceTol = (0.5 * std::sqrt(3.0) + 0.25) * kRes;
+const Box3 kBounds(Vec3(0, 0, 0), Vec3(6, 4, 2));
+
+const PluginRegistry& registry() {
+  static const auto r = test::bundledRegistry();
+  return *r;
+}
+
+/// One searcher configuration under test.
+struct SearcherCase {
+  std::string label;
+  std::string plugin;
+  std::map<std::string, ParamValue> params;
+};
+
+std::vector<SearcherCase> searcherCases() {
+  std::vector<SearcherCase> cases{{"hybrid_astar", "hybrid_astar", {}},
+                                  {"astar", "astar", {}},
+                                  {"jps", "jps", {}}};
+  // Anytime planners stop at the iteration limit (deterministic), well inside the budget.
+  for (const char* planner : {"RRTConnect", "RRTstar", "InformedRRTstar", "BITstar"})
+    cases.push_back({std::string("ompl_") + planner, "ompl",
+                     {{"planner", std::string(planner)},
+                      {"max_iterations", std::int64_t{1500}},
+                      {"time_budget_ms", 5000.0}}});
+  return cases;
+}
+
+void PrintTo(const SearcherCase& c, std::ostream* os) { *os << c.label; }
+
+State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
+
+/// A scene: the map under test and the ground-truth obstacle points.
+struct Scene {
+  PluginPtr<Map> plugin_map;
+  std::unique_ptr<test::ReferenceMap> reference;
+  PointList obstacles;
+  const Map& map() const { return reference ? *reference : *plugin_map; }
+};
+
+using ContractParam = std::tuple<SearcherCase, std::string /*map*/>;
+
+class SearcherContract : public ::testing::TestWithParam<ContractParam> {
+ protected:
+  const SearcherCase& searcherCase() const { return std::get<0>(GetParam()); }
+  const std::string& mapName() const { return std::get<1>(GetParam()); }
+
+  void SetUp() override {
+    bool found = false;
+    for (const auto& p : registry().plugins())
+      found |= p.descriptor.kind == PluginKind::kSearcher && p.descriptor.name == searcherCase().plugin;
+    if (!found) GTEST_SKIP() << "searcher plugin '" << searcherCase().plugin << "' is not built";
+    if (mapName() != "reference") {
+      bool map_found = false;
+      for (const auto& p : registry().plugins())
+        map_found |= p.descriptor.kind == PluginKind::kMap && p.descriptor.name == mapName();
+      if (!map_found) GTEST_SKIP() << "map plugin '" << mapName() << "' is not built";
+    }
+  }
+
+  PluginPtr<Searcher> makeSearcher(std::uint64_t seed = 7,
+                                   const std::map<std::string, ParamValue>& extra = {}) const {
+    const PluginInfo& info = registry().find(PluginKind::kSearcher, searcherCase().plugin);
+    ParamSet p = ParamSet::defaults(info.descriptor.schema, "searcher '" + searcherCase().plugin + "'");
+    p.set("d_sear", kDSear);
+    for (const auto& [k, v] : searcherCase().params) p.set(k, v);
+    for (const auto& [k, v] : extra) p.set(k, v);
+    PluginContext ctx;
+    ctx.seed = seed;
+    return registry().makeSearcher(searcherCase().plugin, p, ctx);
+  }
+
+  Scene makeScene(const PointList& obstacles, const Box3& bounds = kBounds) const {
+    Scene s;
+    s.obstacles = obstacles;
+    if (mapName() == "reference") {
+      s.reference = std::make_unique<test::ReferenceMap>(test::ReferenceMap::Config{kRes, kDMap, 0.0});
+      s.reference->reset(bounds);
+      s.reference->insertObstacles(obstacles);
+    } else {
+      const PluginInfo& info = registry().find(PluginKind::kMap, mapName());
+      ParamSet p = ParamSet::defaults(info.descriptor.schema, "map '" + mapName() + "'");
+      if (info.descriptor.schema.find("resolution")) p.set("resolution", kRes);
+      if (info.descriptor.schema.find("d_map")) p.set("d_map", kDMap);
+      s.plugin_map = registry().makeMap(mapName(), p, {});
+      s.plugin_map->reset(bounds);
+      s.plugin_map->insertObstacles(obstacles);
+    }
+    return s;
+  }
+
+  /// Voxel centres of the grid (kRes over kBounds) inside `box`, minus those `keep_out` holds.
+  static PointList boxPoints(const Box3& box, const std::function<bool(const Vec3&)>& hole = nullptr) {
+    PointList pts;
+    auto first = [](double lo) { return (std::ceil(lo / kRes - 0.5 - 1e-9) + 0.5) * kRes; };
+    for (double z = first(box.min().z()); z <= box.max().z() + 1e-9; z += kRes)
+      for (double y = first(box.min().y()); y <= box.max().y() + 1e-9; y += kRes)
+        for (double x = first(box.min().x()); x <= box.max().x() + 1e-9; x += kRes) {
+          const Vec3 p(x, y, z);
+          if (!hole || !hole(p)) pts.push_back(p);
+        }
+    return pts;
+  }
+
+  static double groundTruthDistance(const Vec3& p, const PointList& obstacles) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& o : obstacles) best = std::min(best, (p - o).squaredNorm());
+    return std::sqrt(best);
+  }
+
+  static bool isVoxelCentre(const Vec3& p, const Map& map) {
+    const Vec3 rel = (p - map.bounds().min()) / map.resolution() - Vec3::Constant(0.5);
+    return (rel - rel.array().round().matrix()).norm() < 1e-6;
+  }
+
+  /// Everything a successful result must satisfy.
+  void checkSuccess(const SearchResult& r, const Scene& scene, const State& start,
+                    const State& goal) const {
+    ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+    const Vehicle vehicle;
+    const auto& traj = r.trajectory;
+    ASSERT_FALSE(traj.empty());
+    const auto s0 = traj.sample(0.0), s1 = traj.sample(traj.duration());
+    EXPECT_LT((s0.p - start.p).norm(), 1e-9);
+    EXPECT_LT((s0.v - start.v).norm(), 1e-9);
+    EXPECT_LT((s0.a - start.a).norm(), 1e-9);
+    EXPECT_LT((s1.p - goal.p).norm(), 1e-6);
+    EXPECT_LT((s1.v - goal.v).norm(), 1e-6);
+    EXPECT_LT((s1.a - goal.a).norm(), 1e-6);
+    double worst_v = 0, worst_a = 0, clearance = std::numeric_limits<double>::infinity();
+    for (const auto& s : traj.sampleEvery(0.01)) {
+      worst_v = std::max(worst_v, s.v.norm());
+      worst_a = std::max(worst_a, s.a.norm());
+      if (!scene.obstacles.empty())
+        clearance = std::min(clearance, groundTruthDistance(s.p, scene.obstacles));
+      EXPECT_TRUE(kBounds.contains(s.p)) << s.p.transpose();
+    }
+    EXPECT_LE(worst_v, vehicle.max_vel + 1e-6);
+    EXPECT_LE(worst_a, vehicle.max_acc + 1e-6);
+    EXPECT_GE(clearance, kDSear - kClearanceTol);
+    ASSERT_GE(r.waypoints.size(), 2u);
+    EXPECT_LT((r.waypoints.front() - start.p).norm(), 1e-9);
+    EXPECT_LT((r.waypoints.back() - goal.p).norm(), 1e-9);
+    EXPECT_GT(r.generated_nodes + r.expanded_nodes, 0u);
+    EXPECT_GE(r.time_ms, 0.0);
+    checkPois(r, scene);
+  }
+
+  void checkPois(const SearchResult& r, const Scene& scene) const {
+    const Map& map = scene.map();
+    std::set<std::tuple<long, long, long>> seen;
+    for (const auto& p : r.pois) {
+      EXPECT_EQ(map.occupancy(p), Occupancy::kOccupied) << p.transpose();
+      EXPECT_TRUE(isVoxelCentre(p, map)) << p.transpose();
+      EXPECT_TRUE(seen.insert({std::lround(p.x() / kRes * 2), std::lround(p.y() / kRes * 2),
+                               std::lround(p.z() / kRes * 2)}).second)
+          << "duplicate POI " << p.transpose();
+    }
+    auto isPoi = [&](const Vec3& c) {
+      for (const auto& p : r.pois)
+        if ((p - c).norm() < 1e-6) return true;
+      return false;
+    };
+    // The searched path's own positions inside the band contributed their closest voxel.
+    for (const auto& w : r.waypoints) {
+      if (!map.longTermDistance(w).valid) continue;
+      if (const auto c = map.closestObstacle(w)) {
+        EXPECT_TRUE(isPoi(*c)) << "waypoint " << w.transpose();
+      }
+    }
+    // Searchers that record along their final trajectory (hybrid A*: every primitive sample;
+    // OMPL: the final path) approximate the distance along it: d_S ~ d_O inside the band.
+    const bool along_path = searcherCase().plugin == "hybrid_astar" || searcherCase().plugin == "ompl";
+    if (!along_path || scene.obstacles.empty()) return;
+    const double slack = (std::sqrt(3.0) + 0.25) * kRes;
+    for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+      const double d = groundTruthDistance(s.p, scene.obstacles);
+      if (d > kDMap - 2 * kRes) continue;
+      double d_s = std::numeric_limits<double>::infinity();
+      for (const auto& p : r.pois) d_s = std::min(d_s, (p - s.p).norm());
+      EXPECT_LE(d_s, d + slack) << "at " << s.p.transpose();
+    }
+    if (searcherCase().plugin == "ompl") {
+      // Its POIs come from the final path only: each lies within the band of it.
+      for (const auto& p : r.pois) {
+        double d = std::numeric_limits<double>::infinity();
+        for (const auto& s : r.trajectory.samplePositionsByArcLength(0.5 * kRes)) d = std::min(d, (p - s).norm());
+        for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+          const Vec3 a = r.waypoints[i], b = r.waypoints[i + 1];
+          const double t = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
+          d = std::min(d, (p - (a + t * (b - a))).norm());
+        }
+        EXPECT_LE(d, kDMap + 0.5 * std::sqrt(3.0) * kRes + 0.25 * kRes) << p.transpose();
+      }
+    }
+  }
+
+  static PointList wallWithDoor() {
+    // A wall across the whole box at x = 3 with a 0.8 m square door around (y, z) = (2, 1).
+    return boxPoints(Box3(Vec3(2.95, 0, 0), Vec3(3.05, 4, 2)), [](const Vec3& p) {
+      return std::abs(p.y() - 2.0) < 0.4 && std::abs(p.z() - 1.0) < 0.4;
+    });
+  }
+};
+
+TEST_P(SearcherContract, EmptyMapGivesAStraightFeasibleTrajectory) {
+  const Scene scene = makeScene({});
+  const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.5, 1.2));
+  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  checkSuccess(r, scene, start, goal);
+  const Vec3 u = (goal.p - start.p).normalized();
+  for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+    const Vec3 rel = s.p - start.p;
+    EXPECT_LT((rel - rel.dot(u) * u).norm(), 1e-3) << "off the straight line at t = " << s.t;
+  }
+  EXPECT_TRUE(r.pois.empty());
+}
+
+TEST_P(SearcherContract, SingleWallGoesAround) {
+  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
+  const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.0, 1.0));
+  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  checkSuccess(r, scene, start, goal);
+  bool crossed = false;
+  for (const auto& s : r.trajectory.sampleEvery(0.005))
+    if (std::abs(s.p.x() - 3.0) < 0.02) {
+      crossed = true;
+      EXPECT_GT(std::abs(s.p.y() - 2.0), 1.0 + kDSear - kClearanceTol) << s.p.transpose();
+    }
+  EXPECT_TRUE(crossed);
+  EXPECT_FALSE(r.pois.empty());
+}
+
+TEST_P(SearcherContract, DoorInAWallGoesThroughIt) {
+  const Scene scene = makeScene(wallWithDoor());
+  const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
+  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  checkSuccess(r, scene, start, goal);
+  for (const auto& s : r.trajectory.sampleEvery(0.005))
+    if (std::abs(s.p.x() - 3.0) < 0.02) {
+      EXPECT_LT(std::abs(s.p.y() - 2.0), 0.4) << s.p.transpose();
+      EXPECT_LT(std::abs(s.p.z() - 1.0), 0.4) << s.p.transpose();
+    }
+  EXPECT_FALSE(r.pois.empty());
+}
+
+TEST_P(SearcherContract, StartsFromAMovingState) {
+  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
+  const State start{Vec3(1.0, 2.0, 1.0), Vec3(1.2, 0.4, 0.1), Vec3(0.4, -0.3, 0.0)};
+  const State goal = rest(Vec3(5.0, 2.0, 1.0));
+  checkSuccess(makeSearcher()->search(scene.map(), start, goal, Deadline()), scene, start, goal);
+}
+
+TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
+  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.55, 1.55, 0.55), Vec3(3.45, 2.45, 1.45))));
+  auto searcher = makeSearcher();
+  const State free = rest(Vec3(1.0, 1.0, 1.0));
+  struct Case {
+    State start, goal;
+    SearchStatus expected;
+    const char* what;
+  };
+  const Case cases[] = {
+      {rest(Vec3(3.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible, "start inside an obstacle"},
+      {free, rest(Vec3(3.0, 2.0, 1.0)), SearchStatus::kGoalInfeasible, "goal inside an obstacle"},
+      {rest(Vec3(3.0, 2.0, 1.55)), free, SearchStatus::kStartInfeasible, "start closer than d_sear"},
+      {free, rest(Vec3(3.58, 2.0, 1.0)), SearchStatus::kGoalInfeasible, "goal closer than d_sear"},
+      {rest(Vec3(-1.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible, "start out of bounds"},
+      {free, rest(Vec3(5.0, 2.0, 2.5)), SearchStatus::kGoalInfeasible, "goal out of bounds"},
+      {State{free.p, Vec3(4.0, 0, 0), Vec3::Zero()}, rest(Vec3(5, 3, 1)), SearchStatus::kStartInfeasible,
+       "start faster than max_vel"},
+  };
+  for (const auto& c : cases) {
+    const SearchResult r = searcher->search(scene.map(), c.start, c.goal, Deadline());
+    EXPECT_EQ(r.status, c.expected) << c.what << ": " << toString(r.status) << " " << r.message;
+    EXPECT_FALSE(r.message.empty()) << c.what;
+  }
+}
+
+TEST_P(SearcherContract, UnreachableGoalEndsWithinTheBudget) {
+  // A closed box shell around the goal.
+  const Box3 outer(Vec3(3.95, 1.45, 0.45), Vec3(5.05, 2.55, 1.55));
+  PointList shell;
+  for (const auto& p : boxPoints(outer))
+    if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
+  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(6, 4, 2)));
+  constexpr double kBudgetMs = 500.0;
+  auto searcher = makeSearcher(7, {{"time_budget_ms", kBudgetMs}});
+  const Stopwatch watch;
+  const SearchResult r =
+      searcher->search(scene.map(), rest(Vec3(1.0, 2.0, 1.0)), rest(outer.center()), Deadline());
+  const double elapsed = watch.elapsedMs();
+  if (searcherCase().plugin == "astar" || searcherCase().plugin == "jps") {
+    EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;  // the grid is exhausted
+  } else {
+    EXPECT_TRUE(r.status == SearchStatus::kNoPath || r.status == SearchStatus::kBudgetExceeded)
+        << toString(r.status) << ": " << r.message;
+  }
+  EXPECT_FALSE(r.message.empty());
+  // The budget ends the search; the slack covers the last expansion and sanitizer builds.
+  EXPECT_LT(elapsed, kBudgetMs + 1000.0);
+}
+
+TEST_P(SearcherContract, SameSeedGivesTheSameResult) {
+  const Scene scene = makeScene(wallWithDoor());
+  const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
+  const SearchResult a = makeSearcher(11)->search(scene.map(), start, goal, Deadline());
+  const SearchResult b = makeSearcher(11)->search(scene.map(), start, goal, Deadline());
+  ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
+  EXPECT_EQ(a.trajectory.duration(), b.trajectory.duration());
+  const auto sa = a.trajectory.sampleEvery(0.05), sb = b.trajectory.sampleEvery(0.05);
+  ASSERT_EQ(sa.size(), sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].p, sb[i].p);
+  EXPECT_EQ(a.pois, b.pois);
+  EXPECT_EQ(a.expanded_nodes, b.expanded_nodes);
+  EXPECT_EQ(a.cost, b.cost);
+}
+
+// Hybrid A* only: its cost is the jerk energy plus rho times the duration, and never below the
+// cost of the best unconstrained connection, found here by brute force over durations.
+TEST_P(SearcherContract, HybridAStarCostIsBoundedBelowByTheOptimalConnection) {
+  if (searcherCase().plugin != "hybrid_astar") GTEST_SKIP() << "hybrid_astar only";
+  const PluginInfo& info = registry().find(PluginKind::kSearcher, "hybrid_astar");
+  const double rho = std::get<double>(info.descriptor.schema.find("time_weight")->default_value);
+  auto energy = [](const PolySegment& s) {  // Gauss-Legendre, exact for |j|^2 of a quintic
+    constexpr double kX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+    constexpr double kW[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e += kW[i] * s.sample(0.5 * s.duration * (kX[i] + 1)).j.squaredNorm();
+    return 0.5 * s.duration * e;
+  };
+  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
+  auto searcher = makeSearcher();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.5, 2.5), uy(0.5, 3.5), uz(0.5, 1.5), uv(-1, 1);
+  int checked = 0;
+  for (int k = 0; k < 8; ++k) {
+    const State start{Vec3(ux(rng), uy(rng), uz(rng)), Vec3(uv(rng), uv(rng), 0), Vec3::Zero()};
+    const State goal = rest(Vec3(ux(rng) + 3.0, uy(rng), uz(rng)));
+    const SearchResult r = searcher->search(scene.map(), start, goal, Deadline());
+    if (!r.ok()) continue;
+    ++checked;
+    double traj_cost = rho * r.trajectory.duration();
+    for (const auto& s : r.trajectory.segments()) traj_cost += energy(s);
+    EXPECT_NEAR(r.cost, traj_cost, 1e-6 * traj_cost);
+    double best = std::numeric_limits<double>::infinity();
+    for (double T = 0.1; T < 60; T *= 1.01)
+      best = std::min(best, energy(PolySegment::minimumJerk(start, goal, T)) + rho * T);
+    EXPECT_GE(r.cost, best * (1 - 1e-6)) << "query " << k;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+std::vector<ContractParam> contractParams() {
+  std::vector<ContractParam> out;
+  for (const auto& c : searcherCases())
+    for (const char* map : {"reference", "heuristic_map"}) out.emplace_back(c, map);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, SearcherContract, ::testing::ValuesIn(contractParams()),
+                         [](const ::testing::TestParamInfo<ContractParam>& p) {
+                           return std::get<0>(p.param).label + "_" + std::get<1>(p.param);
+                         });
+
+}  // namespace
+}  // namespace poiplan
