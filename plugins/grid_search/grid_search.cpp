@@ -107,7 +107,7 @@ GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
     c += step;
     if ((++jump_steps_ & 1023) == 0 && deadline.expired()) return JumpStop::kBudget;
     if (c != goal_cell_ && grid_.blocked(c)) return JumpStop::kNone;
-    if (c == goal_cell_ || hasForced(c, dir)) {
+    if (c == goal_cell_ || (!grid_.surelyOpen(c) && hasForced(c, dir))) {
       *found = c;
       return JumpStop::kFound;
     }
@@ -231,8 +231,9 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
           if (!in_time || budget) break;
           in_time = tryDirection(d);
         }
+        const bool open = grid_.surelyOpen(cur.cell);
         for (const ForcedCandidate& f : rules.forced) {
-          if (!in_time || budget) break;
+          if (!in_time || budget || open) break;
           bool all_blocked = true;
           for (const auto& cells : f.blockers)
             if (!(grid_.blocked(cur.cell + dirs.offset[cells[0]]) ||
@@ -281,9 +282,13 @@ SearchResult GridSearch::search(const Map& map, const State& start, const State&
   SearchResult r = searchGridPath(map, start, goal, host_deadline);
   if (!r.ok()) return r;
   const search::ClearanceChecker checker(map, config_.common.d_sear);
-  const PointList shortcut = search::shortcutPath(r.waypoints, checker);
+  // The grid path's own edges are straight moves through free cells: trusted (see
+  // parameterizePath); shortcuts replacing them were checked at half-voxel samples.
+  std::vector<bool> grid_edge;
+  const PointList shortcut = search::shortcutPath(r.waypoints, checker, &grid_edge);
   std::string why;
-  auto traj = search::parameterizePath(shortcut, start, goal, limits_, checker, config_.timing, &why);
+  auto traj = search::parameterizePath(shortcut, start, goal, limits_, checker, config_.timing,
+                                       &why, &grid_edge);
   if (!traj) {
     r.status = SearchStatus::kNoPath;
     r.message = "grid path found, but no feasible trajectory along it: " + why;

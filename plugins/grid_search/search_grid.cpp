@@ -43,6 +43,8 @@ void SearchGrid::reset(const search::ClearanceChecker& checker) {
     state_.assign(cells, 0);
     generation_ = 0;
   }
+  open_test_ = map.bandWidth() - std::sqrt(3.0) * resolution_ >= checker.dSear() &&
+               std::isfinite(map.bandWidth());
   if (++generation_ > 63) {
     std::fill(state_.begin(), state_.end(), 0);
     generation_ = 1;

@@ -48,6 +48,16 @@ class SearchGrid {
   }
   /// The centre lies inside the map's distance band (its closest obstacle is a POI candidate).
   bool inBand(const Vec3i& c) { return inside(c) && (lookup(c) & kInBand) != 0; }
+  /// True only when all 26 neighbours of c are certainly free: c is not next to the grid's
+  /// border and lies beyond the band, so every neighbour centre is farther than
+  /// d_map - sqrt(3) r >= d_sear from obstacles (distance is 1-Lipschitz), assuming the map's
+  /// inflation radius is below that too. Lets JPS skip its forced-neighbour test in open space.
+  bool surelyOpen(const Vec3i& c) {
+    if (!open_test_ || c.x() < 1 || c.y() < 1 || c.z() < 1 || c.x() >= dims_.x() - 1 ||
+        c.y() >= dims_.y() - 1 || c.z() >= dims_.z() - 1)
+      return false;
+    return (lookup(c) & (kInBand | kBlocked)) == 0;
+  }
 
  private:
   static constexpr std::uint8_t kBlocked = 1, kInBand = 2;
@@ -64,6 +74,7 @@ class SearchGrid {
   Vec3i dims_{Vec3i::Zero()};
   std::vector<std::uint8_t> state_;  ///< generation << 2 | kInBand | kBlocked
   std::uint8_t generation_ = 0;      ///< 1..63
+  bool open_test_ = false;           ///< surelyOpen() may answer true
 };
 
 /// Open-addressing map from a cell's linear index to a node index; cleared in O(entries).

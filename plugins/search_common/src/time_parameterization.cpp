@@ -22,7 +22,7 @@ struct Edge {
 };
 
 Edge makeEdge(const State& s0, const State& s1, const DynamicLimits& limits,
-              const ClearanceChecker& checker) {
+              const ClearanceChecker& checker, bool trusted = false) {
   Edge e;
   double T = 0.0;
   if (isRest(s0) && isRest(s1)) {
@@ -38,8 +38,15 @@ Edge makeEdge(const State& s0, const State& s1, const DynamicLimits& limits,
   }
   e.segment = PolySegment::minimumJerk(s0, s1, T);
   // Rest-to-rest edges are straight, so their peak speed is known in closed form.
-  const double vmax = isRest(s0) && isRest(s1) ? limits.max_vel : maxSpeed(e.segment);
-  if (!checker.isSegmentFree(e.segment, vmax)) {
+  const bool straight = isRest(s0) && isRest(s1);
+  if (straight && trusted) {
+    e.ok = true;
+    return e;
+  }
+  // A straight edge is checked as a line, with the same samples the shortcut used.
+  const bool clear = straight ? checker.isSegmentFree(s0.p, s1.p)
+                              : checker.isSegmentFree(e.segment, maxSpeed(e.segment));
+  if (!clear) {
     e.why = "segment not clear";
     return e;
   }
@@ -63,8 +70,13 @@ double restToRestDuration(double length, const DynamicLimits& limits) {
   return T * (1.0 + 1e-9);
 }
 
-PointList shortcutPath(const PointList& path, const ClearanceChecker& checker) {
-  if (path.size() <= 2) return path;
+PointList shortcutPath(const PointList& path, const ClearanceChecker& checker,
+                       std::vector<bool>* kept_input_edge) {
+  if (kept_input_edge) kept_input_edge->clear();
+  if (path.size() <= 2) {
+    if (kept_input_edge && path.size() == 2) kept_input_edge->push_back(true);
+    return path;
+  }
   PointList out{path.front()};
   const std::size_t last = path.size() - 1;
   std::size_t i = 0;
@@ -92,6 +104,8 @@ PointList shortcutPath(const PointList& path, const ClearanceChecker& checker) {
       const std::size_t mid = lo + (hi - lo) / 2;
       if (checker.isSegmentFree(path[i], path[mid])) lo = mid; else hi = mid;
     }
+    // An input edge kept because nothing longer checked clear.
+    if (kept_input_edge) kept_input_edge->push_back(lo == i + 1);
     out.push_back(path[lo]);
     i = lo;
   }
@@ -102,17 +116,36 @@ std::optional<PolyTrajectory> parameterizePath(const PointList& path, const Stat
                                                const State& goal, const DynamicLimits& limits,
                                                const ClearanceChecker& checker,
                                                const TimeParameterizationConfig& config,
-                                               std::string* why) {
+                                               std::string* why,
+                                               const std::vector<bool>* trusted_edges) {
   auto fail = [&](const std::string& reason) -> std::optional<PolyTrajectory> {
     if (why) *why = reason;
     return std::nullopt;
   };
   // Vertices without repeats; the ends are exactly the start and goal positions.
+  // trusted[i]: edge q[i] -> q[i + 1] lies on a certified input edge.
   PointList q{start.p};
-  for (std::size_t i = 1; i + 1 < path.size(); ++i)
-    if ((path[i] - q.back()).norm() > 1e-9) q.push_back(path[i]);
-  if (q.size() > 1 && (goal.p - q.back()).norm() <= 1e-9) q.pop_back();
+  std::vector<bool> trusted;
+  auto inputTrusted = [&](std::size_t edge) {
+    return trusted_edges && edge < trusted_edges->size() && (*trusted_edges)[edge];
+  };
+  bool pending = true;  // every input edge merged into the current output edge is trusted
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    pending = pending && inputTrusted(i - 1);
+    if ((path[i] - q.back()).norm() > 1e-9) {
+      q.push_back(path[i]);
+      trusted.push_back(pending);
+      pending = true;
+    }
+  }
+  pending = pending && inputTrusted(path.size() >= 2 ? path.size() - 2 : 0);
+  if (q.size() > 1 && (goal.p - q.back()).norm() <= 1e-9) {
+    q.pop_back();
+    pending = pending && trusted.back();
+    trusted.pop_back();
+  }
   q.push_back(goal.p);
+  trusted.push_back(pending && path.size() >= 2);
 
   // rest[i]: interior vertex i is passed at rest (else at the corner velocity).
   std::vector<bool> rest(q.size(), config.corner_speed_ratio <= 0.0);
@@ -138,7 +171,7 @@ std::optional<PolyTrajectory> parameterizePath(const PointList& path, const Stat
     edges.reserve(q.size() - 1);
     std::size_t failed = q.size();
     for (std::size_t i = 0; i + 1 < q.size(); ++i) {
-      edges.push_back(makeEdge(vertexState(i), vertexState(i + 1), limits, checker));
+      edges.push_back(makeEdge(vertexState(i), vertexState(i + 1), limits, checker, trusted[i]));
       if (!edges.back().ok) {
         failed = i;
         break;
@@ -167,6 +200,7 @@ std::optional<PolyTrajectory> parameterizePath(const PointList& path, const Stat
         if (makeEdge(start, restAt(p), limits, checker).ok) {
           q.insert(q.begin() + 1, p);
           rest.insert(rest.begin() + 1, true);
+          trusted.insert(trusted.begin() + 1, trusted[0]);
           inserted = true;
           break;
         }
@@ -176,6 +210,7 @@ std::optional<PolyTrajectory> parameterizePath(const PointList& path, const Stat
         if (makeEdge(restAt(p), goal, limits, checker).ok) {
           q.insert(q.begin() + static_cast<std::ptrdiff_t>(n), p);
           rest.insert(rest.begin() + static_cast<std::ptrdiff_t>(n), true);
+          trusted.insert(trusted.begin() + static_cast<std::ptrdiff_t>(n), trusted[n - 1]);
           inserted = true;
           break;
         }

@@ -18,6 +18,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/dynamic_limits.hpp"
@@ -34,16 +35,23 @@ struct TimeParameterizationConfig {
 
 /// Drops vertices of `path` while the shortcut between the kept ones is clear (sampled by
 /// `checker`). Keeps the first and last points. Edges of the input path are kept as they are
-/// when nothing shorter is clear.
-PointList shortcutPath(const PointList& path, const ClearanceChecker& checker);
+/// when nothing shorter is clear; `kept_input_edge`, when given, tells for each output edge
+/// whether it is such an edge of the input.
+PointList shortcutPath(const PointList& path, const ClearanceChecker& checker,
+                       std::vector<bool>* kept_input_edge = nullptr);
 
 /// Time-parameterises `path` (path.front() == start.p, path.back() == goal.p).
-/// Nothing, with the reason in `why`, when no clear and feasible trajectory was found.
+/// `trusted_edges` (one flag per edge, optional) marks edges the searcher already certified
+/// in its own terms, e.g. a grid path's moves between free cells, whose straight rest-to-rest
+/// segment is then accepted without re-sampling (its clearance can dip between cell centres by
+/// at most half a voxel diagonal). Nothing, with the reason in `why`, when no clear and
+/// feasible trajectory was found.
 std::optional<PolyTrajectory> parameterizePath(const PointList& path, const State& start,
                                                const State& goal, const DynamicLimits& limits,
                                                const ClearanceChecker& checker,
                                                const TimeParameterizationConfig& config,
-                                               std::string* why = nullptr);
+                                               std::string* why = nullptr,
+                                               const std::vector<bool>* trusted_edges = nullptr);
 
 /// Duration of the rest-to-rest minimum-jerk motion over `length` at the limits.
 double restToRestDuration(double length, const DynamicLimits& limits);
