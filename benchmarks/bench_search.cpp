@@ -1,0 +1,134 @@
+// Searcher kernels (issue #5; results in docs/performance.md "Searchers").
+//
+// Table 1's setting: the medium forest (40 x 40 x 5 m, 80 cylinders and 60
+// rings, solid, 0.1 m; poiplan/scene.hpp, seed 7) in the heuristic map
+// (d_map 0.5 m, its default inflation of one voxel, built with
+// insertObstacles), d_sear 0.2 m, v_max 3 m/s, a_max 2 m/s^2, and 30 queries
+// of exactly 10 m between points of at least 0.5 m clearance at 1-2 m height
+// (sampleQueryPairs, seed 1), all at rest.
+//
+// One benchmark iteration runs the 30 queries; the counters are per query over
+// every iteration: median_ms / mean_ms / p90_ms of SearchResult::time_ms, and
+// the means of expanded nodes and POIs, and the successes out of 30.
+//
+// Run: poiplan_benchmarks --benchmark_filter=Search
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <numeric>
+#include <vector>
+
+#include "grid_search.hpp"
+#include "heuristic_map.hpp"
+#include "hybrid_astar.hpp"
+#include "poiplan/ground_truth.hpp"
+#include "poiplan/scene.hpp"
+#ifdef POIPLAN_BENCH_WITH_OMPL
+#include "ompl_search.hpp"
+#endif
+
+namespace {
+
+using namespace poiplan;
+
+struct Table1 {
+  Scene scene;
+  std::unique_ptr<heuristic_map::HeuristicMap> map;
+  std::vector<QueryPair> queries;
+};
+
+const Table1& table1() {
+  static const Table1 t = [] {
+    Table1 s;
+    SceneOptions o;
+    o.generator = "forest";
+    o.density = Density::kMedium;
+    o.size = Vec3(40, 40, 5);
+    o.seed = 7;
+    o.resolution = 0.1;
+    s.scene = generateScene(o);
+    heuristic_map::HeuristicMapConfig config;
+    config.occupancy.resolution = 0.1;
+    config.d_map = 0.5;
+    s.map = std::make_unique<heuristic_map::HeuristicMap>(config);
+    s.map->reset(s.scene.bounds);
+    s.map->insertObstacles(s.scene.points);
+    const GroundTruth truth(s.scene.points);
+    QueryOptions q;
+    q.count = 30;
+    q.distance = 10.0;
+    q.min_clearance = 0.5;
+    q.seed = 1;
+    s.queries = sampleQueryPairs(s.scene, truth, q);
+    return s;
+  }();
+  return t;
+}
+
+State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
+
+template <class Search>
+void runQueries(benchmark::State& state, Search& search) {
+  const Table1& t = table1();
+  std::vector<double> times;
+  double expanded = 0, pois = 0, successes = 0, runs = 0;
+  for (auto _ : state) {
+    for (const QueryPair& q : t.queries) {
+      const SearchResult r = search.search(*t.map, rest(q.start), rest(q.goal), Deadline());
+      benchmark::DoNotOptimize(r.trajectory.duration());
+      times.push_back(r.time_ms);
+      expanded += static_cast<double>(r.expanded_nodes);
+      pois += static_cast<double>(r.pois.size());
+      successes += r.ok() ? 1.0 : 0.0;
+      runs += 1.0;
+    }
+  }
+  std::sort(times.begin(), times.end());
+  const auto at = [&](double f) { return times[static_cast<std::size_t>(f * (times.size() - 1))]; };
+  state.counters["median_ms"] = at(0.5);
+  state.counters["p90_ms"] = at(0.9);
+  state.counters["mean_ms"] = std::accumulate(times.begin(), times.end(), 0.0) / times.size();
+  state.counters["expanded"] = expanded / runs;
+  state.counters["pois"] = pois / runs;
+  state.counters["success_of_30"] = 30.0 * successes / runs;
+}
+
+void BM_SearchHybridAStar(benchmark::State& state) {
+  table1();
+  hybrid_astar::HybridAStar search(hybrid_astar::HybridAStarConfig{}, Vehicle{});
+  runQueries(state, search);
+}
+BENCHMARK(BM_SearchHybridAStar)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_SearchGrid(benchmark::State& state, grid_search::Algorithm algorithm) {
+  table1();
+  grid_search::GridSearch search(algorithm, grid_search::GridSearchConfig{}, Vehicle{});
+  runQueries(state, search);
+}
+BENCHMARK_CAPTURE(BM_SearchGrid, astar, grid_search::Algorithm::kAStar)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchGrid, jps, grid_search::Algorithm::kJps)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+#ifdef POIPLAN_BENCH_WITH_OMPL
+void BM_SearchOmpl(benchmark::State& state, const char* planner) {
+  table1();
+  ompl_planners::OmplConfig config;
+  config.planner = planner;
+  // Anytime planners: a fixed iteration count, so the number compares work, not a time limit.
+  config.max_iterations = 2000;
+  config.common.time_budget_ms = 2000.0;
+  PluginContext context;
+  context.seed = 1;
+  ompl_planners::OmplSearch search(config, context);
+  runQueries(state, search);
+}
+BENCHMARK_CAPTURE(BM_SearchOmpl, RRTConnect, "RRTConnect")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchOmpl, RRTstar, "RRTstar")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchOmpl, InformedRRTstar, "InformedRRTstar")
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchOmpl, BITstar, "BITstar")->Unit(benchmark::kMillisecond)->Iterations(1);
+#endif
+
+}  // namespace
