@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "poiplan/config.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
@@ -171,6 +172,9 @@ int main(int argc, char** argv) {
 
   auto* plugins = app.add_subcommand("plugins", "list the plugins found, or describe one");
   plugins->add_option("--describe", describe, "print the parameter table of plugin NAME");
+  bool markdown = false;
+  plugins->add_flag("--markdown", markdown,
+                    "print the configuration reference (every section and plugin) as Markdown");
 
   auto* check = app.add_subcommand("check", "validate a configuration: load every plugin it names "
                                             "and check every key; runs nothing");
@@ -186,7 +190,7 @@ int main(int argc, char** argv) {
   plan->add_option("--start", start, "start position X,Y,Z");
   plan->add_option("--goal", goal, "goal position X,Y,Z");
   plan->add_option("--set", sets, "override a key (repeatable)")->take_all();
-  plan->add_option("--out", out_dir, "output folder");
+  plan->add_option("--out", out_dir, "output folder (default out/plan)");
 
   auto* bench = app.add_subcommand("bench", "run configurations on paired scenes and queries");
   bench->add_option("configs", configs, "configuration files")->required();
@@ -215,12 +219,20 @@ int main(int argc, char** argv) {
   if (g.verbose) spdlog::set_level(spdlog::level::debug);
 
   try {
+    if (*plugins && markdown) {
+      std::cout << poiplan::app::referenceMarkdown(makeRegistry(g));
+      return kExitOk;
+    }
     if (*plugins) return describe.empty() ? listPlugins(g) : describePlugin(g, describe);
     if (*check) return checkConfig(g, config_path, sets, print);
-    if (*plan)
-      return notYet(g, "plan", config_path, sets,
-                    "the scenes and point-cloud loading (issue #3), the map plugins (#4), the "
-                    "searchers (#5) and the optimizers with the sequential planner (#6)");
+    if (*plan) {
+      poiplan::PlanInputs inputs;
+      inputs.scene_file = scene_path;
+      if (!start.empty()) inputs.start = poiplan::app::parsePoint(start, "--start");
+      if (!goal.empty()) inputs.goal = poiplan::app::parsePoint(goal, "--goal");
+      return poiplan::app::planCommand(g.plugin_paths, config_path, sets, inputs,
+                                       out_dir.empty() ? "out/plan" : out_dir);
+    }
     if (*bench)
       return notYet(g, "bench", "", sets, "`poiplan plan` (issues #3 to #6) and the bench runner (#7)");
     if (*fly)

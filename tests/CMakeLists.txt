@@ -5,7 +5,9 @@ get_property(POIPLAN_BUNDLED_PLUGINS GLOBAL PROPERTY POIPLAN_BUNDLED_PLUGINS)
 # Contract suites: each tests/contracts/*_test.cpp is one executable that runs
 # every bundled plugin of a kind through the same checks, loaded with dlopen
 # from the build tree exactly as `poiplan` loads them.
-file(GLOB CONTRACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contracts/*_test.cpp)
+# Integration tests (tests/integration/*_test.cpp) run whole plans the same way.
+file(GLOB CONTRACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contracts/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 foreach(src ${CONTRACT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   poiplan_add_test(${name} SOURCES ${src})

@@ -61,6 +61,16 @@ bool sweptBodyCollides(const Map& map, const Vec3& a, const Vec3& b, double r,
   return false;
 }
 
+/// False when the long-term map proves no occupied voxel is near enough for
+/// the body swept from a to b to touch it (most samples), so FCL is skipped.
+bool bodyMayTouch(const Map& map, const Vec3& a, const Vec3& b, double r) {
+  const double reach = r + 0.87 * map.resolution() + (b - a).norm();
+  const DistanceResult d = map.longTermDistance(a);
+  if (d.valid) return d.distance <= reach;
+  // Unknown distance: beyond the band, which is wide enough, or no band at all.
+  return !(map.bandWidth() > reach);
+}
+
 }  // namespace
 
 SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Vehicle& vehicle,
@@ -91,6 +101,7 @@ SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Veh
     } else if (map.isInflatedOccupied(s.p)) {
       collide(s, "the trajectory enters the inflated occupancy");
     } else if (options.check_body && vehicle.radius > 0.0 && i + 1 < samples.size() &&
+               bodyMayTouch(map, s.p, samples[i + 1].p, vehicle.radius) &&
                sweptBodyCollides(map, s.p, samples[i + 1].p, vehicle.radius, voxel_box)) {
       collide(s, "the vehicle body (radius " + std::to_string(vehicle.radius) +
                      " m) touches an occupied voxel");

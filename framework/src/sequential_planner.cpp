@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 #include "poiplan/bspline_fit.hpp"
 #include "poiplan/deadline.hpp"
@@ -43,6 +44,27 @@ PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Traject
 }
 
 namespace {
+/// The voxel centres offered to the map, each once (POIs are voxels).
+class UniqueVoxels {
+ public:
+  explicit UniqueVoxels(const Map& map) : map_(map), origin_(map.bounds().min()) {}
+  void add(const PointList& points, PointList* out) {
+    const double r = map_.resolution();
+    for (const Vec3& p : points) {
+      const Vec3 c = map_.voxelCenter(p);
+      const Eigen::Array3d k = ((c - origin_) / r).array().floor();
+      const auto key = (static_cast<std::int64_t>(k.x()) * 1000003 + static_cast<std::int64_t>(k.y())) *
+                           1000003 + static_cast<std::int64_t>(k.z());
+      if (seen_.insert(key).second) out->push_back(c);
+    }
+  }
+
+ private:
+  const Map& map_;
+  Vec3 origin_;
+  std::unordered_set<std::int64_t> seen_;
+};
+
 bool atRest(const State& s) { return s.v.norm() < 1e-9 && s.a.norm() < 1e-9; }
 
 /// Stretches time so that the sampled limits hold; only for rest-to-rest
@@ -71,7 +93,8 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
     return result;
   }
   Stopwatch sw;
-  result.pois = result.search.pois;
+  UniqueVoxels offered(map_);
+  offered.add(result.search.pois, &result.pois);
   result.pois_from_search = map_.addPois(result.search.pois);
   result.timing.poi_ms += sw.elapsedMs();
 
@@ -105,7 +128,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
     const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
     rec.new_pois = map_.addPois(exposed);
     rec.poi_ms = sw.elapsedMs();
-    if (rec.new_pois > 0) result.pois.insert(result.pois.end(), exposed.begin(), exposed.end());
+    if (rec.new_pois > 0) offered.add(exposed, &result.pois);
     result.pois_from_optimization += rec.new_pois;
     result.timing.optimize_ms += rec.optimize_ms;
     result.timing.poi_ms += rec.poi_ms;
@@ -123,7 +146,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
     if (!result.safety.collision_free) {
       // Teach the map the obstacle it hit, then push harder.
       if (auto c = map_.closestObstacle(result.safety.first_unsafe_p)) {
-        result.pois.push_back(*c);
+        offered.add({*c}, &result.pois);
         result.pois_from_optimization += map_.addPois({*c});
       }
       obstacle_scale *= options_.obstacle_weight_growth;

@@ -14,8 +14,9 @@ struct SafetyOptions {
   /// Check the vehicle's body sphere swept between consecutive samples (a
   /// capsule) against the occupied voxels (as boxes) with FCL.
   bool check_body = true;
-  /// Relative slack on the dynamic limits (numerical noise of sampling).
-  double limit_tolerance = 0.02;
+  /// Relative slack on the dynamic limits (numerical noise of sampling); the
+  /// same as the metrics' (metrics.hpp) so that "safe" and "dynamics_ok" agree.
+  double limit_tolerance = 1e-3;
 };
 
 struct SafetyReport {
@@ -33,7 +34,8 @@ struct SafetyReport {
 /// Samples `trajectory` densely (steps of at most a quarter voxel at the speed
 /// limit, and at most 0.01 s) against `map`'s inflated occupancy, leaving the
 /// map counts as a collision; then sweeps the body (radius `vehicle.radius`)
-/// against occupied voxels with FCL; then checks the dynamic limits.
+/// against occupied voxels with FCL wherever the map's long-term distance does
+/// not already prove the body clear; then checks the dynamic limits.
 SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Vehicle& vehicle,
                          const SafetyOptions& options = {});
 

@@ -78,7 +78,7 @@ struct PlanResult {
   bool time_rescaled = false;
   std::size_t pois_from_search = 0;        ///< new POIs the search contributed
   std::size_t pois_from_optimization = 0;  ///< new POIs the loops contributed
-  PointList pois;                          ///< every POI candidate offered to the map
+  PointList pois;                          ///< every POI offered to the map (voxel centres, unique)
   SafetyReport safety;
   PlanTiming timing;
   bool ok() const { return status == PlanStatus::kSuccess; }

@@ -1,0 +1,15 @@
+# The default pipeline with Ipopt instead of L-BFGS: velocity and acceleration
+# limits as true inequality constraints (an optimizer ablation).
+scene: {generator: forest, density: medium, size: [40, 40, 5], seed: 7}
+vehicle: {max_vel: 3.0, max_acc: 2.0, radius: 0.15}
+map:
+  plugin: heuristic_map
+  params: {resolution: 0.1, d_map: 0.5}
+searcher:
+  plugin: hybrid_astar
+  params: {d_sear: 0.2}
+optimizer:
+  plugin: ipopt
+  params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.0}
+planner: {max_loops: 8}
+query: {start: [-18, 0, 1.5], goal: [18, 0, 1.5]}
