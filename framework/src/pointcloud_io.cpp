@@ -32,8 +32,16 @@ std::string readWholeFile(const std::string& path) {
   if (!in)
     throw FileError("cannot read point cloud '" + path + "': " + std::strerror(errno) +
                     "; check the path");
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(path, "read error: " + std::string(std::strerror(errno)));
+  // One read of the whole file (an istreambuf_iterator copy is several times slower).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  std::string data;
+  if (size > 0) {
+    data.resize(static_cast<std::size_t>(size));
+    in.read(data.data(), size);
+    if (in.gcount() != size) fail(path, "read error: " + std::string(std::strerror(errno)));
+  }
   if (data.empty()) fail(path, "the file is empty (0 bytes); re-export the point cloud");
   return data;
 }

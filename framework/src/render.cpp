@@ -1,11 +1,14 @@
 #include "poiplan/render.hpp"
 
 #include <cairo.h>
+#include <dlfcn.h>
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -94,12 +97,31 @@ std::string tickLabel(double v, double step) {
   return fmt::format("{:g}", std::round(v / step * 1e6) / 1e6 * step);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// cairo's toy font faces and fontconfig's configuration are process-wide
+// caches that live until exit by design, which LeakSanitizer reports as leaks.
+// In sanitizer builds only, free them at exit (FcFini looked up at run time:
+// libfontconfig is loaded by cairo, the framework does not link it itself).
+void releaseFontCachesAtExit() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::atexit([] {
+      cairo_debug_reset_static_data();
+      if (void* fini = dlsym(RTLD_DEFAULT, "FcFini")) reinterpret_cast<void (*)()>(fini)();
+    });
+  });
+}
+#else
+void releaseFontCachesAtExit() {}
+#endif
+
 struct TextSize {
   double width, height;
 };
 
 TextSize text(cairo_t* cr, const std::string& s, double x, double y, double size, double align_x,
               double align_y, bool bold = false) {
+  releaseFontCachesAtExit();
   cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
@@ -329,7 +351,7 @@ void TopView::drawObstacles(const PointList& points, double z, double band, doub
 
 void TopView::drawFootprint(const PointList& points, double cell_size) {
   impl_->paintPoints(points, [](const Vec3&) { return true; }, cell_size, kFootprintGrey);
-  impl_->addLegend(Impl::Kind::kSwatch, kFootprintGrey, "obstacles, all heights");
+  impl_->addLegend(Impl::Kind::kSwatch, kFootprintGrey, "obstacles at any height");
 }
 
 void TopView::drawPois(const PointList& pois) {
