@@ -61,7 +61,7 @@ void HybridAStarConfig::validate(const std::string& owner) const {
     if (!(v > 0.0)) throw ConfigError(owner + ": " + name + " = " + fmt(v) + " must be > 0; " + fix);
   };
   positive("max_jerk", max_jerk, "try 20 m/s^3");
-  positive("max_duration", max_duration, "try 0.5 s");
+  positive("max_duration", max_duration, "try 0.8 s");
   positive("time_weight", time_weight,
            "without a time term the heuristic has no finite optimal duration; try 10");
   if (jerk_levels < 1 || jerk_levels > 4)
@@ -230,6 +230,7 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
       const TrajectorySample end = seg.sample(prim.tau);
       if (!checker.inBounds(end.p)) continue;
       if (end.a.norm() > limits_.max_acc * (1 + 1e-9)) continue;
+      if (end.v.norm() > limits_.max_vel * (1 + 1e-9)) continue;  // cheap before maxSpeed()
       const std::uint64_t key = voxelKey(end.p);
       if (key == own_key) continue;
       const double g_new = g + (prim.jerk.squaredNorm() + rho) * prim.tau;

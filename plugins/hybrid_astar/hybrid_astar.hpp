@@ -40,10 +40,10 @@ struct HybridAStarConfig {
   search::CommonSearchConfig common;   ///< d_sear, time_budget_ms
   double max_jerk = 20.0;              ///< [m/s^3] cap of the jerk magnitude per axis
   int jerk_levels = 1;                 ///< jerk values per axis and sign
-  double max_duration = 0.5;           ///< [s] longest primitive
+  double max_duration = 0.8;           ///< [s] longest primitive
   int duration_steps = 2;              ///< primitive durations max_duration * k / steps
   double time_weight = 10.0;           ///< rho: cost per second, in g and in h
-  double heuristic_weight = 3.0;       ///< epsilon in f = g + epsilon h (1: admissible A*)
+  double heuristic_weight = 5.0;       ///< epsilon in f = g + epsilon h (1: admissible A*)
   int one_shot_interval = 1;           ///< expansions between one-shot attempts
   std::int64_t max_nodes = 100000;     ///< node pool size
   double prune_resolution = 0.0;       ///< [m] pruning voxel; 0 = the map's resolution

@@ -51,6 +51,18 @@ RootList rootsImpl(Polynomial p, double lo, double hi) {
     if (r >= lo && r <= hi) out.push(r);
     return out;
   }
+  if (p.degree == 2) {
+    // Closed form, in the cancellation-free arrangement.
+    const double a = p.c[2], b = p.c[1], c = p.c[0];
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0) return out;
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    double r1 = q / a, r2 = q != 0.0 ? c / q : r1;
+    if (r1 > r2) std::swap(r1, r2);
+    if (r1 >= lo && r1 <= hi) out.push(r1);
+    if (r2 >= lo && r2 <= hi && r2 != r1) out.push(r2);
+    return out;
+  }
   const Polynomial dp = p.derivative();
   const RootList crit = rootsImpl(dp, lo, hi);
   // Knots: lo, the critical points, hi.
