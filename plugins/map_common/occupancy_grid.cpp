@@ -125,12 +125,18 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     if (!(length > 0.0)) continue;
     const bool hit = length <= range;
     const Vec3 end = hit ? p : Vec3(origin + ray * (range / length));
-    const std::uint32_t e = grid_.indexOf(end);
-    if (e != kNoVoxel) {
-      if (flags_[e] & kFrameRay) continue;  // one ray per end voxel
-      markFrame(e, kFrameRay);
-    }
-    traverseSegment(grid_, origin, end, /*include_last=*/!hit, miss);
+    // Rays into an end voxel already cast are dropped before any clipping work.
+    const std::uint32_t end_voxel = grid_.indexOf(end);
+    if (end_voxel != kNoVoxel && (flags_[end_voxel] & kFrameRay)) continue;
+    ClippedSegment s;
+    if (!clipSegment(grid_, end, origin, &s)) continue;
+    // One ray per end voxel; for rays from outside the grid, per voxel where they enter it.
+    const std::uint32_t e = grid_.index(s.first);
+    if (flags_[e] & kFrameRay) continue;
+    markFrame(e, kFrameRay);
+    // Walked from the end to the sensor; the end voxel of a hit is skipped by the visitor
+    // (kFrameHit), the sensor's own voxel is free space.
+    walkSegment(grid_, s, /*include_last=*/true, miss);
   }
   for (const std::uint32_t i : frame_touched_) flags_[i] &= std::uint8_t(~kFrameAny);
   frame_touched_.clear();

@@ -9,8 +9,12 @@
 // applied first, then the free space along the rays, skipping voxels already
 // updated in this frame, so a voxel that any ray ends in is never cleared by
 // another ray of the same frame. One ray is cast per distinct end voxel (the
-// first point that lands in it); points of a depth image crowd into the same
-// far voxels, and their rays differ by less than a voxel there.
+// first point that lands in it; for a ray from beyond the grid, the voxel where
+// it enters): points of a depth image crowd into the same far voxels, and their
+// rays differ by less than a voxel there. Every ray is walked all the way to
+// the sensor: Fast-Planner's shortcut (stop at the first voxel another ray of
+// the frame has cleared) leaves most of a wall standing behind a dense fan of
+// parallel rays (see docs/maps.md), so it is not offered.
 //
 // Every insert reports the voxels whose occupied state flipped
 // (OccupancyChanges): that is all the distance layers need to update.

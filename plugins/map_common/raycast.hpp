@@ -1,16 +1,17 @@
 // 3-D voxel traversal of a segment (Amanatides and Woo, "A fast voxel traversal
 // algorithm for ray tracing", Eurographics 1987).
 //
-// The segment is first clipped to the grid; then every voxel it passes through
-// is visited once, in order from `from` to `to`. The step count per axis is
-// fixed up front (the difference of the end voxels' coordinates), so the walk
-// ends exactly in the end voxel whatever the floating-point rounding of the
-// crossing parameters.
+// The segment is first clipped to the grid (clipSegment); then walkSegment
+// visits every voxel it passes through once, in order from `from` to `to`. The
+// step count per axis is fixed up front (the difference of the end voxels'
+// coordinates), so the walk ends exactly in the end voxel whatever the
+// floating-point rounding of the crossing parameters.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 
 #include "voxel_grid.hpp"
@@ -38,58 +39,94 @@ inline bool clipSegmentToGrid(const Vec3i& dims, Vec3& a, Vec3& b) {
   return true;
 }
 
-/// Visits the voxels along from_W -> to_W (clipped to the grid) with visit(index).
-/// The voxel containing `to_W` is visited only when `include_last`; nothing is visited
-/// when the segment misses the grid. Returns the number of voxels visited.
-template <class Visit>
-int traverseSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& to_W, bool include_last,
-                    Visit&& visit) {
-  if (grid.empty()) return 0;
-  Vec3 a = grid.toVoxelUnits(from_W), b = grid.toVoxelUnits(to_W);
-  if (!a.allFinite() || !b.allFinite()) return 0;
-  // The end voxel is "last" only when it lies in the grid; a segment cut short by the
-  // grid's faces has its last visited voxel on the border, and that one is visited.
-  const bool ends_inside = (b.array() >= 0.0).all() && (b.array() < grid.dims().cast<double>().array()).all();
-  if (!clipSegmentToGrid(grid.dims(), a, b)) return 0;
-  const Vec3 d = b - a;
-  const Vec3i& n = grid.dims();
-  const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};
-  constexpr double kInf = std::numeric_limits<double>::infinity();
+/// A segment clipped to a grid, ready to walk.
+struct ClippedSegment {
+  Vec3 a{Vec3::Zero()}, b{Vec3::Zero()};  ///< ends in voxel units, inside the grid
+  Vec3i first{Vec3i::Zero()}, last{Vec3i::Zero()};  ///< their voxels
+  /// The segment's own end lies in the grid (it was not cut short by the grid's faces).
+  bool ends_inside = false;
+};
 
-  int c0[3], remaining[3];
+/// Clips from_W -> to_W to the grid; false when the segment misses it or is not finite.
+inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& to_W,
+                        ClippedSegment* s) {
+  if (grid.empty()) return false;
+  s->a = grid.toVoxelUnits(from_W);
+  s->b = grid.toVoxelUnits(to_W);
+  if (!s->a.allFinite() || !s->b.allFinite()) return false;
+  const Vec3i& n = grid.dims();
+  const auto inside = [&](const Vec3& u) {
+    return (u.array() >= 0.0).all() && (u.array() < n.cast<double>().array()).all();
+  };
+  s->ends_inside = inside(s->b);
+  // Most rays start and end in the grid: no clipping (and its divisions) for them.
+  if (!(s->ends_inside && inside(s->a)) && !clipSegmentToGrid(n, s->a, s->b)) return false;
+  for (int k = 0; k < 3; ++k) {
+    s->first[k] = std::clamp(int(std::floor(s->a[k])), 0, n[k] - 1);
+    s->last[k] = std::clamp(int(std::floor(s->b[k])), 0, n[k] - 1);
+  }
+  return true;
+}
+
+/// Visits the voxels of a clipped segment with visit(index), from first to last. The last
+/// voxel is visited only when `include_last` or when the grid cut the segment short (then
+/// it is a border voxel the ray passes through). Returns the number of voxels visited.
+template <class Visit>
+int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last,
+                Visit&& visit) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Vec3 d = s.b - s.a;
+  const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};
+  int remaining[3];
   std::ptrdiff_t step[3];
   double t_max[3], t_delta[3];
   for (int k = 0; k < 3; ++k) {
-    c0[k] = std::clamp(int(std::floor(a[k])), 0, n[k] - 1);
-    const int c1 = std::clamp(int(std::floor(b[k])), 0, n[k] - 1);
-    remaining[k] = std::abs(c1 - c0[k]);
+    remaining[k] = std::abs(s.last[k] - s.first[k]);
     if (remaining[k] == 0 || d[k] == 0.0) {
       remaining[k] = 0;
       step[k] = 0;
-      t_max[k] = kInf;
-      t_delta[k] = kInf;
+      t_max[k] = t_delta[k] = kInf;
       continue;
     }
-    const bool up = c1 > c0[k];
+    const bool up = s.last[k] > s.first[k];
     step[k] = up ? stride[k] : -stride[k];
     t_delta[k] = 1.0 / std::abs(d[k]);
-    t_max[k] = (up ? (c0[k] + 1.0 - a[k]) : (a[k] - c0[k])) * t_delta[k];
+    t_max[k] = (up ? (s.first[k] + 1.0 - s.a[k]) : (s.a[k] - s.first[k])) * t_delta[k];
   }
-  std::ptrdiff_t idx = std::ptrdiff_t(grid.index(c0[0], c0[1], c0[2]));
-  const int total = remaining[0] + remaining[1] + remaining[2];
+  // Scalars rather than arrays: the loop's critical path stays in registers.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int rx = remaining[0], ry = remaining[1], rz = remaining[2];
+  std::ptrdiff_t idx = std::ptrdiff_t(grid.index(s.first));
+  const int total = rx + ry + rz;
+  // An axis whose steps are used up gets t = inf, so it is never chosen again. The
+  // choice of axis is data dependent and mispredicts as a branch: select without one.
   for (int i = 0; i < total; ++i) {
     visit(std::uint32_t(idx));
-    // An axis whose steps are used up gets t_max = inf, so it is never chosen again.
-    int k = (t_max[0] <= t_max[1]) ? 0 : 1;
-    if (t_max[2] < t_max[k]) k = 2;
-    idx += step[k];
-    t_max[k] = (--remaining[k] > 0) ? t_max[k] + t_delta[k] : kInf;
+    const bool x = tx <= ty && tx <= tz;
+    const bool y = !x && ty <= tz;
+    const bool z = !x && !y;
+    idx += (x ? step[0] : 0) + (y ? step[1] : 0) + (z ? step[2] : 0);
+    rx -= x;
+    ry -= y;
+    rz -= z;
+    tx = x ? (rx > 0 ? tx + t_delta[0] : kInf) : tx;
+    ty = y ? (ry > 0 ? ty + t_delta[1] : kInf) : ty;
+    tz = z ? (rz > 0 ? tz + t_delta[2] : kInf) : tz;
   }
-  if (include_last || !ends_inside) {
+  if (include_last || !s.ends_inside) {
     visit(std::uint32_t(idx));
     return total + 1;
   }
   return total;
+}
+
+/// clipSegment() and walkSegment() in one: the voxels along from_W -> to_W in the grid.
+template <class Visit>
+int traverseSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& to_W, bool include_last,
+                    Visit&& visit) {
+  ClippedSegment s;
+  if (!clipSegment(grid, from_W, to_W, &s)) return 0;
+  return walkSegment(grid, s, include_last, visit);
 }
 
 }  // namespace poiplan::map_common

@@ -56,11 +56,6 @@ Vec3i VoxelGrid::coordOf(const Vec3& p_W) const {
   return c;
 }
 
-std::uint32_t VoxelGrid::indexOf(const Vec3& p_W) const {
-  const Vec3i c = coordOf(p_W);
-  return contains(c) ? index(c) : kNoVoxel;
-}
-
 Vec3i VoxelGrid::coord(std::uint32_t index) const {
   const std::uint32_t nx = std::uint32_t(dims_.x()), ny = std::uint32_t(dims_.y());
   const std::uint32_t xy = index % (nx * ny);

@@ -50,7 +50,16 @@ class VoxelGrid {
   /// Voxel coordinates of p (not bounds checked; NaN maps to INT_MIN).
   Vec3i coordOf(const Vec3& p_W) const;
   /// Index of the voxel containing p, or kNoVoxel when p is outside the grid or not finite.
-  std::uint32_t indexOf(const Vec3& p_W) const;
+  std::uint32_t indexOf(const Vec3& p_W) const {
+    const double ux = (p_W.x() - origin_.x()) * inv_resolution_;
+    const double uy = (p_W.y() - origin_.y()) * inv_resolution_;
+    const double uz = (p_W.z() - origin_.z()) * inv_resolution_;
+    // Written so that NaN fails; inside the grid truncation is floor.
+    if (!(ux >= 0.0 && uy >= 0.0 && uz >= 0.0 && ux < dims_.x() && uy < dims_.y() &&
+          uz < dims_.z()))
+      return kNoVoxel;
+    return index(int(ux), int(uy), int(uz));
+  }
   std::uint32_t index(int x, int y, int z) const {
     return std::uint32_t(x + dims_.x() * (std::ptrdiff_t(y) + std::ptrdiff_t(dims_.y()) * z));
   }

@@ -287,6 +287,21 @@ TEST_P(MapContract, RaycastingClearsFreeSpaceAndMarksHits) {
   EXPECT_EQ(m->stats().occupied_voxels, hits.size());
 }
 
+TEST_P(MapContract, ADenseFanOfRaysClearsAWallThatHasGone) {
+  // Nearly parallel rays that share most voxels (the case a ray-sharing shortcut gets wrong).
+  const auto m = make();
+  PointList wall;
+  for (int y = 8; y < 16; ++y)  // inside the fan, which spans y 0.67..1.81, z 0.50..1.17 there
+    for (int z = 6; z < 11; ++z) wall.push_back(centreOf(Vec3i(20, y, z)));
+  m->insertObstacles(wall);
+  SensorFrame f;
+  f.T_W_S.translation() = Vec3(0.55, 1.25, 0.85);
+  for (double y = 0.25; y < 2.2; y += 0.01)
+    for (double z = 0.25; z < 1.4; z += 0.01) f.points_W.emplace_back(3.15, y, z);
+  for (int k = 0; k < 4; ++k) m->insertFrame(f);
+  for (const Vec3& w : wall) EXPECT_EQ(m->occupancy(w), Occupancy::kFree) << w.transpose();
+}
+
 TEST_P(MapContract, RepeatedMissesClearAnObstacle) {
   const auto m = make();
   const Vec3 obstacle(1.55, 1.25, 0.75);
