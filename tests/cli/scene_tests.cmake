@@ -16,3 +16,12 @@ poiplan_cli_test(scene_unwritable_output 2 "cannot write '.*no_such_folder/s.pcd
                  ${POIPLAN_EXE} ${TP} scene ${CLI_DATA}/good.yaml --out ${SCENE_OUT}/no_such_folder/s.pcd
                  --set scene.size=[4,4,2])
 poiplan_cli_test(scene_needs_out 2 "" ${POIPLAN_EXE} ${TP} scene ${CLI_DATA}/good.yaml)
+poiplan_cli_test(scene_empty_file 2 "scene_empty.pcd': the file is empty"
+                 ${POIPLAN_EXE} ${TP} scene ${SCENE_DATA}/scene_from_file.yaml --out ${SCENE_OUT}/e.pcd
+                 --set scene.file=${SCENE_DATA}/scene_empty.pcd)
+poiplan_cli_test(scene_unknown_data 2 "scene_unknown_data.pcd': unknown DATA 'binary_zstd'"
+                 ${POIPLAN_EXE} ${TP} scene ${SCENE_DATA}/scene_from_file.yaml --out ${SCENE_OUT}/u.pcd
+                 --set scene.file=${SCENE_DATA}/scene_unknown_data.pcd)
+poiplan_cli_test(scene_wrong_points 2 "scene_wrong_points.pcd': POINTS 4 disagrees with WIDTH 3"
+                 ${POIPLAN_EXE} ${TP} scene ${SCENE_DATA}/scene_from_file.yaml --out ${SCENE_OUT}/w.pcd
+                 --set scene.file=${SCENE_DATA}/scene_wrong_points.pcd)
