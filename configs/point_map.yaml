@@ -4,7 +4,7 @@ scene: {generator: forest, density: medium, size: [40, 40, 5], seed: 7}
 vehicle: {max_vel: 3.0, max_acc: 2.0, radius: 0.15}
 map:
   plugin: point_map
-  params: {resolution: 0.1, d_map: 0.5}
+  params: {resolution: 0.1}
 searcher:
   plugin: hybrid_astar
   params: {d_sear: 0.2}

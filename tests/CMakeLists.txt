@@ -67,3 +67,14 @@ add_test(NAME install.out_of_tree_plugin
                  ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
 set_tests_properties(install.out_of_tree_plugin PROPERTIES TIMEOUT 600)
 include(cli/scene_tests.cmake)
+
+# The docs' configuration reference is generated from the schemas; keep it equal.
+add_test(NAME docs.configuration_reference_up_to_date
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reference_up_to_date.sh $<TARGET_FILE:poiplan>
+                 ${PROJECT_SOURCE_DIR}/docs/configuration.md)
+# Every shipped configuration loads its plugins and passes validation.
+file(GLOB SHIPPED_CONFIGS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/configs/*.yaml ${PROJECT_SOURCE_DIR}/configs/*/*.yaml)
+foreach(cfg ${SHIPPED_CONFIGS})
+  poiplan_cli_test(shipped_config.${cfg} 0 ": OK" ${POIPLAN_EXE} check ${PROJECT_SOURCE_DIR}/${cfg})
+endforeach()

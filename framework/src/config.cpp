@@ -235,7 +235,7 @@ ParamSet resolve(const Locator& loc, const std::string& prefix, const YAML::Node
     if (!spec) {
       std::string msg = "unknown key for " + owner;
       if (auto guess = didYouMean(name, schema.names())) msg += "; did you mean '" + *guess + "'?";
-      msg += " Known keys: ";
+      msg += "; known keys: ";
       const auto names = schema.names();
       for (std::size_t i = 0; i < names.size(); ++i) msg += (i ? ", " : "") + names[i];
       if (names.empty()) msg += "none";
@@ -386,7 +386,7 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
     if (std::find(sections.begin(), sections.end(), k) == sections.end()) {
       std::string msg = "unknown section";
       if (auto guess = didYouMean(k, sections)) msg += "; did you mean '" + *guess + "'?";
-      msg += " Sections: scene, vehicle, map, searcher, optimizer, planner, query";
+      msg += "; sections: scene, vehicle, map, searcher, optimizer, planner, query";
       fail(loc, k, kv.first, msg);
     }
   }
