@@ -78,3 +78,4 @@ file(GLOB SHIPPED_CONFIGS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
 foreach(cfg ${SHIPPED_CONFIGS})
   poiplan_cli_test(shipped_config.${cfg} 0 ": OK" ${POIPLAN_EXE} check ${PROJECT_SOURCE_DIR}/${cfg})
 endforeach()
+include(cli/plan_tests.cmake)
