@@ -403,8 +403,14 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
 
   // Cross-key rules of the framework's own sections.
   const YAML::Node scene = root["scene"];
+  // Both written in the same place is ambiguous; a --set scene.file on top of
+  // a generated scene is a clear request to plan in the file instead.
+  const bool file_from_set = loc.where("scene.file", scene ? scene["file"] : YAML::Node())
+                                 .rfind("--set", 0) == 0;
+  const bool generator_from_set =
+      loc.where("scene.generator", scene ? scene["generator"] : YAML::Node()).rfind("--set", 0) == 0;
   if (scene && scene.IsMap() && scene["file"] && scene["generator"] &&
-      !c.scene_.getString("file").empty()) {
+      !c.scene_.getString("file").empty() && file_from_set == generator_from_set) {
     fail(loc, "scene.file", scene["file"],
          "both 'scene.file' and 'scene.generator' are given; keep one of them");
   }

@@ -39,14 +39,19 @@ nlohmann::json toJson(const TrajectoryMetrics& m) { return nlohmann::json::parse
 
 PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
                            const std::string& scene_file) {
+  Scene scene = !scene_file.empty()
+                    ? loadSceneFile(scene_file, config.scene().getDouble("resolution"),
+                                    config.scene().getDouble("margin"))
+                    : makeScene(config.scene(), config.query());
+  auto truth = std::make_shared<GroundTruth>(scene.points);
+  return prepareScene(config, registry, std::move(scene), std::move(truth));
+}
+
+PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
+                           Scene scene, std::shared_ptr<const GroundTruth> truth) {
   PreparedScene out;
-  if (!scene_file.empty()) {
-    out.scene = loadSceneFile(scene_file, config.scene().getDouble("resolution"),
-                              config.scene().getDouble("margin"));
-  } else {
-    out.scene = makeScene(config.scene(), config.query());
-  }
-  out.truth = std::make_shared<GroundTruth>(out.scene.points);
+  out.scene = std::move(scene);
+  out.truth = std::move(truth);
   const auto ctx = config.context();
   out.map = registry.makeMap(config.map().plugin, config.map().params, ctx);
   const Stopwatch sw;
@@ -76,15 +81,11 @@ void validateQueryPoint(const PreparedScene& prepared, const Vehicle& vehicle, c
   }
 }
 
-PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
-                const PlanInputs& inputs) {
-  PlanRun run;
+namespace {
+
+/// runPlan after the scene: query, validation, planning, metrics.
+void planInPreparedScene(const Configuration& config, const PlanInputs& inputs, PlanRun& run) {
   const auto ctx = config.context();
-  // Build every plugin first: a bad parameter fails before any work is done.
-  run.searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
-  run.optimizer =
-      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
-  run.prepared = prepareScene(config, registry, inputs.scene_file);
 
   if (config.query().getInt("random_pairs") > 0 && !(inputs.start && inputs.goal)) {
     auto options = queryOptions(config.query());
@@ -108,6 +109,32 @@ PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
   if (run.result.search.ok()) {
     run.search_metrics = computeMetrics(run.result.search.trajectory, *run.prepared.truth, ctx.vehicle);
   }
+}
+
+}  // namespace
+
+PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
+                const PlanInputs& inputs) {
+  PlanRun run;
+  const auto ctx = config.context();
+  // Build every plugin first: a bad parameter fails before any work is done.
+  run.searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
+  run.optimizer =
+      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
+  run.prepared = prepareScene(config, registry, inputs.scene_file);
+  planInPreparedScene(config, inputs, run);
+  return run;
+}
+
+PlanRun runPlan(const Configuration& config, const PluginRegistry& registry, Scene scene,
+                std::shared_ptr<const GroundTruth> truth, const PlanInputs& inputs) {
+  PlanRun run;
+  const auto ctx = config.context();
+  run.searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
+  run.optimizer =
+      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
+  run.prepared = prepareScene(config, registry, std::move(scene), std::move(truth));
+  planInPreparedScene(config, inputs, run);
   return run;
 }
 
@@ -183,7 +210,7 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
 
 void drawPlanPicture(const std::string& png_path, const PlanRun& run) {
   const Map& map = *run.prepared.map;
-  const double z = run.start.p.z();
+  const double z = map.voxelCenter(run.start.p).z();  // one voxel layer, not the boundary of two
   TopView view(map.bounds(), run.prepared.scene.description + " | " +
                                  std::string(toString(run.result.status)));
   view.drawDistanceSlice(map, z);

@@ -128,8 +128,15 @@ TEST(Configuration, StructuralErrors) {
 }
 
 TEST(Configuration, SceneFileAndGeneratorAreExclusive) {
-  const std::string msg = errorOf(std::string(kGood), {"scene.file=x.pcd"});
-  EXPECT_NE(msg.find("keep one of them"), std::string::npos) << msg;
+  // Both in the file: ambiguous.
+  const std::string both = "scene: {generator: forest, file: x.pcd}\n"
+                           "map: {plugin: test_map}\nsearcher: {plugin: test_line}\n"
+                           "optimizer: {plugin: test_pass}\n";
+  EXPECT_NE(errorOf(both).find("keep one of them"), std::string::npos) << errorOf(both);
+  // A --set scene.file over a generated scene asks for the file.
+  auto registry = test::testRegistry();
+  const auto c = Configuration::parse(kGood, "cfg.yaml", {"scene.file=/tmp/x.pcd"}, *registry);
+  EXPECT_EQ(c.scene().getString("file"), "/tmp/x.pcd");
 }
 
 TEST(Configuration, MissingPluginSaysWhereItLooked) {
