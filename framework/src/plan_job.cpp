@@ -138,6 +138,18 @@ PlanRun runPlan(const Configuration& config, const PluginRegistry& registry, Sce
   return run;
 }
 
+PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
+                PreparedScene prepared, const PlanInputs& inputs) {
+  PlanRun run;
+  const auto ctx = config.context();
+  run.searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
+  run.optimizer =
+      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
+  run.prepared = std::move(prepared);
+  planInPreparedScene(config, inputs, run);
+  return run;
+}
+
 std::string configurationJson(const Configuration& config) {
   nlohmann::json j;
   j["scene"] = toJson(config.scene());

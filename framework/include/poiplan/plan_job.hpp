@@ -35,6 +35,11 @@ struct PreparedScene {
 /// @throw InputError (FileError, ConfigError, PluginError).
 PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
                            const std::string& scene_file = "");
+/// Builds the configured map over a scene made already (so that several configurations
+/// share one generated scene and its ground truth, as `poiplan bench` does).
+/// @throw InputError (ConfigError, PluginError).
+PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
+                           Scene scene, std::shared_ptr<const GroundTruth> truth);
 
 /// Checks a query position against the scene: inside the map, and clear of
 /// obstacles by at least the vehicle's radius (and one voxel).
@@ -57,6 +62,14 @@ struct PlanRun {
 /// result.status; bad input throws InputError before anything runs.
 PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
                 const PlanInputs& inputs);
+/// The same in a scene made already: builds the map over `scene`, judges against `truth`.
+/// inputs.scene_file is ignored; inputs.start/goal replace the configured query.
+PlanRun runPlan(const Configuration& config, const PluginRegistry& registry, Scene scene,
+                std::shared_ptr<const GroundTruth> truth, const PlanInputs& inputs);
+/// The same with a map built already (prepareScene), e.g. one map shared by many queries.
+/// The map is used as it is: it must hold no POIs of an earlier plan.
+PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
+                PreparedScene prepared, const PlanInputs& inputs);
 
 /// report.json's content (DESIGN.md "The command line").
 std::string planReportJson(const Configuration& config, const PlanRun& run);
