@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "bench_command.hpp"
 #include "commands.hpp"
 #include "poiplan/config.hpp"
 #include "poiplan/error.hpp"
@@ -166,9 +167,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", g.verbose, "print debug messages");
 
   std::string config_path, describe, out_dir, scene_path, start, goal;
-  std::vector<std::string> sets, configs;
+  std::vector<std::string> sets;
   bool print = false;
-  int trials = 0;
 
   auto* plugins = app.add_subcommand("plugins", "list the plugins found, or describe one");
   plugins->add_option("--describe", describe, "print the parameter table of plugin NAME");
@@ -192,11 +192,29 @@ int main(int argc, char** argv) {
   plan->add_option("--set", sets, "override a key (repeatable)")->take_all();
   plan->add_option("--out", out_dir, "output folder (default out/plan)");
 
-  auto* bench = app.add_subcommand("bench", "run configurations on paired scenes and queries");
-  bench->add_option("configs", configs, "configuration files")->required();
-  bench->add_option("--trials", trials, "trials per configuration");
-  bench->add_option("--set", sets, "override a key in every configuration (repeatable)")->take_all();
-  bench->add_option("--out", out_dir, "output folder");
+  auto* bench = app.add_subcommand("bench", "run configurations on paired scenes and queries "
+                                            "(or --merge the folders of shards)");
+  poiplan::app::BenchCommandOptions bench_options;
+  bench->add_option("configs", bench_options.configs,
+                    "configuration files; FILE@KEY=VALUE overrides a key for that one only");
+  bench->add_option("--trials", bench_options.trials,
+                    "trials per configuration (default: query.random_pairs, else 1)");
+  bench->add_option("--set", bench_options.sets, "override a key in every configuration (repeatable)")
+      ->take_all();
+  bench->add_option("--jobs,-j", bench_options.jobs, "worker processes (results do not depend on it)");
+  bench->add_option("--shard", bench_options.shard, "run slice k of n of the trials, e.g. 2/4");
+  bench->add_option("--merge", bench_options.merge, "join the --out folders of shards")->take_all();
+  bench->add_option("--vary", bench_options.vary,
+                    "what changes between trials: scene (scene and query seeds), query, none");
+  bench->add_option("--pictures", bench_options.pictures,
+                    "draw plan, e_d and e_g pictures of the first N trials per configuration");
+  bench->add_option("--sweep-figure", bench_options.sweep_keys,
+                    "draw metrics against the value of this per-configuration override key");
+  bench->add_option("--timeout", bench_options.timeout_s,
+                    "seconds one configuration of a trial may take before it is killed (0: none)");
+  bench->add_option("--name", bench_options.name, "experiment name (default: the output folder's)");
+  bench->add_flag("--quiet,-q", bench_options.quiet, "no progress bar");
+  bench->add_option("--out", bench_options.out_dir, "output folder (default out/bench)");
 
   auto* fly = app.add_subcommand("fly", "closed-loop flight with a simulated sensor");
   fly->add_option("config", config_path, "configuration file (YAML)")->required();
@@ -233,8 +251,7 @@ int main(int argc, char** argv) {
       return poiplan::app::planCommand(g.plugin_paths, config_path, sets, inputs,
                                        out_dir.empty() ? "out/plan" : out_dir);
     }
-    if (*bench)
-      return notYet(g, "bench", "", sets, "`poiplan plan` (issues #3 to #6) and the bench runner (#7)");
+    if (*bench) return poiplan::app::benchCommand(g.plugin_paths, bench_options);
     if (*fly)
       return notYet(g, "fly", config_path, {}, "`poiplan plan` (issues #3 to #6) and the simulated "
                                                "sensors and flight loop (#8)");
