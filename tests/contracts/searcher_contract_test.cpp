@@ -54,7 +54,8 @@ std::vector<SearcherCase> searcherCases() {
   for (const char* planner : {"RRTConnect", "RRTstar", "InformedRRTstar", "BITstar"})
     cases.push_back({std::string("ompl_") + planner, "ompl",
                      {{"planner", std::string(planner)},
-                      {"max_iterations", std::int64_t{1500}},
+                      {"max_iterations", std::int64_t{600}},
+                      {"range", 1.5},
                       {"time_budget_ms", 5000.0}}});
   return cases;
 }
@@ -311,19 +312,22 @@ TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
 }
 
 TEST_P(SearcherContract, UnreachableGoalEndsWithinTheBudget) {
-  // A closed box shell around the goal.
-  const Box3 outer(Vec3(3.95, 1.45, 0.45), Vec3(5.05, 2.55, 1.55));
+  // A closed box shell around the goal, in a small map so that the grid searchers exhaust it.
+  const Box3 outer(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35));
   PointList shell;
   for (const auto& p : boxPoints(outer))
     if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
-  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(6, 4, 2)));
-  constexpr double kBudgetMs = 500.0;
-  auto searcher = makeSearcher(7, {{"time_budget_ms", kBudgetMs}});
+  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
+  const bool grid = searcherCase().plugin == "astar" || searcherCase().plugin == "jps";
+  // The grid searchers must prove there is no path (a generous budget); the others must stop
+  // at their budget.
+  const double budget_ms = grid ? 5000.0 : 200.0;
+  auto searcher = makeSearcher(7, {{"time_budget_ms", budget_ms}});
   const Stopwatch watch;
   const SearchResult r =
-      searcher->search(scene.map(), rest(Vec3(1.0, 2.0, 1.0)), rest(outer.center()), Deadline());
+      searcher->search(scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), Deadline());
   const double elapsed = watch.elapsedMs();
-  if (searcherCase().plugin == "astar" || searcherCase().plugin == "jps") {
+  if (grid) {
     EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;  // the grid is exhausted
   } else {
     EXPECT_TRUE(r.status == SearchStatus::kNoPath || r.status == SearchStatus::kBudgetExceeded)
@@ -331,7 +335,7 @@ TEST_P(SearcherContract, UnreachableGoalEndsWithinTheBudget) {
   }
   EXPECT_FALSE(r.message.empty());
   // The budget ends the search; the slack covers the last expansion and sanitizer builds.
-  EXPECT_LT(elapsed, kBudgetMs + 1000.0);
+  EXPECT_LT(elapsed, budget_ms + 1000.0);
 }
 
 TEST_P(SearcherContract, SameSeedGivesTheSameResult) {

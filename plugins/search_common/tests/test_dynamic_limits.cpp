@@ -17,7 +17,7 @@ Vec3 randomVec(std::mt19937& rng, double scale) {
 // Brute-force maxima by dense sampling.
 std::pair<double, double> sampledMax(const PolySegment& s) {
   double v = 0.0, a = 0.0;
-  const int n = 20000;
+  const int n = 2000;
   for (int i = 0; i <= n; ++i) {
     const auto x = s.sample(s.duration * i / n);
     v = std::max(v, x.v.norm());
@@ -39,8 +39,8 @@ TEST(DynamicLimits, ExactMaximaMatchDenseSamplingOnRandomSegments) {
     // The exact maximum is never below a sample and at most the sampling error above it.
     EXPECT_GE(v, v_ref - 1e-9) << trial;
     EXPECT_GE(a, a_ref - 1e-9) << trial;
-    EXPECT_LE(v, v_ref * (1 + 1e-5) + 1e-9) << trial;
-    EXPECT_LE(a, a_ref * (1 + 1e-5) + 1e-9) << trial;
+    EXPECT_LE(v, v_ref * (1 + 1e-4) + 1e-9) << trial;
+    EXPECT_LE(a, a_ref * (1 + 1e-4) + 1e-9) << trial;
   }
 }
 

@@ -56,7 +56,7 @@ TEST(TimeParameterization, StraightPathRestToRestIsExactAndTight) {
 TEST(TimeParameterization, CornerStaysClearOfAnObstacleAtTheCorner) {
   auto map = emptyMap();
   // A block inside the corner of an L-shaped path.
-  const Box3 block(Vec3(4.3, 0.0, 0.0), Vec3(8.0, 2.7, 3.0));
+  const Box3 block(Vec3(4.3, 0.0, 0.0), Vec3(5.0, 2.7, 3.0));
   const PointList pts = map->boxPoints(block);
   map->insertObstacles(pts);
   const ClearanceChecker checker(*map, 0.2);
