@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "poiplan/error.hpp"
+#include "storage.hpp"
 
 namespace poiplan::esdf_map {
 
@@ -58,9 +59,9 @@ double EsdfMap::bandWidth() const {
 
 void EsdfMap::reset(const Box3& bounds_W) {
   occupancy_.reset(bounds_W);
-  distance_ = {};
+  map_common::releaseStorage(distance_);
   distance_.assign(occupancy_.grid().size(), config_.truncated() ? float(config_.d_map) : kInf);
-  box_ = {};
+  map_common::releaseStorage(box_);
   changes_.clear();
   last_recomputed_ = 0;
   last_update_ms_ = 0.0;

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "poiplan/error.hpp"
+#include "storage.hpp"
 
 namespace poiplan::heuristic_map {
 
@@ -33,20 +35,35 @@ std::optional<std::string> DistanceBand::checkRadius(double d_map, double resolu
 void DistanceBand::reset(const VoxelGrid& grid, double d_map) {
   if (const auto why = checkRadius(d_map, grid.resolution())) throw ConfigError(*why);
   const double radius = d_map / grid.resolution();
-  cells_ = {};
+  map_common::releaseStorage(cells_);
   grid_ = grid;
   // A small tolerance so that d_map = 0.5 at 0.1 m keeps the voxels exactly 5 away.
   band_sq_ = int(std::floor(radius * radius + 1e-6));
+  radius_ = int(std::floor(std::sqrt(double(band_sq_)) + 1e-9));
+  ball_ = 4.0 / 3.0 * M_PI * std::pow(std::sqrt(double(band_sq_)) + 0.5, 3.0);
   cells_.assign(grid_.size(), Cell{});
   buckets_.assign(std::size_t(band_sq_) + 1, {});
   queued_ = 0;
   next_bucket_ = INT_MAX;
+  pending_ = 0;
+  last_rebuilt_ = false;
 }
 
 std::size_t DistanceBand::memoryBytes() const {
   std::size_t bytes = cells_.capacity() * sizeof(Cell);
   for (const auto& b : buckets_) bytes += b.capacity() * sizeof(Entry);
+  bytes += (sq_x_.capacity() + sq_y_.capacity()) * sizeof(std::int16_t) + dx_x_.capacity() +
+           dx_y_.capacity() + dy_y_.capacity() + live_x_.capacity() + live_y_.capacity();
   return bytes;
+}
+
+void DistanceBand::notePending(const Vec3i& c) {
+  if (pending_++ == 0) {
+    pending_lo_ = pending_hi_ = c;
+  } else {
+    pending_lo_ = pending_lo_.cwiseMin(c);
+    pending_hi_ = pending_hi_.cwiseMax(c);
+  }
 }
 
 void DistanceBand::push(const Entry& e, int key) {
@@ -57,6 +74,7 @@ void DistanceBand::push(const Entry& e, int key) {
 
 void DistanceBand::push(std::uint32_t index, int key) {
   const Vec3i c = grid_.coord(index);
+  notePending(c);
   push(Entry{std::uint16_t(c.x()), std::uint16_t(c.y()), std::uint16_t(c.z())}, key);
 }
 
@@ -79,6 +97,25 @@ void DistanceBand::removeObstacle(std::uint32_t index) {
 }
 
 std::size_t DistanceBand::update() {
+  last_rebuilt_ = false;
+  if (pending_ > 0 && method_ != Method::kWavefront) {
+    const Vec3i last = grid_.dims() - Vec3i::Ones();
+    const Vec3i lo = (pending_lo_.array() - radius_).max(0);
+    const Vec3i hi = (pending_hi_.array() + radius_).min(last.array());
+    const double volume = (hi - lo + Vec3i::Ones()).cast<double>().prod();
+    const double touched = std::min(double(pending_) * ball_, volume);
+    if (method_ == Method::kRebuild || volume < kWavefrontCostRatio * touched) {
+      for (auto& b : buckets_) b.clear();
+      queued_ = 0;
+      next_bucket_ = INT_MAX;
+      pending_ = 0;
+      rebuild(lo, hi);
+      last_rebuilt_ = true;
+      trimScratch();
+      return std::size_t(volume);
+    }
+  }
+  pending_ = 0;
   std::size_t processed = 0;
   while (queued_ > 0) {
     while (buckets_[std::size_t(next_bucket_)].empty()) ++next_bucket_;
@@ -100,7 +137,29 @@ std::size_t DistanceBand::update() {
     ++processed;
   }
   next_bucket_ = INT_MAX;
+  trimScratch();
   return processed;
+}
+
+void DistanceBand::trimScratch() {
+  // A 16th of a byte per voxel: the 7 bytes per voxel of the map stay the map's footprint.
+  const std::size_t budget = cells_.size() / 16;
+  std::size_t queue = 0;
+  for (const auto& b : buckets_) queue += b.capacity() * sizeof(Entry);
+  if (queue > budget)
+    for (auto& b : buckets_) map_common::releaseStorage(b);
+  const std::size_t scratch = (sq_x_.capacity() + sq_y_.capacity()) * sizeof(std::int16_t) +
+                              dx_x_.capacity() + dx_y_.capacity() + dy_y_.capacity() +
+                              live_x_.capacity() + live_y_.capacity();
+  if (scratch > budget) {
+    map_common::releaseStorage(sq_x_);
+    map_common::releaseStorage(sq_y_);
+    map_common::releaseStorage(dx_x_);
+    map_common::releaseStorage(dx_y_);
+    map_common::releaseStorage(dy_y_);
+    map_common::releaseStorage(live_x_);
+    map_common::releaseStorage(live_y_);
+  }
 }
 
 void DistanceBand::lower(const Entry& e, std::uint32_t s) {
@@ -110,6 +169,9 @@ void DistanceBand::lower(const Entry& e, std::uint32_t s) {
                         e.z + 1 < n.z();
   const std::ptrdiff_t sy = grid_.strideY(), sz = grid_.strideZ();
   for (const Neighbour& d : kNeighbours) {
+    // A neighbour toward the obstacle is nearer to it than this voxel and gets it from a
+    // voxel nearer still: propagate outward only (a third fewer neighbours).
+    if (d.dx * c.dx + d.dy * c.dy + d.dz * c.dz > 0) continue;
     if (!interior && !grid_.contains(e.x + d.dx, e.y + d.dy, e.z + d.dz)) continue;
     // Offset from the neighbour to this voxel's obstacle.
     const int ox = c.dx - d.dx, oy = c.dy - d.dy, oz = c.dz - d.dz;
@@ -147,6 +209,187 @@ void DistanceBand::raise(const Entry& e, std::uint32_t s) {
       m.dy = m.dz = 0;
       m.flags |= kRaise;
       push(me, old_sq);
+    }
+  }
+}
+
+namespace {
+// Squared distances in 16 bits: kFar stays above every band value and kFar + r^2 fits.
+constexpr std::int16_t kFar = 16000;
+static_assert(kFar > DistanceBand::kMaxRadius * DistanceBand::kMaxRadius &&
+              kFar + DistanceBand::kMaxRadius * DistanceBand::kMaxRadius < 32767);
+// Work runs in chunks of this many voxels along x; a chunk with nothing within the radius
+// is skipped, which is most of a map.
+constexpr int kChunk = 32;
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define POIPLAN_BAND_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define POIPLAN_BAND_CLONES
+#endif
+
+/// best = min(best, sq + add) over n voxels, carrying the offsets of the winners: `a`
+/// from `a_in`, `b` set to `b_value`. Written with masks so that it vectorises; ties keep
+/// the earlier (nearer) tap.
+POIPLAN_BAND_CLONES
+void minTap(int n, const std::int16_t* __restrict sq, std::int16_t add,
+            const std::int8_t* __restrict a_in, std::int16_t* __restrict best,
+            std::int8_t* __restrict a, std::int8_t* __restrict b, std::int8_t b_value) {
+  for (int x = 0; x < n; ++x) {
+    const std::int16_t v = std::int16_t(sq[x] + add);
+    const std::int16_t m = std::int16_t(-std::int16_t(v < best[x]));
+    const std::int8_t m8 = std::int8_t(m);
+    best[x] = std::int16_t((v & m) | (best[x] & ~m));
+    if (a_in) a[x] = std::int8_t((a_in[x] & m8) | (a[x] & ~m8));
+    b[x] = std::int8_t((b_value & m8) | (b[x] & ~m8));
+  }
+}
+}  // namespace
+
+void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
+  const int r = radius_;
+  const Vec3i last = grid_.dims() - Vec3i::Ones();
+  const Vec3i in_lo = (lo.array() - r).max(0), in_hi = (hi.array() + r).min(last.array());
+  const int bx = hi.x() - lo.x() + 1, by = hi.y() - lo.y() + 1, iy = in_hi.y() - in_lo.y() + 1;
+  const int chunks = (bx + kChunk - 1) / kChunk;
+  const int ring = 2 * r + 1;
+  const std::size_t plane = std::size_t(bx) * by;
+  sq_x_.resize(std::size_t(bx) * iy);
+  dx_x_.resize(sq_x_.size());
+  live_x_.resize(std::size_t(chunks) * iy);
+  sq_y_.resize(plane * ring);
+  dx_y_.resize(sq_y_.size());
+  dy_y_.resize(sq_y_.size());
+  live_y_.resize(std::size_t(chunks) * by * ring);
+  // The obstacle bit of two cells read as one 64-bit word.
+  std::uint32_t bit32 = 0;
+  {
+    Cell c;
+    c.dx = c.dy = c.dz = 0;
+    c.flags = kObstacle;
+    std::memcpy(&bit32, &c, sizeof(bit32));
+  }
+  const std::uint64_t bit64 = bit32 | (std::uint64_t(bit32) << 32);
+  static_assert(sizeof(Cell) == 4);
+
+  // The x pass of one row: squared distance along x to the nearest obstacle within r.
+  const auto passX = [&](int y, int z) {
+    const Cell* row = cells_.data() + std::ptrdiff_t(grid_.index(0, y, z));
+    std::int16_t* sq = sq_x_.data() + std::size_t(y - in_lo.y()) * bx;
+    std::int8_t* dx = dx_x_.data() + std::size_t(y - in_lo.y()) * bx;
+    std::uint8_t* live = live_x_.data() + std::size_t(y - in_lo.y()) * chunks;
+    std::fill(sq, sq + bx, kFar);
+    std::fill(live, live + chunks, std::uint8_t(0));
+    const auto run = [&](int a, int b) {  // obstacles a..b
+      const int x0 = std::max(a - r, lo.x()), x1 = std::min(b + r, hi.x());
+      for (int x = x0; x <= x1; ++x) {
+        const int d = x < a ? a - x : (x > b ? b - x : 0);  // obstacle minus x
+        if (d * d < sq[x - lo.x()]) {
+          sq[x - lo.x()] = std::int16_t(d * d);
+          dx[x - lo.x()] = std::int8_t(d);
+        }
+      }
+      if (x0 <= x1)
+        std::fill(live + (x0 - lo.x()) / kChunk, live + (x1 - lo.x()) / kChunk + 1,
+                  std::uint8_t(1));
+    };
+    int start = -1;
+    for (int x = in_lo.x(); x <= in_hi.x(); ++x) {
+      if (start < 0 && (x & 7) == 0 && x + 8 <= in_hi.x() + 1) {
+        std::uint64_t w[4];
+        std::memcpy(w, row + x, sizeof(w));
+        if (((w[0] | w[1] | w[2] | w[3]) & bit64) == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      const bool obstacle = (row[x].flags & kObstacle) != 0;
+      if (obstacle && start < 0) start = x;
+      if (!obstacle && start >= 0) {
+        run(start, x - 1);
+        start = -1;
+      }
+    }
+    if (start >= 0) run(start, in_hi.x());
+  };
+
+  // Calls f(x0, n) for each run of consecutive live chunks of `live`.
+  const auto forLiveRuns = [&](const std::uint8_t* live, auto&& f) {
+    for (int c = 0; c < chunks;) {
+      if (!live[c]) {
+        ++c;
+        continue;
+      }
+      const int c0 = c;
+      while (c < chunks && live[c]) ++c;
+      f(c0 * kChunk, std::min(c * kChunk, bx) - c0 * kChunk);
+    }
+  };
+
+  // The x and y passes of plane z, into ring slot z % ring.
+  const auto passXY = [&](int z) {
+    for (int y = in_lo.y(); y <= in_hi.y(); ++y) passX(y, z);
+    const std::size_t slot = std::size_t(z % ring);
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const std::size_t row = slot * plane + std::size_t(y - lo.y()) * bx;
+      std::uint8_t* live = live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks;
+      std::int16_t* best = sq_y_.data() + row;
+      std::fill(best, best + bx, kFar);
+      std::fill(live, live + chunks, std::uint8_t(0));
+      // Nearer rows first, so that ties keep the smallest offset.
+      for (int k = 0; k <= 2 * r; ++k) {
+        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+        const int yy = y + d;
+        if (yy < in_lo.y() || yy > in_hi.y()) continue;
+        const std::size_t in = std::size_t(yy - in_lo.y());
+        const std::uint8_t* in_live = live_x_.data() + in * chunks;
+        for (int c = 0; c < chunks; ++c) live[c] |= in_live[c];
+        forLiveRuns(in_live, [&](int x0, int n) {
+          minTap(n, sq_x_.data() + in * bx + x0, std::int16_t(d * d), dx_x_.data() + in * bx + x0,
+                 best + x0, dx_y_.data() + row + x0, dy_y_.data() + row + x0, std::int8_t(d));
+        });
+      }
+      for (int x = 0; x < bx; ++x) best[x] = best[x] > band_sq_ ? kFar : best[x];
+    }
+  };
+
+  // The z pass, plane by plane, reading the ring; then the cells are written.
+  std::vector<std::int16_t> best_z(static_cast<std::size_t>(bx));
+  std::vector<std::int8_t> offset_z(static_cast<std::size_t>(bx));
+  std::int16_t* best = best_z.data();
+  std::int8_t* bdz = offset_z.data();
+  int computed = in_lo.z() - 1;  // planes up to here are in the ring
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (; computed < std::min(z + r, in_hi.z());) passXY(++computed);
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const std::size_t row = std::size_t(y - lo.y()) * bx;
+      std::fill(best, best + bx, kFar);
+      for (int k = 0; k <= 2 * r; ++k) {
+        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+        const int zz = z + d;
+        if (zz < in_lo.z() || zz > in_hi.z()) continue;
+        const std::size_t slot = std::size_t(zz % ring);
+        forLiveRuns(live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks,
+                    [&](int x0, int n) {
+                      minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d),
+                             nullptr, best + x0, nullptr, bdz + x0, std::int8_t(d));
+                    });
+      }
+      Cell* out = cells_.data() + std::ptrdiff_t(grid_.index(lo.x(), y, z));
+      for (int x = 0; x < bx; ++x) {
+        Cell& cell = out[x];
+        cell.flags &= std::uint8_t(~kRaise);
+        if (best[x] > band_sq_) {
+          cell.dx = Cell::kNone;
+          cell.dy = cell.dz = 0;
+          continue;
+        }
+        const std::size_t at = std::size_t((z + bdz[x]) % ring) * plane + row + std::size_t(x);
+        cell.dx = dx_y_[at];
+        cell.dy = dy_y_[at];
+        cell.dz = bdz[x];
+      }
     }
   }
 }

@@ -12,6 +12,14 @@
 // at the band edge, so the work is proportional to the part of the band that
 // changes. Propagation is over the 26-neighbourhood.
 //
+// A batch of changes that is dense in its bounding box (a known scene inserted
+// at once) is instead applied by recomputing that box grown by the radius with
+// a separable, truncated transform (three 1-D passes of windowed minima, the
+// z pass over a ring of planes): the same exact distances in streaming memory
+// order, where the wavefronts touch the band voxel by voxel in queue order, a
+// cache miss each on a large map. update() estimates both costs and takes the
+// smaller (kWavefrontCostRatio); setMethod() forces one.
+//
 // Storage: 4 bytes per voxel (three signed 8-bit offsets and a flag byte), so
 // the band radius is at most kMaxRadius voxels.
 //
@@ -53,8 +61,18 @@ class DistanceBand {
   /// Queue a voxel turning occupied or free; update() applies the queued changes.
   void setObstacle(std::uint32_t index);
   void removeObstacle(std::uint32_t index);
-  /// Runs the raise and lower waves until the queue is empty; returns the voxels processed.
+  /// Applies the queued changes; returns the voxels processed (popped, or recomputed).
   std::size_t update();
+
+  enum class Method { kAuto, kWavefront, kRebuild };
+  /// Cost of a voxel the wavefronts process over a voxel the rebuild recomputes, measured
+  /// on depth frames, LiDAR scans and wall patches in the forest (docs/maps.md). kAuto
+  /// rebuilds when box volume < ratio * min(changes * ball volume, box volume).
+  static constexpr double kWavefrontCostRatio = 6.0;
+  /// kAuto by default; the others force one way (tests, benchmarks).
+  void setMethod(Method method) { method_ = method; }
+  /// Whether the last update() rebuilt a box instead of running the wavefronts.
+  bool lastUpdateRebuilt() const { return last_rebuilt_; }
 
   const VoxelGrid& grid() const { return grid_; }
   /// Largest squared distance in the band [voxels^2].
@@ -70,6 +88,12 @@ class DistanceBand {
   };
   void push(const Entry& e, int key);
   void push(std::uint32_t index, int key);
+  void notePending(const Vec3i& c);
+  /// Frees queue and scratch storage beyond a small share of the grid, so that one large
+  /// update does not leave the band holding it.
+  void trimScratch();
+  /// Recomputes every cell in [lo, hi] from the obstacles within the radius of the box.
+  void rebuild(const Vec3i& lo, const Vec3i& hi);
   void lower(const Entry& e, std::uint32_t index);
   void raise(const Entry& e, std::uint32_t index);
   bool closestIsObstacle(std::uint32_t index, const Cell& c) const {
@@ -84,6 +108,16 @@ class DistanceBand {
   std::vector<std::vector<Entry>> buckets_;  ///< bucket k: voxels queued at squared distance k
   std::size_t queued_ = 0;
   int next_bucket_ = 0;  ///< no non-empty bucket below this one
+  int radius_ = 0;       ///< floor(sqrt(band_sq_)) [voxels]
+  double ball_ = 0.0;    ///< voxels within the band radius of one voxel (approximately)
+  Method method_ = Method::kAuto;
+  std::size_t pending_ = 0;  ///< changes queued since the last update()
+  Vec3i pending_lo_{Vec3i::Zero()}, pending_hi_{Vec3i::Zero()};
+  bool last_rebuilt_ = false;
+  // Scratch of rebuild(): one plane of the x pass, a ring of 2 r + 1 planes of the y pass.
+  std::vector<std::int16_t> sq_x_, sq_y_;
+  std::vector<std::int8_t> dx_x_, dx_y_, dy_y_;
+  std::vector<std::uint8_t> live_x_, live_y_;  ///< per chunk of 32 voxels: anything within r
 };
 
 }  // namespace poiplan::heuristic_map

@@ -80,6 +80,8 @@ class HeuristicMap final : public Map {
   const HeuristicMapConfig& config() const { return config_; }
   const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
   const DistanceBand& band() const { return band_; }
+  /// Forces how the band applies changes (tests, benchmarks); kAuto by default.
+  void setBandMethod(DistanceBand::Method method) { band_.setMethod(method); }
   const PoiSet& pois() const { return pois_; }
 
  private:

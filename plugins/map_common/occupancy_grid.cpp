@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "poiplan/error.hpp"
+#include "storage.hpp"
 #include "raycast.hpp"
 
 namespace poiplan::map_common {
@@ -47,8 +48,8 @@ OccupancyGrid::OccupancyGrid(const OccupancyConfig& config) : config_(config) {
 void OccupancyGrid::reset(const Box3& bounds_W) {
   VoxelGrid grid(bounds_W, config_.resolution);
   // Release before allocating, so that a reset never holds two grids at once.
-  log_odds_ = {};
-  flags_ = {};
+  releaseStorage(log_odds_);
+  releaseStorage(flags_);
   grid_ = grid;
   log_odds_.assign(grid_.size(), 0);
   flags_.assign(grid_.size(), 0);

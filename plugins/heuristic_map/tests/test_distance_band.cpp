@@ -51,17 +51,20 @@ std::set<std::uint32_t> randomObstacles(const VoxelGrid& g, std::mt19937& rng, i
   return s;
 }
 
-class DistanceBandTest : public ::testing::Test {
+using Method = DistanceBand::Method;
+
+class DistanceBandTest : public ::testing::TestWithParam<Method> {
  protected:
   DistanceBandTest() : grid_(Box3(Vec3(0, 0, 0), Vec3(2.4, 2.0, 1.2)), 0.1) {}
   VoxelGrid grid_;
 };
 
-TEST_F(DistanceBandTest, MatchesBruteForceEveryVoxel) {
+TEST_P(DistanceBandTest, MatchesBruteForceEveryVoxel) {
   for (const double d_map : {0.3, 0.5, 0.8}) {
     std::mt19937 rng(11);
     DistanceBand band;
     band.reset(grid_, d_map);
+    band.setMethod(GetParam());
     const auto obstacles = randomObstacles(grid_, rng, 12, 20);
     for (const auto i : obstacles) band.setObstacle(i);
     band.update();
@@ -81,10 +84,11 @@ TEST_F(DistanceBandTest, MatchesBruteForceEveryVoxel) {
   }
 }
 
-TEST_F(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
+TEST_P(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
   std::mt19937 rng(5);
   DistanceBand band;
   band.reset(grid_, 0.5);
+  band.setMethod(GetParam());
   std::set<std::uint32_t> current;
   for (int batch = 0; batch < 12; ++batch) {
     // Remove about a third of the obstacles and add new ones in the same batch.
@@ -101,8 +105,10 @@ TEST_F(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
     }
     band.update();
 
+    // The rebuild from scratch goes the other way than the band under test.
     DistanceBand fresh;
     fresh.reset(grid_, 0.5);
+    fresh.setMethod(GetParam() == Method::kWavefront ? Method::kRebuild : Method::kWavefront);
     for (const auto i : current) fresh.setObstacle(i);
     fresh.update();
     const auto got = bandOf(band), rebuilt = bandOf(fresh);
@@ -117,10 +123,11 @@ TEST_F(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
   }
 }
 
-TEST_F(DistanceBandTest, RemovingEverythingEmptiesTheBand) {
+TEST_P(DistanceBandTest, RemovingEverythingEmptiesTheBand) {
   std::mt19937 rng(8);
   DistanceBand band;
   band.reset(grid_, 0.4);
+  band.setMethod(GetParam());
   const auto obstacles = randomObstacles(grid_, rng, 8, 10);
   for (const auto i : obstacles) band.setObstacle(i);
   band.update();
@@ -129,9 +136,19 @@ TEST_F(DistanceBandTest, RemovingEverythingEmptiesTheBand) {
   for (std::uint32_t i = 0; i < grid_.size(); ++i) ASSERT_FALSE(band.cell(i).known()) << i;
 }
 
-TEST_F(DistanceBandTest, WorkIsLocalToTheChange) {
+INSTANTIATE_TEST_SUITE_P(Methods, DistanceBandTest,
+                         ::testing::Values(Method::kWavefront, Method::kRebuild, Method::kAuto),
+                         [](const ::testing::TestParamInfo<Method>& m) {
+                           return m.param == Method::kWavefront ? std::string("Wavefront")
+                                  : m.param == Method::kRebuild ? std::string("Rebuild")
+                                                                : std::string("Auto");
+                         });
+
+TEST(DistanceBand, WavefrontWorkIsLocalToTheChange) {
+  const VoxelGrid grid_(Box3(Vec3(0, 0, 0), Vec3(2.4, 2.0, 1.2)), 0.1);
   DistanceBand band;
   band.reset(grid_, 0.5);
+  band.setMethod(Method::kWavefront);
   const std::uint32_t centre = grid_.index(12, 10, 6);
   band.setObstacle(centre);
   const std::size_t added = band.update();
@@ -140,6 +157,21 @@ TEST_F(DistanceBandTest, WorkIsLocalToTheChange) {
   EXPECT_GE(added, 400u);
   band.removeObstacle(centre);
   EXPECT_LE(band.update(), 2 * 515u);
+}
+
+TEST(DistanceBand, AutoRebuildsCompactBatchesAndRunsWavefrontsForScatteredOnes) {
+  const VoxelGrid g(Box3(Vec3(0, 0, 0), Vec3(8, 8, 4)), 0.1);
+  DistanceBand band;
+  band.reset(g, 0.5);
+  for (int y = 5; y < 35; ++y)
+    for (int z = 2; z < 18; ++z) band.setObstacle(g.index(12, y, z));
+  band.update();
+  EXPECT_TRUE(band.lastUpdateRebuilt());
+  // Two voxels at opposite corners: a box of the whole map for two small balls.
+  band.setObstacle(g.index(2, 2, 2));
+  band.setObstacle(g.index(77, 77, 37));
+  band.update();
+  EXPECT_FALSE(band.lastUpdateRebuilt());
 }
 
 TEST(DistanceBandConfig, RefusesBandsTheOffsetsCannotHold) {

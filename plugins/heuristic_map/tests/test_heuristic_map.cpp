@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <climits>
 #include <random>
 
 #include "heuristic_map.hpp"
@@ -140,6 +141,47 @@ TEST(HeuristicMap, ShortTermDistanceFallsMonotonicallyTowardTheTruth) {
     }
   }
   for (std::size_t q = 0; q < queries.size(); ++q) EXPECT_NEAR(last[q], truth(queries[q]), 1e-12);
+}
+
+TEST(HeuristicMap, FramesKeepTheBandExactWhicheverWayItIsUpdated) {
+  using Method = DistanceBand::Method;
+  for (const Method method : {Method::kWavefront, Method::kRebuild, Method::kAuto}) {
+    std::mt19937 rng(17);
+    HeuristicMap map(config(0.4, 0.1));
+    map.setBandMethod(method);
+    map.reset(Box3(Vec3(0, 0, 0), Vec3(2.4, 2.0, 1.2)));
+    const auto& g = map.band().grid();
+    const Vec3 sensor(1.25, 1.05, 0.65);
+    std::uniform_int_distribution<int> ux(0, 23), uy(0, 19), uz(0, 11);
+    std::vector<std::uint32_t> previous;
+    for (int epoch = 0; epoch < 4; ++epoch) {
+      std::vector<std::uint32_t> scene;
+      for (const auto i : previous)
+        if (rng() % 2) scene.push_back(i);
+      for (int k = 0; k < 40; ++k) {
+        const std::uint32_t i = g.index(ux(rng), uy(rng), uz(rng));
+        if ((g.centre(i) - sensor).norm() > 0.3) scene.push_back(i);
+      }
+      SensorFrame f;
+      f.T_W_S.translation() = sensor;
+      for (const auto i : scene) f.points_W.push_back(g.centre(i));
+      for (const auto i : previous)  // rays through what has gone, ending beyond range
+        f.points_W.push_back(sensor + (g.centre(i) - sensor).normalized() * 12.0);
+      for (int k = 0; k < 5; ++k) map.insertFrame(f);
+      previous = scene;
+      std::vector<Vec3i> occupied;
+      for (std::uint32_t i = 0; i < g.size(); ++i)
+        if (map.occupancyGrid().isOccupied(i)) occupied.push_back(g.coord(i));
+      int wrong = 0;
+      for (std::uint32_t i = 0; i < g.size(); ++i) {
+        int best = INT_MAX;
+        for (const Vec3i& o : occupied) best = std::min(best, (o - g.coord(i)).squaredNorm());
+        const auto& c = map.band().cell(i);
+        wrong += best <= map.band().bandSq() ? (!c.known() || c.sqDistance() != best) : c.known();
+      }
+      EXPECT_EQ(wrong, 0) << "method " << int(method) << " epoch " << epoch;
+    }
+  }
 }
 
 TEST(HeuristicMap, RefusesBadParameterCombinations) {

@@ -1,0 +1,372 @@
+// Map kernels (issue #4; results in docs/performance.md "Maps").
+//
+// Scene: the medium forest of the paper (40 x 40 x 5 m, 80 cylinders and 60
+// rings, solid, 0.1 m; poiplan/scene.hpp, seed 7). Sensor frames are cast
+// against the scene's voxels: a 320 x 240 depth camera (5 m) and a 32 x 938-ray
+// LiDAR (10 m) flying along x at 1.5 m height, 0.1 m between frames; rays that
+// hit nothing are reported beyond the range (free space to the range).
+//
+// Run: poiplan_benchmarks --benchmark_filter=Map --benchmark_repetitions=5
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "distance_band.hpp"
+#include "esdf_map.hpp"
+#include "heuristic_map.hpp"
+#include "point_map.hpp"
+#include "poi_set.hpp"
+#include "poiplan/scene.hpp"
+
+namespace {
+
+using namespace poiplan;
+
+constexpr double kRes = 0.1;
+
+const Scene& forest() {
+  static const Scene scene = [] {
+    SceneOptions o;
+    o.generator = "forest";
+    o.density = Density::kMedium;
+    o.size = Vec3(40, 40, 5);
+    o.seed = 7;
+    o.resolution = kRes;
+    return generateScene(o);
+  }();
+  return scene;
+}
+
+/// The scene's occupied voxels as a flat lookup, to cast synthetic sensor rays.
+class SceneVoxels {
+ public:
+  explicit SceneVoxels(const Scene& s) : grid_(s.bounds, kRes), occupied_(grid_.size(), 0) {
+    for (const Vec3& p : s.points) {
+      const std::uint32_t i = grid_.indexOf(p);
+      if (i != map_common::kNoVoxel) occupied_[i] = 1;
+    }
+  }
+  /// First point along the ray inside an occupied voxel, marching in 2 cm steps.
+  bool cast(const Vec3& o, const Vec3& dir, double range, Vec3* hit) const {
+    for (double t = 0.0; t <= range; t += 0.02) {
+      const std::uint32_t i = grid_.indexOf(o + t * dir);
+      if (i == map_common::kNoVoxel) return false;
+      if (occupied_[i]) {
+        *hit = o + t * dir;
+        return true;
+      }
+    }
+    return false;
+  }
+  bool free(const Vec3& p) const {
+    const std::uint32_t i = grid_.indexOf(p);
+    return i != map_common::kNoVoxel && !occupied_[i];
+  }
+
+ private:
+  map_common::VoxelGrid grid_;
+  std::vector<std::uint8_t> occupied_;
+};
+
+const SceneVoxels& sceneVoxels() {
+  static const SceneVoxels v(forest());
+  return v;
+}
+
+/// Sensor positions along x at 1.5 m, 0.1 m apart, clear of obstacles by 0.4 m.
+std::vector<Vec3> flightPath(int frames) {
+  std::vector<Vec3> path;
+  double y = 0.0;
+  for (double x = -8.0; int(path.size()) < frames; x += 0.1) {
+    while (forest().primitiveDistance(Vec3(x, y, 1.5)) < 0.4) y += 0.1;
+    path.emplace_back(x, y, 1.5);
+  }
+  return path;
+}
+
+SensorFrame depthFrame(const Vec3& origin) {
+  constexpr int kW = 320, kH = 240;
+  constexpr double kF = 200.0;  // 77 x 62 degree field of view
+  constexpr double kRange = 5.0;
+  SensorFrame f;
+  f.T_W_S.translation() = origin;
+  f.max_range = kRange;
+  f.points_W.reserve(kW * kH);
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) {
+      // Camera looks along +x, image u along -y, v along -z.
+      const Vec3 dir = Vec3(kF, -(u - kW / 2 + 0.5), -(v - kH / 2 + 0.5)).normalized();
+      Vec3 hit;
+      f.points_W.push_back(sceneVoxels().cast(origin, dir, kRange, &hit) ? hit
+                                                                         : origin + 1.5 * kRange * dir);
+    }
+  return f;
+}
+
+SensorFrame lidarScan(const Vec3& origin) {
+  constexpr int kBeams = 32, kAzimuths = 938;  // 30,016 rays
+  constexpr double kRange = 10.0;
+  SensorFrame f;
+  f.T_W_S.translation() = origin;
+  f.max_range = kRange;
+  f.points_W.reserve(kBeams * kAzimuths);
+  for (int b = 0; b < kBeams; ++b) {
+    const double el = (-15.0 + 30.0 * b / (kBeams - 1)) * M_PI / 180.0;
+    for (int a = 0; a < kAzimuths; ++a) {
+      const double az = 2.0 * M_PI * a / kAzimuths;
+      const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      Vec3 hit;
+      f.points_W.push_back(sceneVoxels().cast(origin, dir, kRange, &hit) ? hit
+                                                                         : origin + 1.5 * kRange * dir);
+    }
+  }
+  return f;
+}
+
+constexpr int kFlightFrames = 20;
+const std::vector<SensorFrame>& depthFlight() {
+  static const std::vector<SensorFrame> frames = [] {
+    std::vector<SensorFrame> f;
+    for (const Vec3& p : flightPath(kFlightFrames)) f.push_back(depthFrame(p));
+    return f;
+  }();
+  return frames;
+}
+const std::vector<SensorFrame>& lidarFlight() {
+  static const std::vector<SensorFrame> frames = [] {
+    std::vector<SensorFrame> f;
+    for (const Vec3& p : flightPath(kFlightFrames)) f.push_back(lidarScan(p));
+    return f;
+  }();
+  return frames;
+}
+
+/// The heuristic map chooses how to update its band (kHeuristic); the two others force one way.
+enum Kind { kHeuristic, kEsdf, kPoint, kHeuristicWavefront, kHeuristicRebuild };
+const char* kindName(int k) {
+  switch (k) {
+    case kHeuristic: return "heuristic";
+    case kEsdf: return "esdf";
+    case kPoint: return "point";
+    case kHeuristicWavefront: return "heuristic, wavefronts";
+    default: return "heuristic, box rebuild";
+  }
+}
+
+std::unique_ptr<Map> makeMap(int kind, double d_map) {
+  if (kind == kHeuristic || kind == kHeuristicWavefront || kind == kHeuristicRebuild) {
+    heuristic_map::HeuristicMapConfig c;
+    c.d_map = d_map;
+    auto m = std::make_unique<heuristic_map::HeuristicMap>(c);
+    if (kind != kHeuristic)
+      m->setBandMethod(kind == kHeuristicWavefront ? heuristic_map::DistanceBand::Method::kWavefront
+                                                   : heuristic_map::DistanceBand::Method::kRebuild);
+    return m;
+  }
+  if (kind == kEsdf) {
+    esdf_map::EsdfMapConfig c;
+    c.d_map = d_map;
+    return std::make_unique<esdf_map::EsdfMap>(c);
+  }
+  return std::make_unique<point_map::PointMap>(point_map::PointMapConfig{});
+}
+
+/// Arguments: map kind, d_map in cm.
+void BM_MapForestInsert(benchmark::State& state) {
+  const Scene& s = forest();
+  const auto map = makeMap(int(state.range(0)), state.range(1) / 100.0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    map->reset(s.bounds);
+    state.ResumeTiming();
+    map->insertObstacles(s.points);
+  }
+  const MapStats st = map->stats();
+  state.counters["voxels"] = double(st.voxels);
+  state.counters["occupied"] = double(st.occupied_voxels);
+  state.counters["bytes_per_voxel"] = double(st.memory_bytes) / double(st.voxels);
+  state.SetLabel(kindName(int(state.range(0))));
+}
+BENCHMARK(BM_MapForestInsert)
+    ->Args({kHeuristic, 50})
+    ->Args({kHeuristicWavefront, 50})
+    ->Args({kHeuristic, 100})
+    ->Args({kEsdf, 50})
+    ->Args({kEsdf, 100})
+    ->Args({kPoint, 0})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_MapReset(benchmark::State& state) {
+  const auto map = makeMap(int(state.range(0)), 0.5);
+  for (auto _ : state) map->reset(forest().bounds);
+  state.SetLabel(kindName(int(state.range(0))));
+}
+BENCHMARK(BM_MapReset)->Arg(kHeuristic)->Arg(kEsdf)->Unit(benchmark::kMillisecond);
+
+/// One frame of a 20-frame flight into unknown space; the map is reset (untimed) when the
+/// flight starts over. Arguments: map kind, d_map in cm.
+void flight(benchmark::State& state, const std::vector<SensorFrame>& frames) {
+  const auto map = makeMap(int(state.range(0)), state.range(1) / 100.0);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k % frames.size() == 0) {
+      state.PauseTiming();
+      map->reset(forest().bounds);
+      state.ResumeTiming();
+    }
+    map->insertFrame(frames[k++ % frames.size()]);
+  }
+  state.counters["rays"] = double(frames[0].points_W.size());
+  state.SetLabel(kindName(int(state.range(0))));
+}
+void BM_MapDepthFrame(benchmark::State& state) { flight(state, depthFlight()); }
+void BM_MapLidarScan(benchmark::State& state) { flight(state, lidarFlight()); }
+BENCHMARK(BM_MapDepthFrame)
+    ->Args({kHeuristic, 50})
+    ->Args({kHeuristicWavefront, 50})
+    ->Args({kHeuristicRebuild, 50})
+    ->Args({kHeuristic, 100})
+    ->Args({kHeuristicWavefront, 100})
+    ->Args({kHeuristicRebuild, 100})
+    ->Args({kEsdf, 50})
+    ->Args({kEsdf, 100})
+    ->Args({kPoint, 0})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapLidarScan)
+    ->Args({kHeuristic, 50})
+    ->Args({kHeuristicWavefront, 50})
+    ->Args({kHeuristicRebuild, 50})
+    ->Args({kHeuristic, 100})
+    ->Args({kHeuristicWavefront, 100})
+    ->Args({kHeuristicRebuild, 100})
+    ->Args({kEsdf, 50})
+    ->Args({kEsdf, 100})
+    ->Args({kPoint, 0})
+    ->Unit(benchmark::kMillisecond);
+
+/// Band update alone for a 22 x 22 (484-voxel) wall patch added to, then removed from, the
+/// forest's band (d_map 0.5), as in Lau et al.'s dynamicEDT3D figure.
+void BM_MapBandPatch(benchmark::State& state) {
+  using Method = heuristic_map::DistanceBand::Method;
+  const bool remove = state.range(0) != 0;
+  const Method method = Method(state.range(1));
+  const map_common::VoxelGrid g(forest().bounds, kRes);
+  heuristic_map::DistanceBand band;
+  band.reset(g, 0.5);
+  for (const Vec3& p : forest().points) band.setObstacle(g.indexOf(p));
+  band.update();
+  band.setMethod(method);
+  // The patch: a vertical 2.2 x 2.2 m square at x = 0.05 m across free space.
+  Vec3 corner(0.05, -1.05, 1.0);
+  while (!sceneVoxels().free(corner)) corner.y() += 0.1;
+  std::vector<std::uint32_t> patch;
+  for (int a = 0; a < 22; ++a)
+    for (int b = 0; b < 22; ++b) patch.push_back(g.indexOf(corner + Vec3(0, a * kRes, b * kRes)));
+  std::size_t processed = 0;
+  for (auto _ : state) {
+    if (remove) {
+      state.PauseTiming();
+      for (const auto i : patch) band.setObstacle(i);
+      band.update();
+      state.ResumeTiming();
+      for (const auto i : patch) band.removeObstacle(i);
+      processed = band.update();
+    } else {
+      for (const auto i : patch) band.setObstacle(i);
+      processed = band.update();
+      state.PauseTiming();
+      for (const auto i : patch) band.removeObstacle(i);
+      band.update();
+      state.ResumeTiming();
+    }
+  }
+  state.counters["voxels_processed"] = double(processed);
+  state.SetLabel(std::string(remove ? "remove" : "add") +
+                 (method == Method::kAuto        ? ", auto"
+                  : method == Method::kWavefront ? ", wavefronts"
+                                                 : ", box rebuild"));
+}
+BENCHMARK(BM_MapBandPatch)
+    ->ArgsProduct({{0, 1}, {int(heuristic_map::DistanceBand::Method::kAuto),
+                            int(heuristic_map::DistanceBand::Method::kWavefront),
+                            int(heuristic_map::DistanceBand::Method::kRebuild)}})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Query points inside the band of the forest: either along short paths (2 cm steps, as an
+/// optimizer samples a trajectory) or scattered over the whole map.
+const PointList& bandQueries(bool along_paths) {
+  static PointList paths, scattered;
+  if (paths.empty()) {
+    heuristic_map::HeuristicMap map{heuristic_map::HeuristicMapConfig{}};
+    map.reset(forest().bounds);
+    map.insertObstacles(forest().points);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> ux(-19.5, 19.5), uz(0.2, 4.8), dir(-1.0, 1.0);
+    while (scattered.size() < 4096) {
+      const Vec3 p(ux(rng), ux(rng), uz(rng));
+      if (map.longTermDistance(p).valid && map.occupancy(p) != Occupancy::kOccupied)
+        scattered.push_back(p);
+    }
+    for (std::size_t k = 0; paths.size() < 4096; ++k) {
+      const Vec3 step = Vec3(dir(rng), dir(rng), 0.2 * dir(rng)).normalized() * 0.02;
+      Vec3 p = scattered[k];
+      for (int s = 0; s < 64 && map.longTermDistance(p).valid; ++s, p += step) paths.push_back(p);
+    }
+  }
+  return along_paths ? paths : scattered;
+}
+
+void BM_MapDistanceQuery(benchmark::State& state) {
+  const auto map = makeMap(int(state.range(0)), 0.5);
+  map->reset(forest().bounds);
+  map->insertObstacles(forest().points);
+  const PointList& q = bandQueries(state.range(1) != 0);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map->distance(q[k]));
+    k = (k + 1) & 4095;
+  }
+  state.SetLabel(std::string(kindName(int(state.range(0)))) +
+                 (state.range(1) ? " along paths" : " scattered"));
+}
+BENCHMARK(BM_MapDistanceQuery)
+    ->Args({kHeuristic, 1})
+    ->Args({kHeuristic, 0})
+    ->Args({kEsdf, 1})
+    ->Args({kEsdf, 0})
+    ->Args({kPoint, 1})
+    ->Args({kPoint, 0});
+
+/// Nearest POI among n POIs (occupied voxels of a 10 x 10 m patch of the forest).
+/// Arguments: n, method (0 scan, 1 k-d tree).
+void BM_MapPoiQuery(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  const bool tree = state.range(1) != 0;
+  PointList candidates;
+  for (const Vec3& p : forest().points)
+    if (std::abs(p.x()) < 5 && std::abs(p.y()) < 5) candidates.push_back(p);
+  std::mt19937 rng(5);
+  std::shuffle(candidates.begin(), candidates.end(), rng);
+  heuristic_map::PoiSet pois(tree ? 0 : n, forest().bounds.min());
+  for (std::uint32_t i = 0; pois.size() < n && i < candidates.size(); ++i)
+    pois.insert(i, candidates[i]);
+  pois.commit();
+  std::uniform_real_distribution<double> u(-5.0, 5.0), uz(0.5, 4.5);
+  PointList q;
+  for (int i = 0; i < 1024; ++i) q.emplace_back(u(rng), u(rng), uz(rng));
+  heuristic_map::PoiSet::Nearest out;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    pois.nearest(q[k], &out);
+    benchmark::DoNotOptimize(out);
+    k = (k + 1) & 1023;
+  }
+  state.SetLabel(tree ? "kd-tree" : "scan");
+}
+BENCHMARK(BM_MapPoiQuery)->ArgsProduct({{30, 100, 300, 1000, 3000}, {0, 1}});
+
+}  // namespace
