@@ -6,6 +6,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -394,16 +395,11 @@ std::optional<double> overrideValue(const BenchConfig& c, const std::string& key
   return std::nullopt;
 }
 
-/// The label without the part a sweep over `key` adds ("@d_opt=1.5").
-std::string labelWithout(const BenchConfig& c, const std::string& key) {
-  const std::string leaf = key.substr(key.rfind('.') + 1);
-  std::string label = c.label;
-  const std::string marker = "@" + leaf + "=";
-  auto at = label.find(marker);
-  if (at == std::string::npos) return label;
-  auto end = label.find('@', at + 1);
-  label.erase(at, end == std::string::npos ? std::string::npos : end - at);
-  return label;
+/// The line a configuration belongs to in a sweep chart: its file's stem (the overrides
+/// that make the sweep, e.g. "@d_opt=1.5@d_map=0.75", are the x axis).
+std::string sweepFamily(const BenchConfig& c) {
+  const std::string stem = fs::path(c.path).stem().string();
+  return stem.empty() ? c.label : stem;
 }
 
 }  // namespace
@@ -468,13 +464,33 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
     saveBarChart(loops, (d / "bench_loops.png").string());
   }
 
+  // Fig. 6: the first trial's pictures of every configuration, one row each.
+  {
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> labels;
+    for (const auto& c : result.configs) {
+      std::string stem;
+      for (char ch : c.label)
+        stem += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' ||
+                 ch == '=') ? ch : '_';
+      const fs::path p = d / "pictures" / (stem + "_t0");
+      if (!fs::exists(p.string() + "_plan.png")) continue;
+      rows.push_back({p.string() + "_plan.png", p.string() + "_ed.png", p.string() + "_eg.png"});
+      labels.push_back(c.label.size() > 16 ? c.label.substr(0, 15) + "…" : c.label);
+    }
+    if (!rows.empty())
+      tilePngs(rows, labels, {"map, search path (orange), trajectory (green)", "distance error e_d (Eq. 14)",
+                              "gradient error e_g (Eq. 15)"},
+               result.name + ": trial 0", (d / "bench_pictures.png").string(), 460);
+  }
+
   // Sweeps: every metric against the swept value, one line per configuration family.
   for (const auto& key : result.sweep_keys) {
     std::map<std::string, std::vector<std::size_t>> families;
     std::vector<std::string> order;
     for (std::size_t i = 0; i < n; ++i) {
       if (!overrideValue(result.configs[i], key)) continue;
-      const std::string fam = labelWithout(result.configs[i], key);
+      const std::string fam = sweepFamily(result.configs[i]);
       if (!families.count(fam)) order.push_back(fam);
       families[fam].push_back(i);
     }

@@ -1,0 +1,411 @@
+#!/usr/bin/env bash
+# Reproduces the experiments of the paper's §4.1 (Li et al., Drones 2026, 10(5), 332) with
+# `poiplan bench` and regenerates docs/results.md and docs/images/results_*.png.
+#
+#   scripts/reproduce-paper.sh [--quick | --ci] [--poiplan BIN] [--out DIR] [--runs DIR] [--jobs J]
+#
+#   (default)  the full run: trial counts as in docs/results.md (it says how long it takes)
+#   --quick    2 to 3 trials per experiment (Fig. 7: 30 per density), the paper's scenes
+#   --ci       the pipeline end to end in CI size: small scenes, 1 to 2 trials, into --out
+#   --poiplan  the poiplan binary (default: build/bin/poiplan, built if missing)
+#   --out      where results.md and images/ go (default: docs)
+#   --runs     where the bench folders go (default: out/paper, or OUT/runs with --ci)
+#   --jobs     worker processes for Fig. 7 (default 2); timing experiments always use 1,
+#              because times measured under parallel load are noisier
+#   --report-only  rewrite results.md from the bench folders of an earlier run (same mode)
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mode=full
+POIPLAN=""
+OUT="$ROOT/docs"
+RUNS=""
+JOBS=2
+report_only=0
+while [ $# -gt 0 ]; do
+  case $1 in
+    --quick) mode=quick ;;
+    --ci) mode=ci ;;
+    --poiplan) POIPLAN=$2; shift ;;
+    --out) OUT=$2; shift ;;
+    --runs) RUNS=$2; shift ;;
+    --jobs) JOBS=$2; shift ;;
+    --report-only) report_only=1 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    *) echo "reproduce-paper.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ -z "$POIPLAN" ]; then
+  POIPLAN="$ROOT/build/bin/poiplan"
+  if [ ! -x "$POIPLAN" ]; then
+    source "$ROOT/scripts/setup.sh"
+    poiplan_build "$ROOT/build"
+  fi
+fi
+[ -n "$RUNS" ] || { if [ $mode = ci ]; then RUNS="$OUT/runs"; else RUNS="$ROOT/out/paper"; fi; }
+CFG="$ROOT/configs/paper"
+IMG="$OUT/images"
+mkdir -p "$RUNS" "$IMG"
+
+# ------------------------------------------------------------ trial counts ---
+case $mode in
+  full)  T_FIG5=5; T_TABLE1=30; T_FIG7=1000; T_TABLE2=30; T_FIG9=10; T_ABL=30
+         DOPTS="0.5 1.0 1.5 2.0"; DENSITIES="low medium high" ;;
+  quick) T_FIG5=1; T_TABLE1=3; T_FIG7=30; T_TABLE2=3; T_FIG9=2; T_ABL=3
+         DOPTS="0.5 1.0 1.5 2.0"; DENSITIES="low medium high" ;;
+  ci)    T_FIG5=1; T_TABLE1=1; T_FIG7=4; T_TABLE2=2; T_FIG9=1; T_ABL=1
+         DOPTS="1.0 2.0"; DENSITIES="low high" ;;
+esac
+# Scene and query size: the paper's, or a small one in CI.
+FIXED=(); RANDOM_Q=(); FIG7_SCENE=()
+if [ $mode = ci ]; then
+  FIXED=(--set scene.size=[14,14,3] --set query.start=[-6,0,1.5] --set query.goal=[6,0,1.5])
+  RANDOM_Q=(--set scene.size=[16,16,3] --set query.distance=6)
+  FIG7_SCENE=(--set scene.size=[20,20,3] --set query.distance=6)
+fi
+
+bench() { [ $report_only = 1 ] || "$POIPLAN" bench "$@"; }
+half() { awk -v x="$1" 'BEGIN { printf "%g", x / 2 }'; }
+started=$(date +%s)
+
+# ------------------------------------------------------------- experiments ---
+echo "== Fig. 5: heuristic map vs ESDF vs point map, d_opt sweep ($mode)" >&2
+for density in $DENSITIES; do
+  args=()
+  for d in $DOPTS; do
+    args+=("$CFG/fig5_heuristic.yaml@optimizer.params.d_opt=$d@map.params.d_map=$(half "$d")"
+           "$CFG/fig5_esdf.yaml@optimizer.params.d_opt=$d@map.params.d_map=$d"
+           "$CFG/fig5_point.yaml@optimizer.params.d_opt=$d")
+  done
+  bench "${args[@]}" --set scene.density="$density" "${FIXED[@]}" --trials $T_FIG5 --jobs 1 \
+    --sweep-figure optimizer.params.d_opt --name "fig5_$density" --out "$RUNS/fig5_$density"
+done
+
+echo "== Table 1 and Fig. 6: searchers with the heuristic map" >&2
+bench "$CFG/table1_astar.yaml" "$CFG/table1_jps.yaml" "$CFG/table1_hybrid_astar.yaml" \
+  "$CFG/table1_ompl_rrtconnect.yaml" "${FIXED[@]}" --trials $T_TABLE1 --jobs 1 --pictures 1 \
+  --name table1 --out "$RUNS/table1"
+
+echo "== Fig. 7: refinement loops over random 10 m queries" >&2
+bench "$CFG/fig7_low.yaml" "$CFG/fig7_medium.yaml" "$CFG/fig7_high.yaml" "${FIG7_SCENE[@]}" \
+  --vary query --trials $T_FIG7 --jobs "$JOBS" --name fig7 --out "$RUNS/fig7"
+
+echo "== Table 2: ours vs FastPlanner-style vs EgoPlanner-style" >&2
+for scene in forest buildings; do
+  bench "$CFG/table2_ours_$scene.yaml" "$CFG/table2_fastplanner_$scene.yaml" \
+    "$CFG/table2_egoplanner_$scene.yaml" "${RANDOM_Q[@]}" --trials $T_TABLE2 --jobs 1 \
+    --name "table2_$scene" --out "$RUNS/table2_$scene"
+done
+
+echo "== Fig. 9: d_opt sweep, FastPlanner-style with d_map = d_opt vs ours with d_map 0.5" >&2
+for scene in forest buildings; do
+  args=()
+  for d in $DOPTS; do
+    args+=("$CFG/table2_ours_$scene.yaml@optimizer.params.d_opt=$d"
+           "$CFG/table2_fastplanner_$scene.yaml@optimizer.params.d_opt=$d@map.params.d_map=$d")
+  done
+  bench "${args[@]}" "${RANDOM_Q[@]}" --trials $T_FIG9 --jobs 1 \
+    --sweep-figure optimizer.params.d_opt --name "fig9_$scene" --out "$RUNS/fig9_$scene"
+done
+
+echo "== Optimizer ablation: nlopt_lbfgs vs ipopt" >&2
+bench "$CFG/ablation_nlopt_lbfgs.yaml" "$CFG/ablation_ipopt.yaml" "${RANDOM_Q[@]}" \
+  --trials $T_ABL --jobs 1 --name ablation --out "$RUNS/ablation"
+
+finished=$(date +%s)
+if [ $report_only = 1 ]; then
+  read -r started finished <"$RUNS/run_times.txt"
+else
+  echo "$started $finished" >"$RUNS/run_times.txt"
+fi
+
+# ----------------------------------------------------------------- figures ---
+for density in $DENSITIES; do cp "$RUNS/fig5_$density/bench_sweep_d_opt.png" "$IMG/results_fig5_$density.png"; done
+cp "$RUNS/table1/bench_pictures.png" "$IMG/results_fig6.png"
+cp "$RUNS/table1/bench_time.png" "$IMG/results_table1_time.png"
+cp "$RUNS/fig7/bench_loops.png" "$IMG/results_fig7.png"
+for scene in forest buildings; do
+  cp "$RUNS/table2_$scene/bench_clearance.png" "$IMG/results_table2_${scene}_clearance.png"
+  cp "$RUNS/fig9_$scene/bench_sweep_d_opt.png" "$IMG/results_fig9_$scene.png"
+done
+cp "$RUNS/ablation/bench_time.png" "$IMG/results_ablation_time.png"
+
+# ----------------------------------------------------------------- results ---
+# Every summary.csv, read once: S["DIR|CONFIG|COLUMN"] = cell.
+declare -A S
+for dir in "$RUNS"/*/; do
+  dir=${dir%/}
+  [ -f "$dir/summary.csv" ] || continue
+  while IFS=$'\t' read -r k v; do S["$dir|$k"]=$v; done < <(awk -F, '
+    NR == 1 { for (i = 1; i <= NF; ++i) h[i] = $i; next }
+    { for (i = 2; i <= NF; ++i) print $1 "|" h[i] "\t" $i }' "$dir/summary.csv")
+done
+# stat DIR CONFIG COLUMN: a cell of DIR/summary.csv (empty when missing).
+stat() { printf '%s' "${S["$1|$2|$3"]-}"; }
+# ms DIR CONFIG COLUMN [DECIMALS]: "mean ± std" of a column.
+ms() {
+  local m s d=${4:-2}
+  m=$(stat "$1" "$2" "${3}_mean"); s=$(stat "$1" "$2" "${3}_std")
+  if [ -z "$m" ]; then printf '–'
+  elif [ -n "$s" ]; then LC_ALL=C printf '%.*f ± %.*f' "$d" "$m" "$d" "$s"
+  else LC_ALL=C printf '%.*f' "$d" "$m"; fi
+}
+mean() { stat "$1" "$2" "${3}_mean"; }
+num() { if [ -n "$1" ]; then LC_ALL=C printf '%.*f' "${2:-2}" "$1"; else printf '–'; fi; }
+# pct A B: (A / B - 1) * 100 with a sign.
+pct() { [ -n "$1" ] && [ -n "$2" ] && awk -v a="$1" -v b="$2" 'BEGIN { printf "%+.1f %%", (a / b - 1) * 100 }' || printf '–'; }
+ok() { stat "$1" "$2" success; }
+total() { stat "$1" "$2" trials; }
+wall() { awk -F'[:,]' '/"wall_s"/ { printf "%.0f", $2 }' "$1/bench.json"; }
+verdict() { awk -v a="$1" -v op="$2" -v b="$3" 'BEGIN { r = (op == ">=") ? (a >= b) : (a <= b); print (r ? "**met**" : "**missed**") }'; }
+
+# What the numbers mean and where they fall short of the paper (written after the full run of
+# the date in docs/results.md; the verdicts above are computed, these paragraphs are not).
+notes() {
+cat <<'EOF'
+## Where we fall short of the paper, and why
+
+(to be written after the full run)
+EOF
+}
+
+cpu=$(lscpu 2>/dev/null | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2; exit }')
+cores=$(nproc 2>/dev/null || echo "?")
+elapsed=$(( finished - started ))
+R=$RUNS
+md="$OUT/results.md"
+{
+cat <<EOF
+# Results: the paper's experiments with \`poiplan bench\`
+
+This page puts our measurements beside the numbers of Li et al., "POI-Guided Heuristic
+Mapping for UAV Motion Planning with Bounded Distance Updates", *Drones* 2026, 10(5), 332
+(§4.1). It is generated by one command, \`scripts/reproduce-paper.sh\` (\`--quick\` for small
+trial counts; CI runs \`--ci\`, the same pipeline on small scenes). Every number below was
+measured in that run; nothing is copied from elsewhere except the columns marked *paper*.
+
+- **Run**: \`$mode\`, $(date -u +%Y-%m-%d), $((elapsed / 60)) min $((elapsed % 60)) s wall time for all experiments.
+- **Machine**: ${cpu:-unknown}, $cores cores, shared with other work while it ran (so wall
+  times are noisy; the \`CPU\` columns are the worker's CPU time). The paper used a
+  single-threaded Intel Core i7-9700K at 3.6 GHz.
+- **Trials**: trial *t* of every configuration in an experiment runs on the same scene
+  (\`scene.seed + t\`) and query (\`query.seed + t\`), so comparisons are paired; means ±
+  sample standard deviations are over the successful trials. Per-trial rows, summaries,
+  the OMPL benchmark log and all figures are in the bench folders (\`$(basename "$R")/\`).
+- How \`poiplan bench\` works, its files and its options: [performance.md](performance.md#whole-runs-poiplan-bench).
+
+EOF
+
+# ---------------------------------------------------------------- Table 2 ---
+cat <<EOF
+## Table 2 (§4.1.4): ours vs FastPlanner-style vs EgoPlanner-style
+
+\`configs/paper/table2_*.yaml\`: d_map 0.5 m, d_opt 1.5 m, λ_s/λ_f/λ_o 2.0/0.01/1.0, random
+start/goal pairs 12 m apart in a 40 × 40 × 5 m medium forest or buildings scene, $T_TABLE2
+trials each, \`--jobs 1\`. Planning time is search to validated trajectory; the paper's
+"min distance" and "accumulated distance" are our \`min_clearance\` and
+\`accumulated_clearance\` (ground-truth distance to the obstacle points, sampled every 0.1 m).
+
+| scene | method | ok | mapping [ms] | planning [ms] | CPU [ms] | path length [m] | min distance [m] | accum. distance [m] | paper: mapping / planning / length / min / accum. |
+|---|---|---|---|---|---|---|---|---|---|
+EOF
+paper_t2() {
+  case "$1_$2" in
+    forest_ours) echo "9.09 / 8.26 / 14.54 / 1.10 / 120.39" ;;
+    forest_egoplanner) echo "8.86 / 6.81 / 13.86 / 0.39 / 113.42" ;;
+    forest_fastplanner) echo "9.09 / 3.76 / 13.10 / 0.51 / 94.61" ;;
+    buildings_ours) echo "20.86 / 12.46 / 12.32 / 0.69 / 78.12" ;;
+    buildings_egoplanner) echo "19.75 / 5.89 / 11.42 / 0.39 / 72.60" ;;
+    buildings_fastplanner) echo "20.86 / 3.83 / 11.45 / 0.54 / 67.22" ;;
+  esac
+}
+for scene in forest buildings; do
+  for m in ours fastplanner egoplanner; do
+    d="$R/table2_$scene"; c="table2_${m}_$scene"
+    echo "| $scene | $m | $(ok "$d" "$c")/$(total "$d" "$c") | $(ms "$d" "$c" map_ms) | $(ms "$d" "$c" planning_ms) | $(ms "$d" "$c" cpu_ms 0) | $(ms "$d" "$c" path_length) | $(ms "$d" "$c" min_clearance) | $(ms "$d" "$c" accumulated_clearance 1) | $(paper_t2 $scene $m) |"
+  done
+done
+f="$R/table2_forest"
+o_min=$(mean "$f" table2_ours_forest min_clearance); fp_min=$(mean "$f" table2_fastplanner_forest min_clearance)
+eg_min=$(mean "$f" table2_egoplanner_forest min_clearance)
+o_acc=$(mean "$f" table2_ours_forest accumulated_clearance); fp_acc=$(mean "$f" table2_fastplanner_forest accumulated_clearance)
+eg_acc=$(mean "$f" table2_egoplanner_forest accumulated_clearance)
+o_pl=$(mean "$f" table2_ours_forest planning_ms); eg_pl=$(mean "$f" table2_egoplanner_forest planning_ms)
+o_cpu=$(mean "$f" table2_ours_forest cpu_ms); eg_cpu=$(mean "$f" table2_egoplanner_forest cpu_ms)
+r_fp=$(awk -v a="$o_min" -v b="$fp_min" 'BEGIN { print (a / b - 1) * 100 }')
+r_eg=$(awk -v a="$o_min" -v b="$eg_min" 'BEGIN { print (a / b - 1) * 100 }')
+r_pl=$(awk -v a="$o_pl" -v b="$eg_pl" 'BEGIN { print a / b }')
+cat <<EOF
+
+Relative results in the forest, ours against each baseline (the issue's targets):
+
+| measure | ours vs FastPlanner-style | ours vs EgoPlanner-style | paper | target | verdict |
+|---|---|---|---|---|---|
+| min distance | $(pct "$o_min" "$fp_min") | $(pct "$o_min" "$eg_min") | +115.7 % / +182.1 % | ≥ +100 % / ≥ +150 % | $(verdict "$r_fp" ">=" 100) / $(verdict "$r_eg" ">=" 150) |
+| accumulated distance | $(pct "$o_acc" "$fp_acc") | $(pct "$o_acc" "$eg_acc") | +27.3 % / +6.2 % | above both | $(verdict "$o_acc" ">=" "$fp_acc") / $(verdict "$o_acc" ">=" "$eg_acc") |
+| planning time | $(pct "$o_pl" "$(mean "$f" table2_fastplanner_forest planning_ms)") | $(pct "$o_pl" "$eg_pl") ($(num "$r_pl") ×) | +35.0 % / +10.7 % (map + planning) | ≤ 1.5 × EgoPlanner-style | $(verdict "$r_pl" "<=" 1.5) |
+| CPU time (map + planning) | $(pct "$o_cpu" "$(mean "$f" table2_fastplanner_forest cpu_ms)") | $(pct "$o_cpu" "$eg_cpu") | | | |
+
+![Table 2 forest clearance](images/results_table2_forest_clearance.png)
+![Table 2 buildings clearance](images/results_table2_buildings_clearance.png)
+
+EOF
+
+# ------------------------------------------------------------------ Fig. 7 ---
+cat <<EOF
+## Fig. 7 (§4.1.3): refinement loops
+
+\`configs/paper/fig7_*.yaml\`: one $( [ $mode = ci ] && echo "20 × 20 × 3" || echo "80 × 80 × 5" ) m forest per density, $T_FIG7 random
+queries 10 m apart in it (\`--vary query\`; each worker starts from the map built once), heuristic
+map d_map 0.5, hybrid A* d_sear 0.2, d_opt 1.0, λ 2.0/0.01/1.0, 3 m/s, 2 m/s², \`--jobs $JOBS\`.
+"Loops" counts optimisations of the refinement loop (1 = no new POI after the first).
+
+| density | ok | within two loops | paper | max loops | paper | collisions | search failed / unsafe / error |
+|---|---|---|---|---|---|---|---|
+EOF
+for density in low medium high; do
+  d="$R/fig7"; c="fig7_$density"
+  paper=$(case $density in low) echo 99.7;; medium) echo 95.7;; high) echo 93.9;; esac)
+  le2=$(stat "$d" "$c" within_two_loops_pct)
+  echo "| $density | $(ok "$d" "$c")/$(total "$d" "$c") | $(num "$le2" 1) % $( [ -n "$le2" ] && verdict "$le2" ">=" "$paper") | $paper % | $(stat "$d" "$c" max_loops) | 4 | $(stat "$d" "$c" collisions) | $(stat "$d" "$c" search_failed) / $(stat "$d" "$c" unsafe) / $(stat "$d" "$c" error) |"
+done
+cat <<EOF
+
+Loops per trial: mean $(ms "$R/fig7" fig7_low loops) (low), $(ms "$R/fig7" fig7_medium loops) (medium),
+$(ms "$R/fig7" fig7_high loops) (high); planning time $(ms "$R/fig7" fig7_low planning_ms 1),
+$(ms "$R/fig7" fig7_medium planning_ms 1), $(ms "$R/fig7" fig7_high planning_ms 1) ms (measured with $JOBS jobs).
+
+![Fig. 7 refinement loops](images/results_fig7.png)
+
+EOF
+
+# ---------------------------------------------------------------- Table 1 ---
+cat <<EOF
+## Table 1 (§4.1.2) and Fig. 6: searchers with the heuristic map
+
+\`configs/paper/table1_*.yaml\`: medium forest 40 × 40 × 5 m, start (-18, 0, 1.5) to goal
+(18, 0, 1.5) (a 36 m query; the scene changes per trial), heuristic map d_map 0.5, d_sear 0.2,
+d_opt 1.0, $T_TABLE1 trials, \`--jobs 1\`. "POI err." is the mean distance error e_d (Eq. 14) of
+the map along the trajectory, after the search with only the search's POIs and after the
+optimisation with all of them (where the map answers). Paper values in brackets.
+
+| searcher | ok | mapping [ms] | search [ms] | POIs (search) | POI err. [m] | min / avg safety [m] | optimize [ms] | POIs (opt.) | POI err. [m] | min / avg safety [m] |
+|---|---|---|---|---|---|---|---|---|---|---|
+EOF
+paper_t1() {
+  case $1 in
+    astar) echo "35.85|9.18|372|0.30|0.22 / 0.87|25.94|2|0.22|0.68 / 1.16" ;;
+    jps) echo "35.28|3.83|135|0.21|0.31 / 0.73|20.97|0|0.03|0.68 / 1.25" ;;
+    hybrid_astar) echo "35.72|0.61|13|0.38|0.34 / 1.05|15.89|7|0.30|0.69 / 1.23" ;;
+    *) echo "–|–|–|–|–|–|–|–|–" ;;
+  esac
+}
+for s in astar jps hybrid_astar ompl_rrtconnect; do
+  d="$R/table1"; c="table1_$s"
+  IFS='|' read -r p1 p2 p3 p4 p5 p6 p7 p8 p9 <<<"$(paper_t1 $s)"
+  echo "| $s | $(ok "$d" "$c")/$(total "$d" "$c") | $(ms "$d" "$c" map_ms) ($p1) | $(ms "$d" "$c" search_ms) ($p2) | $(num "$(mean "$d" "$c" pois_search)" 1) ($p3) | $(num "$(mean "$d" "$c" search_poi_error)") ($p4) | $(num "$(mean "$d" "$c" search_min_clearance)") / $(num "$(mean "$d" "$c" search_mean_clearance)") ($p5) | $(ms "$d" "$c" optimize_ms) ($p6) | $(num "$(mean "$d" "$c" pois_optimization)" 1) ($p7) | $(num "$(mean "$d" "$c" final_poi_error)") ($p8) | $(num "$(mean "$d" "$c" min_clearance)") / $(num "$(mean "$d" "$c" mean_clearance)") ($p9) |"
+done
+cat <<EOF
+
+Fig. 6: the first trial of each searcher: the map slice at flight height with the search path
+and the trajectory, then e_d (0 to 5 m) and e_g (0 to 2) of the final heuristic map (grey: the
+map has no distance there: outside the band and with no POI to fall back on).
+
+![Fig. 6 heat maps](images/results_fig6.png)
+![Table 1 times](images/results_table1_time.png)
+
+EOF
+
+# ------------------------------------------------------------------ Fig. 5 ---
+cat <<EOF
+## Fig. 5 (§4.1.1): heuristic map vs ESDF vs point map
+
+\`configs/paper/fig5_*.yaml\`: start (-18, 0, 1.5) to goal (18, 0, 1.5) in a 40 × 40 × 5 m
+forest, d_opt in {$(echo $DOPTS | sed 's/ /, /g')} m with d_map = d_opt / 2 (heuristic) and
+d_map = d_opt (ESDF), $T_FIG5 trial(s) per point, \`--jobs 1\`. The paper gives Fig. 5 as plots
+only (no numbers), so we compare the trends it describes: the ESDF's mapping time grows with
+its band while the heuristic map's stays low, the point map pays in search and optimisation
+time, and the average clearance of all three follows d_opt.
+
+EOF
+for density in $DENSITIES; do
+  d="$R/fig5_$density"
+  echo "### $density density"
+  echo
+  echo "| map | d_opt [m] | ok | mapping [ms] | search [ms] | optimize [ms] | mean clearance [m] | min clearance [m] |"
+  echo "|---|---|---|---|---|---|---|---|"
+  for m in heuristic esdf point; do
+    for x in $DOPTS; do
+      case $m in
+        heuristic) c="fig5_heuristic@d_opt=$x@d_map=$(half "$x")" ;;
+        esdf) c="fig5_esdf@d_opt=$x@d_map=$x" ;;
+        point) c="fig5_point@d_opt=$x" ;;
+      esac
+      echo "| $m | $x | $(ok "$d" "$c")/$(total "$d" "$c") | $(ms "$d" "$c" map_ms 1) | $(ms "$d" "$c" search_ms 1) | $(ms "$d" "$c" optimize_ms 1) | $(ms "$d" "$c" mean_clearance) | $(ms "$d" "$c" min_clearance) |"
+    done
+  done
+  echo
+  echo "![Fig. 5 $density](images/results_fig5_$density.png)"
+  echo
+done
+
+# ------------------------------------------------------------------ Fig. 9 ---
+cat <<EOF
+## Fig. 9 (§4.1.4): safety and runtime over d_opt
+
+The Table 2 configurations with d_opt in {$(echo $DOPTS | sed 's/ /, /g')} m: ours keeps d_map 0.5, the
+FastPlanner-style baseline gets d_map = d_opt so that its ESDF reaches the target. $T_FIG9 trial(s)
+per point, \`--jobs 1\`. The paper shows Fig. 9 as plots only: at equal safety, ours needs less
+time than an ESDF that must be updated out to d_opt.
+
+| scene | d_opt [m] | ours: map + planning [ms] | ours: min / mean clearance [m] | FastPlanner-style: map + planning [ms] | FastPlanner-style: min / mean clearance [m] |
+|---|---|---|---|---|---|
+EOF
+for scene in forest buildings; do
+  d="$R/fig9_$scene"
+  for x in $DOPTS; do
+    a="table2_ours_$scene@d_opt=$x"; b="table2_fastplanner_$scene@d_opt=$x@d_map=$x"
+    echo "| $scene | $x | $(ms "$d" "$a" total_ms 1) | $(num "$(mean "$d" "$a" min_clearance)") / $(num "$(mean "$d" "$a" mean_clearance)") | $(ms "$d" "$b" total_ms 1) | $(num "$(mean "$d" "$b" min_clearance)") / $(num "$(mean "$d" "$b" mean_clearance)") |"
+  done
+done
+cat <<EOF
+
+![Fig. 9 forest](images/results_fig9_forest.png)
+![Fig. 9 buildings](images/results_fig9_buildings.png)
+
+EOF
+
+# ---------------------------------------------------------------- ablation ---
+cat <<EOF
+## Optimizer ablation (beyond the paper): L-BFGS vs Ipopt
+
+\`configs/paper/ablation_*.yaml\`: the same $T_ABL random 10 m queries in the medium forest,
+heuristic map and hybrid A*, d_opt 1.0; Ipopt holds the speed and acceleration limits as
+constraints (λ_f = 0).
+
+| optimizer | ok | optimize [ms] | planning [ms] | loops | path length [m] | min clearance [m] | mean clearance [m] | max speed [m/s] | max acc [m/s²] |
+|---|---|---|---|---|---|---|---|---|---|
+EOF
+for o in nlopt_lbfgs ipopt; do
+  d="$R/ablation"; c="ablation_$o"
+  echo "| $o | $(ok "$d" "$c")/$(total "$d" "$c") | $(ms "$d" "$c" optimize_ms) | $(ms "$d" "$c" planning_ms) | $(ms "$d" "$c" loops 1) | $(ms "$d" "$c" path_length) | $(ms "$d" "$c" min_clearance) | $(ms "$d" "$c" mean_clearance) | $(ms "$d" "$c" max_speed) | $(ms "$d" "$c" max_acc) |"
+done
+echo
+echo "![Ablation times](images/results_ablation_time.png)"
+echo
+
+# ------------------------------------------------------------ wall times ---
+echo "## Wall time per experiment"
+echo
+echo "| experiment | runs | wall time [s] |"
+echo "|---|---|---|"
+for dir in "$R"/*/; do
+  dir=${dir%/}
+  [ -f "$dir/bench.json" ] || continue
+  echo "| $(basename "$dir") | $(($(wc -l <"$dir/trials.jsonl"))) | $(wall "$dir") |"
+done
+echo
+[ $mode = ci ] || notes
+} >"$md"
+echo "wrote $md and $IMG/results_*.png ($((elapsed / 60)) min $((elapsed % 60)) s of benches)" >&2
