@@ -18,8 +18,8 @@
 #include "distance_band.hpp"
 #include "esdf_map.hpp"
 #include "heuristic_map.hpp"
-#include "point_map.hpp"
 #include "poi_set.hpp"
+#include "point_map.hpp"
 #include "poiplan/scene.hpp"
 
 namespace {
@@ -101,8 +101,8 @@ SensorFrame depthFrame(const Vec3& origin) {
       // Camera looks along +x, image u along -y, v along -z.
       const Vec3 dir = Vec3(kF, -(u - kW / 2 + 0.5), -(v - kH / 2 + 0.5)).normalized();
       Vec3 hit;
-      f.points_W.push_back(sceneVoxels().cast(origin, dir, kRange, &hit) ? hit
-                                                                         : origin + 1.5 * kRange * dir);
+      f.points_W.push_back(
+          sceneVoxels().cast(origin, dir, kRange, &hit) ? hit : origin + 1.5 * kRange * dir);
     }
   return f;
 }
@@ -120,8 +120,8 @@ SensorFrame lidarScan(const Vec3& origin) {
       const double az = 2.0 * M_PI * a / kAzimuths;
       const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       Vec3 hit;
-      f.points_W.push_back(sceneVoxels().cast(origin, dir, kRange, &hit) ? hit
-                                                                         : origin + 1.5 * kRange * dir);
+      f.points_W.push_back(
+          sceneVoxels().cast(origin, dir, kRange, &hit) ? hit : origin + 1.5 * kRange * dir);
     }
   }
   return f;
@@ -149,11 +149,16 @@ const std::vector<SensorFrame>& lidarFlight() {
 enum Kind { kHeuristic, kEsdf, kPoint, kHeuristicWavefront, kHeuristicRebuild };
 const char* kindName(int k) {
   switch (k) {
-    case kHeuristic: return "heuristic";
-    case kEsdf: return "esdf";
-    case kPoint: return "point";
-    case kHeuristicWavefront: return "heuristic, wavefronts";
-    default: return "heuristic, box rebuild";
+    case kHeuristic:
+      return "heuristic";
+    case kEsdf:
+      return "esdf";
+    case kPoint:
+      return "point";
+    case kHeuristicWavefront:
+      return "heuristic, wavefronts";
+    default:
+      return "heuristic, box rebuild";
   }
 }
 
@@ -223,8 +228,12 @@ void flight(benchmark::State& state, const std::vector<SensorFrame>& frames) {
   state.counters["rays"] = double(frames[0].points_W.size());
   state.SetLabel(kindName(int(state.range(0))));
 }
-void BM_MapDepthFrame(benchmark::State& state) { flight(state, depthFlight()); }
-void BM_MapLidarScan(benchmark::State& state) { flight(state, lidarFlight()); }
+void BM_MapDepthFrame(benchmark::State& state) {
+  flight(state, depthFlight());
+}
+void BM_MapLidarScan(benchmark::State& state) {
+  flight(state, lidarFlight());
+}
 BENCHMARK(BM_MapDepthFrame)
     ->Args({kHeuristic, 50})
     ->Args({kHeuristicWavefront, 50})
@@ -285,15 +294,16 @@ void BM_MapBandPatch(benchmark::State& state) {
     }
   }
   state.counters["voxels_processed"] = double(processed);
-  state.SetLabel(std::string(remove ? "remove" : "add") +
-                 (method == Method::kAuto        ? ", auto"
-                  : method == Method::kWavefront ? ", wavefronts"
-                                                 : ", box rebuild"));
+  state.SetLabel(std::string(remove ? "remove" : "add") + (method == Method::kAuto ? ", auto"
+                                                           : method == Method::kWavefront
+                                                               ? ", wavefronts"
+                                                               : ", box rebuild"));
 }
 BENCHMARK(BM_MapBandPatch)
-    ->ArgsProduct({{0, 1}, {int(heuristic_map::DistanceBand::Method::kAuto),
-                            int(heuristic_map::DistanceBand::Method::kWavefront),
-                            int(heuristic_map::DistanceBand::Method::kRebuild)}})
+    ->ArgsProduct({{0, 1},
+                   {int(heuristic_map::DistanceBand::Method::kAuto),
+                    int(heuristic_map::DistanceBand::Method::kWavefront),
+                    int(heuristic_map::DistanceBand::Method::kRebuild)}})
     ->Unit(benchmark::kMicrosecond);
 
 /// Query points inside the band of the forest: either along short paths (2 cm steps, as an

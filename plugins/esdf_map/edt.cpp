@@ -9,7 +9,7 @@ namespace poiplan::esdf_map {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kInfD = std::numeric_limits<double>::infinity();
-}
+}  // namespace
 
 void EdtScratch::reserve(int n) {
   const std::size_t m = std::size_t(n);

@@ -13,9 +13,9 @@ namespace poiplan::esdf_map {
 
 /// Scratch buffers of the 1-D transform, reused across lines.
 struct EdtScratch {
-  std::vector<int> v;      ///< positions of the parabolas of the lower envelope
-  std::vector<double> z;   ///< boundaries between them
-  std::vector<float> f, d; ///< one line in, one line out
+  std::vector<int> v;       ///< positions of the parabolas of the lower envelope
+  std::vector<double> z;    ///< boundaries between them
+  std::vector<float> f, d;  ///< one line in, one line out
   void reserve(int n);
 };
 

@@ -126,9 +126,9 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y) {
       std::uint32_t i = g.index(lo.x(), y, z);
-      const float* src = box_.data() +
-                         ((std::size_t(z - in_lo.z()) * size.y() + (y - in_lo.y())) * size.x() +
-                          (lo.x() - in_lo.x()));
+      const float* src =
+          box_.data() + ((std::size_t(z - in_lo.z()) * size.y() + (y - in_lo.y())) * size.x() +
+                         (lo.x() - in_lo.x()));
       for (int x = lo.x(); x <= hi.x(); ++x, ++i, ++src)
         distance_[i] = std::min(std::sqrt(*src) * r, cap);
     }
@@ -180,8 +180,8 @@ DistanceResult EsdfMap::distance(const Vec3& p_W) const {
   }
   const double inv_r = 1.0 / g.resolution();
   r.distance = (1 - tz) * cy[0] + tz * cy[1];
-  r.gradient = Vec3((1 - tz) * gxy[0] + tz * gxy[1], (1 - tz) * gy[0] + tz * gy[1], cy[1] - cy[0]) *
-               inv_r;
+  r.gradient =
+      Vec3((1 - tz) * gxy[0] + tz * gxy[1], (1 - tz) * gy[0] + tz * gy[1], cy[1] - cy[0]) * inv_r;
   r.valid = true;
   r.source = DistanceSource::kField;
   return r;

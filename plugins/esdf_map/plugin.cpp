@@ -1,6 +1,7 @@
 // Registration of the ESDF baseline plugin; the map itself is in poiplan_esdf_map_core.
-#include "esdf_map.hpp"
 #include "poiplan/plugin.hpp"
+
+#include "esdf_map.hpp"
 
 POIPLAN_PLUGINS(poiplan::makeMapPlugin<poiplan::esdf_map::EsdfMap>(
     "esdf_map", "1.0.0",

@@ -27,8 +27,8 @@ std::optional<std::string> DistanceBand::checkRadius(double d_map, double resolu
   if (radius >= 0.0 && radius <= kMaxRadius) return std::nullopt;
   std::ostringstream s;
   s << "d_map = " << d_map << " m is " << radius << " voxels at resolution " << resolution
-    << " m; the band stores 8-bit offsets, so d_map may be at most " << kMaxRadius
-    << " voxels (" << kMaxRadius * resolution << " m): lower d_map or use a coarser resolution";
+    << " m; the band stores 8-bit offsets, so d_map may be at most " << kMaxRadius << " voxels ("
+    << kMaxRadius * resolution << " m): lower d_map or use a coarser resolution";
   return s.str();
 }
 
@@ -165,8 +165,8 @@ void DistanceBand::trimScratch() {
 void DistanceBand::lower(const Entry& e, std::uint32_t s) {
   const Cell c = cells_[s];
   const Vec3i& n = grid_.dims();
-  const bool interior = e.x > 0 && e.y > 0 && e.z > 0 && e.x + 1 < n.x() && e.y + 1 < n.y() &&
-                        e.z + 1 < n.z();
+  const bool interior =
+      e.x > 0 && e.y > 0 && e.z > 0 && e.x + 1 < n.x() && e.y + 1 < n.y() && e.z + 1 < n.z();
   const std::ptrdiff_t sy = grid_.strideY(), sz = grid_.strideZ();
   for (const Neighbour& d : kNeighbours) {
     // A neighbour toward the obstacle is nearer to it than this voxel and gets it from a
@@ -190,16 +190,15 @@ void DistanceBand::lower(const Entry& e, std::uint32_t s) {
 void DistanceBand::raise(const Entry& e, std::uint32_t s) {
   cells_[s].flags &= std::uint8_t(~kRaise);
   const Vec3i& n = grid_.dims();
-  const bool interior = e.x > 0 && e.y > 0 && e.z > 0 && e.x + 1 < n.x() && e.y + 1 < n.y() &&
-                        e.z + 1 < n.z();
+  const bool interior =
+      e.x > 0 && e.y > 0 && e.z > 0 && e.x + 1 < n.x() && e.y + 1 < n.y() && e.z + 1 < n.z();
   const std::ptrdiff_t sy = grid_.strideY(), sz = grid_.strideZ();
   for (const Neighbour& d : kNeighbours) {
     if (!interior && !grid_.contains(e.x + d.dx, e.y + d.dy, e.z + d.dz)) continue;
     const std::uint32_t mi = std::uint32_t(std::ptrdiff_t(s) + d.dx + d.dy * sy + d.dz * sz);
     Cell& m = cells_[mi];
     if (!m.known() || (m.flags & kRaise)) continue;
-    const Entry me{std::uint16_t(e.x + d.dx), std::uint16_t(e.y + d.dy),
-                   std::uint16_t(e.z + d.dz)};
+    const Entry me{std::uint16_t(e.x + d.dx), std::uint16_t(e.y + d.dy), std::uint16_t(e.z + d.dz)};
     const int old_sq = m.sqDistance();
     if (closestIsObstacle(mi, m)) {
       // Still valid: it lowers back into the region the raise wave clears.

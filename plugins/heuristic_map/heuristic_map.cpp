@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "poiplan/error.hpp"
@@ -105,37 +105,46 @@ bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
 
 std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
   const map_common::VoxelGrid& g = occupancy_.grid();
-  if (g.indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
-  // The voxels whose centres are the corners of the cell around p (clamped at the border).
-  const Vec3 u = g.toVoxelUnits(p_W);
-  int lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::clamp(int(std::floor(u[a] - 0.5)), 0, std::max(g.dims()[a] - 2, 0));
-    hi[a] = std::min(lo[a] + 1, g.dims()[a] - 1);
-  }
+  const Vec3& o = g.origin();
+  const double inv = 1.0 / g.resolution();
+  const double ux = (p_W.x() - o.x()) * inv, uy = (p_W.y() - o.y()) * inv,
+               uz = (p_W.z() - o.z()) * inv;
+  const Vec3i& n = g.dims();
+  if (!(ux >= 0.0 && uy >= 0.0 && uz >= 0.0 && ux < n.x() && uy < n.y() && uz < n.z()))
+    return std::nullopt;
+  // The voxels whose centres are the corners of the cell around p, clamped at the border.
+  // u - 0.5 >= -0.5 here, so truncation is floor wherever the clamp does not decide.
+  const auto corner = [](double u, int dim) {
+    return std::clamp(int(u - 0.5), 0, std::max(dim - 2, 0));
+  };
+  const int x0 = corner(ux, n.x()), y0 = corner(uy, n.y()), z0 = corner(uz, n.z());
+  const int sx = n.x() > 1 ? 1 : 0, sy = n.y() > 1 ? 1 : 0, sz = n.z() > 1 ? 1 : 0;
+  const std::ptrdiff_t step[3] = {sx, sy * g.strideY(), sz * g.strideZ()};
+  const DistanceBand::Cell* base = &band_.cell(g.index(x0, y0, z0));
+  // Branch-free: whether a corner is in the band is data dependent and mispredicts.
   double best = std::numeric_limits<double>::infinity();
-  Vec3 best_o = Vec3::Zero();
-  for (int z = lo[2]; z <= hi[2]; ++z) {
-    for (int y = lo[1]; y <= hi[1]; ++y) {
-      for (int x = lo[0]; x <= hi[0]; ++x) {
-        const DistanceBand::Cell& c = band_.cell(g.index(x, y, z));
-        if (!c.known()) continue;
-        // Obstacle centre in voxel units: its coordinates + 0.5.
-        const Vec3 o(x + c.dx + 0.5, y + c.dy + 0.5, z + c.dz + 0.5);
-        const double sq = (u - o).squaredNorm();
-        if (sq < best) {
-          best = sq;
-          best_o = o;
-        }
-      }
-    }
+  double bx = 0.0, by = 0.0, bz = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const int kx = k & 1, ky = (k >> 1) & 1, kz = k >> 2;
+    const DistanceBand::Cell c = base[kx * step[0] + ky * step[1] + kz * step[2]];
+    // Obstacle centre in voxel units: its coordinates + 0.5.
+    const double cx = x0 + kx * sx + c.dx + 0.5, cy = y0 + ky * sy + c.dy + 0.5,
+                 cz = z0 + kz * sz + c.dz + 0.5;
+    const double dx = ux - cx, dy = uy - cy, dz = uz - cz;
+    const double sq =
+        c.known() ? dx * dx + dy * dy + dz * dz : std::numeric_limits<double>::infinity();
+    const bool closer = sq < best;
+    best = closer ? sq : best;
+    bx = closer ? cx : bx;
+    by = closer ? cy : by;
+    bz = closer ? cz : bz;
   }
   const double r = g.resolution();
   const double d = std::sqrt(best) * r;
   // The tolerance keeps a voxel centre exactly d_map from an obstacle inside the band
   // whatever the rounding of its coordinates.
   if (!(d <= config_.d_map + kBandEdgeTolerance)) return std::nullopt;
-  return BandHit{d, g.origin() + best_o * r};
+  return BandHit{d, o + Vec3(bx, by, bz) * r};
 }
 
 namespace {
@@ -158,8 +167,7 @@ DistanceResult HeuristicMap::longTermDistance(const Vec3& p_W) const {
 DistanceResult HeuristicMap::shortTermDistance(const Vec3& p_W) const {
   DistanceResult r;
   PoiSet::Nearest n;
-  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel || !pois_.nearest(p_W, &n))
-    return r;
+  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel || !pois_.nearest(p_W, &n)) return r;
   r.distance = std::sqrt(n.sq_distance);
   r.gradient = unitFrom(p_W, n.point, r.distance);
   r.valid = true;
@@ -207,9 +215,9 @@ MapStats HeuristicMap::stats() const {
   s.voxels = occupancy_.grid().size();
   s.occupied_voxels = occupancy_.occupiedCount();
   s.pois = pois_.size();
-  s.memory_bytes = occupancy_.memoryBytes() + band_.memoryBytes() + pois_.memoryBytes() +
-                   (changes_.occupied.capacity() + changes_.freed.capacity()) *
-                       sizeof(std::uint32_t);
+  s.memory_bytes =
+      occupancy_.memoryBytes() + band_.memoryBytes() + pois_.memoryBytes() +
+      (changes_.occupied.capacity() + changes_.freed.capacity()) * sizeof(std::uint32_t);
   s.last_update_ms = last_update_ms_;
   return s;
 }

@@ -1,6 +1,7 @@
 // Registration of the heuristic map plugin; the map itself is in poiplan_heuristic_map_core.
-#include "heuristic_map.hpp"
 #include "poiplan/plugin.hpp"
+
+#include "heuristic_map.hpp"
 
 POIPLAN_PLUGINS(poiplan::makeMapPlugin<poiplan::heuristic_map::HeuristicMap>(
     "heuristic_map", "1.0.0",

@@ -23,8 +23,8 @@ typedef std::int32_t Ints __attribute__((vector_size(kLanes * sizeof(std::int32_
 #endif
 
 POIPLAN_SCAN_CLONES
-std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std::size_t n,
-                            float px, float py, float pz) {
+std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std::size_t n, float px,
+                            float py, float pz) {
   Floats best = {kPad, kPad, kPad, kPad, kPad, kPad, kPad, kPad};
   Ints best_i = {0, 0, 0, 0, 0, 0, 0, 0};
   Ints idx = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -51,7 +51,8 @@ std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std:
   return std::uint32_t(bi);
 }
 
-PoiSet::PoiSet(std::size_t scan_max, const Vec3& anchor_W) : scan_max_(scan_max), anchor_(anchor_W) {}
+PoiSet::PoiSet(std::size_t scan_max, const Vec3& anchor_W)
+    : scan_max_(scan_max), anchor_(anchor_W) {}
 
 bool PoiSet::insert(std::uint32_t voxel, const Vec3& centre_W) {
   if (!voxels_.insert(voxel).second) return false;

@@ -66,7 +66,7 @@ class PoiSet {
 /// Index of the point nearest to (px, py, pz) among n points in structure-of-arrays
 /// form, n a multiple of 8 (pad with +inf); the lowest index wins ties. Exposed for tests
 /// and benchmarks.
-std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std::size_t n,
-                            float px, float py, float pz);
+std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std::size_t n, float px,
+                            float py, float pz);
 
 }  // namespace poiplan::heuristic_map

@@ -5,13 +5,15 @@
 #include <sstream>
 
 #include "poiplan/error.hpp"
-#include "storage.hpp"
 #include "raycast.hpp"
+#include "storage.hpp"
 
 namespace poiplan::map_common {
 
 namespace {
-double logit(double p) { return std::log(p / (1.0 - p)); }
+double logit(double p) {
+  return std::log(p / (1.0 - p));
+}
 int quantise(double log_odds) {
   return int(std::lround(log_odds * OccupancyGrid::kLogOddsScale));
 }

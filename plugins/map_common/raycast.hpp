@@ -41,7 +41,7 @@ inline bool clipSegmentToGrid(const Vec3i& dims, Vec3& a, Vec3& b) {
 
 /// A segment clipped to a grid, ready to walk.
 struct ClippedSegment {
-  Vec3 a{Vec3::Zero()}, b{Vec3::Zero()};  ///< ends in voxel units, inside the grid
+  Vec3 a{Vec3::Zero()}, b{Vec3::Zero()};            ///< ends in voxel units, inside the grid
   Vec3i first{Vec3i::Zero()}, last{Vec3i::Zero()};  ///< their voxels
   /// The segment's own end lies in the grid (it was not cut short by the grid's faces).
   bool ends_inside = false;
@@ -72,8 +72,7 @@ inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& t
 /// voxel is visited only when `include_last` or when the grid cut the segment short (then
 /// it is a border voxel the ray passes through). Returns the number of voxels visited.
 template <class Visit>
-int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last,
-                Visit&& visit) {
+int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last, Visit&& visit) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Vec3 d = s.b - s.a;
   const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};

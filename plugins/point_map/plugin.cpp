@@ -1,6 +1,7 @@
 // Registration of the point-map baseline plugin; the map itself is in poiplan_point_map_core.
-#include "point_map.hpp"
 #include "poiplan/plugin.hpp"
+
+#include "point_map.hpp"
 
 POIPLAN_PLUGINS(poiplan::makeMapPlugin<poiplan::point_map::PointMap>(
     "point_map", "1.0.0",

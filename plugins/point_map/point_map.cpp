@@ -38,7 +38,9 @@ PointMap::PointMap(const PointMapConfig& config) : config_(config), occupancy_(c
   inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
 }
 
-double PointMap::bandWidth() const { return std::numeric_limits<double>::infinity(); }
+double PointMap::bandWidth() const {
+  return std::numeric_limits<double>::infinity();
+}
 
 void PointMap::reset(const Box3& bounds_W) {
   occupancy_.reset(bounds_W);
@@ -111,7 +113,9 @@ DistanceResult PointMap::distance(const Vec3& p_W) const {
   return r;
 }
 
-std::optional<Vec3> PointMap::closestObstacle(const Vec3& p_W) const { return nearest(p_W); }
+std::optional<Vec3> PointMap::closestObstacle(const Vec3& p_W) const {
+  return nearest(p_W);
+}
 
 MapStats PointMap::stats() const {
   MapStats s;

@@ -44,7 +44,9 @@ struct Truth {
   }
 };
 
-Vec3 centreOf(const Vec3i& c) { return (c.cast<double>() + Vec3::Constant(0.5)) * kRes; }
+Vec3 centreOf(const Vec3i& c) {
+  return (c.cast<double>() + Vec3::Constant(0.5)) * kRes;
+}
 
 /// Random small boxes and single voxels, as voxel coordinates.
 std::set<std::tuple<int, int, int>> randomVoxels(std::mt19937& rng, int boxes, int singles) {
@@ -135,9 +137,10 @@ TEST_P(MapContract, GradientPointsAwayFromTheNearestObstacle) {
     // Near the medial axis the direction is not defined at the scale of a voxel: skip
     // points with an obstacle almost as near in a direction more than 30 degrees off.
     const Vec3 g = (p - o) / d;
-    const bool ambiguous = std::any_of(truth.centres.begin(), truth.centres.end(), [&](const Vec3& c) {
-      return (p - c).norm() <= d + kRes && (p - c).normalized().dot(g) < std::cos(M_PI / 6);
-    });
+    const bool ambiguous =
+        std::any_of(truth.centres.begin(), truth.centres.end(), [&](const Vec3& c) {
+          return (p - c).norm() <= d + kRes && (p - c).normalized().dot(g) < std::cos(M_PI / 6);
+        });
     if (ambiguous) continue;
     const DistanceResult r = m->distance(p);
     ASSERT_TRUE(r.valid);
@@ -265,10 +268,9 @@ TEST_P(MapContract, RaycastingClearsFreeSpaceAndMarksHits) {
   f.points_W = hits;
   m->insertFrame(f);
   m->insertFrame(f);
-  std::set<Vec3, bool (*)(const Vec3&, const Vec3&)> hit_voxels(
-      [](const Vec3& a, const Vec3& b) {
-        return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-      });
+  std::set<Vec3, bool (*)(const Vec3&, const Vec3&)> hit_voxels([](const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
   for (const Vec3& h : hits) {
     EXPECT_EQ(m->occupancy(h), Occupancy::kOccupied) << h.transpose();
     hit_voxels.insert(m->voxelCenter(h));
@@ -345,7 +347,7 @@ TEST_P(MapContract, OutOfBoundsQueriesAnswerUnknownAndNeverCrash) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const PointList outside = {Vec3(-0.01, 1, 1), Vec3(3.2, 1, 1), Vec3(1, 1, 1.6),
-                             Vec3(1e12, 0, 0), Vec3(nan, 1, 1), Vec3(1, inf, 1)};
+                             Vec3(1e12, 0, 0),  Vec3(nan, 1, 1), Vec3(1, inf, 1)};
   const auto check = [&](const Map& m) {
     for (const Vec3& p : outside) {
       EXPECT_EQ(m.occupancy(p), Occupancy::kOutOfBounds) << p.transpose();

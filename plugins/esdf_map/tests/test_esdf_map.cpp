@@ -19,8 +19,8 @@ PointList randomBoxes(std::mt19937& rng, const Box3& bounds, int boxes) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   PointList pts;
   for (int b = 0; b < boxes; ++b) {
-    const Vec3 lo = bounds.min() + (bounds.max() - bounds.min()).cwiseProduct(
-                                       Vec3(u(rng), u(rng), u(rng)));
+    const Vec3 lo =
+        bounds.min() + (bounds.max() - bounds.min()).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
     for (double x = 0; x < 0.25; x += 0.1)
       for (double y = 0; y < 0.35; y += 0.1)
         for (double z = 0; z < 0.15; z += 0.1)
@@ -58,8 +58,8 @@ TEST(EsdfMap, LocalRecomputationEqualsTheWholeTransform) {
       const auto expect = truth(m, cap);
       const auto& g = m.occupancyGrid().grid();
       for (std::uint32_t i = 0; i < g.size(); ++i)
-        ASSERT_NEAR(m.voxelDistance(i), expect[i], 1e-5) << "d_map " << d_map << " batch "
-                                                         << batch << " voxel " << i;
+        ASSERT_NEAR(m.voxelDistance(i), expect[i], 1e-5)
+            << "d_map " << d_map << " batch " << batch << " voxel " << i;
     }
     if (d_map > 0) {
       EXPECT_LT(m.lastRecomputedVoxels(), m.occupancyGrid().grid().size() * 2);

@@ -135,8 +135,8 @@ TEST(HeuristicMap, ShortTermDistanceFallsMonotonicallyTowardTheTruth) {
     for (std::size_t q = 0; q < queries.size(); ++q) {
       const DistanceResult s = map.shortTermDistance(queries[q]);
       ASSERT_TRUE(s.valid);
-      EXPECT_LE(s.distance, last[q] + 1e-12);             // monotone in |I|
-      EXPECT_GE(s.distance, truth(queries[q]) - 1e-12);   // Eq. (5): d_S >= d_O
+      EXPECT_LE(s.distance, last[q] + 1e-12);            // monotone in |I|
+      EXPECT_GE(s.distance, truth(queries[q]) - 1e-12);  // Eq. (5): d_S >= d_O
       last[q] = s.distance;
     }
   }

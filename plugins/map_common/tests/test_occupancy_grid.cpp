@@ -19,7 +19,9 @@ SensorFrame frameFrom(const Vec3& origin, PointList points, double max_range = 5
 
 class OccupancyGridTest : public ::testing::Test {
  protected:
-  OccupancyGridTest() : grid_(OccupancyConfig{}) { grid_.reset(Box3(Vec3(0, 0, 0), Vec3(4, 2, 1))); }
+  OccupancyGridTest() : grid_(OccupancyConfig{}) {
+    grid_.reset(Box3(Vec3(0, 0, 0), Vec3(4, 2, 1)));
+  }
   std::uint32_t at(const Vec3& p) const { return grid_.grid().indexOf(p); }
   OccupancyGrid grid_;
   OccupancyChanges changes_;
@@ -85,8 +87,8 @@ TEST_F(OccupancyGridTest, PointsBeyondRangeAreFreeSpaceAtMaxRange) {
 
 TEST_F(OccupancyGridTest, SensorOutsideTheGridAndJunkPointsAreHandled) {
   const double nan = std::nan("");
-  grid_.insertFrame(frameFrom(Vec3(-1.0, 0.55, 0.55), {Vec3(1.05, 0.55, 0.55), Vec3(nan, 0, 0),
-                                                        Vec3(-1.0, 0.55, 0.55)}),
+  grid_.insertFrame(frameFrom(Vec3(-1.0, 0.55, 0.55),
+                              {Vec3(1.05, 0.55, 0.55), Vec3(nan, 0, 0), Vec3(-1.0, 0.55, 0.55)}),
                     &changes_);
   EXPECT_EQ(grid_.occupancy(Vec3(0.05, 0.55, 0.55)), Occupancy::kFree);
   EXPECT_EQ(grid_.occupancy(Vec3(0.95, 0.55, 0.55)), Occupancy::kFree);
