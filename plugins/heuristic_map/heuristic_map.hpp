@@ -39,7 +39,7 @@ struct HeuristicMapConfig {
   double blend_width = 0.1;  ///< [m] w of Eq. (3): one voxel, the narrowest band that blends
   double inflation = 0.1;    ///< [m] collision-check inflation, one voxel
   /// POI counts up to this are answered by the scan, larger ones by the k-d tree.
-  std::size_t poi_scan_max = 1024;
+  std::size_t poi_scan_max = 512;
 
   /// @throw ConfigError naming the values that do not fit together and the fix.
   void validate() const;

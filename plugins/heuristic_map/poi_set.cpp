@@ -25,29 +25,38 @@ typedef std::int32_t Ints __attribute__((vector_size(kLanes * sizeof(std::int32_
 POIPLAN_SCAN_CLONES
 std::uint32_t nearestByScan(const float* x, const float* y, const float* z, std::size_t n, float px,
                             float py, float pz) {
-  Floats best = {kPad, kPad, kPad, kPad, kPad, kPad, kPad, kPad};
-  Ints best_i = {0, 0, 0, 0, 0, 0, 0, 0};
-  Ints idx = {0, 1, 2, 3, 4, 5, 6, 7};
-  for (std::size_t i = 0; i < n; i += kLanes) {
+  // Two independent minima (even and odd blocks of 8) halve the loop-carried chain.
+  Floats best[2] = {{kPad, kPad, kPad, kPad, kPad, kPad, kPad, kPad},
+                    {kPad, kPad, kPad, kPad, kPad, kPad, kPad, kPad}};
+  Ints best_i[2] = {{0, 0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0, 0}};
+  Ints idx[2] = {{0, 1, 2, 3, 4, 5, 6, 7}, {8, 9, 10, 11, 12, 13, 14, 15}};
+  const auto block = [&](std::size_t i, int a) {
     Floats vx, vy, vz;  // unaligned loads
     std::memcpy(&vx, x + i, sizeof(vx));
     std::memcpy(&vy, y + i, sizeof(vy));
     std::memcpy(&vz, z + i, sizeof(vz));
     const Floats dx = vx - px, dy = vy - py, dz = vz - pz;
     const Floats d = dx * dx + dy * dy + dz * dz;
-    const Ints closer = d < best;
-    best = closer ? d : best;
-    best_i = closer ? idx : best_i;
-    idx += std::int32_t(kLanes);
+    const Ints closer = d < best[a];
+    best[a] = closer ? d : best[a];
+    best_i[a] = closer ? idx[a] : best_i[a];
+    idx[a] += std::int32_t(2 * kLanes);
+  };
+  std::size_t i = 0;
+  for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
+    block(i, 0);
+    block(i + kLanes, 1);
   }
-  float b = best[0];
-  std::int32_t bi = best_i[0];
-  for (std::size_t k = 1; k < kLanes; ++k) {
-    if (best[k] < b || (best[k] == b && best_i[k] < bi)) {
-      b = best[k];
-      bi = best_i[k];
+  if (i < n) block(i, 0);
+  float b = best[0][0];
+  std::int32_t bi = best_i[0][0];
+  for (int a = 0; a < 2; ++a)
+    for (std::size_t k = 0; k < kLanes; ++k) {
+      if (best[a][k] < b || (best[a][k] == b && best_i[a][k] < bi)) {
+        b = best[a][k];
+        bi = best_i[a][k];
+      }
     }
-  }
   return std::uint32_t(bi);
 }
 

@@ -50,17 +50,15 @@ OccupancyGrid::OccupancyGrid(const OccupancyConfig& config) : config_(config) {
 void OccupancyGrid::reset(const Box3& bounds_W) {
   VoxelGrid grid(bounds_W, config_.resolution);
   // Release before allocating, so that a reset never holds two grids at once.
-  releaseStorage(log_odds_);
-  releaseStorage(flags_);
+  releaseStorage(cells_);
   grid_ = grid;
-  log_odds_.assign(grid_.size(), 0);
-  flags_.assign(grid_.size(), 0);
+  cells_.assign(grid_.size(), Cell{});
   occupied_count_ = 0;
   frame_touched_.clear();
 }
 
 Occupancy OccupancyGrid::occupancyAt(std::uint32_t index) const {
-  const std::uint8_t f = flags_[index];
+  const std::uint8_t f = cells_[index].flags;
   if (f & kOccupied) return Occupancy::kOccupied;
   return (f & kObserved) ? Occupancy::kFree : Occupancy::kUnknown;
 }
@@ -71,17 +69,16 @@ Occupancy OccupancyGrid::occupancy(const Vec3& p_W) const {
 }
 
 std::size_t OccupancyGrid::memoryBytes() const {
-  return log_odds_.capacity() * sizeof(std::int16_t) + flags_.capacity() +
-         frame_touched_.capacity() * sizeof(std::uint32_t);
+  return cells_.capacity() * sizeof(Cell) + frame_touched_.capacity() * sizeof(std::uint32_t);
 }
 
 void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges* changes) {
-  log_odds_[index] = std::int16_t(log_odds);
-  std::uint8_t& f = flags_[index];
-  f |= kObserved;
+  Cell& c = cells_[index];
+  c.log_odds = std::int16_t(log_odds);
+  c.flags |= kObserved;
   const bool occupied = log_odds > occupied_above_;
-  if (occupied == ((f & kOccupied) != 0)) return;
-  f ^= kOccupied;
+  if (occupied == ((c.flags & kOccupied) != 0)) return;
+  c.flags ^= kOccupied;
   if (occupied) {
     ++occupied_count_;
     changes->occupied.push_back(index);
@@ -92,7 +89,7 @@ void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges
 }
 
 void OccupancyGrid::update(std::uint32_t index, int delta, OccupancyChanges* changes) {
-  setState(index, std::clamp(log_odds_[index] + delta, min_, max_), changes);
+  setState(index, std::clamp(cells_[index].log_odds + delta, min_, max_), changes);
 }
 
 void OccupancyGrid::insertObstacles(const PointList& points_W, OccupancyChanges* changes) {
@@ -112,12 +109,12 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   for (const Vec3& p : frame.points_W) {
     if (!p.allFinite() || (p - origin).squaredNorm() > range * range) continue;
     const std::uint32_t i = grid_.indexOf(p);
-    if (i == kNoVoxel || (flags_[i] & kFrameHit)) continue;
+    if (i == kNoVoxel || (cells_[i].flags & kFrameHit)) continue;
     markFrame(i, kFrameHit);
     update(i, hit_, changes);
   }
   const auto miss = [&](std::uint32_t i) {
-    if (flags_[i] & (kFrameHit | kFrameMiss)) return;
+    if (cells_[i].flags & (kFrameHit | kFrameMiss)) return;
     markFrame(i, kFrameMiss);
     update(i, miss_, changes);
   };
@@ -130,18 +127,18 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     const Vec3 end = hit ? p : Vec3(origin + ray * (range / length));
     // Rays into an end voxel already cast are dropped before any clipping work.
     const std::uint32_t end_voxel = grid_.indexOf(end);
-    if (end_voxel != kNoVoxel && (flags_[end_voxel] & kFrameRay)) continue;
+    if (end_voxel != kNoVoxel && (cells_[end_voxel].flags & kFrameRay)) continue;
     ClippedSegment s;
     if (!clipSegment(grid_, end, origin, &s)) continue;
     // One ray per end voxel; for rays from outside the grid, per voxel where they enter it.
     const std::uint32_t e = grid_.index(s.first);
-    if (flags_[e] & kFrameRay) continue;
+    if (cells_[e].flags & kFrameRay) continue;
     markFrame(e, kFrameRay);
     // Walked from the end to the sensor; the end voxel of a hit is skipped by the visitor
     // (kFrameHit), the sensor's own voxel is free space.
     walkSegment(grid_, s, /*include_last=*/true, miss);
   }
-  for (const std::uint32_t i : frame_touched_) flags_[i] &= std::uint8_t(~kFrameAny);
+  for (const std::uint32_t i : frame_touched_) cells_[i].flags &= std::uint8_t(~kFrameAny);
   frame_touched_.clear();
 }
 

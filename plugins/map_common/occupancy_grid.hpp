@@ -1,8 +1,9 @@
 // Log-odds occupancy on a dense voxel grid, shared by the three map plugins.
 //
-// Each voxel holds a 16-bit quantised log-odds value and one byte of flags:
-// 3 bytes per voxel. A voxel is unknown until it is first updated; then it is
-// occupied while its log-odds exceeds logit(p_occupied), free otherwise.
+// Each voxel holds a 16-bit quantised log-odds value and one byte of flags,
+// packed together: 3 bytes per voxel, and one cache line per voxel a ray visits. A voxel is unknown
+// until it is first updated; then it is occupied while its log-odds exceeds logit(p_occupied), free
+// otherwise.
 //
 // insertFrame() raycasts every point of a frame from the sensor origin
 // (raycast.hpp) with at most one update per voxel per frame: all hits are
@@ -58,7 +59,7 @@ struct OccupancyChanges {
 
 class OccupancyGrid {
  public:
-  static constexpr std::size_t kBytesPerVoxel = sizeof(std::int16_t) + sizeof(std::uint8_t);
+  static constexpr std::size_t kBytesPerVoxel = 3;
   /// Log-odds are stored as round(l * kLogOddsScale) in 16 bits.
   static constexpr double kLogOddsScale = 1024.0;
 
@@ -79,9 +80,9 @@ class OccupancyGrid {
   const OccupancyConfig& config() const { return config_; }
   Occupancy occupancy(const Vec3& p_W) const;
   Occupancy occupancyAt(std::uint32_t index) const;
-  bool isOccupied(std::uint32_t index) const { return (flags_[index] & kOccupied) != 0; }
+  bool isOccupied(std::uint32_t index) const { return (cells_[index].flags & kOccupied) != 0; }
   /// Log-odds of a voxel (0 while unknown).
-  double logOdds(std::uint32_t index) const { return log_odds_[index] / kLogOddsScale; }
+  double logOdds(std::uint32_t index) const { return cells_[index].log_odds / kLogOddsScale; }
   std::size_t occupiedCount() const { return occupied_count_; }
   std::size_t memoryBytes() const;
 
@@ -97,15 +98,19 @@ class OccupancyGrid {
   void update(std::uint32_t index, int delta, OccupancyChanges* changes);
   void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
   void markFrame(std::uint32_t index, std::uint8_t flag) {
-    if ((flags_[index] & kFrameAny) == 0) frame_touched_.push_back(index);
-    flags_[index] |= flag;
+    if ((cells_[index].flags & kFrameAny) == 0) frame_touched_.push_back(index);
+    cells_[index].flags |= flag;
   }
 
   OccupancyConfig config_;
   VoxelGrid grid_;
   int hit_ = 0, miss_ = 0, min_ = 0, max_ = 0, occupied_above_ = 0;  ///< quantised log-odds
-  std::vector<std::int16_t> log_odds_;
-  std::vector<std::uint8_t> flags_;
+  struct __attribute__((packed)) Cell {
+    std::int16_t log_odds = 0;  ///< quantised, kLogOddsScale per unit
+    std::uint8_t flags = 0;
+  };
+  static_assert(sizeof(Cell) == kBytesPerVoxel);
+  std::vector<Cell> cells_;
   std::size_t occupied_count_ = 0;
   std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
 };
