@@ -8,11 +8,15 @@
 // (sampleQueryPairs, seed 1), all at rest.
 //
 // One benchmark iteration runs the 30 queries; the counters are per query over
-// every iteration: median_ms / mean_ms / p90_ms of SearchResult::time_ms, and
-// the means of expanded nodes and POIs, and the successes out of 30.
+// every iteration: median_ms / mean_ms / p90_ms of SearchResult::time_ms (wall
+// clock), cpu_median_ms / cpu_mean_ms of the thread's CPU time around the call
+// (what to compare on a loaded machine), the means of expanded nodes and POIs,
+// and the successes out of 30.
 //
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <algorithm>
 #include <memory>
@@ -68,14 +72,30 @@ const Table1& table1() {
 
 State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double quantile(std::vector<double> v, double f) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+}
+double mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
 template <class Search>
 void runQueries(benchmark::State& state, Search& search) {
   const Table1& t = table1();
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   double expanded = 0, pois = 0, successes = 0, runs = 0;
   for (auto _ : state) {
     for (const QueryPair& q : t.queries) {
+      const double c0 = threadCpuMs();
       const SearchResult r = search.search(*t.map, rest(q.start), rest(q.goal), Deadline());
+      cpu.push_back(threadCpuMs() - c0);
       benchmark::DoNotOptimize(r.trajectory.duration());
       times.push_back(r.time_ms);
       expanded += static_cast<double>(r.expanded_nodes);
@@ -84,11 +104,11 @@ void runQueries(benchmark::State& state, Search& search) {
       runs += 1.0;
     }
   }
-  std::sort(times.begin(), times.end());
-  const auto at = [&](double f) { return times[static_cast<std::size_t>(f * (times.size() - 1))]; };
-  state.counters["median_ms"] = at(0.5);
-  state.counters["p90_ms"] = at(0.9);
-  state.counters["mean_ms"] = std::accumulate(times.begin(), times.end(), 0.0) / times.size();
+  state.counters["median_ms"] = quantile(times, 0.5);
+  state.counters["p90_ms"] = quantile(times, 0.9);
+  state.counters["mean_ms"] = mean(times);
+  state.counters["cpu_median_ms"] = quantile(cpu, 0.5);
+  state.counters["cpu_mean_ms"] = mean(cpu);
   state.counters["expanded"] = expanded / runs;
   state.counters["pois"] = pois / runs;
   state.counters["success_of_30"] = 30.0 * successes / runs;
