@@ -341,7 +341,21 @@ void tilePngs(const std::vector<std::vector<std::string>>& rows,
     }
   }
   if (cell_h <= 0) cell_h = cell_width;
-  const double label_w = row_labels.empty() ? 0 : 130, head = title.empty() ? 8 : 40,
+  double label_w = 0;
+  if (!row_labels.empty()) {
+    // Wide enough for the longest label in the bold 14 px face used below.
+    SurfacePtr probe = makeSurface(1, 1);
+    ContextPtr pc(cairo_create(probe.get()));
+    releaseFontCachesAtExit();
+    cairo_select_font_face(pc.get(), kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+    cairo_set_font_size(pc.get(), 14);
+    for (const auto& l : row_labels) {
+      cairo_text_extents_t e;
+      cairo_text_extents(pc.get(), l.c_str(), &e);
+      label_w = std::max(label_w, e.width + 20.0);
+    }
+  }
+  const double head = title.empty() ? 8 : 40,
                col_head = column_labels.empty() ? 0 : 26;
   const int W = static_cast<int>(label_w + cell_width * static_cast<double>(std::max<std::size_t>(1, columns)));
   const int H = static_cast<int>(head + col_head + cell_h * static_cast<double>(std::max<std::size_t>(1, rows.size())));
@@ -476,7 +490,7 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
       const fs::path p = d / "pictures" / (stem + "_t0");
       if (!fs::exists(p.string() + "_plan.png")) continue;
       rows.push_back({p.string() + "_plan.png", p.string() + "_ed.png", p.string() + "_eg.png"});
-      labels.push_back(c.label.size() > 16 ? c.label.substr(0, 15) + "…" : c.label);
+      labels.push_back(c.label);
     }
     if (!rows.empty())
       tilePngs(rows, labels, {"map, search path (orange), trajectory (green)", "distance error e_d (Eq. 14)",

@@ -241,7 +241,7 @@ std::string benchSummaryCsv(const BenchResult& result) {
     }
     std::size_t collisions = 0;
     for (const auto& row : result.rows)
-      if (row.config_index == i && row.value("collides") == 1.0) ++collisions;
+      if (row.config_index == i && row.ok() && row.value("collides") == 1.0) ++collisions;
     os << csvField(result.configs[i].label) << ',' << k.total << ',' << k.success << ','
        << k.search_failed << ',' << k.unsafe << ',' << k.error << ','
        << (n ? number(100.0 * static_cast<double>(le2) / static_cast<double>(n), "%.2f") : "")
@@ -323,8 +323,8 @@ std::string benchSummaryMarkdown(const BenchResult& result) {
          {"loops", "loops"}});
 
   os << "## Refinement loops\n\nShare of the successful trials that ended after each number "
-        "of optimisation loops; `collisions` counts returned trajectories whose body sphere "
-        "reaches an obstacle point (ground truth).\n\n";
+        "of optimisation loops; `collisions` counts successful (validated) trajectories whose "
+        "body sphere reaches an obstacle point of the ground truth.\n\n";
   int max_loops = 1;
   for (std::size_t i = 0; i < result.configs.size(); ++i)
     for (const auto& [loops, count] : loopHistogram(result, i)) max_loops = std::max(max_loops, loops);
@@ -341,7 +341,7 @@ std::string benchSummaryMarkdown(const BenchResult& result) {
       if (loops <= 2) le2 += count;
     }
     for (const auto& row : result.rows)
-      if (row.config_index == i && row.value("collides") == 1.0) ++collisions;
+      if (row.config_index == i && row.ok() && row.value("collides") == 1.0) ++collisions;
     const auto pct = [&](std::size_t k) {
       return n ? number(100.0 * static_cast<double>(k) / static_cast<double>(n), "%.1f") + " %" : "–";
     };

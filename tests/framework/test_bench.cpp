@@ -337,7 +337,9 @@ TEST(BenchCharts, LineChartsAndTilesAreDrawn) {
   EXPECT_EQ(summarizePng((dir / "grid.png").string()).width, 2 * c.width);
   tilePngs({{(dir / "line.png").string(), (dir / "nope.png").string()}}, {"row"}, {"x", "y"}, "tiles",
            (dir / "tiles.png").string(), 200);
-  EXPECT_EQ(summarizePng((dir / "tiles.png").string()).width, 130 + 2 * 200);
+  const int tiled = summarizePng((dir / "tiles.png").string()).width;
+  EXPECT_GT(tiled, 2 * 200 + 20);  // two cells and a label column as wide as "row"
+  EXPECT_LT(tiled, 2 * 200 + 80);
   LineChart bad = c;
   bad.series[0].y.pop_back();
   EXPECT_THROW(saveLineChart(bad, (dir / "bad.png").string()), std::invalid_argument);
