@@ -459,7 +459,7 @@ cat <<EOF
 ## Fig. 9 (§4.1.4): safety and runtime over d_opt
 
 The Table 2 configurations with d_opt in {$(echo $DOPTS | sed 's/ /, /g')} m: ours keeps d_map 0.5, the
-FastPlanner-style baseline gets d_map = d_opt so that its ESDF reaches the target. $T_FIG9 trial(s)
+FastPlanner-style baseline gets d_map = d_opt so that its ESDF reaches the target. $T_FIG9 trial(s) (paper: 30)
 per point, \`--jobs 1\`. The paper shows Fig. 9 as plots only: at equal safety, ours needs less
 time than an ESDF that must be updated out to d_opt.
 

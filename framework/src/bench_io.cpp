@@ -383,10 +383,11 @@ std::string benchOmplLog(const BenchResult& result) {
   std::string name;
   for (char c : result.name) name += std::isspace(static_cast<unsigned char>(c)) ? '_' : c;
   double limit_s = 0.0;
-  for (const auto& c : result.configs) {
-    const auto at = c.yaml.find("time_budget_ms:");
-    if (at != std::string::npos) limit_s = std::max(limit_s, std::atof(c.yaml.c_str() + at + 15) / 1e3);
-  }
+  // The time limit per run: the largest budget any configuration sets (planner or searcher).
+  for (const auto& c : result.configs)
+    for (auto at = c.yaml.find("time_budget_ms:"); at != std::string::npos;
+         at = c.yaml.find("time_budget_ms:", at + 1))
+      limit_s = std::max(limit_s, std::atof(c.yaml.c_str() + at + 15) / 1e3);
   std::string host;
   for (char c : result.host) host += std::isspace(static_cast<unsigned char>(c)) ? '_' : c;
   os << "poiplan version " << POIPLAN_VERSION << "\n";
