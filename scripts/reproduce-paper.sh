@@ -208,9 +208,11 @@ reasons visible in `out/paper/table2_forest/trials.csv`:
 1. *Random queries in a cluttered scene.* The paper's Table 2 is one query (its Fig. 8; the
    ±0.01 m deviations of the baselines' path lengths say the 30 trials repeat it), in a
    region where 1.1 m of clearance exists. Our 30 trials are 30 different 12 m queries in a
-   medium forest of 80 cylinders and 60 rings per 40 × 40 m: many pass gaps narrower than
-   2 × 1.5 m, and in 4 of them no obstacle comes within d_map of the search, so no POI
-   exists and all three methods return the same path. A low-density run (15 trials,
+   medium forest of 80 cylinders and 60 rings per 40 × 40 m, where the scene itself limits
+   the clearance: even the ESDF baseline with its band widened to d_map = d_opt = 1.5 m
+   reaches only 0.85 m on these queries (Fig. 9 below). In 4 of our trials no obstacle
+   comes within d_map of the search, so no POI exists and our optimiser keeps the search's
+   clearance (0.50 to 1.67 m). A low-density run (15 trials,
    `out/paper_extra/table2_forest_low`) gives 0.83 / 0.64 / 0.60 m: higher for all, the same
    ratios (+30 % / +38 %).
 2. *Search fallbacks.* In 4 of our 29 successful trials the optimised trajectory failed the
