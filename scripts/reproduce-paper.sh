@@ -127,6 +127,7 @@ cp "$RUNS/table1/bench_time.png" "$IMG/results_table1_time.png"
 cp "$RUNS/fig7/bench_loops.png" "$IMG/results_fig7.png"
 for scene in forest buildings; do
   cp "$RUNS/table2_$scene/bench_clearance.png" "$IMG/results_table2_${scene}_clearance.png"
+  cp "$RUNS/table2_$scene/bench_time.png" "$IMG/results_table2_${scene}_time.png"
   cp "$RUNS/fig9_$scene/bench_sweep_d_opt.png" "$IMG/results_fig9_$scene.png"
 done
 cp "$RUNS/ablation/bench_time.png" "$IMG/results_ablation_time.png"
@@ -352,6 +353,7 @@ over the $n_pair trials in which all three methods returned a validated trajecto
 
 ![Table 2 forest clearance](images/results_table2_forest_clearance.png)
 ![Table 2 buildings clearance](images/results_table2_buildings_clearance.png)
+![Table 2 forest planning time](images/results_table2_forest_time.png)
 
 EOF
 

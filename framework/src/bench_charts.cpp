@@ -426,8 +426,10 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
   if (!any_ok || n == 0) return;
 
   if (n <= 12) {
+    // The map build is far larger than the rest (a whole scene); it gets its own chart so
+    // that search and optimisation stay readable.
     BarChart time;
-    time.title = result.name + ": time per stage (mean over successful trials)";
+    time.title = result.name + ": planning time per stage (mean over successful trials)";
     time.y_label = "ms";
     time.width = std::max(800, 120 * static_cast<int>(n));
     BarChart clearance = time;
@@ -439,10 +441,17 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
       clearance.categories.push_back(c.label);
     }
     for (const auto& [col, name] : std::vector<std::pair<std::string, std::string>>{
-             {"map_ms", "map"}, {"search_ms", "search"}, {"optimize_ms", "optimize"}}) {
+             {"search_ms", "search"}, {"optimize_ms", "optimize"}, {"planning_ms", "planning (all stages)"}}) {
       BarSeries s{name, {}};
       for (std::size_t i = 0; i < n; ++i) s.values.push_back(result.stats(i, col).mean);
       time.series.push_back(s);
+    }
+    BarChart map = time;
+    map.title = result.name + ": map build (reset + insert the scene; mean over successful trials)";
+    map.series = {BarSeries{"map build", {}}, BarSeries{"CPU, map + planning", {}}};
+    for (std::size_t i = 0; i < n; ++i) {
+      map.series[0].values.push_back(result.stats(i, "map_ms").mean);
+      map.series[1].values.push_back(result.stats(i, "cpu_ms").mean);
     }
     for (const auto& [col, name] : std::vector<std::pair<std::string, std::string>>{
              {"min_clearance", "min clearance"}, {"mean_clearance", "mean clearance"}}) {
@@ -451,6 +460,7 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
       clearance.series.push_back(s);
     }
     saveBarChart(time, (d / "bench_time.png").string());
+    saveBarChart(map, (d / "bench_map.png").string());
     saveBarChart(clearance, (d / "bench_clearance.png").string());
 
     // Fig. 7b: share of successful trials per number of refinement loops.
@@ -468,7 +478,7 @@ void writeBenchFigures(const std::string& dir, const BenchResult& result) {
       BarSeries s{result.configs[i].label, std::vector<double>(static_cast<std::size_t>(max_loops), 0.0)};
       double total = 0;
       for (const auto& r : result.rows)
-        if (r.config_index == i && r.ok() && std::isfinite(r.value("loops"))) {
+        if (r.config_index == i && r.ok() && r.value("loops") >= 1.0) {  // NaN fails too
           s.values[static_cast<std::size_t>(r.value("loops")) - 1] += 1.0;
           total += 1.0;
         }
