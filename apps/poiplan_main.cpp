@@ -15,6 +15,7 @@
 
 #include "bench_command.hpp"
 #include "commands.hpp"
+#include "fly_command.hpp"
 #include "poiplan/config.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
@@ -139,18 +140,6 @@ int writeScene(const GlobalOptions& g, const std::string& path,
   return kExitOk;
 }
 
-int notYet(const GlobalOptions& g, const std::string& command, const std::string& path,
-           const std::vector<std::string>& sets, const std::string& needs) {
-  if (!path.empty()) {
-    const auto registry = makeRegistry(g);
-    (void)poiplan::Configuration::load(path, sets, registry);
-  }
-  spdlog::error("poiplan {}: not available in this build yet: it needs {}. "
-                "`poiplan check CONFIG` validates a configuration now.",
-                command, needs);
-  return kExitPlanningFailed;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,7 +207,8 @@ int main(int argc, char** argv) {
 
   auto* fly = app.add_subcommand("fly", "closed-loop flight with a simulated sensor");
   fly->add_option("config", config_path, "configuration file (YAML)")->required();
-  fly->add_option("--out", out_dir, "output folder");
+  fly->add_option("--set", sets, "override a key: --set fly.sensor=lidar (repeatable)")->take_all();
+  fly->add_option("--out", out_dir, "output folder (default out/fly)");
 
   auto* scene = app.add_subcommand("scene", "write the configured scene as a point cloud");
   scene->add_option("config", config_path, "configuration file (YAML)")->required();
@@ -253,8 +243,8 @@ int main(int argc, char** argv) {
     }
     if (*bench) return poiplan::app::benchCommand(g.plugin_paths, bench_options);
     if (*fly)
-      return notYet(g, "fly", config_path, {}, "`poiplan plan` (issues #3 to #6) and the simulated "
-                                               "sensors and flight loop (#8)");
+      return poiplan::app::flyCommand(g.plugin_paths, config_path, sets,
+                                      out_dir.empty() ? "out/fly" : out_dir);
     if (*scene) return writeScene(g, config_path, sets, out_dir, png_path);
   } catch (const poiplan::InputError& e) {
     spdlog::error("{}", e.what());

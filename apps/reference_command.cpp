@@ -33,7 +33,7 @@ std::string referenceMarkdown(const PluginRegistry& registry) {
   os << "### Framework sections\n\n";
   const std::pair<const char*, const ParamSchema*> sections[] = {
       {"scene", &sceneSchema()}, {"vehicle", &vehicleSchema()},
-      {"planner", &plannerSchema()}, {"query", &querySchema()}};
+      {"planner", &plannerSchema()}, {"query", &querySchema()}, {"fly", &flySchema()}};
   for (const auto& [name, schema] : sections)
     os << "#### `" << name << "`\n\n" << schemaMarkdown(*schema) << "\n";
   auto plugins = registry.plugins();

@@ -24,7 +24,7 @@ namespace poiplan {
 const ParamSchema& sceneSchema() {
   static const ParamSchema schema =
       ParamSchema()
-          .addString("generator", "forest", {"forest", "buildings", "empty"},
+          .addString("generator", "forest", {"forest", "buildings", "empty", "pillars", "trees"},
                      "scene generator; ignored when `file` is given")
           .addString("file", "",
                      {}, "point cloud (.pcd or .ply) to plan in instead of a generated scene; "
@@ -108,7 +108,7 @@ ConfigOverride parseOverride(const std::string& text) {
 namespace {
 
 const char* const kSections[] = {"scene", "vehicle", "map", "searcher", "optimizer", "planner",
-                                 "query"};
+                                 "query", "fly"};
 
 std::string joinPath(const std::vector<std::string>& path, std::size_t n) {
   std::string s;
@@ -386,7 +386,7 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
     if (std::find(sections.begin(), sections.end(), k) == sections.end()) {
       std::string msg = "unknown section";
       if (auto guess = didYouMean(k, sections)) msg += "; did you mean '" + *guess + "'?";
-      msg += "; sections: scene, vehicle, map, searcher, optimizer, planner, query";
+      msg += "; sections: scene, vehicle, map, searcher, optimizer, planner, query, fly";
       fail(loc, k, kv.first, msg);
     }
   }
@@ -397,6 +397,7 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
   c.vehicle_ = resolve(loc, "vehicle", root["vehicle"], vehicleSchema(), "section 'vehicle'", "");
   c.planner_ = resolve(loc, "planner", root["planner"], plannerSchema(), "section 'planner'", "");
   c.query_ = resolve(loc, "query", root["query"], querySchema(), "section 'query'", "");
+  c.fly_ = resolve(loc, "fly", root["fly"], flySchema(), "section 'fly'", "");
   c.map_ = resolveComponent(loc, root, "map", PluginKind::kMap, registry);
   c.searcher_ = resolveComponent(loc, root, "searcher", PluginKind::kSearcher, registry);
   c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
@@ -466,6 +467,7 @@ std::string Configuration::toYaml() const {
   root["optimizer"] = component(optimizer_);
   root["planner"] = toNode(planner_, plannerSchema());
   root["query"] = toNode(query_, querySchema());
+  root["fly"] = toNode(fly_, flySchema());
   YAML::Emitter out;
   out << YAML::Comment("resolved poiplan configuration (from " + source_name_ +
                        ", defaults filled in)")

@@ -30,6 +30,11 @@ constexpr double kRingHeightMin = 1.0, kRingHeightMax = 3.0;
 constexpr double kWallLengthMin = 2.0, kWallLengthMax = 10.0;
 constexpr double kWallThicknessMin = 0.1, kWallThicknessMax = 0.6;
 constexpr double kWallHeightMin = 3.0, kWallHeightMax = 5.0;
+// The paper's onboard scenes (§4.2; docs/flight.md): nine thin pillars, and trees.
+constexpr int kPillarRows = 3;                // pillars: a jittered 3 x 3 grid
+constexpr double kPillarRadius = 0.1;         // 0.2 m in diameter
+constexpr double kPillarJitter = 0.25;        // of the grid spacing, either way
+constexpr double kTreeRadiusMin = 0.1, kTreeRadiusMax = 0.25;
 
 /// Centres o + (i + 0.5) r of a lattice anchored at the scene's lower corner o
 /// (where a Map's voxels start, Map::voxelCenter); collects the cells inside
@@ -211,9 +216,13 @@ ObstacleCounts obstacleCounts(const std::string& generator, Density density, con
     c.rings = scaled(30.0 * level);
   } else if (generator == "buildings") {
     c.walls = scaled(20.0 * level);
+  } else if (generator == "pillars") {
+    c.cylinders = kPillarRows * kPillarRows;  // whatever the density and size
+  } else if (generator == "trees") {
+    c.cylinders = scaled(80.0 * level);
   } else if (generator != "empty") {
     throw ConfigError("scene.generator: '" + generator +
-                      "' is not a generator; use forest, buildings or empty");
+                      "' is not a generator; use forest, buildings, empty, pillars or trees");
   }
   return c;
 }
@@ -239,9 +248,28 @@ Scene generateScene(const SceneOptions& o) {
 
   // One engine for the whole scene, draws in a fixed order: all cylinders, then rings, then walls.
   detail::SceneRandom rng(o.seed);
-  place<Cylinder>(counts.cylinders, o, rng, [&](detail::SceneRandom& g) {
+  if (o.generator == "pillars") {
+    // Grid spacing a quarter of the extent: the middle pillar at the centre.
+    const double gx = 0.25 * sx, gy = 0.25 * sy;
+    for (int n = 0; n < kPillarRows * kPillarRows; ++n) {
+      const double cx = (n % kPillarRows - 1) * gx, cy = (n / kPillarRows - 1) * gy;
+      place<Cylinder>(1, o, rng, [&](detail::SceneRandom& g) {
+        Cylinder c;
+        c.radius = kPillarRadius;
+        const double x = cx + g.uniform(-kPillarJitter, kPillarJitter) * gx;
+        const double y = cy + g.uniform(-kPillarJitter, kPillarJitter) * gy;
+        c.axis = Vec3(x, y, 0.0);
+        c.z_min = 0.0;
+        c.z_max = sz;
+        return c;
+      }, &scene.cylinders, &scene.unplaced);
+    }
+  }
+  const bool trees = o.generator == "trees";
+  place<Cylinder>(o.generator == "pillars" ? 0 : counts.cylinders, o, rng, [&](detail::SceneRandom& g) {
     Cylinder c;
-    c.radius = g.uniform(kCylinderRadiusMin, kCylinderRadiusMax);
+    c.radius = trees ? g.uniform(kTreeRadiusMin, kTreeRadiusMax)
+                     : g.uniform(kCylinderRadiusMin, kCylinderRadiusMax);
     const double x = inside(g, sx, c.radius);
     const double y = inside(g, sy, c.radius);
     c.axis = Vec3(x, y, 0.0);
@@ -301,6 +329,11 @@ Scene generateScene(const SceneOptions& o) {
                        scene.cylinders.size(), scene.rings.size());
   else if (o.generator == "buildings")
     what = fmt::format("buildings ({}): {} walls", toString(o.density), scene.walls.size());
+  else if (o.generator == "pillars")
+    what = fmt::format("pillars: {} cylinders of {:g} m diameter", scene.cylinders.size(),
+                       2.0 * kPillarRadius);
+  else if (o.generator == "trees")
+    what = fmt::format("trees ({}): {} trunks", toString(o.density), scene.cylinders.size());
   else
     what = "empty scene";
   scene.description = fmt::format("{}; {}, seed {}; {} points at {:g} m", what, formatSize(o.size),

@@ -46,6 +46,8 @@ const ParamSchema& sceneSchema();
 const ParamSchema& vehicleSchema();
 const ParamSchema& plannerSchema();
 const ParamSchema& querySchema();
+/// The `fly` section (closed-loop flight, flight.hpp); defined in flight.cpp.
+const ParamSchema& flySchema();
 
 class Configuration {
  public:
@@ -63,6 +65,7 @@ class Configuration {
   const ParamSet& vehicleParams() const { return vehicle_; }
   const ParamSet& planner() const { return planner_; }
   const ParamSet& query() const { return query_; }
+  const ParamSet& fly() const { return fly_; }
   const ComponentConfig& map() const { return map_; }
   const ComponentConfig& searcher() const { return searcher_; }
   const ComponentConfig& optimizer() const { return optimizer_; }
@@ -75,7 +78,7 @@ class Configuration {
 
  private:
   std::string source_name_;
-  ParamSet scene_, vehicle_, planner_, query_;
+  ParamSet scene_, vehicle_, planner_, query_, fly_;
   ComponentConfig map_, searcher_, optimizer_;
 };
 
