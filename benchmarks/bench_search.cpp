@@ -13,6 +13,9 @@
 // (what to compare on a loaded machine), the means of expanded nodes and POIs,
 // and the successes out of 30.
 //
+// BM_SearchDenseLong goes beyond Table 1: the high-density forest (120
+// cylinders, 90 rings) and 30 queries of 30 m, same parameters otherwise.
+//
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
 
@@ -36,37 +39,46 @@ namespace {
 
 using namespace poiplan;
 
+/// A scene, its map and its queries.
 struct Table1 {
   Scene scene;
   std::unique_ptr<heuristic_map::HeuristicMap> map;
   std::vector<QueryPair> queries;
 };
 
+Table1 makeSetting(Density density, double distance) {
+  Table1 s;
+  SceneOptions o;
+  o.generator = "forest";
+  o.density = density;
+  o.size = Vec3(40, 40, 5);
+  o.seed = 7;
+  o.resolution = 0.1;
+  s.scene = generateScene(o);
+  heuristic_map::HeuristicMapConfig config;
+  config.occupancy.resolution = 0.1;
+  config.d_map = 0.5;
+  s.map = std::make_unique<heuristic_map::HeuristicMap>(config);
+  s.map->reset(s.scene.bounds);
+  s.map->insertObstacles(s.scene.points);
+  const GroundTruth truth(s.scene.points);
+  QueryOptions q;
+  q.count = 30;
+  q.distance = distance;
+  q.min_clearance = 0.5;
+  q.seed = 1;
+  s.queries = sampleQueryPairs(s.scene, truth, q);
+  return s;
+}
+
 const Table1& table1() {
-  static const Table1 t = [] {
-    Table1 s;
-    SceneOptions o;
-    o.generator = "forest";
-    o.density = Density::kMedium;
-    o.size = Vec3(40, 40, 5);
-    o.seed = 7;
-    o.resolution = 0.1;
-    s.scene = generateScene(o);
-    heuristic_map::HeuristicMapConfig config;
-    config.occupancy.resolution = 0.1;
-    config.d_map = 0.5;
-    s.map = std::make_unique<heuristic_map::HeuristicMap>(config);
-    s.map->reset(s.scene.bounds);
-    s.map->insertObstacles(s.scene.points);
-    const GroundTruth truth(s.scene.points);
-    QueryOptions q;
-    q.count = 30;
-    q.distance = 10.0;
-    q.min_clearance = 0.5;
-    q.seed = 1;
-    s.queries = sampleQueryPairs(s.scene, truth, q);
-    return s;
-  }();
+  static const Table1 t = makeSetting(Density::kMedium, 10.0);
+  return t;
+}
+
+/// Beyond Table 1: the dense forest and 30 m queries, where the search does real work.
+const Table1& denseLong() {
+  static const Table1 t = makeSetting(Density::kHigh, 30.0);
   return t;
 }
 
@@ -87,8 +99,7 @@ double mean(const std::vector<double>& v) {
 }
 
 template <class Search>
-void runQueries(benchmark::State& state, Search& search) {
-  const Table1& t = table1();
+void runQueries(benchmark::State& state, Search& search, const Table1& t) {
   std::vector<double> times, cpu;
   double expanded = 0, pois = 0, successes = 0, runs = 0;
   for (auto _ : state) {
@@ -117,14 +128,30 @@ void runQueries(benchmark::State& state, Search& search) {
 void BM_SearchHybridAStar(benchmark::State& state) {
   table1();
   hybrid_astar::HybridAStar search(hybrid_astar::HybridAStarConfig{}, Vehicle{});
-  runQueries(state, search);
+  runQueries(state, search, table1());
 }
 BENCHMARK(BM_SearchHybridAStar)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_SearchDenseLong(benchmark::State& state, int which) {
+  denseLong();
+  if (which == 0) {
+    hybrid_astar::HybridAStar search(hybrid_astar::HybridAStarConfig{}, Vehicle{});
+    runQueries(state, search, denseLong());
+  } else {
+    grid_search::GridSearch search(which == 1 ? grid_search::Algorithm::kAStar
+                                              : grid_search::Algorithm::kJps,
+                                   grid_search::GridSearchConfig{}, Vehicle{});
+    runQueries(state, search, denseLong());
+  }
+}
+BENCHMARK_CAPTURE(BM_SearchDenseLong, hybrid_astar, 0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchDenseLong, astar, 1)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_SearchDenseLong, jps, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_SearchGrid(benchmark::State& state, grid_search::Algorithm algorithm) {
   table1();
   grid_search::GridSearch search(algorithm, grid_search::GridSearchConfig{}, Vehicle{});
-  runQueries(state, search);
+  runQueries(state, search, table1());
 }
 BENCHMARK_CAPTURE(BM_SearchGrid, astar, grid_search::Algorithm::kAStar)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -142,7 +169,7 @@ void BM_SearchOmpl(benchmark::State& state, const char* planner) {
   PluginContext context;
   context.seed = 1;
   ompl_planners::OmplSearch search(config, context);
-  runQueries(state, search);
+  runQueries(state, search, table1());
 }
 BENCHMARK_CAPTURE(BM_SearchOmpl, RRTConnect, "RRTConnect")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_SearchOmpl, RRTstar, "RRTstar")->Unit(benchmark::kMillisecond)->Iterations(1);
