@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/fmt/fmt.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -33,6 +35,14 @@ constexpr double kLimitSlack = 1e-3;      // relative, as the safety check's tol
 constexpr int kBrakingSteps = 200;
 constexpr double kStopMargin = 0.2;       // [s] of trajectory time kept between a stop and danger
 constexpr double kEscapeSpeed = 0.3;      // [m/s] below this a refused start escapes
+
+/// CPU time of the calling thread [ms]: unlike the wall clock, it does not count the
+/// time other processes hold the core (the shared benchmark machine).
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 /// The part of a trajectory from t0 on, as a trajectory of its own (a view).
 class TrajectoryTail final : public Trajectory {
@@ -403,6 +413,12 @@ void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
   const double t_rel = t_ - trajectory_t0_;
   const double unsafe_at = firstUnsafeTime(*trajectory_, t_rel);
   if (!std::isfinite(unsafe_at)) return;  // still safe: keep flying it
+  if (trajectory_is_stop_) {
+    // Already braking: a new stop from here would be the same stop, and nesting stops
+    // along stops would make every sample of the trajectory dearer.
+    sample->event += ";braking";
+    return;
+  }
   // A stop along the trajectory's own path reaches rest after stopOffset() of its time.
   const auto along = stopAlong(trajectory_, t_rel, vehicle_);
   const double period = 1.0 / options_.sensor_rate_hz;
@@ -424,6 +440,7 @@ void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
   trajectory_ = brake;
   trajectory_t0_ = t_;
   trajectory_to_goal_ = false;
+  trajectory_is_stop_ = true;
   rec->braked = true;
   ++result_.brakes;
   sample->event += brake == along ? ";brake_along_path" : ";brake_straight";
@@ -461,6 +478,7 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   trajectory_.reset();
   trajectory_t0_ = 0.0;
   trajectory_to_goal_ = false;
+  trajectory_is_stop_ = false;
 
   FlightSample sample;
   sample.t = 0.0;
@@ -488,16 +506,19 @@ void FlightSimulator::setWorld(std::shared_ptr<const FlightWorld> world) {
 void FlightSimulator::takeFrame(FlightSample* sample) {
   const SensorScan scan = sensor_->capture(world_->raycast, sensorPose(p_, yaw_));
   const Stopwatch watch;
+  const double cpu0 = threadCpuMs();
   map_.insertFrame(scan.frame);
   FrameRecord f;
   f.t = t_;
   f.update_ms = watch.elapsedMs();
+  f.update_cpu_ms = threadCpuMs() - cpu0;
   f.cast_ms = scan.cast_ms;
   f.rays = scan.ranges.size();
   f.hits = scan.hits;
   f.trajectory_unsafe = !restIsSafe();
   result_.frames.push_back(f);
   sample->map_ms = f.update_ms;
+  sample->map_cpu_ms = f.update_cpu_ms;
   sample->event = "frame";
   next_frame_t_ += 1.0 / options_.sensor_rate_hz;
 }
@@ -515,17 +536,21 @@ void FlightSimulator::replan(ReplanReason reason, FlightSample* sample) {
                              options_.local_goal_search, &rec.local_goal_moved);
   rec.to_goal = (rec.local_goal - goal_).norm() < 1e-9;
   const Stopwatch watch;
+  const double cpu0 = threadCpuMs();
   const PlanResult plan = planner_.plan(withinLimits(reference_, vehicle_), State{rec.local_goal});
   rec.plan_ms = watch.elapsedMs();
+  rec.plan_cpu_ms = threadCpuMs() - cpu0;
   rec.pois = plan.pois.size();
   rec.success = plan.ok() && plan.trajectory;
   rec.used_search_fallback = rec.success && plan.used_search_fallback;
   sample->plan_ms = rec.plan_ms;
+  sample->plan_cpu_ms = rec.plan_cpu_ms;
   sample->event = std::string(rec.success ? "replan:" : "replan_failed:") + toString(reason);
   if (rec.success) {
     trajectory_ = plan.trajectory;
     trajectory_t0_ = t_;
     trajectory_to_goal_ = rec.to_goal;
+    trajectory_is_stop_ = false;
     rec.planned_start = trajectory_->sample(0.0).state();
     result_.max_position_jump =
         std::max(result_.max_position_jump, (rec.planned_start.p - rec.start.p).norm());
@@ -542,6 +567,7 @@ void FlightSimulator::replan(ReplanReason reason, FlightSample* sample) {
         trajectory_ = std::make_shared<PolyTrajectory>(std::move(*escape));
         trajectory_t0_ = t_;
         trajectory_to_goal_ = false;
+        trajectory_is_stop_ = false;
         rec.escaped = true;
         ++result_.escapes;
         sample->event += ";escape";
@@ -714,7 +740,9 @@ FlightRun runFlight(const Configuration& config, const PluginRegistry& registry)
 }
 
 std::string flightCsv(const FlightResult& r) {
-  std::string out = "t,x,y,z,vx,vy,vz,replans,plan_ms,map_ms,ref_x,ref_y,ref_z,yaw,clearance,event\n";
+  std::string out =
+      "t,x,y,z,vx,vy,vz,replans,plan_ms,map_ms,plan_cpu_ms,map_cpu_ms,ref_x,ref_y,ref_z,yaw,"
+      "clearance,event\n";
   out.reserve(out.size() + r.samples.size() * 140);
   for (const FlightSample& s : r.samples) {
     appendNumber(out, s.t, 6);
@@ -727,6 +755,10 @@ std::string flightCsv(const FlightResult& r) {
     if (s.plan_ms >= 0.0) appendNumber(out, s.plan_ms, 4);
     out += ',';
     if (s.map_ms >= 0.0) appendNumber(out, s.map_ms, 4);
+    out += ',';
+    if (s.plan_ms >= 0.0) appendNumber(out, s.plan_cpu_ms, 4);
+    out += ',';
+    if (s.map_ms >= 0.0) appendNumber(out, s.map_cpu_ms, 4);
     for (int i = 0; i < 3; ++i) {
       out += ',';
       appendNumber(out, s.reference.p[i], 6);
@@ -742,14 +774,16 @@ std::string flightCsv(const FlightResult& r) {
 
 std::string flightSummaryJson(const Configuration& config, const FlightRun& run) {
   const FlightResult& r = run.result;
-  std::vector<double> plan_ms, map_ms, cast_ms;
+  std::vector<double> plan_ms, plan_cpu_ms, map_ms, map_cpu_ms, cast_ms;
   std::map<std::string, std::size_t> reasons;
   for (const auto& rec : r.replan_log) {
     plan_ms.push_back(rec.plan_ms);
+    plan_cpu_ms.push_back(rec.plan_cpu_ms);
     ++reasons[toString(rec.reason)];
   }
   for (const auto& f : r.frames) {
     map_ms.push_back(f.update_ms);
+    map_cpu_ms.push_back(f.update_cpu_ms);
     cast_ms.push_back(f.cast_ms);
   }
   nlohmann::json j;
@@ -780,6 +814,7 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
                         {"reason", toString(rec.reason)},
                         {"success", rec.success},
                         {"plan_ms", rec.plan_ms},
+                        {"plan_cpu_ms", rec.plan_cpu_ms},
                         {"start", toJson(rec.start.p)},
                         {"speed", rec.start.v.norm()},
                         {"local_goal", toJson(rec.local_goal)},
@@ -794,6 +829,8 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["replan_log"] = log;
   j["planning_ms"] = toJson(timingStats(plan_ms));
   j["map_update_ms"] = toJson(timingStats(map_ms));
+  j["planning_cpu_ms"] = toJson(timingStats(plan_cpu_ms));
+  j["map_update_cpu_ms"] = toJson(timingStats(map_cpu_ms));
   j["sensor_cast_ms"] = toJson(timingStats(cast_ms));
   j["frames"] = r.frames.size();
   j["sensor"] = r.sensor;
@@ -819,29 +856,44 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
   const Map& map = *run.map;
   const FlightResult& r = run.result;
   const double z = run.start.z();
+  // The scene's description up to its point count (the title must fit the picture).
+  std::string scene = run.world->scene.description;
+  if (const auto cut = scene.find(';', scene.find(';') + 1); cut != std::string::npos)
+    scene.resize(cut);
   const std::string verdict = r.success() ? "reached the goal" : std::string(toString(r.status)) +
                                                                      (r.collisions ? ", collided" : "");
-  TopView view(map.bounds(), fmt::format("{} | {} | {:.1f} s, {:.1f} m", run.world->scene.description,
-                                         verdict, r.flight_time, r.path_length));
-  view.drawDistanceSlice(map, z);
+  TopView view(map.bounds(),
+               fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict, r.flight_time, r.path_length));
+  // The long-term map, as in Fig. 11: its distance band, free space seen beyond the band
+  // at the top of the scale, and grey ("no value") where the sensor never looked.
+  const double band = std::isfinite(map.bandWidth()) && map.bandWidth() > 0.0 ? map.bandWidth() : 2.0;
+  view.drawField(
+      [&map, band](const Vec3& p) -> std::optional<double> {
+        const DistanceResult d = map.longTermDistance(p);
+        if (d.valid) return std::min(d.distance, band);
+        if (map.occupancy(p) == Occupancy::kUnknown) return std::nullopt;
+        return band;
+      },
+      z, 0.0, band, map.resolution(), fmt::format("distance [m] at z = {:g} m", z),
+      ColourRamp::kDistance);
   view.drawObstacles(run.world->scene.points, z, 0.0, run.world->scene.resolution);
   PointList path;
   path.reserve(r.samples.size());
   for (const auto& s : r.samples) path.push_back(s.p);
-  view.drawPath(path, Rgb{0.10, 0.75, 0.25}, "flown path", 3.0);
-  // Replan points as small crosses, a fixed size on screen.
+  view.drawPath(path, Rgb{0.10, 0.75, 0.25}, "flown path", 2.5);
+  // Replan points as small crosses of a fixed size on screen, over the path.
   const Box3 b = map.bounds();
-  const double arm = 6.0 * std::max(b.sizes().x(), b.sizes().y()) / 800.0;
+  const double arm = 5.0 * std::max(b.sizes().x(), b.sizes().y()) / 800.0;
   std::size_t ok = 0, failed = 0;
   for (const auto& rec : r.replan_log) (rec.success ? ok : failed) += 1;
   const std::string ok_label = fmt::format("replans ({})", ok);
-  const std::string failed_label = fmt::format("failed replans ({}, {} brakes)", failed, r.brakes);
+  const std::string failed_label = fmt::format("failed replans ({})", failed);
   for (const auto& rec : r.replan_log) {
     const Vec3& c = rec.start.p;
     const Rgb colour = rec.success ? Rgb{0.85, 0.10, 0.75} : Rgb{1.0, 0.55, 0.0};
     const std::string& label = rec.success ? ok_label : failed_label;
-    view.drawPath({c + Vec3(-arm, -arm, 0), c + Vec3(arm, arm, 0)}, colour, label, 2.0);
-    view.drawPath({c + Vec3(-arm, arm, 0), c + Vec3(arm, -arm, 0)}, colour, label, 2.0);
+    view.drawPath({c + Vec3(-arm, -arm, 0), c + Vec3(arm, arm, 0)}, colour, label, 1.5);
+    view.drawPath({c + Vec3(-arm, arm, 0), c + Vec3(arm, -arm, 0)}, colour, label, 1.5);
   }
   view.drawStartGoal(run.start, run.goal);
   view.save(png_path);

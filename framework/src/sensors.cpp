@@ -153,8 +153,10 @@ struct RaycastWorld::Impl {
     int step[3];
     double t_next[3], t_delta[3];
     for (int k = 0; k < 3; ++k) {
-      idx[k] = std::clamp(static_cast<long long>(std::floor((p[k] - origin[k]) / res)), 0LL,
-                          n[k] - 1);
+      // p is on or inside the grid's box (clipped above), so the cell index is in range.
+      const double cell = std::clamp(std::floor((p[k] - origin[k]) / res), 0.0,
+                                     static_cast<double>(n[k] - 1));
+      idx[k] = static_cast<long long>(cell);
       if (std::fabs(d[k]) < kTinyDirection) {
         step[k] = 0;
         t_next[k] = t_delta[k] = kInf;
@@ -211,9 +213,11 @@ RaycastWorld::RaycastWorld(const Scene& scene) : impl_(std::make_unique<Impl>())
     if (!p.allFinite()) continue;
     long long idx[3];
     bool inside = true;
-    for (int k = 0; k < 3; ++k) {
-      idx[k] = static_cast<long long>(std::floor((p[k] - m.origin[k]) / m.res));
-      inside = inside && idx[k] >= 0 && idx[k] < m.n[k];
+    for (int k = 0; k < 3 && inside; ++k) {
+      // Range-checked as a double first: converting a far-away point would overflow.
+      const double cell = std::floor((p[k] - m.origin[k]) / m.res);
+      inside = cell >= 0.0 && cell < static_cast<double>(m.n[k]);
+      idx[k] = inside ? static_cast<long long>(cell) : 0;
     }
     if (inside) m.solid[static_cast<std::size_t>((idx[2] * m.n[1] + idx[1]) * m.n[0] + idx[0])] = 1;
   }
@@ -386,7 +390,10 @@ SensorScan SimulatedSensor::capture(const RaycastWorld& world, const Eigen::Isom
   SensorScan scan;
   const Vec3 origin = T_W_S.translation();
   const Eigen::Matrix3d R = T_W_S.linear();
-  const PointList dirs_S = directionsS(captures_);
+  // The camera's and an unshifted LiDAR's rays are fixed: no copy per frame.
+  PointList shifted;
+  if (kind_ == SensorKind::kLidar && shift_) shifted = directionsS(captures_);
+  const PointList& dirs_S = shifted.empty() ? directions_S_ : shifted;
   ++captures_;
   scan.directions_W.reserve(dirs_S.size());
   for (const Vec3& d : dirs_S) scan.directions_W.push_back((R * d).normalized());

@@ -117,6 +117,7 @@ struct ReplanRecord {
   bool escaped = false;           ///< failed on a refused start: stepping away from an obstacle
   bool used_search_fallback = false;  ///< the planner returned its search trajectory
   double plan_ms = 0.0;           ///< wall clock of SequentialPlanner::plan
+  double plan_cpu_ms = 0.0;       ///< its thread CPU time (robust to a shared machine)
   std::size_t pois = 0;           ///< POIs the plan offered to the map
 };
 
@@ -124,6 +125,7 @@ struct ReplanRecord {
 struct FrameRecord {
   double t = 0.0;
   double update_ms = 0.0;  ///< wall clock of Map::insertFrame
+  double update_cpu_ms = 0.0;  ///< its thread CPU time
   double cast_ms = 0.0;    ///< wall clock of the simulated raycasting
   std::size_t rays = 0, hits = 0;
   bool trajectory_unsafe = false;  ///< the rest of the trajectory entered inflated occupancy
@@ -139,6 +141,7 @@ struct FlightSample {
   std::size_t replans = 0; ///< successful replans so far (the initial plan included)
   double plan_ms = -1.0;   ///< planning time of a replan attempt in this step, -1 none
   double map_ms = -1.0;    ///< map update time of a frame in this step, -1 none
+  double plan_cpu_ms = 0.0, map_cpu_ms = 0.0;  ///< the same in thread CPU time
   std::string event;       ///< "frame", "replan:timer", "replan_failed:...", "brake", ...
 };
 
@@ -256,6 +259,7 @@ class FlightSimulator {
   std::shared_ptr<const Trajectory> trajectory_;
   double trajectory_t0_ = 0.0;
   bool trajectory_to_goal_ = false;
+  bool trajectory_is_stop_ = false;  ///< the current trajectory is a brake
 };
 
 // ------------------------------------------------------------- `poiplan fly` ---
@@ -277,13 +281,15 @@ struct FlightRun {
 /// map or closer to an obstacle than the vehicle's radius plus one voxel).
 FlightRun runFlight(const Configuration& config, const PluginRegistry& registry);
 
-/// flight.csv: header `t,x,y,z,vx,vy,vz,replans,plan_ms,map_ms,ref_x,ref_y,ref_z,yaw,clearance,event`,
-/// one row per step; plan_ms and map_ms are empty in steps without a replan or frame.
+/// flight.csv: header `t,x,y,z,vx,vy,vz,replans,plan_ms,map_ms,plan_cpu_ms,map_cpu_ms,`
+/// `ref_x,ref_y,ref_z,yaw,clearance,event`, one row per step; the timing columns are
+/// empty in steps without a replan attempt or frame.
 std::string flightCsv(const FlightResult& result);
 /// summary.json (docs/flight.md "Outputs").
 std::string flightSummaryJson(const Configuration& config, const FlightRun& run);
-/// flight.png: the final map's distance slice at the start's height, the true
-/// obstacles, the flown path, replan points and start/goal (the paper's Fig. 11).
+/// flight.png: the final long-term map at the start's height (distance band; seen free
+/// space; grey where never seen), the true obstacles, the flown path, replan points and
+/// start/goal (the paper's Fig. 11).
 void drawFlightPicture(const std::string& png_path, const FlightRun& run);
 /// Writes flight.csv, summary.json, flight.png and config.yaml into `dir` (created).
 /// @throw FileError when the folder cannot be written.
