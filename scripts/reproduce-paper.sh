@@ -202,7 +202,8 @@ others are ESDF, rebound and Ipopt runs whose outcome a time budget decides unde
 **Table 2, minimum distance (targets missed).** In the forest our minimum distance is
 28.9 % above the FastPlanner-style baseline and 36.1 % above the EgoPlanner-style one
 (paired means over 27 trials), not the paper's +115.7 % and +182.1 %; accumulated distance
-is above both (met) and our planning time is 0.37 times the EgoPlanner-style baseline's (met).
+is above both (met) and our planning time is about 0.4 times the EgoPlanner-style baseline's
+(met; 0.37 and 0.41 in the two runs).
 The baselines behave as the paper describes them: the ESDF baseline's trajectories end at the
 edge of its 0.5 m band (0.53 m, paper 0.51 m), the rebound baseline's close to the search
 (0.50 m, paper 0.39 m). Ours reaches 0.68 m where the paper reports 1.10 m, for three
@@ -234,8 +235,9 @@ reasons visible in `out/paper/table2_forest/trials.csv`:
    buildings at 2 m, where only 16 of its 30 trials succeed), at 2.5 to 2.8 times our map +
    planning time.
 
-**Mapping time.** Our mapping times (0.4 to 2.8 s wall, 0.2 to 0.55 s CPU) are 20 to 70 times
-the paper's 9 to 36 ms, because every map here covers the whole scene (40 × 40 × 5 m or
+**Mapping time.** Our mapping times (0.4 to 1.5 s wall for the heuristic map and the ESDF
+over 40 × 40 × 5 m, 2.3 to 2.8 s over 80 × 80 × 5 m, 50 to 200 ms for the point map) are tens
+of times the paper's 9 to 36 ms, because every map here covers the whole scene (40 × 40 × 5 m or
 80 × 80 × 5 m at 0.1 m, 8 to 32 million voxels, ~150,000 obstacle points) while the paper's
 Table 2 map covers the query's surroundings (12 × 28 × 3 m in its Fig. 8), and because the
 machine was shared (wall time 2 to 3 times CPU time). The order of the three maps is the
