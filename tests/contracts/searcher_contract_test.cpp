@@ -197,7 +197,8 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     };
     // The searched path's own positions inside the band contributed their closest voxel.
     for (const auto& w : r.waypoints) {
-      if (!map.longTermDistance(w).valid) continue;
+      const DistanceResult d = map.longTermDistance(w);
+      if (!d.valid || !(d.distance < map.bandWidth())) continue;  // not inside the band
       if (const auto c = map.closestObstacle(w)) {
         EXPECT_TRUE(isPoi(*c)) << "waypoint " << w.transpose();
       }

@@ -140,8 +140,9 @@ TEST_P(GridSearchScenes, DoorInAWallWithClearanceLimitsAndPois) {
   }
   // Every expanded waypoint inside the band has its closest obstacle among the POIs.
   for (const auto& w : r.waypoints) {
+    const auto d = map.distance(w);
     const auto c = map.closestObstacle(w);
-    if (!c) continue;
+    if (!c || !(d.distance < map.bandWidth())) continue;  // inside the band only
     EXPECT_NE(std::find_if(r.pois.begin(), r.pois.end(), [&](const Vec3& p) { return (p - *c).norm() < 1e-9; }),
               r.pois.end());
   }

@@ -15,15 +15,18 @@ ClearanceChecker::ClearanceChecker(const Map& map, double d_sear)
     : map_(map),
       d_sear_(std::min(std::max(0.0, d_sear), map.bandWidth())),
       spacing_(0.5 * map.resolution()),
+      band_(map.bandWidth()),
       bounds_(map.bounds()) {}
 
 bool ClearanceChecker::isFree(const Vec3& p, PoiRecorder* pois, bool* in_band) const {
   if (in_band) *in_band = false;
   if (!bounds_.contains(p)) return false;
   const DistanceResult d = map_.longTermDistance(p);
-  if (in_band) *in_band = d.valid;
-  // Inside the band: this sample approaches obstacles, so its closest voxel is a POI.
-  if (d.valid && pois) pois->recordNear(p);
+  // Inside the band (a truncated field reads exactly the band width beyond it): this sample
+  // approaches obstacles, so its closest voxel is a POI.
+  const bool near = d.valid && d.distance < band_;
+  if (in_band) *in_band = near;
+  if (near && pois) pois->recordNear(p);
   if (map_.isInflatedOccupied(p)) return false;
   if (d_sear_ > 0.0 && d.valid && d.distance < d_sear_) return false;
   return true;

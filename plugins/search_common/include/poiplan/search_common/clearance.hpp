@@ -4,7 +4,9 @@
 // A position is free when it is inside the map bounds, not inflated-occupied,
 // and, for d_sear > 0, its long-term distance is at least d_sear. An invalid
 // distance means the position lies outside the band, i.e. farther than d_map
-// from every obstacle, which counts as free. Since nothing beyond the band is
+// from every obstacle, which counts as free. A position is inside the band
+// when its distance is valid and below the band width (a truncated ESDF reads
+// exactly the band width beyond it, which is not "near an obstacle"). Since nothing beyond the band is
 // known, a d_sear larger than the band is clamped to the band width.
 // Unknown voxels are free (optimistic search, as the paper's long-term map).
 //
@@ -41,6 +43,7 @@ class ClearanceChecker {
   const Map& map_;
   double d_sear_;
   double spacing_;
+  double band_;
   Box3 bounds_;
 };
 
