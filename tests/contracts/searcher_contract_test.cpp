@@ -1,8 +1,9 @@
 // The Searcher contract, run over every bundled searcher loaded with dlopen
 // from the build tree: hybrid_astar, astar, jps, and ompl with each planner.
 //
-// Maps: the header-only reference map (tests/support/reference_map.hpp) and,
-// when it is among the bundled plugins, heuristic_map. Scenes are small and
+// Maps: the header-only reference map (tests/support/reference_map.hpp) and
+// each bundled map plugin (heuristic_map, esdf_map, point_map; skipped when not
+// built). Scenes are small and
 // their obstacles sit on voxel centres, so the ground truth is brute force over
 // the obstacle points (= the occupied voxel centres).
 //
@@ -225,7 +226,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
           const double t = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
           d = std::min(d, (p - (a + t * (b - a))).norm());
         }
-        EXPECT_LE(d, kDMap + 0.5 * std::sqrt(3.0) * kRes + 0.25 * kRes) << p.transpose();
+        EXPECT_LE(d, map.bandWidth() + 0.5 * std::sqrt(3.0) * kRes + 0.25 * kRes) << p.transpose();
       }
     }
   }
@@ -394,7 +395,7 @@ TEST_P(SearcherContract, HybridAStarCostIsBoundedBelowByTheOptimalConnection) {
 std::vector<ContractParam> contractParams() {
   std::vector<ContractParam> out;
   for (const auto& c : searcherCases())
-    for (const char* map : {"reference", "heuristic_map"}) out.emplace_back(c, map);
+    for (const char* map : {"reference", "heuristic_map", "esdf_map", "point_map"}) out.emplace_back(c, map);
   return out;
 }
 
