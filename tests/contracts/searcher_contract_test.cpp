@@ -2,10 +2,10 @@
 // from the build tree: hybrid_astar, astar, jps, and ompl with each planner.
 //
 // Maps: the header-only reference map (tests/support/reference_map.hpp) and
-// each bundled map plugin (heuristic_map, esdf_map, point_map; skipped when not
-// built). Scenes are small and
-// their obstacles sit on voxel centres, so the ground truth is brute force over
-// the obstacle points (= the occupied voxel centres).
+// each bundled map plugin (heuristic_map, esdf_map, point_map; skipped when
+// not built). Scenes are small and their obstacles sit on voxel centres, so the
+// ground truth is brute force over the obstacle points (= the occupied voxel
+// centres).
 //
 // Clearance tolerance. A searcher keeps d_sear at samples spaced at most half a
 // voxel apart in travel, as measured by the map, which answers for the voxel
