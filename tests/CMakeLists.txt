@@ -69,10 +69,8 @@ set_tests_properties(install.out_of_tree_plugin PROPERTIES TIMEOUT 600)
 include(cli/scene_tests.cmake)
 
 # The docs' configuration reference is generated from the schemas; keep it equal.
-# Disabled at the end of session 1: the `fly` section and two scene kinds landed
-# after the last regeneration. Regenerate the reference (poiplan plugins
-# --markdown) and set this back to ON.
-option(POIPLAN_CHECK_DOCS_REFERENCE "check docs/configuration.md against the schemas" OFF)
+# Regenerate the reference with `poiplan plugins --markdown` when a schema changes.
+option(POIPLAN_CHECK_DOCS_REFERENCE "check docs/configuration.md against the schemas" ON)
 if(POIPLAN_CHECK_DOCS_REFERENCE)
   add_test(NAME docs.configuration_reference_up_to_date
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reference_up_to_date.sh $<TARGET_FILE:poiplan>
