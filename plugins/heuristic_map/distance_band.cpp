@@ -199,16 +199,15 @@ void DistanceBand::raise(const Entry& e, std::uint32_t s) {
     Cell& m = cells_[mi];
     if (!m.known() || (m.flags & kRaise)) continue;
     const Entry me{std::uint16_t(e.x + d.dx), std::uint16_t(e.y + d.dy), std::uint16_t(e.z + d.dz)};
+    // Queued at its old distance either way: cleared, it carries the raise on; still valid,
+    // it lowers back into the region the raise wave clears.
     const int old_sq = m.sqDistance();
-    if (closestIsObstacle(mi, m)) {
-      // Still valid: it lowers back into the region the raise wave clears.
-      push(me, old_sq);
-    } else {
+    if (!closestIsObstacle(mi, m)) {
       m.dx = Cell::kNone;
       m.dy = m.dz = 0;
       m.flags |= kRaise;
-      push(me, old_sq);
     }
+    push(me, old_sq);
   }
 }
 
