@@ -1,10 +1,8 @@
 # Shared code of the searcher plugins (not a plugin itself): polynomial roots,
 # exact dynamic-limit checks of polynomial segments, the d_sear clearance check,
 # POI recording and the time parameterisation of geometric paths.
-#
-# Its users (grid_search, hybrid_astar, ompl_planners) are added before this
-# folder (alphabetical order); that is fine because CMake resolves the names in
-# target_link_libraries when it generates, after every folder was read.
+# Used by grid_search, hybrid_astar and ompl_planners (plugins/CMakeLists.txt
+# adds *_common folders first).
 add_library(poiplan_search_common STATIC
   src/polynomial.cpp
   src/dynamic_limits.cpp
