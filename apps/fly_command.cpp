@@ -28,9 +28,9 @@ int flyCommand(const std::vector<std::string>& plugin_paths, const std::string& 
   std::ostringstream os;
   os << std::fixed << std::setprecision(2) << r.flight_time << " s, " << r.path_length
      << " m, min clearance " << r.min_clearance << " m, " << r.replans << " replans ("
-     << r.failed_replans << " failed, " << r.brakes << " brakes), planning median "
-     << plan.median << " ms (max " << plan.max << "), map update median " << update.median
-     << " ms (max " << update.max << ") over " << r.frames.size() << " frames";
+     << r.failed_replans << " failed, " << r.brakes << " brakes), planning median " << plan.median
+     << " ms (max " << plan.max << "), map update median " << update.median << " ms (max "
+     << update.max << ") over " << r.frames.size() << " frames";
   if (r.success()) {
     std::cerr << "flew " << config.map().plugin << " + " << config.searcher().plugin << " + "
               << config.optimizer().plugin << " with a " << r.sensor << ": reached the goal in "

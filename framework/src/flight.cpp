@@ -1,8 +1,6 @@
 #include "poiplan/flight.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/fmt/fmt.h>
-
 #include <time.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "poiplan/config.hpp"
 #include "poiplan/deadline.hpp"
@@ -31,10 +30,10 @@ constexpr double kYawSpeed = 0.1;         // [m/s] below this the heading is hel
 constexpr double kTimeEpsilon = 1e-9;     // [s] for comparing simulated times
 constexpr double kPathSampleStep = 0.05;  // [s] sampling of the remaining path's length
 constexpr int kLocalGoalDirections = 16;
-constexpr double kLimitSlack = 1e-3;      // relative, as the safety check's tolerance
+constexpr double kLimitSlack = 1e-3;  // relative, as the safety check's tolerance
 constexpr int kBrakingSteps = 200;
-constexpr double kStopMargin = 0.2;       // [s] of trajectory time kept between a stop and danger
-constexpr double kEscapeSpeed = 0.3;      // [m/s] below this a refused start escapes
+constexpr double kStopMargin = 0.2;   // [s] of trajectory time kept between a stop and danger
+constexpr double kEscapeSpeed = 0.3;  // [m/s] below this a refused start escapes
 
 /// CPU time of the calling thread [ms]: unlike the wall clock, it does not count the
 /// time other processes hold the core (the shared benchmark machine).
@@ -227,13 +226,15 @@ FlightOptions FlightOptions::fromParams(const ParamSet& p) {
   o.keep_pois = p.getBool("keep_pois");
   o.local_goal_search = p.getDouble("local_goal_search");
   if (o.step * o.sensor_rate_hz > 1.0 + 1e-9)
-    throw ConfigError(fmt::format("fly.step = {:g} s is longer than a sensor period (fly.rate = "
-                                  "{:g} Hz); use a step of at most {:g} s",
-                                  o.step, o.sensor_rate_hz, 1.0 / o.sensor_rate_hz));
+    throw ConfigError(
+        fmt::format("fly.step = {:g} s is longer than a sensor period (fly.rate = "
+                    "{:g} Hz); use a step of at most {:g} s",
+                    o.step, o.sensor_rate_hz, 1.0 / o.sensor_rate_hz));
   if (o.lidar.elevation_min_deg >= o.lidar.elevation_max_deg)
-    throw ConfigError(fmt::format("fly.lidar_elevation_min = {:g} deg must be below "
-                                  "fly.lidar_elevation_max = {:g} deg",
-                                  o.lidar.elevation_min_deg, o.lidar.elevation_max_deg));
+    throw ConfigError(
+        fmt::format("fly.lidar_elevation_min = {:g} deg must be below "
+                    "fly.lidar_elevation_max = {:g} deg",
+                    o.lidar.elevation_min_deg, o.lidar.elevation_max_deg));
   (void)o.makeSensor();  // the sensor's own checks
   return o;
 }
@@ -259,19 +260,26 @@ const char* FlightWorld::clearanceReference() const {
 
 const char* toString(ReplanReason reason) {
   switch (reason) {
-    case ReplanReason::kInitial: return "initial";
-    case ReplanReason::kTimer: return "timer";
-    case ReplanReason::kHorizonEnd: return "horizon_end";
-    case ReplanReason::kCollisionAhead: return "collision_ahead";
+    case ReplanReason::kInitial:
+      return "initial";
+    case ReplanReason::kTimer:
+      return "timer";
+    case ReplanReason::kHorizonEnd:
+      return "horizon_end";
+    case ReplanReason::kCollisionAhead:
+      return "collision_ahead";
   }
   return "?";
 }
 
 const char* toString(FlightStatus status) {
   switch (status) {
-    case FlightStatus::kFlying: return "flying";
-    case FlightStatus::kReachedGoal: return "reached_goal";
-    case FlightStatus::kTimeLimit: return "time_limit";
+    case FlightStatus::kFlying:
+      return "flying";
+    case FlightStatus::kReachedGoal:
+      return "reached_goal";
+    case FlightStatus::kTimeLimit:
+      return "time_limit";
   }
   return "?";
 }
@@ -663,7 +671,9 @@ const FlightResult& FlightSimulator::fly(std::shared_ptr<const FlightWorld> worl
 
 namespace {
 
-std::string formatPoint(const Vec3& p) { return formatValue(ParamValue(p)); }
+std::string formatPoint(const Vec3& p) {
+  return formatValue(ParamValue(p));
+}
 
 void checkEndpoint(const FlightWorld& world, const Vehicle& vehicle, double resolution,
                    const Vec3& p, const std::string& what) {
@@ -675,13 +685,16 @@ void checkEndpoint(const FlightWorld& world, const Vehicle& vehicle, double reso
   const double clearance = std::min(world.clearance(p), world.truth.distance(p));
   const double need = vehicle.radius + resolution;
   if (clearance < need)
-    throw InputError(fmt::format("{} = {} is inside or touching an obstacle (nearest obstacle "
-                                 "{:.3g} m away; the vehicle needs {:.3g} m: its radius plus one "
-                                 "voxel); move it into free space",
-                                 what, formatPoint(p), clearance, need));
+    throw InputError(
+        fmt::format("{} = {} is inside or touching an obstacle (nearest obstacle "
+                    "{:.3g} m away; the vehicle needs {:.3g} m: its radius plus one "
+                    "voxel); move it into free space",
+                    what, formatPoint(p), clearance, need));
 }
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nullptr;
+}
 
 nlohmann::json toJson(const ParamValue& v) {
   if (auto b = std::get_if<bool>(&v)) return *b;
@@ -696,7 +709,9 @@ nlohmann::json toJson(const TimingStats& s) {
   return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
 }
 
-nlohmann::json toJson(const Vec3& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }
+nlohmann::json toJson(const Vec3& p) {
+  return nlohmann::json::array({p.x(), p.y(), p.z()});
+}
 
 void appendNumber(std::string& out, double v, int decimals) {
   out += std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("inf");
@@ -839,7 +854,8 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["scene"] = {{"description", run.world->scene.description},
                 {"raycast", run.world->raycast.usesPrimitives() ? "primitives" : "voxels"}};
   const MapStats ms = run.map->stats();
-  j["map"] = {{"voxels", ms.voxels}, {"occupied_voxels", ms.occupied_voxels},
+  j["map"] = {{"voxels", ms.voxels},
+              {"occupied_voxels", ms.occupied_voxels},
               {"memory_bytes", ms.memory_bytes}};
   j["plugins"] = {{"map", config.map().plugin},
                   {"searcher", config.searcher().plugin},
@@ -860,13 +876,15 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
   std::string scene = run.world->scene.description;
   if (const auto cut = scene.find(';', scene.find(';') + 1); cut != std::string::npos)
     scene.resize(cut);
-  const std::string verdict = r.success() ? "reached the goal" : std::string(toString(r.status)) +
-                                                                     (r.collisions ? ", collided" : "");
-  TopView view(map.bounds(),
-               fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict, r.flight_time, r.path_length));
+  const std::string verdict =
+      r.success() ? "reached the goal"
+                  : std::string(toString(r.status)) + (r.collisions ? ", collided" : "");
+  TopView view(map.bounds(), fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict,
+                                         r.flight_time, r.path_length));
   // The long-term map, as in Fig. 11: its distance band, free space seen beyond the band
   // at the top of the scale, and grey ("no value") where the sensor never looked.
-  const double band = std::isfinite(map.bandWidth()) && map.bandWidth() > 0.0 ? map.bandWidth() : 2.0;
+  const double band =
+      std::isfinite(map.bandWidth()) && map.bandWidth() > 0.0 ? map.bandWidth() : 2.0;
   view.drawField(
       [&map, band](const Vec3& p) -> std::optional<double> {
         const DistanceResult d = map.longTermDistance(p);

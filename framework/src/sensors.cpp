@@ -154,8 +154,8 @@ struct RaycastWorld::Impl {
     double t_next[3], t_delta[3];
     for (int k = 0; k < 3; ++k) {
       // p is on or inside the grid's box (clipped above), so the cell index is in range.
-      const double cell = std::clamp(std::floor((p[k] - origin[k]) / res), 0.0,
-                                     static_cast<double>(n[k] - 1));
+      const double cell =
+          std::clamp(std::floor((p[k] - origin[k]) / res), 0.0, static_cast<double>(n[k] - 1));
       idx[k] = static_cast<long long>(cell);
       if (std::fabs(d[k]) < kTinyDirection) {
         step[k] = 0;
@@ -227,7 +227,9 @@ RaycastWorld::~RaycastWorld() = default;
 RaycastWorld::RaycastWorld(RaycastWorld&&) noexcept = default;
 RaycastWorld& RaycastWorld::operator=(RaycastWorld&&) noexcept = default;
 
-bool RaycastWorld::usesPrimitives() const { return impl_->primitives; }
+bool RaycastWorld::usesPrimitives() const {
+  return impl_->primitives;
+}
 
 std::optional<double> RaycastWorld::cast(const Vec3& origin_W, const Vec3& dir_W,
                                          double max_range) const {
@@ -257,8 +259,10 @@ void RaycastWorld::castAll(const Vec3& origin_W, const PointList& dirs_W, double
 
 const char* toString(SensorKind kind) {
   switch (kind) {
-    case SensorKind::kDepthCamera: return "depth";
-    case SensorKind::kLidar: return "lidar";
+    case SensorKind::kDepthCamera:
+      return "depth";
+    case SensorKind::kLidar:
+      return "lidar";
   }
   return "?";
 }
@@ -268,9 +272,10 @@ namespace {
 void checkNoise(const RangeNoise& noise, const char* who) {
   if (!(noise.stddev >= 0.0) || !(noise.quadratic >= 0.0) || !std::isfinite(noise.stddev) ||
       !std::isfinite(noise.quadratic))
-    throw ConfigError(fmt::format("{}: range noise stddev = {:g} m and quadratic = {:g} 1/m must "
-                                  "be finite and >= 0",
-                                  who, noise.stddev, noise.quadratic));
+    throw ConfigError(
+        fmt::format("{}: range noise stddev = {:g} m and quadratic = {:g} 1/m must "
+                    "be finite and >= 0",
+                    who, noise.stddev, noise.quadratic));
 }
 
 void checkRange(double range, const char* who) {
@@ -300,9 +305,10 @@ SimulatedSensor SimulatedSensor::depthCamera(const DepthCameraConfig& c, std::ui
   const char* who = "depth camera";
   if (!(c.fov_horizontal_deg > 0.0 && c.fov_horizontal_deg < 180.0) ||
       !(c.fov_vertical_deg > 0.0 && c.fov_vertical_deg < 180.0))
-    throw ConfigError(fmt::format("{}: field of view {:g} x {:g} deg must be in (0, 180) on both "
-                                  "axes (a pinhole camera)",
-                                  who, c.fov_horizontal_deg, c.fov_vertical_deg));
+    throw ConfigError(
+        fmt::format("{}: field of view {:g} x {:g} deg must be in (0, 180) on both "
+                    "axes (a pinhole camera)",
+                    who, c.fov_horizontal_deg, c.fov_vertical_deg));
   if (c.width < 1 || c.height < 1)
     throw ConfigError(fmt::format("{}: {} x {} px must be at least 1 x 1", who, c.width, c.height));
   checkRange(c.max_range, who);
@@ -323,8 +329,9 @@ SimulatedSensor SimulatedSensor::depthCamera(const DepthCameraConfig& c, std::ui
       s.directions_S_.push_back(Vec3(1.0, -x_img, -y_img).normalized());
     }
   }
-  s.description_ = fmt::format("depth camera {:g} x {:g} deg, {} x {} px, {:g} m", c.fov_horizontal_deg,
-                               c.fov_vertical_deg, c.width, c.height, c.max_range);
+  s.description_ =
+      fmt::format("depth camera {:g} x {:g} deg, {} x {} px, {:g} m", c.fov_horizontal_deg,
+                  c.fov_vertical_deg, c.width, c.height, c.max_range);
   if (c.noise.enabled())
     s.description_ += fmt::format(", noise {:g} m + {:g} r^2", c.noise.stddev, c.noise.quadratic);
   return s;
@@ -337,12 +344,13 @@ SimulatedSensor SimulatedSensor::lidar(const LidarConfig& c, std::uint64_t seed)
                                   c.fov_horizontal_deg));
   if (!(c.elevation_min_deg >= -90.0 && c.elevation_max_deg <= 90.0 &&
         c.elevation_min_deg < c.elevation_max_deg))
-    throw ConfigError(fmt::format("{}: elevations {:g} to {:g} deg must satisfy -90 <= min < max "
-                                  "<= 90",
-                                  who, c.elevation_min_deg, c.elevation_max_deg));
+    throw ConfigError(
+        fmt::format("{}: elevations {:g} to {:g} deg must satisfy -90 <= min < max "
+                    "<= 90",
+                    who, c.elevation_min_deg, c.elevation_max_deg));
   if (c.rays_horizontal < 1 || c.rays_vertical < 1)
-    throw ConfigError(fmt::format("{}: {} x {} rays must be at least 1 x 1", who,
-                                  c.rays_horizontal, c.rays_vertical));
+    throw ConfigError(fmt::format("{}: {} x {} rays must be at least 1 x 1", who, c.rays_horizontal,
+                                  c.rays_vertical));
   checkRange(c.max_range, who);
   checkNoise(c.noise, who);
   SimulatedSensor s;

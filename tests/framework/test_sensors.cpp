@@ -103,9 +103,9 @@ void expectMatchesBruteForce(const SensorScan& scan, const Inside& inside,
     const Vec3 expected = o + d * (std::isfinite(cast) ? cast : kMissRangeFactor * max_range);
     EXPECT_LT((scan.frame.points_W[i] - expected).norm(), 1e-9);
   }
-  EXPECT_EQ(scan.hits, static_cast<std::size_t>(std::count_if(
-                           scan.ranges.begin(), scan.ranges.end(),
-                           [](double r) { return std::isfinite(r); })));
+  EXPECT_EQ(scan.hits,
+            static_cast<std::size_t>(std::count_if(scan.ranges.begin(), scan.ranges.end(),
+                                                   [](double r) { return std::isfinite(r); })));
   EXPECT_GT(hits, scan.ranges.size() / 10) << "the test should see obstacles";
   EXPECT_LE(grazing, scan.ranges.size() / 30 + 1);
 }
@@ -176,8 +176,8 @@ TEST(RaycastWorld, VoxelisedPointsMatchBruteForceMarching) {
   cam.max_range = 4.0;
   SimulatedSensor camera = SimulatedSensor::depthCamera(cam);
   // Inside the scene, and from outside looking in (the ray is clipped to the grid first).
-  for (const auto& [p, yaw] : {std::pair<Vec3, double>{Vec3(0.05, 0.0, 1.5), 0.2},
-                               {Vec3(-6.0, 0.3, 1.2), 0.05}}) {
+  for (const auto& [p, yaw] :
+       {std::pair<Vec3, double>{Vec3(0.05, 0.0, 1.5), 0.2}, {Vec3(-6.0, 0.3, 1.2), 0.05}}) {
     if (inside(p)) continue;
     const SensorScan scan = camera.capture(world, sensorPose(p, yaw));
     expectMatchesBruteForce(scan, inside, on_surface, cam.max_range, 1e-3, 1e-6);
@@ -204,8 +204,8 @@ TEST(SimulatedSensor, CameraRaysSpanTheFieldOfView) {
   EXPECT_LT((d[3 * 9 + 4] - Vec3::UnitX()).norm(), 1e-12);
   const double tx = std::tan(0.5 * c.fov_horizontal_deg * kPi / 180.0) * (1.0 - 1.0 / 9.0);
   const double ty = std::tan(0.5 * c.fov_vertical_deg * kPi / 180.0) * (1.0 - 1.0 / 7.0);
-  EXPECT_NEAR(d[0].y() / d[0].x(), tx, 1e-12);   // top left: +y is left
-  EXPECT_NEAR(d[0].z() / d[0].x(), ty, 1e-12);   // and up
+  EXPECT_NEAR(d[0].y() / d[0].x(), tx, 1e-12);  // top left: +y is left
+  EXPECT_NEAR(d[0].z() / d[0].x(), ty, 1e-12);  // and up
   EXPECT_NEAR(d[62].y() / d[62].x(), -tx, 1e-12);
   for (const Vec3& v : d) EXPECT_NEAR(v.norm(), 1.0, 1e-12);
   EXPECT_NE(s.description().find("87 x 58 deg, 9 x 7 px, 5 m"), std::string::npos);
@@ -329,17 +329,18 @@ TEST(SimulatedSensor, FramesClearFreeSpaceInTheMaps) {
   const Vec3 p(0.0, 0.0, 1.5);
   const SensorScan scan = cam.capture(world, sensorPose(p, 0.5 * kPi));  // looking along +y
   EXPECT_EQ(scan.hits, 0u);
-  const SensorScan seen = cam.capture(world, sensorPose(p, 0.0));       // the pole ahead
+  const SensorScan seen = cam.capture(world, sensorPose(p, 0.0));  // the pole ahead
   EXPECT_GT(seen.hits, 0u);
   for (const char* name : {"heuristic_map", "esdf_map", "point_map"}) {
     SCOPED_TRACE(name);
-    const auto params = ParamSet::defaults(registry->find(PluginKind::kMap, name).descriptor.schema, name);
+    const auto params =
+        ParamSet::defaults(registry->find(PluginKind::kMap, name).descriptor.schema, name);
     auto map = registry->makeMap(name, params, {});
     map->reset(scene.bounds);
     map->insertFrame(scan.frame);
     EXPECT_EQ(map->stats().occupied_voxels, 0u);
     EXPECT_EQ(map->occupancy(p + Vec3(0, 2.5, 0)), Occupancy::kFree);
-    EXPECT_EQ(map->occupancy(p + Vec3(0, 4.9, 0)), Occupancy::kFree);  // up to the range
+    EXPECT_EQ(map->occupancy(p + Vec3(0, 4.9, 0)), Occupancy::kFree);      // up to the range
     EXPECT_EQ(map->occupancy(p + Vec3(0, -2.0, 0)), Occupancy::kUnknown);  // behind
     map->insertFrame(seen.frame);
     map->insertFrame(seen.frame);  // two hits turn a voxel occupied (p_occupied)

@@ -64,13 +64,13 @@ struct FlightOptions {
   DepthCameraConfig camera;
   LidarConfig lidar;
   double sensor_rate_hz = 15.0;
-  std::uint64_t seed = 1;          ///< sensor noise and LiDAR pattern
-  double horizon = 5.0;            ///< [m] distance to the local goal
-  double replan_interval = 0.5;    ///< [s] timer
-  double replan_distance = 2.0;    ///< [m] replan when less path than this is left
-  double goal_tolerance = 0.2;     ///< [m]
-  double time_limit = 60.0;        ///< [s] of simulated time
-  double step = 0.01;              ///< [s] control and log step
+  std::uint64_t seed = 1;        ///< sensor noise and LiDAR pattern
+  double horizon = 5.0;          ///< [m] distance to the local goal
+  double replan_interval = 0.5;  ///< [s] timer
+  double replan_distance = 2.0;  ///< [m] replan when less path than this is left
+  double goal_tolerance = 0.2;   ///< [m]
+  double time_limit = 60.0;      ///< [s] of simulated time
+  double step = 0.01;            ///< [s] control and log step
   TrackingMode tracking = TrackingMode::kPerfect;
   double lag_time_constant = 0.1;  ///< [s]
   bool keep_pois = false;
@@ -104,29 +104,29 @@ const char* toString(ReplanReason reason);
 
 /// One replanning attempt.
 struct ReplanRecord {
-  double t = 0.0;                 ///< [s] simulated time
+  double t = 0.0;  ///< [s] simulated time
   ReplanReason reason = ReplanReason::kInitial;
   bool success = false;
-  std::string message;            ///< the planner's, when it failed
-  State start;                    ///< the reference state the plan started from
-  State planned_start;            ///< the new trajectory at its t = 0 (when success)
+  std::string message;  ///< the planner's, when it failed
+  State start;          ///< the reference state the plan started from
+  State planned_start;  ///< the new trajectory at its t = 0 (when success)
   Vec3 local_goal{Vec3::Zero()};
-  bool local_goal_moved = false;  ///< the nominal local goal was blocked
-  bool to_goal = false;           ///< the local goal was the goal itself
-  bool braked = false;            ///< failed, the current trajectory was unsafe: braking
-  bool escaped = false;           ///< failed on a refused start: stepping away from an obstacle
+  bool local_goal_moved = false;      ///< the nominal local goal was blocked
+  bool to_goal = false;               ///< the local goal was the goal itself
+  bool braked = false;                ///< failed, the current trajectory was unsafe: braking
+  bool escaped = false;               ///< failed on a refused start: stepping away from an obstacle
   bool used_search_fallback = false;  ///< the planner returned its search trajectory
-  double plan_ms = 0.0;           ///< wall clock of SequentialPlanner::plan
-  double plan_cpu_ms = 0.0;       ///< its thread CPU time (robust to a shared machine)
-  std::size_t pois = 0;           ///< POIs the plan offered to the map
+  double plan_ms = 0.0;               ///< wall clock of SequentialPlanner::plan
+  double plan_cpu_ms = 0.0;           ///< its thread CPU time (robust to a shared machine)
+  std::size_t pois = 0;               ///< POIs the plan offered to the map
 };
 
 /// One sensor frame.
 struct FrameRecord {
   double t = 0.0;
-  double update_ms = 0.0;  ///< wall clock of Map::insertFrame
+  double update_ms = 0.0;      ///< wall clock of Map::insertFrame
   double update_cpu_ms = 0.0;  ///< its thread CPU time
-  double cast_ms = 0.0;    ///< wall clock of the simulated raycasting
+  double cast_ms = 0.0;        ///< wall clock of the simulated raycasting
   std::size_t rays = 0, hits = 0;
   bool trajectory_unsafe = false;  ///< the rest of the trajectory entered inflated occupancy
 };
@@ -136,13 +136,13 @@ struct FlightSample {
   double t = 0.0;
   Vec3 p{Vec3::Zero()}, v{Vec3::Zero()};  ///< the vehicle (actual)
   State reference;
-  double yaw = 0.0;        ///< [rad] sensor heading
-  double clearance = 0.0;  ///< [m] true, FlightWorld::clearance
-  std::size_t replans = 0; ///< successful replans so far (the initial plan included)
-  double plan_ms = -1.0;   ///< planning time of a replan attempt in this step, -1 none
-  double map_ms = -1.0;    ///< map update time of a frame in this step, -1 none
+  double yaw = 0.0;         ///< [rad] sensor heading
+  double clearance = 0.0;   ///< [m] true, FlightWorld::clearance
+  std::size_t replans = 0;  ///< successful replans so far (the initial plan included)
+  double plan_ms = -1.0;    ///< planning time of a replan attempt in this step, -1 none
+  double map_ms = -1.0;     ///< map update time of a frame in this step, -1 none
   double plan_cpu_ms = 0.0, map_cpu_ms = 0.0;  ///< the same in thread CPU time
-  std::string event;       ///< "frame", "replan:timer", "replan_failed:...", "brake", ...
+  std::string event;  ///< "frame", "replan:timer", "replan_failed:...", "brake", ...
 };
 
 enum class FlightStatus { kFlying, kReachedGoal, kTimeLimit };
@@ -150,16 +150,16 @@ const char* toString(FlightStatus status);
 
 struct FlightResult {
   FlightStatus status = FlightStatus::kFlying;
-  std::string reason;            ///< in words; why it did not succeed when it did not
+  std::string reason;  ///< in words; why it did not succeed when it did not
   Vec3 start{Vec3::Zero()}, goal{Vec3::Zero()};
-  double flight_time = 0.0;      ///< [s] simulated
-  double path_length = 0.0;      ///< [m] flown by the vehicle
-  double min_clearance = 0.0;    ///< [m] true, over every step
-  double max_speed = 0.0;        ///< [m/s] of the vehicle
-  std::size_t collisions = 0;    ///< entries into collision (true clearance < vehicle radius)
-  double collision_time = 0.0;   ///< [s] spent in collision
+  double flight_time = 0.0;     ///< [s] simulated
+  double path_length = 0.0;     ///< [m] flown by the vehicle
+  double min_clearance = 0.0;   ///< [m] true, over every step
+  double max_speed = 0.0;       ///< [m/s] of the vehicle
+  std::size_t collisions = 0;   ///< entries into collision (true clearance < vehicle radius)
+  double collision_time = 0.0;  ///< [s] spent in collision
   double final_goal_distance = 0.0;
-  std::size_t replans = 0;       ///< successful plans, the initial one included
+  std::size_t replans = 0;  ///< successful plans, the initial one included
   std::size_t failed_replans = 0;
   std::size_t brakes = 0;
   std::size_t escapes = 0;
@@ -168,7 +168,7 @@ struct FlightResult {
   std::vector<FlightSample> samples;
   std::vector<ReplanRecord> replan_log;
   std::vector<FrameRecord> frames;
-  std::string sensor;            ///< SimulatedSensor::description()
+  std::string sensor;  ///< SimulatedSensor::description()
   std::string clearance_reference;
 
   bool reachedGoal() const { return status == FlightStatus::kReachedGoal; }

@@ -116,11 +116,11 @@ struct LidarConfig {
 
 /// One capture.
 struct SensorScan {
-  SensorFrame frame;            ///< what Map::insertFrame takes (see the file comment)
-  PointList directions_W;       ///< unit ray directions, one per frame point
-  std::vector<double> ranges;   ///< measured range per ray; infinity where nothing was hit
-  std::size_t hits = 0;         ///< rays with a hit
-  double cast_ms = 0.0;         ///< wall-clock time of the raycasting
+  SensorFrame frame;           ///< what Map::insertFrame takes (see the file comment)
+  PointList directions_W;      ///< unit ray directions, one per frame point
+  std::vector<double> ranges;  ///< measured range per ray; infinity where nothing was hit
+  std::size_t hits = 0;        ///< rays with a hit
+  double cast_ms = 0.0;        ///< wall-clock time of the raycasting
 };
 
 /// A simulated sensor: fixed ray directions in S, a range, a noise model.
