@@ -357,36 +357,50 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   std::vector<std::int8_t> offset_z(static_cast<std::size_t>(bx));
   std::int16_t* best = best_z.data();
   std::int8_t* bdz = offset_z.data();
+  std::vector<std::uint8_t> live_z(static_cast<std::size_t>(chunks));
+  // Ring offset of plane z + d, at index d + r.
+  std::vector<std::size_t> slot_base(static_cast<std::size_t>(ring));
   int computed = in_lo.z() - 1;  // planes up to here are in the ring
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (; computed < std::min(z + r, in_hi.z());) passXY(++computed);
+    for (int d = -r; d <= r; ++d)
+      slot_base[std::size_t(d + r)] = std::size_t((z + d + ring) % ring) * plane;
     for (int y = lo.y(); y <= hi.y(); ++y) {
       const std::size_t row = std::size_t(y - lo.y()) * bx;
       std::fill(best, best + bx, kFar);
+      std::fill(live_z.begin(), live_z.end(), std::uint8_t(0));
       for (int k = 0; k <= 2 * r; ++k) {
         const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
         const int zz = z + d;
         if (zz < in_lo.z() || zz > in_hi.z()) continue;
         const std::size_t slot = std::size_t(zz % ring);
-        forLiveRuns(live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks,
-                    [&](int x0, int n) {
-                      minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d),
-                             nullptr, best + x0, nullptr, bdz + x0, std::int8_t(d));
-                    });
+        const std::uint8_t* live = live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks;
+        for (int c = 0; c < chunks; ++c) live_z[std::size_t(c)] |= live[c];
+        forLiveRuns(live, [&](int x0, int n) {
+          minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d), nullptr, best + x0,
+                 nullptr, bdz + x0, std::int8_t(d));
+        });
       }
       Cell* out = cells_.data() + std::ptrdiff_t(grid_.index(lo.x(), y, z));
-      for (int x = 0; x < bx; ++x) {
-        Cell& cell = out[x];
-        cell.flags &= std::uint8_t(~kRaise);
-        if (best[x] > band_sq_) {
-          cell.dx = Cell::kNone;
-          cell.dy = cell.dz = 0;
+      for (int c = 0; c < chunks; ++c) {
+        const int x0 = c * kChunk, x1 = std::min(x0 + kChunk, bx);
+        if (!live_z[std::size_t(c)]) {
+          // Nothing within reach, so no obstacle either: a plain store of empty cells.
+          std::fill(out + x0, out + x1, Cell{});
           continue;
         }
-        const std::size_t at = std::size_t((z + bdz[x]) % ring) * plane + row + std::size_t(x);
-        cell.dx = dx_y_[at];
-        cell.dy = dy_y_[at];
-        cell.dz = bdz[x];
+        // Branch-free: whether a voxel is in the band is data dependent. bdz stays in
+        // [-r, r] (it starts at 0), so `at` is valid even where the value is not used.
+        for (int x = x0; x < x1; ++x) {
+          const bool in = best[x] <= band_sq_;
+          const std::size_t at = slot_base[std::size_t(bdz[x] + r)] + row + std::size_t(x);
+          Cell cell;
+          cell.dx = in ? dx_y_[at] : Cell::kNone;
+          cell.dy = in ? dy_y_[at] : std::int8_t(0);
+          cell.dz = in ? bdz[x] : std::int8_t(0);
+          cell.flags = std::uint8_t(out[x].flags & ~kRaise);
+          out[x] = cell;
+        }
       }
     }
   }
