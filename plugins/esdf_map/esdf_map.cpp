@@ -1,7 +1,6 @@
 #include "esdf_map.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -48,9 +47,9 @@ EsdfMapConfig esdfMapConfig(const ParamSet& params) {
 
 EsdfMap::EsdfMap(const ParamSet& params, const PluginContext&) : EsdfMap(esdfMapConfig(params)) {}
 
-EsdfMap::EsdfMap(const EsdfMapConfig& config) : config_(config), occupancy_(config.occupancy) {
+EsdfMap::EsdfMap(const EsdfMapConfig& config)
+    : OccupancyMap(config.occupancy, config.inflation), config_(config) {
   config_.validate();
-  inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
 }
 
 double EsdfMap::bandWidth() const {
@@ -58,41 +57,24 @@ double EsdfMap::bandWidth() const {
 }
 
 void EsdfMap::reset(const Box3& bounds_W) {
-  occupancy_.reset(bounds_W);
+  resetOccupancy(bounds_W);
   map_common::releaseStorage(distance_);
-  distance_.assign(occupancy_.grid().size(), config_.truncated() ? float(config_.d_map) : kInf);
+  distance_.assign(occupancyGrid().grid().size(),
+                   config_.truncated() ? float(config_.d_map) : kInf);
   map_common::releaseStorage(box_);
-  changes_.clear();
   last_recomputed_ = 0;
-  last_update_ms_ = 0.0;
 }
 
-void EsdfMap::insertFrame(const SensorFrame& frame) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertFrame(frame, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void EsdfMap::insertObstacles(const PointList& points_W) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertObstacles(points_W, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void EsdfMap::applyChanges() {
+void EsdfMap::applyChanges(const map_common::OccupancyChanges& changes) {
   last_recomputed_ = 0;
-  if (changes_.empty()) return;
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  if (changes.empty()) return;
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3i last = g.dims() - Vec3i::Ones();
   if (!config_.truncated()) {
     recompute(Vec3i::Zero(), last, Vec3i::Zero(), last);
   } else {
     Vec3i lo = last, hi = Vec3i::Zero();
-    for (const auto* list : {&changes_.occupied, &changes_.freed}) {
+    for (const auto* list : {&changes.occupied, &changes.freed}) {
       for (const std::uint32_t i : *list) {
         const Vec3i c = g.coord(i);
         lo = lo.cwiseMin(c);
@@ -106,11 +88,10 @@ void EsdfMap::applyChanges() {
     };
     recompute(grow(lo, -r), grow(hi, r), grow(lo, -2 * r), grow(hi, 2 * r));
   }
-  changes_.clear();
 }
 
 void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, const Vec3i& in_hi) {
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3i size = in_hi - in_lo + Vec3i::Ones();
   box_.resize(std::size_t(size.x()) * size.y() * size.z());
   std::size_t k = 0;
@@ -118,7 +99,7 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
     for (int y = in_lo.y(); y <= in_hi.y(); ++y) {
       std::uint32_t i = g.index(in_lo.x(), y, z);
       for (int x = in_lo.x(); x <= in_hi.x(); ++x, ++i)
-        box_[k++] = occupancy_.isOccupied(i) ? 0.0f : kInf;
+        box_[k++] = occupancyGrid().isOccupied(i) ? 0.0f : kInf;
     }
   squaredDistanceTransform3d(box_, size, scratch_);
   const float r = float(g.resolution());
@@ -136,16 +117,16 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
 }
 
 bool EsdfMap::isInflatedOccupied(const Vec3& p_W) const {
-  const std::uint32_t i = occupancy_.grid().indexOf(p_W);
+  const std::uint32_t i = occupancyGrid().grid().indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
-  if (inflation_sq_ == 0) return occupancy_.isOccupied(i);
+  if (inflationSq() == 0) return occupancyGrid().isOccupied(i);
   const double d = distance_[i] / config_.occupancy.resolution;
-  return d * d <= inflation_sq_ + 1e-3;
+  return d * d <= inflationSq() + 1e-3;
 }
 
 DistanceResult EsdfMap::distance(const Vec3& p_W) const {
   DistanceResult r;
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   if (g.indexOf(p_W) == map_common::kNoVoxel) return r;
   const Vec3 u = g.toVoxelUnits(p_W) - Vec3::Constant(0.5);
   int lo[3], step[3];
@@ -188,7 +169,7 @@ DistanceResult EsdfMap::distance(const Vec3& p_W) const {
 }
 
 std::optional<Vec3> EsdfMap::closestObstacle(const Vec3& p_W) const {
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const std::uint32_t i = g.indexOf(p_W);
   if (i == map_common::kNoVoxel) return std::nullopt;
   const double d = distance_[i] / g.resolution();
@@ -206,7 +187,7 @@ std::optional<Vec3> EsdfMap::closestObstacle(const Vec3& p_W) const {
     for (int y = lo.y(); y <= hi.y(); ++y) {
       std::uint32_t j = g.index(lo.x(), y, z);
       for (int x = lo.x(); x <= hi.x(); ++x, ++j) {
-        if (!occupancy_.isOccupied(j)) continue;
+        if (!occupancyGrid().isOccupied(j)) continue;
         const double sq = (u - Vec3(x + 0.5, y + 0.5, z + 0.5)).squaredNorm();
         if (sq < best) {
           best = sq;
@@ -219,12 +200,8 @@ std::optional<Vec3> EsdfMap::closestObstacle(const Vec3& p_W) const {
 }
 
 MapStats EsdfMap::stats() const {
-  MapStats s;
-  s.voxels = occupancy_.grid().size();
-  s.occupied_voxels = occupancy_.occupiedCount();
-  s.memory_bytes = occupancy_.memoryBytes() + distance_.capacity() * sizeof(float) +
-                   box_.capacity() * sizeof(float);
-  s.last_update_ms = last_update_ms_;
+  MapStats s = occupancyStats();
+  s.memory_bytes += (distance_.capacity() + box_.capacity()) * sizeof(float);
   return s;
 }
 

@@ -30,6 +30,7 @@
 #include "edt.hpp"
 #include "map_params.hpp"
 #include "occupancy_grid.hpp"
+#include "occupancy_map.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/params.hpp"
 
@@ -48,7 +49,7 @@ struct EsdfMapConfig {
 ParamSchema esdfMapSchema();
 EsdfMapConfig esdfMapConfig(const ParamSet& params);
 
-class EsdfMap final : public Map {
+class EsdfMap final : public map_common::OccupancyMap {
  public:
   /// Half-size of the search cube of closestObstacle() in an untruncated field [voxels].
   static constexpr int kMaxClosestSearch = 20;
@@ -57,39 +58,29 @@ class EsdfMap final : public Map {
   explicit EsdfMap(const EsdfMapConfig& config);
 
   void reset(const Box3& bounds_W) override;
-  void insertFrame(const SensorFrame& frame) override;
-  void insertObstacles(const PointList& points_W) override;
 
-  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
   bool isInflatedOccupied(const Vec3& p_W) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
 
-  double resolution() const override { return config_.occupancy.resolution; }
-  Box3 bounds() const override { return occupancy_.grid().bounds(); }
   double bandWidth() const override;
   MapStats stats() const override;
 
-  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
   /// Distance stored for a voxel centre [m].
   float voxelDistance(std::uint32_t index) const { return distance_[index]; }
   /// Voxels transformed by the last insert (0 when nothing flipped).
   std::size_t lastRecomputedVoxels() const { return last_recomputed_; }
 
  private:
-  void applyChanges();
+  void applyChanges(const map_common::OccupancyChanges& changes) override;
   /// Recomputes the field over voxels [lo, hi] (inclusive), reading obstacles in [in_lo, in_hi].
   void recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, const Vec3i& in_hi);
 
   EsdfMapConfig config_;
-  map_common::OccupancyGrid occupancy_;
   std::vector<float> distance_;  ///< [m] per voxel
   std::vector<float> box_;       ///< scratch: squared distances over the transformed box
   EdtScratch scratch_;
-  map_common::OccupancyChanges changes_;
-  int inflation_sq_ = 0;
   std::size_t last_recomputed_ = 0;
-  double last_update_ms_ = 0.0;
 };
 
 }  // namespace poiplan::esdf_map

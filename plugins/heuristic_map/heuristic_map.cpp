@@ -1,7 +1,6 @@
 #include "heuristic_map.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -60,51 +59,33 @@ HeuristicMap::HeuristicMap(const ParamSet& params, const PluginContext&)
     : HeuristicMap(heuristicMapConfig(params)) {}
 
 HeuristicMap::HeuristicMap(const HeuristicMapConfig& config)
-    : config_(config), occupancy_(config.occupancy), pois_(config.poi_scan_max) {
+    : OccupancyMap(config.occupancy, config.inflation),
+      config_(config),
+      pois_(config.poi_scan_max) {
   config_.validate();
-  inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
 }
 
 void HeuristicMap::reset(const Box3& bounds_W) {
-  occupancy_.reset(bounds_W);
-  band_.reset(occupancy_.grid(), config_.d_map);
-  pois_.reset(occupancy_.grid().origin());
-  changes_.clear();
-  last_update_ms_ = 0.0;
+  resetOccupancy(bounds_W);
+  band_.reset(occupancyGrid().grid(), config_.d_map);
+  pois_.reset(occupancyGrid().grid().origin());
 }
 
-void HeuristicMap::applyChanges() {
-  for (const std::uint32_t i : changes_.freed) band_.removeObstacle(i);
-  for (const std::uint32_t i : changes_.occupied) band_.setObstacle(i);
+void HeuristicMap::applyChanges(const map_common::OccupancyChanges& changes) {
+  for (const std::uint32_t i : changes.freed) band_.removeObstacle(i);
+  for (const std::uint32_t i : changes.occupied) band_.setObstacle(i);
   band_.update();
-  changes_.clear();
-}
-
-void HeuristicMap::insertFrame(const SensorFrame& frame) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertFrame(frame, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void HeuristicMap::insertObstacles(const PointList& points_W) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertObstacles(points_W, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
-  const std::uint32_t i = occupancy_.grid().indexOf(p_W);
+  const std::uint32_t i = occupancyGrid().grid().indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
   const DistanceBand::Cell& c = band_.cell(i);
-  return c.known() && c.sqDistance() <= inflation_sq_;
+  return c.known() && c.sqDistance() <= inflationSq();
 }
 
 std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3& o = g.origin();
   const double inv = 1.0 / g.resolution();
   const double ux = (p_W.x() - o.x()) * inv, uy = (p_W.y() - o.y()) * inv,
@@ -167,7 +148,8 @@ DistanceResult HeuristicMap::longTermDistance(const Vec3& p_W) const {
 DistanceResult HeuristicMap::shortTermDistance(const Vec3& p_W) const {
   DistanceResult r;
   PoiSet::Nearest n;
-  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel || !pois_.nearest(p_W, &n)) return r;
+  if (occupancyGrid().grid().indexOf(p_W) == map_common::kNoVoxel || !pois_.nearest(p_W, &n))
+    return r;
   r.distance = std::sqrt(n.sq_distance);
   r.gradient = unitFrom(p_W, n.point, r.distance);
   r.valid = true;
@@ -200,7 +182,7 @@ std::optional<Vec3> HeuristicMap::closestObstacle(const Vec3& p_W) const {
 }
 
 std::size_t HeuristicMap::addPois(const PointList& pois_W) {
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   std::size_t added = 0;
   for (const Vec3& p : pois_W) {
     const std::uint32_t i = g.indexOf(p);
@@ -211,14 +193,9 @@ std::size_t HeuristicMap::addPois(const PointList& pois_W) {
 }
 
 MapStats HeuristicMap::stats() const {
-  MapStats s;
-  s.voxels = occupancy_.grid().size();
-  s.occupied_voxels = occupancy_.occupiedCount();
+  MapStats s = occupancyStats();
   s.pois = pois_.size();
-  s.memory_bytes =
-      occupancy_.memoryBytes() + band_.memoryBytes() + pois_.memoryBytes() +
-      (changes_.occupied.capacity() + changes_.freed.capacity()) * sizeof(std::uint32_t);
-  s.last_update_ms = last_update_ms_;
+  s.memory_bytes += band_.memoryBytes() + pois_.memoryBytes();
   return s;
 }
 

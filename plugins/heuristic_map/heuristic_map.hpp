@@ -26,6 +26,7 @@
 #include "distance_band.hpp"
 #include "map_params.hpp"
 #include "occupancy_grid.hpp"
+#include "occupancy_map.hpp"
 #include "poi_set.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/params.hpp"
@@ -49,7 +50,7 @@ ParamSchema heuristicMapSchema();
 /// @throw ConfigError from validate().
 HeuristicMapConfig heuristicMapConfig(const ParamSet& params);
 
-class HeuristicMap final : public Map {
+class HeuristicMap final : public map_common::OccupancyMap {
  public:
   static constexpr double kBandEdgeTolerance = 1e-9;  ///< [m]
 
@@ -57,10 +58,6 @@ class HeuristicMap final : public Map {
   explicit HeuristicMap(const HeuristicMapConfig& config);
 
   void reset(const Box3& bounds_W) override;
-  void insertFrame(const SensorFrame& frame) override;
-  void insertObstacles(const PointList& points_W) override;
-
-  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
   bool isInflatedOccupied(const Vec3& p_W) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   DistanceResult longTermDistance(const Vec3& p_W) const override;
@@ -70,15 +67,12 @@ class HeuristicMap final : public Map {
   void clearPois() override { pois_.clear(); }
   bool keepsPois() const override { return true; }
 
-  double resolution() const override { return config_.occupancy.resolution; }
-  Box3 bounds() const override { return occupancy_.grid().bounds(); }
   double bandWidth() const override { return config_.d_map; }
   MapStats stats() const override;
 
   /// d_S of Eq. (1) alone: the nearest POI (kShortTerm), invalid without POIs.
   DistanceResult shortTermDistance(const Vec3& p_W) const;
   const HeuristicMapConfig& config() const { return config_; }
-  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
   const DistanceBand& band() const { return band_; }
   /// Forces how the band applies changes (tests, benchmarks); kAuto by default.
   void setBandMethod(DistanceBand::Method method) { band_.setMethod(method); }
@@ -91,15 +85,11 @@ class HeuristicMap final : public Map {
   };
   /// d_L(p) and its c_oc where d_L(p) <= d_map.
   std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
-  void applyChanges();
+  void applyChanges(const map_common::OccupancyChanges& changes) override;
 
   HeuristicMapConfig config_;
-  map_common::OccupancyGrid occupancy_;
   DistanceBand band_;
   PoiSet pois_;
-  map_common::OccupancyChanges changes_;
-  int inflation_sq_ = 0;
-  double last_update_ms_ = 0.0;
 };
 
 }  // namespace poiplan::heuristic_map

@@ -2,7 +2,7 @@
 # geometry, log-odds occupancy with raycasting, the common parameters and a
 # k-d tree over points. Static and position independent, linked into each
 # plugin's shared object.
-add_library(poiplan_map_common STATIC voxel_grid.cpp occupancy_grid.cpp map_params.cpp
+add_library(poiplan_map_common STATIC voxel_grid.cpp occupancy_grid.cpp occupancy_map.cpp map_params.cpp
             point_kdtree.cpp)
 target_include_directories(poiplan_map_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poiplan_map_common PUBLIC poiplan_framework PRIVATE poiplan_warnings

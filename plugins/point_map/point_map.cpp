@@ -1,7 +1,6 @@
 #include "point_map.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <unordered_set>
@@ -33,9 +32,9 @@ PointMapConfig pointMapConfig(const ParamSet& params) {
 PointMap::PointMap(const ParamSet& params, const PluginContext&)
     : PointMap(pointMapConfig(params)) {}
 
-PointMap::PointMap(const PointMapConfig& config) : config_(config), occupancy_(config.occupancy) {
+PointMap::PointMap(const PointMapConfig& config)
+    : OccupancyMap(config.occupancy, config.inflation), config_(config) {
   config_.validate();
-  inflation_sq_ = map_common::inflationSqVoxels(config_.inflation, config_.occupancy.resolution);
 }
 
 double PointMap::bandWidth() const {
@@ -43,47 +42,28 @@ double PointMap::bandWidth() const {
 }
 
 void PointMap::reset(const Box3& bounds_W) {
-  occupancy_.reset(bounds_W);
+  resetOccupancy(bounds_W);
   occupied_.clear();
   tree_.clear();
-  changes_.clear();
-  last_update_ms_ = 0.0;
 }
 
-void PointMap::insertFrame(const SensorFrame& frame) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertFrame(frame, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void PointMap::insertObstacles(const PointList& points_W) {
-  const auto t0 = std::chrono::steady_clock::now();
-  occupancy_.insertObstacles(points_W, &changes_);
-  applyChanges();
-  last_update_ms_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void PointMap::applyChanges() {
-  if (changes_.empty()) return;
-  if (!changes_.freed.empty()) {
-    const std::unordered_set<std::uint32_t> freed(changes_.freed.begin(), changes_.freed.end());
+void PointMap::applyChanges(const map_common::OccupancyChanges& changes) {
+  if (changes.empty()) return;
+  if (!changes.freed.empty()) {
+    const std::unordered_set<std::uint32_t> freed(changes.freed.begin(), changes.freed.end());
     occupied_.erase(std::remove_if(occupied_.begin(), occupied_.end(),
                                    [&](std::uint32_t i) { return freed.count(i) != 0; }),
                     occupied_.end());
   }
-  occupied_.insert(occupied_.end(), changes_.occupied.begin(), changes_.occupied.end());
-  changes_.clear();
+  occupied_.insert(occupied_.end(), changes.occupied.begin(), changes.occupied.end());
   PointList centres;
   centres.reserve(occupied_.size());
-  for (const std::uint32_t i : occupied_) centres.push_back(occupancy_.grid().centre(i));
+  for (const std::uint32_t i : occupied_) centres.push_back(occupancyGrid().grid().centre(i));
   tree_.build(std::move(centres));
 }
 
 std::optional<Vec3> PointMap::nearest(const Vec3& p_W) const {
-  if (occupancy_.grid().indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
+  if (occupancyGrid().grid().indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
   std::uint32_t i = 0;
   double sq = 0.0;
   if (!tree_.nearest(p_W, &i, &sq)) return std::nullopt;
@@ -91,15 +71,15 @@ std::optional<Vec3> PointMap::nearest(const Vec3& p_W) const {
 }
 
 bool PointMap::isInflatedOccupied(const Vec3& p_W) const {
-  const map_common::VoxelGrid& g = occupancy_.grid();
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const std::uint32_t i = g.indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
-  if (inflation_sq_ == 0) return occupancy_.isOccupied(i);
+  if (inflationSq() == 0) return occupancyGrid().isOccupied(i);
   const Vec3 c = g.centre(i);
   const auto o = nearest(c);
   if (!o) return false;
   const double sq = (c - *o).squaredNorm() / (g.resolution() * g.resolution());
-  return sq <= inflation_sq_ + 1e-6;
+  return sq <= inflationSq() + 1e-6;
 }
 
 DistanceResult PointMap::distance(const Vec3& p_W) const {
@@ -118,12 +98,8 @@ std::optional<Vec3> PointMap::closestObstacle(const Vec3& p_W) const {
 }
 
 MapStats PointMap::stats() const {
-  MapStats s;
-  s.voxels = occupancy_.grid().size();
-  s.occupied_voxels = occupancy_.occupiedCount();
-  s.memory_bytes =
-      occupancy_.memoryBytes() + occupied_.capacity() * sizeof(std::uint32_t) + tree_.memoryBytes();
-  s.last_update_ms = last_update_ms_;
+  MapStats s = occupancyStats();
+  s.memory_bytes += occupied_.capacity() * sizeof(std::uint32_t) + tree_.memoryBytes();
   return s;
 }
 

@@ -17,6 +17,7 @@
 
 #include "map_params.hpp"
 #include "occupancy_grid.hpp"
+#include "occupancy_map.hpp"
 #include "point_kdtree.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/params.hpp"
@@ -33,39 +34,28 @@ struct PointMapConfig {
 ParamSchema pointMapSchema();
 PointMapConfig pointMapConfig(const ParamSet& params);
 
-class PointMap final : public Map {
+class PointMap final : public map_common::OccupancyMap {
  public:
   PointMap(const ParamSet& params, const PluginContext& context);
   explicit PointMap(const PointMapConfig& config);
 
   void reset(const Box3& bounds_W) override;
-  void insertFrame(const SensorFrame& frame) override;
-  void insertObstacles(const PointList& points_W) override;
 
-  Occupancy occupancy(const Vec3& p_W) const override { return occupancy_.occupancy(p_W); }
   bool isInflatedOccupied(const Vec3& p_W) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
 
-  double resolution() const override { return config_.occupancy.resolution; }
-  Box3 bounds() const override { return occupancy_.grid().bounds(); }
   double bandWidth() const override;
   MapStats stats() const override;
 
-  const map_common::OccupancyGrid& occupancyGrid() const { return occupancy_; }
-
  private:
-  void applyChanges();
+  void applyChanges(const map_common::OccupancyChanges& changes) override;
   /// The nearest occupied voxel centre to p within the grid.
   std::optional<Vec3> nearest(const Vec3& p_W) const;
 
   PointMapConfig config_;
-  map_common::OccupancyGrid occupancy_;
   std::vector<std::uint32_t> occupied_;  ///< occupied voxels, in the tree's order
   map_common::PointKdTree tree_;
-  map_common::OccupancyChanges changes_;
-  int inflation_sq_ = 0;
-  double last_update_ms_ = 0.0;
 };
 
 }  // namespace poiplan::point_map

@@ -1,0 +1,51 @@
+#include "occupancy_map.hpp"
+
+#include <chrono>
+
+#include "map_params.hpp"
+
+namespace poiplan::map_common {
+
+namespace {
+double millisecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+OccupancyMap::OccupancyMap(const OccupancyConfig& config, double inflation)
+    : occupancy_(config), inflation_sq_(inflationSqVoxels(inflation, config.resolution)) {}
+
+void OccupancyMap::resetOccupancy(const Box3& bounds_W) {
+  occupancy_.reset(bounds_W);
+  changes_.clear();
+  last_update_ms_ = 0.0;
+}
+
+void OccupancyMap::insertFrame(const SensorFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertFrame(frame, &changes_);
+  applyChanges(changes_);
+  changes_.clear();
+  last_update_ms_ = millisecondsSince(t0);
+}
+
+void OccupancyMap::insertObstacles(const PointList& points_W) {
+  const auto t0 = std::chrono::steady_clock::now();
+  occupancy_.insertObstacles(points_W, &changes_);
+  applyChanges(changes_);
+  changes_.clear();
+  last_update_ms_ = millisecondsSince(t0);
+}
+
+MapStats OccupancyMap::occupancyStats() const {
+  MapStats s;
+  s.voxels = occupancy_.grid().size();
+  s.occupied_voxels = occupancy_.occupiedCount();
+  s.memory_bytes =
+      occupancy_.memoryBytes() +
+      (changes_.occupied.capacity() + changes_.freed.capacity()) * sizeof(std::uint32_t);
+  s.last_update_ms = last_update_ms_;
+  return s;
+}
+
+}  // namespace poiplan::map_common
