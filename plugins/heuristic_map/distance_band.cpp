@@ -1,6 +1,7 @@
 #include "distance_band.hpp"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -42,6 +43,8 @@ void DistanceBand::reset(const VoxelGrid& grid, double d_map) {
   radius_ = int(std::floor(std::sqrt(double(band_sq_)) + 1e-9));
   ball_ = 4.0 / 3.0 * M_PI * std::pow(std::sqrt(double(band_sq_)) + 0.5, 3.0);
   cells_.assign(grid_.size(), Cell{});
+  map_common::releaseStorage(obstacle_bits_);
+  obstacle_bits_.assign((grid_.size() + 63) / 64, 0);
   buckets_.assign(std::size_t(band_sq_) + 1, {});
   queued_ = 0;
   next_bucket_ = INT_MAX;
@@ -50,7 +53,7 @@ void DistanceBand::reset(const VoxelGrid& grid, double d_map) {
 }
 
 std::size_t DistanceBand::memoryBytes() const {
-  std::size_t bytes = cells_.capacity() * sizeof(Cell);
+  std::size_t bytes = cells_.capacity() * sizeof(Cell) + obstacle_bits_.capacity() * 8;
   for (const auto& b : buckets_) bytes += b.capacity() * sizeof(Entry);
   bytes += (sq_x_.capacity() + sq_y_.capacity()) * sizeof(std::int16_t) + dx_x_.capacity() +
            dx_y_.capacity() + dy_y_.capacity() + live_x_.capacity() + live_y_.capacity();
@@ -84,6 +87,7 @@ void DistanceBand::setObstacle(std::uint32_t index) {
   // A pending raise stays: it still has to clear the voxels that pointed here before.
   c.dx = c.dy = c.dz = 0;
   c.flags |= kObstacle;
+  obstacle_bits_[index / 64] |= std::uint64_t(1) << (index % 64);
   push(index, 0);
 }
 
@@ -93,6 +97,7 @@ void DistanceBand::removeObstacle(std::uint32_t index) {
   c.dx = Cell::kNone;
   c.dy = c.dz = 0;
   c.flags = std::uint8_t((c.flags & ~kObstacle) | kRaise);
+  obstacle_bits_[index / 64] &= ~(std::uint64_t(1) << (index % 64));
   push(index, 0);
 }
 
@@ -219,6 +224,11 @@ static_assert(kFar > DistanceBand::kMaxRadius * DistanceBand::kMaxRadius &&
 // Work runs in chunks of this many voxels along x; a chunk with nothing within the radius
 // is skipped, which is most of a map.
 constexpr int kChunk = 32;
+const std::array<DistanceBand::Cell, kChunk> kEmptyChunk = [] {
+  std::array<DistanceBand::Cell, kChunk> a;
+  a.fill(DistanceBand::Cell{});
+  return a;
+}();
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
     !defined(__SANITIZE_ADDRESS__)
@@ -260,20 +270,12 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   dx_y_.resize(sq_y_.size());
   dy_y_.resize(sq_y_.size());
   live_y_.resize(std::size_t(chunks) * by * ring);
-  // The obstacle bit of two cells read as one 64-bit word.
-  std::uint32_t bit32 = 0;
-  {
-    Cell c;
-    c.dx = c.dy = c.dz = 0;
-    c.flags = kObstacle;
-    std::memcpy(&bit32, &c, sizeof(bit32));
-  }
-  const std::uint64_t bit64 = bit32 | (std::uint64_t(bit32) << 32);
   static_assert(sizeof(Cell) == 4);
 
   // The x pass of one row: squared distance along x to the nearest obstacle within r.
+  // Obstacles are found in the bitset (one bit per voxel), not in the cells: a row of the
+  // 40 m forest is 50 bytes of bits instead of 1.6 kB of cells.
   const auto passX = [&](int y, int z) {
-    const Cell* row = cells_.data() + std::ptrdiff_t(grid_.index(0, y, z));
     std::int16_t* sq = sq_x_.data() + std::size_t(y - in_lo.y()) * bx;
     std::int8_t* dx = dx_x_.data() + std::size_t(y - in_lo.y()) * bx;
     std::uint8_t* live = live_x_.data() + std::size_t(y - in_lo.y()) * chunks;
@@ -292,24 +294,24 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         std::fill(live + (x0 - lo.x()) / kChunk, live + (x1 - lo.x()) / kChunk + 1,
                   std::uint8_t(1));
     };
-    int start = -1;
-    for (int x = in_lo.x(); x <= in_hi.x(); ++x) {
-      if (start < 0 && (x & 7) == 0 && x + 8 <= in_hi.x() + 1) {
-        std::uint64_t w[4];
-        std::memcpy(w, row + x, sizeof(w));
-        if (((w[0] | w[1] | w[2] | w[3]) & bit64) == 0) {
-          x += 7;
-          continue;
+    const std::size_t row = grid_.index(0, y, z);
+    const std::size_t first = row + std::size_t(in_lo.x()), end = row + std::size_t(in_hi.x()) + 1;
+    int start = -1, previous = -2;  // the open run of obstacles, and its last voxel
+    for (std::size_t w = first / 64; w * 64 < end; ++w) {
+      std::uint64_t word = obstacle_bits_[w];
+      if (w * 64 < first) word &= ~std::uint64_t(0) << (first - w * 64);
+      if ((w + 1) * 64 > end) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - end);
+      while (word != 0) {
+        const int x = int(w * 64 + std::size_t(__builtin_ctzll(word)) - row);
+        word &= word - 1;
+        if (x != previous + 1) {
+          if (start >= 0) run(start, previous);
+          start = x;
         }
-      }
-      const bool obstacle = (row[x].flags & kObstacle) != 0;
-      if (obstacle && start < 0) start = x;
-      if (!obstacle && start >= 0) {
-        run(start, x - 1);
-        start = -1;
+        previous = x;
       }
     }
-    if (start >= 0) run(start, in_hi.x());
+    if (start >= 0) run(start, previous);
   };
 
   // Calls f(x0, n) for each run of consecutive live chunks of `live`.
@@ -384,13 +386,19 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
       Cell* out = cells_.data() + std::ptrdiff_t(grid_.index(lo.x(), y, z));
       for (int c = 0; c < chunks; ++c) {
         const int x0 = c * kChunk, x1 = std::min(x0 + kChunk, bx);
+        const std::size_t bytes = std::size_t(x1 - x0) * sizeof(Cell);
         if (!live_z[std::size_t(c)]) {
-          // Nothing within reach, so no obstacle either: a plain store of empty cells.
-          std::fill(out + x0, out + x1, Cell{});
+          // Nothing within reach, so no obstacle either: empty cells, stored only where
+          // the cells differ (after a reset they do not, and an unchanged line is not
+          // written back to memory).
+          if (std::memcmp(out + x0, kEmptyChunk.data(), bytes) != 0)
+            std::memcpy(out + x0, kEmptyChunk.data(), bytes);
           continue;
         }
         // Branch-free: whether a voxel is in the band is data dependent. bdz stays in
         // [-r, r] (it starts at 0), so `at` is valid even where the value is not used.
+        // The cells are written without being read: a voxel is an obstacle exactly where
+        // its distance is 0, and the rebuild ends every pending raise.
         for (int x = x0; x < x1; ++x) {
           const bool in = best[x] <= band_sq_;
           const std::size_t at = slot_base[std::size_t(bdz[x] + r)] + row + std::size_t(x);
@@ -398,7 +406,7 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
           cell.dx = in ? dx_y_[at] : Cell::kNone;
           cell.dy = in ? dy_y_[at] : std::int8_t(0);
           cell.dz = in ? bdz[x] : std::int8_t(0);
-          cell.flags = std::uint8_t(out[x].flags & ~kRaise);
+          cell.flags = best[x] == 0 ? std::uint8_t(kObstacle) : std::uint8_t(0);
           out[x] = cell;
         }
       }

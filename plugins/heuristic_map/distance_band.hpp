@@ -21,7 +21,8 @@
 // smaller (kWavefrontCostRatio); setMethod() forces one.
 //
 // Storage: 4 bytes per voxel (three signed 8-bit offsets and a flag byte), so
-// the band radius is at most kMaxRadius voxels.
+// the band radius is at most kMaxRadius voxels, plus one bit per voxel marking the
+// obstacles, which the rebuild scans instead of the cells.
 //
 // Thread safety: const methods may run concurrently; the rest need exclusive access.
 #pragma once
@@ -105,7 +106,8 @@ class DistanceBand {
   VoxelGrid grid_;
   int band_sq_ = 0;
   std::vector<Cell> cells_;
-  std::vector<std::vector<Entry>> buckets_;  ///< bucket k: voxels queued at squared distance k
+  std::vector<std::uint64_t> obstacle_bits_;  ///< bit i: voxel i is an obstacle (rebuild's x pass)
+  std::vector<std::vector<Entry>> buckets_;   ///< bucket k: voxels queued at squared distance k
   std::size_t queued_ = 0;
   int next_bucket_ = 0;  ///< no non-empty bucket below this one
   int radius_ = 0;       ///< floor(sqrt(band_sq_)) [voxels]
