@@ -75,7 +75,7 @@ ObstacleCounts obstacleCounts(const std::string& generator, Density density, con
 
 /// What to generate.
 struct SceneOptions {
-  std::string generator = "forest";  ///< forest, buildings or empty
+  std::string generator = "forest";  ///< forest, buildings, pillars, trees or empty
   Density density = Density::kMedium;
   Vec3 size{40.0, 40.0, 5.0};        ///< [m]
   std::uint64_t seed = 7;
