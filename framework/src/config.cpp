@@ -45,7 +45,8 @@ const ParamSchema& vehicleSchema() {
       ParamSchema()
           .addDouble("max_vel", 3.0, 0.01, 100.0, "m/s", "speed limit")
           .addDouble("max_acc", 2.0, 0.01, 100.0, "m/s^2", "acceleration limit")
-          .addDouble("radius", 0.15, 0.0, 5.0, "m", "body sphere radius for the safety check");
+          .addDouble("radius", 0.15, 0.0, 5.0, "m",
+                     "body sphere radius: swept by the safety check, kept inside the map's bounds");
   return schema;
 }
 
@@ -61,6 +62,15 @@ const ParamSchema& plannerSchema() {
                   "re-optimisations when the result fails the safety check")
           .addDouble("obstacle_weight_growth", 4.0, 1.0, 100.0, "",
                      "factor on lambda_o at each safety retry")
+          .addBool("workspace_bounds", true,
+                   "keep every control point inside the map's bounds shrunk by vehicle.radius "
+                   "and within z_min..z_max (so the curve stays inside too)")
+          .addDouble("z_min", -1000.0, -10000.0, 10000.0, "m",
+                     "lowest altitude (world z) of the control points; below the map's "
+                     "bottom + vehicle.radius it has no effect")
+          .addDouble("z_max", 1000.0, -10000.0, 10000.0, "m",
+                     "highest altitude (world z) of the control points; above the map's "
+                     "top - vehicle.radius it has no effect")
           .addBool("check_body", true,
                    "also sweep the vehicle's body sphere against occupied voxels (FCL)");
   return schema;
@@ -403,6 +413,12 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
   c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
 
   // Cross-key rules of the framework's own sections.
+  if (c.planner_.getDouble("z_min") >= c.planner_.getDouble("z_max")) {
+    const YAML::Node planner = root["planner"];
+    fail(loc, "planner.z_min", planner && planner.IsMap() ? planner["z_min"] : YAML::Node(),
+         "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
+             formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
+  }
   const YAML::Node scene = root["scene"];
   // Both written in the same place is ambiguous; a --set scene.file on top of
   // a generated scene is a clear request to plan in the file instead.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_set>
 
 #include "poiplan/bspline_fit.hpp"
@@ -25,8 +26,31 @@ PlannerOptions PlannerOptions::fromParams(const ParamSet& p) {
   o.control_point_spacing = p.getDouble("control_point_spacing");
   o.safety_retries = static_cast<int>(p.getInt("safety_retries"));
   o.obstacle_weight_growth = p.getDouble("obstacle_weight_growth");
+  o.workspace_bounds = p.getBool("workspace_bounds");
+  o.z_min = p.getDouble("z_min");
+  o.z_max = p.getDouble("z_max");
   o.safety.check_body = p.getBool("check_body");
   return o;
+}
+
+Box3 SequentialPlanner::workspaceBox(const Box3& map_bounds, const Vehicle& vehicle,
+                                     const PlannerOptions& options) {
+  Vec3 lo = map_bounds.min() + Vec3::Constant(vehicle.radius);
+  Vec3 hi = map_bounds.max() - Vec3::Constant(vehicle.radius);
+  lo.z() = std::max(lo.z(), options.z_min);
+  hi.z() = std::min(hi.z(), options.z_max);
+  for (int k = 0; k < 3; ++k) {
+    if (lo[k] <= hi[k]) continue;
+    // Nothing left on this axis: the middle of what the map and the limits allow,
+    // or of the map alone when the limits miss it.
+    double a = map_bounds.min()[k], b = map_bounds.max()[k];
+    if (k == 2 && std::max(a, options.z_min) <= std::min(b, options.z_max)) {
+      a = std::max(a, options.z_min);
+      b = std::min(b, options.z_max);
+    }
+    lo[k] = hi[k] = 0.5 * (a + b);
+  }
+  return Box3(lo, hi);
 }
 
 SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer,
@@ -114,11 +138,16 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
 
   // 3. Refinement loop: optimise until the result exposes no new POI.
   const double poi_spacing = map_.resolution();
+  std::optional<Box3> workspace;
+  if (options_.workspace_bounds) workspace = workspaceBox(map_.bounds(), vehicle_, options_);
+  const auto request = [&](double obstacle_scale, double feasibility_scale) {
+    return OptimizeRequest{deadline, obstacle_scale, feasibility_scale, workspace};
+  };
   for (int loop = 1; loop <= options_.max_loops; ++loop) {
     LoopRecord rec;
     rec.index = loop;
     sw.reset();
-    OptimizeResult opt = optimizer_.optimize(map_, current, OptimizeRequest{deadline, 1.0, 1.0});
+    OptimizeResult opt = optimizer_.optimize(map_, current, request(1.0, 1.0));
     rec.optimize_ms = sw.elapsedMs();
     rec.status = opt.status;
     rec.iterations = opt.iterations;
@@ -151,16 +180,14 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
       }
       obstacle_scale *= options_.obstacle_weight_growth;
       sw.reset();
-      current = optimizer_.optimize(map_, current, OptimizeRequest{deadline, obstacle_scale, 1.0})
-                    .trajectory;
+      current = optimizer_.optimize(map_, current, request(obstacle_scale, 1.0)).trajectory;
       result.timing.optimize_ms += sw.elapsedMs();
     } else if (atRest(start) && atRest(goal)) {
       current = stretchTime(current, result.safety, vehicle_);
       result.time_rescaled = true;
     } else {
       sw.reset();
-      current = optimizer_.optimize(map_, current, OptimizeRequest{deadline, obstacle_scale, 10.0})
-                    .trajectory;
+      current = optimizer_.optimize(map_, current, request(obstacle_scale, 10.0)).trajectory;
       result.timing.optimize_ms += sw.elapsedMs();
     }
     sw.reset();

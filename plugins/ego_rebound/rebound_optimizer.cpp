@@ -154,7 +154,7 @@ OptimizeResult ReboundOptimizer::optimize(const Map& map, const BSplineTrajector
     const std::size_t added = addReboundPairs(map, current, &pairs, config_.astar, lbfgs.weights.d_opt);
     if (round > 0 && added == 0) break;
     const SplineObjective objective(current, lbfgs.weights, vehicle_,
-                                    pairTerm(pairs, lbfgs.weights.d_opt));
+                                    pairTerm(pairs, lbfgs.weights.d_opt), request.workspace);
     OptimizeResult r = minimiseWithLbfgs(objective, lbfgs, request.deadline);
     if (round == 0) result.initial_cost = r.initial_cost;
     result.iterations += r.iterations;

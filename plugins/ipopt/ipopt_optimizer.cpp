@@ -178,6 +178,16 @@ std::vector<double> lagrangianHessian(const SplineObjective& f, const double* x,
     for (std::size_t i = 0; i + 1 < n; ++i) penalty(i, {-1, 1}, dt, f.vehicle().max_vel);
     for (std::size_t i = 0; i + 2 < n; ++i) penalty(i, {1, -2, 1}, dt2, f.vehicle().max_acc);
   }
+  // Workspace penalty lambda_b * excursion^2: 2 lambda_b on each coordinate outside the box.
+  if (with_feasibility && f.bounds() && w.lambda_b > 0.0) {
+    const Box3& box = *f.bounds();
+    for (std::size_t i = 3; i + 3 < n; ++i) {
+      Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+      for (int k = 0; k < 3; ++k)
+        if (q[i][k] < box.min()[k] || q[i][k] > box.max()[k]) D(k, k) = sigma * 2.0 * w.lambda_b;
+      if (!D.isZero()) index.add(&values, i, i, D);
+    }
+  }
   // Constraints: Hess |u|^2 = 2 c c^T / s^2 (x) I.
   std::size_t j = 0;
   for (auto i : layout.velocity) stencil(i, {-1, 1}, lambda[j++] * 2.0 / dt2 * I);
@@ -231,9 +241,12 @@ class SplineNlp final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
+    // 1e19 is Ipopt's "no bound" (nlp_lower/upper_bound_inf).
+    const auto& box = f_.bounds();
     for (Index i = 0; i < n; ++i) {
-      x_l[i] = -1e19;
-      x_u[i] = 1e19;
+      const int k = static_cast<int>(i % 3);
+      x_l[i] = box ? box->min()[k] : -1e19;
+      x_u[i] = box ? box->max()[k] : 1e19;
     }
     const std::size_t nv = layout_.velocity.size();
     for (Index j = 0; j < m; ++j) {
@@ -318,12 +331,14 @@ IpoptOptimizer::IpoptOptimizer(const ParamSet& p, const PluginContext& context)
 OptimizeResult IpoptOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
                                         const OptimizeRequest& request) {
   const ObjectiveWeights w = scaled(config_.weights, request);
-  return optimizeWith(initial, w, distanceFieldTerm(map, w.d_opt), request.deadline);
+  return optimizeWith(initial, w, distanceFieldTerm(map, w.d_opt), request.deadline,
+                      request.workspace);
 }
 
 OptimizeResult IpoptOptimizer::optimizeWith(const BSplineTrajectory& initial,
                                             const ObjectiveWeights& weights, ObstacleTerm obstacle,
-                                            const Deadline& deadline) {
+                                            const Deadline& deadline,
+                                            const std::optional<Box3>& workspace) {
   const Stopwatch sw;
   OptimizeResult result;
   result.trajectory = initial;
@@ -332,7 +347,7 @@ OptimizeResult IpoptOptimizer::optimizeWith(const BSplineTrajectory& initial,
     result.stop_reason = "no free control point (trajectory too short)";
     return result;
   }
-  const SplineObjective objective(initial, weights, vehicle_, std::move(obstacle));
+  const SplineObjective objective(initial, weights, vehicle_, std::move(obstacle), workspace);
   {
     const auto x0 = objective.initialVariables();
     objective.evaluate(x0.data(), nullptr, &result.initial_cost);

@@ -6,7 +6,9 @@
 // Lagrangian (Gauss-Newton for the obstacle term).
 // `lambda_f` adds the same violation penalty as nlopt_lbfgs on top (0 turns it
 // off); it is kept so that one `--set optimizer.params.lambda_f=...` means
-// the same for every optimizer.
+// the same for every optimizer. The request's workspace box becomes true bounds
+// on the free control points (x_L, x_U); the lambda_b penalty on top is then
+// zero at every iterate (Ipopt keeps them inside, up to bound_relax_factor).
 #pragma once
 
 #include "optimizer_params.hpp"
@@ -60,8 +62,11 @@ class IpoptOptimizer final : public Optimizer {
   OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
   /// The same on any obstacle term (used by tests with analytic obstacles).
+  /// `workspace` becomes the variables' bounds (x_L, x_U), widened to contain
+  /// the fixed boundary control points.
   OptimizeResult optimizeWith(const BSplineTrajectory& initial, const ObjectiveWeights& weights,
-                              ObstacleTerm obstacle, const Deadline& deadline);
+                              ObstacleTerm obstacle, const Deadline& deadline,
+                              const std::optional<Box3>& workspace = std::nullopt);
 
  private:
   IpoptConfig config_;

@@ -104,7 +104,8 @@ OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory&
     r.stop_reason = "no free control point (trajectory too short)";
     return r;
   }
-  const SplineObjective objective(initial, w, vehicle_, distanceFieldTerm(map, w.d_opt));
+  const SplineObjective objective(initial, w, vehicle_, distanceFieldTerm(map, w.d_opt),
+                                  request.workspace);
   return minimiseWithLbfgs(objective, config_, request.deadline);
 }
 

@@ -10,6 +10,9 @@ ParamSchema& addCommonParams(ParamSchema& schema) {
       .addDouble("lambda_s", 2.0, 0.0, 1e6, "", "weight of the smoothness (jerk) term")
       .addDouble("lambda_o", 1.0, 0.0, 1e6, "", "weight of the obstacle term")
       .addDouble("lambda_f", 0.01, 0.0, 1e6, "", "weight of the velocity/acceleration penalties")
+      .addDouble("lambda_b", 1000.0, 0.0, 1e9, "1/m^2",
+                 "weight of the penalty on control points outside the workspace box "
+                 "(planner.workspace_bounds); 0 turns it off")
       .addInt("max_iterations", 200, 1, 100000, "", "most solver iterations per optimisation");
 }
 
@@ -19,6 +22,7 @@ ObjectiveWeights weightsFrom(const ParamSet& params) {
   w.lambda_s = params.getDouble("lambda_s");
   w.lambda_o = params.getDouble("lambda_o");
   w.lambda_f = params.getDouble("lambda_f");
+  w.lambda_b = params.getDouble("lambda_b");
   return w;
 }
 

@@ -7,7 +7,7 @@
 
 namespace poiplan::optim {
 
-/// Adds d_opt, lambda_s, lambda_o, lambda_f and max_iterations to `schema`.
+/// Adds d_opt, lambda_s, lambda_o, lambda_f, lambda_b and max_iterations to `schema`.
 ParamSchema& addCommonParams(ParamSchema& schema);
 /// Reads them back.
 ObjectiveWeights weightsFrom(const ParamSet& params);

@@ -1,5 +1,6 @@
 #include "spline_objective.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace poiplan::optim {
@@ -16,18 +17,32 @@ ObstacleTerm distanceFieldTerm(const Map& map, double d_opt) {
 
 ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request) {
   w.lambda_o *= request.obstacle_weight_scale;
+  w.lambda_b *= std::max(1.0, request.obstacle_weight_scale);
   w.lambda_f *= request.feasibility_weight_scale;
   return w;
 }
 
+Box3 widenedToBoundary(const Box3& workspace, const PointList& q) {
+  Box3 box = workspace;
+  const std::size_t n = q.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (i < 3 || i + 3 >= n) box.extend(q[i]);
+  return box;
+}
+
 SplineObjective::SplineObjective(const BSplineTrajectory& initial, const ObjectiveWeights& weights,
-                                 const Vehicle& vehicle, ObstacleTerm obstacle)
-    : fixed_(initial.controlPoints()), dt_(initial.knotInterval()), w_(weights), vehicle_(vehicle),
+                                 const Vehicle& vehicle, ObstacleTerm obstacle,
+                                 const std::optional<Box3>& workspace)
+    : fixed_(initial.controlPoints()),
+      dt_(initial.knotInterval()),
+      w_(weights),
+      vehicle_(vehicle),
       obstacle_(std::move(obstacle)) {
   if (fixed_.size() < 7) {
     throw std::invalid_argument("the B-spline needs at least 7 control points to have a free one");
   }
   num_free_ = fixed_.size() - 6;
+  if (workspace && !workspace->isEmpty()) bounds_ = widenedToBoundary(*workspace, fixed_);
 }
 
 std::vector<double> SplineObjective::initialVariables() const {
@@ -111,6 +126,24 @@ double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms
       g[i + 2] += da;
       g[i + 1] -= 2.0 * da;
       g[i] += da;
+    }
+  }
+
+  // Workspace: squared excursions of free control points outside the box.
+  if (with_feasibility && bounds_ && w_.lambda_b > 0.0) {
+    const Vec3& lo = bounds_->min();
+    const Vec3& hi = bounds_->max();
+    for (std::size_t i = 3; i + 3 < n; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const double below = lo[k] - q[i][k], above = q[i][k] - hi[k];
+        if (below > 0.0) {
+          c.feasibility += w_.lambda_b * below * below;
+          g[i][k] -= 2.0 * w_.lambda_b * below;
+        } else if (above > 0.0) {
+          c.feasibility += w_.lambda_b * above * above;
+          g[i][k] += 2.0 * w_.lambda_b * above;
+        }
+      }
     }
   }
 

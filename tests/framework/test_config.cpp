@@ -152,3 +152,10 @@ TEST(Configuration, MissingFileIsFileError) {
   auto registry = test::testRegistry();
   EXPECT_THROW(Configuration::load("/no/such/config.yaml", {}, *registry), FileError);
 }
+
+TEST(Configuration, AltitudeLimitsMustLeaveRoom) {
+  const std::string msg = errorOf(kGood, {"planner.z_min=3", "planner.z_max=2"});
+  EXPECT_NE(msg.find("planner.z_min: = 3 is not below planner.z_max = 2"), std::string::npos)
+      << msg;
+  EXPECT_EQ(errorOf(kGood, {"planner.z_min=0.5", "planner.z_max=2"}), "(no error)");
+}

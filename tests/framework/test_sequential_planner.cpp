@@ -67,3 +67,28 @@ TEST(SequentialPlanner, RescalesTimeToMeetLimits) {
   EXPECT_TRUE(r.time_rescaled);
   EXPECT_LE(r.safety.max_speed, 1.0 * 1.02);
 }
+
+TEST(SequentialPlanner, WorkspaceBoxIsTheMapShrunkByTheBodyAndClippedInZ) {
+  const Box3 map(Vec3(-20, -20, 0), Vec3(20, 20, 5));
+  Vehicle v;
+  v.radius = 0.15;
+  PlannerOptions o;  // default altitude limits lie outside any map: no effect
+  Box3 b = SequentialPlanner::workspaceBox(map, v, o);
+  EXPECT_TRUE(b.min().isApprox(Vec3(-19.85, -19.85, 0.15)));
+  EXPECT_TRUE(b.max().isApprox(Vec3(19.85, 19.85, 4.85)));
+  o.z_min = 0.5;
+  o.z_max = 3.0;
+  b = SequentialPlanner::workspaceBox(map, v, o);
+  EXPECT_DOUBLE_EQ(b.min().z(), 0.5);
+  EXPECT_DOUBLE_EQ(b.max().z(), 3.0);
+  // Limits above the whole map, or a map thinner than the body: never empty.
+  o.z_min = 8.0;
+  o.z_max = 9.0;
+  b = SequentialPlanner::workspaceBox(map, v, o);
+  EXPECT_FALSE(b.isEmpty());
+  EXPECT_DOUBLE_EQ(b.min().z(), 2.5);
+  v.radius = 30.0;
+  b = SequentialPlanner::workspaceBox(map, v, PlannerOptions{});
+  EXPECT_FALSE(b.isEmpty());
+  EXPECT_TRUE(b.center().isApprox(map.center()));
+}

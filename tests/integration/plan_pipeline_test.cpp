@@ -115,6 +115,49 @@ TEST(PlanPipeline, EverySuccessIsSafeAgainstGroundTruth) {
   EXPECT_GE(successes, runs * 3 / 4) << "too few plans succeeded to judge safety";
 }
 
+// The generated scenes have no ground and no ceiling: only the workspace bound
+// keeps the optimised trajectories inside the map's z range (planner.workspace_bounds),
+// and planner.z_max lowers the ceiling further.
+TEST(PlanPipeline, ForestPlansStayInsideTheMapsZRange) {
+  auto registry = test::bundledRegistry();
+  int optimised = 0;
+  for (const char* density : {"medium", "high"}) {
+    for (int seed = 1; seed <= 5; ++seed) {
+      for (const char* z_max : {"1000", "2.4"}) {
+        const std::vector<std::string> sets{"scene.generator=forest",
+                                            std::string("scene.density=") + density,
+                                            "scene.size=[16, 16, 3]",
+                                            "scene.seed=" + std::to_string(seed),
+                                            "query.random_pairs=1",
+                                            "query.distance=8",
+                                            "query.seed=" + std::to_string(seed),
+                                            "optimizer.params.d_opt=1.5",
+                                            std::string("planner.z_max=") + z_max};
+        const auto config = configFor(
+            *registry, "{plugin: heuristic_map, params: {resolution: 0.1, d_map: 0.5}}", sets);
+        const PlanRun run = runPlan(config, *registry, PlanInputs{});
+        const std::string where = std::string(density) + " seed " + std::to_string(seed) +
+                                  " z_max " + z_max + ": " + run.result.message;
+        EXPECT_EQ(run.result.message.find("leaves the map"), std::string::npos) << where;
+        if (!run.result.ok() || run.result.used_search_fallback) continue;
+        ++optimised;
+        const Box3 bounds = run.prepared.map->bounds();
+        const double r = config.vehicle().radius;
+        const double top = std::min(bounds.max().z() - r, std::stod(z_max));
+        double lo = 1e9, hi = -1e9;
+        for (const auto& p : run.result.trajectory->samplePositionsByArcLength(0.05)) {
+          lo = std::min(lo, p.z());
+          hi = std::max(hi, p.z());
+        }
+        // A penalty: a few millimetres of give at most.
+        EXPECT_GE(lo, bounds.min().z() + r - 0.01) << where;
+        EXPECT_LE(hi, top + 0.01) << where;
+      }
+    }
+  }
+  EXPECT_GE(optimised, 14) << "too few optimised trajectories to judge";
+}
+
 TEST(PlanPipeline, StartInsideAnObstacleIsBadInput) {
   auto registry = test::bundledRegistry();
   const fs::path dir = tempDir("inside");

@@ -2,6 +2,7 @@
 // against a map's distance field.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "poiplan/component.hpp"
@@ -43,10 +44,19 @@ struct OptimizeResult {
 /// The scales multiply the plugin's configured weights for this call only:
 /// the sequential planner raises `obstacle_weight_scale` when a result fails
 /// the safety check and `feasibility_weight_scale` when it breaks the limits.
+///
+/// `workspace` is the box (world frame) every free control point must stay in;
+/// by the convex hull property of the B-spline the curve then stays in it too.
+/// The sequential planner sets it to the map's bounds shrunk by the body radius
+/// and clipped by `planner.z_min`/`z_max`. Optimizers widen it to contain the
+/// fixed boundary control points, so a start or goal near the edge never makes
+/// the problem infeasible. Unset: no bound. (Appended last, so that a plugin
+/// built against the earlier three fields still reads them where they were.)
 struct OptimizeRequest {
   Deadline deadline;
   double obstacle_weight_scale = 1.0;
   double feasibility_weight_scale = 1.0;
+  std::optional<Box3> workspace = std::nullopt;
 };
 
 /// Improves a trajectory. The first three and last three control points are

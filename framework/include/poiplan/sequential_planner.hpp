@@ -33,6 +33,12 @@ struct PlannerOptions {
   double control_point_spacing = 0.5;
   int safety_retries = 2;            ///< re-optimisations when the safety check fails
   double obstacle_weight_growth = 4.0;  ///< factor on lambda_o per safety retry
+  /// Ask the optimizer to keep every control point inside workspaceBox(): the
+  /// generated scenes have neither ground nor ceiling, so without it the
+  /// obstacle term can push a trajectory out of the map.
+  bool workspace_bounds = true;
+  double z_min = -1000.0;  ///< lowest altitude of the control points [m] (world z)
+  double z_max = 1000.0;   ///< highest altitude of the control points [m] (world z)
   SafetyOptions safety;
 
   /// From the configuration's `planner` section (plannerSchema()).
@@ -93,6 +99,13 @@ class SequentialPlanner {
 
   /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
   static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);
+
+  /// The box the optimizer keeps control points in: `map_bounds` shrunk by the
+  /// body radius on every side, its z range clipped to [z_min, z_max]. An axis
+  /// left empty (a map thinner than the body, limits outside the map) collapses
+  /// to the middle of what remains, so the box is never empty.
+  static Box3 workspaceBox(const Box3& map_bounds, const Vehicle& vehicle,
+                           const PlannerOptions& options);
 
  private:
   Map& map_;

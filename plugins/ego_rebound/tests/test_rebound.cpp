@@ -91,3 +91,33 @@ TEST(ReboundOptimizer, LeavesAFreeTrajectoryWithoutObstacleTerms) {
   for (const auto& s : r.trajectory.sampleEvery(0.01)) min_y = std::min(min_y, s.p.y());
   EXPECT_LT(min_y, 2.05);
 }
+
+// The rebound objective (pair terms + the shared smoothness, feasibility and
+// workspace terms) with pairs whose escape direction points into the floor:
+// the workspace term stops the control points at the box.
+TEST(ReboundObjective, WorkspaceBoundResistsPairsPointingIntoTheFloor) {
+  PointList q;
+  for (int i = 0; i < 3; ++i) q.emplace_back(0, 0, 0.5);
+  for (int i = 1; i < 20; ++i) q.emplace_back(0.5 * i, 0, 0.5);
+  for (int i = 0; i < 3; ++i) q.emplace_back(10, 0, 0.5);
+  const BSplineTrajectory initial(q, 0.25);
+  std::vector<std::vector<ReboundPair>> pairs(q.size());
+  for (std::size_t i = 8; i <= 14; ++i)
+    pairs[i].push_back({Vec3(q[i].x(), 0, 0.6), Vec3(0, 0, -1)});
+  LbfgsConfig config;
+  config.weights.lambda_o = 10.0;
+  const Box3 box(Vec3(-1, -5, 0.15), Vec3(11, 5, 2.85));
+  const auto run = [&](const std::optional<Box3>& workspace) {
+    const SplineObjective f(initial, config.weights, Vehicle{}, pairTerm(pairs, 1.0), workspace);
+    return minimiseWithLbfgs(f, config, Deadline());
+  };
+  const auto bounded = run(box), unbounded = run(std::nullopt);
+  double zb = 1e9, zu = 1e9;
+  for (const auto& p : bounded.trajectory.controlPoints()) zb = std::min(zb, p.z());
+  for (const auto& p : unbounded.trajectory.controlPoints()) zu = std::min(zu, p.z());
+  EXPECT_LT(zu, 0.15 - 0.1);  // the pairs want z <= -0.4
+  // The box holds up to the penalty's equilibrium excursion,
+  // lambda_o (d_opt - d) / lambda_b = 10 (1 - 0.45) / 1000 = 5.5 mm.
+  EXPECT_GE(zb, 0.15 - 0.0055 - 0.001);
+  EXPECT_LT(zb, 0.2);
+}

@@ -163,3 +163,95 @@ TEST(IpoptOptimizer, PushesAwayFromAnObstacleWithinLimits) {
   EXPECT_LT(r.final_cost.total(), r.initial_cost.total());
   for (const auto& p : r.trajectory.velocityControlPoints()) EXPECT_LE(p.norm(), 3.0 + 1e-3);
 }
+
+namespace {
+/// Rest to rest along x at height z, 10 m in 0.3 s knots.
+BSplineTrajectory lineAt(double z) {
+  PointList q;
+  for (int i = 0; i < 3; ++i) q.emplace_back(0, 0, z);
+  for (int i = 1; i < 20; ++i) q.emplace_back(0.5 * i, 0, z);
+  for (int i = 0; i < 3; ++i) q.emplace_back(10, 0, z);
+  return BSplineTrajectory(q, 0.3);
+}
+}  // namespace
+
+// A ball above the line pushes it down; the workspace box becomes hard bounds.
+TEST(IpoptOptimizer, SolutionMeetsTheWorkspaceBounds) {
+  IpoptOptimizer opt(defaults(), PluginContext{});
+  const auto initial = lineAt(1.0);
+  const Vec3 ball(5, 0, 1.6);  // 0.1 m above the line; d_opt 1 wants z <= 0.1 under it
+  ObjectiveWeights w;
+  w.lambda_o = 10.0;
+  const Box3 box(Vec3(-1, -5, 0.3), Vec3(11, 5, 2.5));
+  const auto bounded =
+      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline::inMs(10000), box);
+  const auto unbounded =
+      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline::inMs(10000));
+  EXPECT_NE(bounded.status, OptimizeStatus::kFailed) << bounded.stop_reason;
+  double unbounded_min = 1e9;
+  for (const auto& q : unbounded.trajectory.controlPoints())
+    unbounded_min = std::min(unbounded_min, q.z());
+  EXPECT_LT(unbounded_min, 0.3 - 0.05);  // without the bounds it goes below
+  const auto& q = bounded.trajectory.controlPoints();
+  double bounded_min = 1e9;
+  for (std::size_t i = 3; i + 3 < q.size(); ++i) {
+    EXPECT_TRUE(box.contains(q[i]) || box.exteriorDistance(q[i]) < 1e-6)
+        << "q_" << i << " = " << q[i].transpose();
+    bounded_min = std::min(bounded_min, q[i].z());
+  }
+  EXPECT_LT(bounded_min, 0.35);  // pushed against the floor, not left alone
+  for (const auto& s : bounded.trajectory.sampleEvery(0.01)) EXPECT_GE(s.p.z(), 0.3 - 1e-6);
+}
+
+TEST(IpoptOptimizer, BoundaryStatesOutsideTheWorkspaceKeepItFeasible) {
+  IpoptOptimizer opt(defaults(), PluginContext{});
+  const auto initial = lineAt(0.1);  // start and goal below the floor of the box
+  const Box3 box(Vec3(-1, -5, 0.3), Vec3(11, 5, 2.5));
+  const auto r = opt.optimizeWith(initial, ObjectiveWeights{}, nullptr, Deadline::inMs(10000), box);
+  EXPECT_EQ(r.status, OptimizeStatus::kConverged) << r.stop_reason;
+  EXPECT_LT((r.trajectory.startState().p - Vec3(0, 0, 0.1)).norm(), 1e-12);
+  EXPECT_LT((r.trajectory.endState().p - Vec3(10, 0, 0.1)).norm(), 1e-12);
+  for (const auto& q : r.trajectory.controlPoints()) EXPECT_GE(q.z(), 0.1 - 1e-6);
+}
+
+TEST(IpoptHessian, WorkspacePenaltyIsExact) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointList q;  // fixed points on the axis (inside the box), free ones scattered
+  for (int i = 0; i < 12; ++i) {
+    const bool fixed = i < 3 || i >= 9;
+    q.emplace_back(0.6 * i, fixed ? 0.0 : u(rng), fixed ? 1.0 : 1.0 + u(rng));
+  }
+  ObjectiveWeights w;
+  w.lambda_s = 0.0;
+  w.lambda_o = 0.0;
+  w.lambda_f = 0.0;
+  w.lambda_b = 5.0;
+  const Box3 box(Vec3(0.5, -0.2, 0.8), Vec3(6.0, 0.2, 1.2));
+  const SplineObjective f(BSplineTrajectory(q, 0.3), w, Vehicle{}, nullptr, box);
+  const auto layout = ConstraintLayout::of(q.size());
+  const std::vector<double> lambda(layout.size(), 0.0);
+  const auto x = f.initialVariables();
+  const std::size_t n = x.size();
+  std::vector<int> hr, hc;
+  hessianStructure(q.size(), &hr, &hc);
+  const auto hv = lagrangianHessian(f, x.data(), 1.0, lambda.data(), layout, true);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(static_cast<long>(n), static_cast<long>(n));
+  for (std::size_t e = 0; e < hv.size(); ++e) {
+    H(hr[e], hc[e]) += hv[e];
+    if (hr[e] != hc[e]) H(hc[e], hr[e]) += hv[e];
+  }
+  // The penalty is separable: 2 lambda_b on the diagonal of every coordinate outside.
+  ASSERT_TRUE(f.bounds());
+  const Box3 b = *f.bounds();  // widened by the fixed points
+  int outside = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v = x[k];
+    const int c = static_cast<int>(k % 3);
+    const bool out = v < b.min()[c] || v > b.max()[c];
+    outside += out ? 1 : 0;
+    EXPECT_DOUBLE_EQ(H(static_cast<long>(k), static_cast<long>(k)), out ? 10.0 : 0.0) << k;
+  }
+  EXPECT_GT(outside, 2);
+  EXPECT_DOUBLE_EQ(H.norm(), std::sqrt(100.0 * outside));
+}

@@ -62,3 +62,53 @@ TEST(LbfgsOptimizer, LargerObstacleWeightScaleNeverLowersClearance) {
   EXPECT_LT(clearance(weak.trajectory, pillar), 0.9);
   EXPECT_GT(clearance(strong.trajectory, pillar), clearance(weak.trajectory, pillar) + 0.05);
 }
+
+namespace {
+/// A 1 m wide slab over the whole width of the test map at z 1.0..1.2 around
+/// x = 5: below it the distance field points straight down.
+PluginPtr<Map> slabMap(PluginRegistry& registry) {
+  const auto& info = registry.find(PluginKind::kMap, "test_map");
+  auto map = registry.makeMap("test_map", ParamSet::defaults(info.descriptor.schema, "m"), {});
+  map->reset(Box3(Vec3(-1, -5, 0), Vec3(11, 5, 3)));
+  PointList slab;
+  for (double x = 4.55; x < 5.5; x += 0.1)
+    for (double y = -4.95; y < 5.0; y += 0.1)
+      for (double z = 1.05; z < 1.2; z += 0.1) slab.emplace_back(x, y, z);
+  map->insertObstacles(slab);
+  return map;
+}
+double lowestZ(const BSplineTrajectory& t) {
+  double z = 1e9;
+  for (const auto& s : t.sampleEvery(0.01)) z = std::min(z, s.p.z());
+  return z;
+}
+}  // namespace
+
+// The slab pushes a line at z = 0.5 (0.5 m under it, d_opt 1 m) towards the
+// floor; the workspace box (the map shrunk by a 0.15 m body) stops it there.
+TEST(LbfgsOptimizer, WorkspaceBoundKeepsTheTrajectoryAboveTheFloor) {
+  auto registry = test::testRegistry();
+  auto map = slabMap(*registry);
+  PolyTrajectory line;
+  line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 0.5)}, State{Vec3(10, 0, 0.5)}, 7.0));
+  const auto initial = fitBSpline(line, 0.2);
+  const Box3 box(Vec3(-0.85, -4.85, 0.15), Vec3(10.85, 4.85, 2.85));
+  auto params = ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs");
+  params.set("lambda_o", 10.0);  // a strong push, as after safety retries
+  LbfgsOptimizer opt(params, PluginContext{});
+  const auto bounded = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0, box});
+  const auto unbounded = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0});
+  params.set("lambda_b", 0.0);
+  LbfgsOptimizer off(params, PluginContext{});
+  const auto disabled = off.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0, box});
+  EXPECT_NE(bounded.status, OptimizeStatus::kFailed) << bounded.stop_reason;
+  // Without the bound the slab pushes the curve below the box (even below z = 0).
+  EXPECT_LT(lowestZ(unbounded.trajectory), 0.15 - 0.05);
+  EXPECT_LT(lowestZ(disabled.trajectory), 0.15 - 0.05);
+  // With it, every control point and so the curve stays above the floor (a
+  // penalty: within a few millimetres of it), and it is still pushed down.
+  for (const auto& q : bounded.trajectory.controlPoints()) EXPECT_GE(q.z(), 0.15 - 0.005);
+  EXPECT_GE(lowestZ(bounded.trajectory), 0.15 - 0.005);
+  EXPECT_LT(lowestZ(bounded.trajectory), 0.3);
+  EXPECT_LT((bounded.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
+}

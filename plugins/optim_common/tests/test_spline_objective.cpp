@@ -107,3 +107,107 @@ TEST(SplineObjective, ObstacleTermOnlyPenalisesInsideDopt) {
   const auto y = near.initialVariables();
   EXPECT_GT(near.evaluate(y.data(), nullptr), 0.0);
 }
+
+namespace {
+/// Fixed boundary points on the axis y = 0, z = 1; free points scattered 0.5 m
+/// around it, so that many leave the box of tightBox() on both sides.
+BSplineTrajectory scatteredTrajectory(std::uint32_t seed, double dt) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  PointList q;
+  for (int i = 0; i < 14; ++i) {
+    const bool fixed = i < 3 || i >= 11;
+    q.emplace_back(0.5 * i, fixed ? 0.0 : u(rng), fixed ? 1.0 : 1.0 + u(rng));
+  }
+  return BSplineTrajectory(q, dt);
+}
+Box3 tightBox() {
+  return Box3(Vec3(0.3, -0.1, 0.9), Vec3(6.0, 0.1, 1.1));
+}
+}  // namespace
+
+TEST(SplineObjective, WorkspaceTermAloneMatchesFiniteDifferences) {
+  ObjectiveWeights w;
+  w.lambda_s = 0.0;
+  w.lambda_o = 0.0;
+  w.lambda_f = 0.0;
+  w.lambda_b = 3.0;
+  for (std::uint32_t seed : {11u, 12u, 13u}) {
+    const SplineObjective f(scatteredTrajectory(seed, 0.25), w, Vehicle{}, nullptr, tightBox());
+    const auto x = f.initialVariables();
+    CostTerms terms;
+    f.evaluate(x.data(), nullptr, &terms);
+    EXPECT_GT(terms.feasibility, 0.0) << "seed " << seed << ": no control point outside the box";
+    expectGradientMatchesFiniteDifferences(f, x);
+  }
+}
+
+TEST(SplineObjective, GradientWithEveryTermAndTheWorkspaceMatchesFiniteDifferences) {
+  Vehicle v;
+  v.max_vel = 1.0;
+  v.max_acc = 1.0;
+  ObjectiveWeights w;
+  w.lambda_b = 10.0;
+  const SplineObjective f(scatteredTrajectory(5, 0.2), w, v,
+                          ballTerm(Vec3(3.0, 0.3, 1.0), 0.3, 1.0), tightBox());
+  CostTerms terms;
+  const auto x = f.initialVariables();
+  f.evaluate(x.data(), nullptr, &terms);
+  EXPECT_GT(terms.obstacle, 0.0);
+  expectGradientMatchesFiniteDifferences(f, x);
+}
+
+TEST(SplineObjective, WorkspaceTermPenalisesOnlyExcursionsSquared) {
+  ObjectiveWeights w;
+  w.lambda_s = 0.0;
+  w.lambda_o = 0.0;
+  w.lambda_f = 0.0;
+  w.lambda_b = 2.0;
+  PointList q;
+  for (int i = 0; i < 10; ++i) q.emplace_back(i, 0.0, 1.0);
+  const Box3 box(Vec3(-1, -1, 0.5), Vec3(10, 1, 2.0));
+  const SplineObjective f(BSplineTrajectory(q, 0.5), w, Vehicle{}, nullptr, box);
+  auto x = f.initialVariables();
+  EXPECT_DOUBLE_EQ(f.evaluate(x.data(), nullptr), 0.0);  // all inside
+  x[2] = 0.2;                                            // q_3 0.3 m below the floor
+  x[3 * 2 + 2] = 2.5;                                    // q_5 0.5 m above the ceiling
+  EXPECT_NEAR(f.evaluate(x.data(), nullptr), 2.0 * (0.3 * 0.3 + 0.5 * 0.5), 1e-12);
+  // The same term without a box, or with lambda_b = 0: nothing.
+  const SplineObjective unbounded(BSplineTrajectory(q, 0.5), w, Vehicle{}, nullptr);
+  EXPECT_DOUBLE_EQ(unbounded.evaluate(x.data(), nullptr), 0.0);
+  w.lambda_b = 0.0;
+  const SplineObjective off(BSplineTrajectory(q, 0.5), w, Vehicle{}, nullptr, box);
+  EXPECT_DOUBLE_EQ(off.evaluate(x.data(), nullptr), 0.0);
+}
+
+TEST(SplineObjective, WorkspaceIsWidenedToHoldTheFixedBoundaryPoints) {
+  // Start and goal at z = 0.05, below a floor at 0.15: the fixed points stay
+  // where they are, and a free point at their height is not penalised.
+  PointList q;
+  for (int i = 0; i < 3; ++i) q.emplace_back(0, 0, 0.05);
+  for (int i = 1; i < 6; ++i) q.emplace_back(i, 0, 1.0);
+  for (int i = 0; i < 3; ++i) q.emplace_back(6, 0, 0.05);
+  const Box3 box(Vec3(-5, -5, 0.15), Vec3(5, 5, 4.85));  // the goal is outside in x too
+  // The workspace term alone.
+  ObjectiveWeights w;
+  w.lambda_s = 0.0;
+  w.lambda_o = 0.0;
+  w.lambda_f = 0.0;
+  const SplineObjective f(BSplineTrajectory(q, 0.5), w, Vehicle{}, nullptr, box);
+  ASSERT_TRUE(f.bounds());
+  EXPECT_DOUBLE_EQ(f.bounds()->min().z(), 0.05);
+  EXPECT_DOUBLE_EQ(f.bounds()->max().x(), 6.0);
+  EXPECT_DOUBLE_EQ(f.bounds()->max().z(), 4.85);
+  auto x = f.initialVariables();
+  x[2] = 0.05;
+  EXPECT_DOUBLE_EQ(f.evaluate(x.data(), nullptr), 0.0);
+  x[2] = 0.0;
+  EXPECT_GT(f.evaluate(x.data(), nullptr), 0.0);
+}
+
+TEST(SplineObjective, WorkspaceWeightGrowsWithTheObstacleWeight) {
+  ObjectiveWeights w;
+  w.lambda_b = 100.0;
+  EXPECT_DOUBLE_EQ(scaled(w, OptimizeRequest{Deadline(), 16.0, 1.0}).lambda_b, 1600.0);
+  EXPECT_DOUBLE_EQ(scaled(w, OptimizeRequest{Deadline(), 0.5, 10.0}).lambda_b, 100.0);
+}
