@@ -31,6 +31,7 @@
 #include "map_params.hpp"
 #include "occupancy_grid.hpp"
 #include "occupancy_map.hpp"
+#include "storage.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/params.hpp"
 
@@ -77,7 +78,7 @@ class EsdfMap final : public map_common::OccupancyMap {
   void recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, const Vec3i& in_hi);
 
   EsdfMapConfig config_;
-  std::vector<float> distance_;  ///< [m] per voxel
+  map_common::VoxelVector<float> distance_;  ///< [m] per voxel
   std::vector<float> box_;       ///< scratch: squared distances over the transformed box
   EdtScratch scratch_;
   std::size_t last_recomputed_ = 0;

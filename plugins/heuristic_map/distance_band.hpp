@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "storage.hpp"
 #include "voxel_grid.hpp"
 
 namespace poiplan::heuristic_map {
@@ -105,7 +106,7 @@ class DistanceBand {
 
   VoxelGrid grid_;
   int band_sq_ = 0;
-  std::vector<Cell> cells_;
+  map_common::VoxelVector<Cell> cells_;
   std::vector<std::uint64_t> obstacle_bits_;  ///< bit i: voxel i is an obstacle (rebuild's x pass)
   std::vector<std::vector<Entry>> buckets_;   ///< bucket k: voxels queued at squared distance k
   std::size_t queued_ = 0;

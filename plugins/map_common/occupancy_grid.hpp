@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "poiplan/map.hpp"
+#include "storage.hpp"
 #include "voxel_grid.hpp"
 
 namespace poiplan::map_common {
@@ -110,7 +111,7 @@ class OccupancyGrid {
     std::uint8_t flags = 0;
   };
   static_assert(sizeof(Cell) == kBytesPerVoxel);
-  std::vector<Cell> cells_;
+  VoxelVector<Cell> cells_;
   std::size_t occupied_count_ = 0;
   std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
 };
