@@ -107,8 +107,9 @@ class DistanceBand {
   VoxelGrid grid_;
   int band_sq_ = 0;
   map_common::VoxelVector<Cell> cells_;
-  std::vector<std::uint64_t> obstacle_bits_;  ///< bit i: voxel i is an obstacle (rebuild's x pass)
-  std::vector<std::vector<Entry>> buckets_;   ///< bucket k: voxels queued at squared distance k
+  map_common::VoxelVector<std::uint64_t>
+      obstacle_bits_;                        ///< bit i: voxel i is an obstacle (rebuild's x pass)
+  std::vector<std::vector<Entry>> buckets_;  ///< bucket k: voxels queued at squared distance k
   std::size_t queued_ = 0;
   int next_bucket_ = 0;  ///< no non-empty bucket below this one
   int radius_ = 0;       ///< floor(sqrt(band_sq_)) [voxels]
@@ -118,8 +119,8 @@ class DistanceBand {
   Vec3i pending_lo_{Vec3i::Zero()}, pending_hi_{Vec3i::Zero()};
   bool last_rebuilt_ = false;
   // Scratch of rebuild(): one plane of the x pass, a ring of 2 r + 1 planes of the y pass.
-  std::vector<std::int16_t> sq_x_, sq_y_;
-  std::vector<std::int8_t> dx_x_, dx_y_, dy_y_;
+  map_common::VoxelVector<std::int16_t> sq_x_, sq_y_;
+  map_common::VoxelVector<std::int8_t> dx_x_, dx_y_, dy_y_;
   std::vector<std::uint8_t> live_x_, live_y_;  ///< per chunk of 32 voxels: anything within r
 };
 

@@ -3,7 +3,7 @@
 // releaseStorage(): `v = {}` picks the initializer-list assignment, which empties the
 // vector but keeps its capacity; swapping with a fresh vector frees it.
 //
-// VoxelVector: a std::vector whose storage, when it spans at least one 2 MiB page, is
+// VoxelVector: a std::vector whose storage, when it spans at least half a 2 MiB page, is
 // aligned to 2 MiB and offered to the kernel for transparent huge pages
 // (madvise(MADV_HUGEPAGE); in Linux's THP mode "madvise", Debian's default, only memory
 // that asks gets them). A 40 x 40 x 5 m map at 0.1 m is 24 to 32 MB per array: with 4 KiB
@@ -41,7 +41,8 @@ struct HugePageAllocator {
     if (n > std::size_t(-1) / sizeof(T) - kHugePage) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
     void* p = nullptr;
-    if (bytes >= kHugePage) {
+    // From half a huge page up: rounding up wastes at most half of what was asked for.
+    if (bytes >= kHugePage / 2) {
       const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
       p = std::aligned_alloc(kHugePage, rounded);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
