@@ -54,6 +54,10 @@ const ParamSchema& plannerSchema() {
   static const ParamSchema schema =
       ParamSchema()
           .addInt("max_loops", 8, 1, 100, "", "most optimisation loops of POI refinement")
+          .addDouble("converge_tolerance", 0.05, 0.0, 10.0, "m",
+                     "the loop also stops when an optimisation moves no control point "
+                     "farther than this (the paper's 'or the trajectory converges'); 0: "
+                     "stop only when no new POI appears")
           .addDouble("time_budget_ms", 2000.0, 1.0, 600000.0, "ms",
                      "wall-clock budget of one plan (search plus all loops)")
           .addDouble("control_point_spacing", 0.5, 0.02, 5.0, "m",

@@ -191,6 +191,8 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
                      {"status", toString(l.status)},
                      {"iterations", l.iterations},
                      {"new_pois", l.new_pois},
+                     {"max_displacement", l.max_displacement},
+                     {"converged", l.converged},
                      {"optimize_ms", l.optimize_ms},
                      {"poi_ms", l.poi_ms},
                      {"cost", {{"smoothness", l.cost.smoothness},

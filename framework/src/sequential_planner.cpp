@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <unordered_set>
 
@@ -12,9 +13,12 @@ namespace poiplan {
 
 const char* toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSuccess: return "success";
-    case PlanStatus::kSearchFailed: return "search_failed";
-    case PlanStatus::kUnsafe: return "unsafe";
+    case PlanStatus::kSuccess:
+      return "success";
+    case PlanStatus::kSearchFailed:
+      return "search_failed";
+    case PlanStatus::kUnsafe:
+      return "unsafe";
   }
   return "?";
 }
@@ -22,6 +26,7 @@ const char* toString(PlanStatus status) {
 PlannerOptions PlannerOptions::fromParams(const ParamSet& p) {
   PlannerOptions o;
   o.max_loops = static_cast<int>(p.getInt("max_loops"));
+  o.converge_tolerance = p.getDouble("converge_tolerance");
   o.time_budget_ms = p.getDouble("time_budget_ms");
   o.control_point_spacing = p.getDouble("control_point_spacing");
   o.safety_retries = static_cast<int>(p.getInt("safety_retries"));
@@ -55,7 +60,10 @@ Box3 SequentialPlanner::workspaceBox(const Box3& map_bounds, const Vehicle& vehi
 
 SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer,
                                      const Vehicle& vehicle, PlannerOptions options)
-    : map_(map), searcher_(searcher), optimizer_(optimizer), vehicle_(vehicle),
+    : map_(map),
+      searcher_(searcher),
+      optimizer_(optimizer),
+      vehicle_(vehicle),
       options_(std::move(options)) {}
 
 PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
@@ -77,8 +85,10 @@ class UniqueVoxels {
     for (const Vec3& p : points) {
       const Vec3 c = map_.voxelCenter(p);
       const Eigen::Array3d k = ((c - origin_) / r).array().floor();
-      const auto key = (static_cast<std::int64_t>(k.x()) * 1000003 + static_cast<std::int64_t>(k.y())) *
-                           1000003 + static_cast<std::int64_t>(k.z());
+      const auto key =
+          (static_cast<std::int64_t>(k.x()) * 1000003 + static_cast<std::int64_t>(k.y())) *
+              1000003 +
+          static_cast<std::int64_t>(k.z());
       if (seen_.insert(key).second) out->push_back(c);
     }
   }
@@ -89,15 +99,30 @@ class UniqueVoxels {
   std::unordered_set<std::int64_t> seen_;
 };
 
-bool atRest(const State& s) { return s.v.norm() < 1e-9 && s.a.norm() < 1e-9; }
+bool atRest(const State& s) {
+  return s.v.norm() < 1e-9 && s.a.norm() < 1e-9;
+}
 
 /// Stretches time so that the sampled limits hold; only for rest-to-rest
 /// trajectories, whose boundary states a uniform time scaling leaves unchanged.
 BSplineTrajectory stretchTime(const BSplineTrajectory& traj, const SafetyReport& report,
                               const Vehicle& vehicle) {
-  const double ratio = std::max({1.0, report.max_speed / vehicle.max_vel,
-                                 std::sqrt(report.max_acc / vehicle.max_acc)});
+  const double ratio = std::max(
+      {1.0, report.max_speed / vehicle.max_vel, std::sqrt(report.max_acc / vehicle.max_acc)});
   return BSplineTrajectory(traj.controlPoints(), traj.knotInterval() * ratio * 1.01);
+}
+}  // namespace
+
+namespace {
+/// Largest distance between corresponding control points [m]; infinite when the two
+/// trajectories do not have the same control points.
+double maxDisplacement(const BSplineTrajectory& a, const BSplineTrajectory& b) {
+  const PointList& p = a.controlPoints();
+  const PointList& q = b.controlPoints();
+  if (p.size() != q.size()) return std::numeric_limits<double>::infinity();
+  double d = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) d = std::max(d, (p[i] - q[i]).norm());
+  return d;
 }
 }  // namespace
 
@@ -136,7 +161,9 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
   result.initial = std::make_shared<BSplineTrajectory>(current);
   result.timing.fit_ms = sw.elapsedMs();
 
-  // 3. Refinement loop: optimise until the result exposes no new POI.
+  // 3. Refinement loop: optimise until the result exposes no new POI, or until an
+  //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
+  //    are detected or the trajectory converges").
   const double poi_spacing = map_.resolution();
   std::optional<Box3> workspace;
   if (options_.workspace_bounds) workspace = workspaceBox(map_.bounds(), vehicle_, options_);
@@ -152,6 +179,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
     rec.status = opt.status;
     rec.iterations = opt.iterations;
     rec.cost = opt.final_cost;
+    rec.max_displacement = maxDisplacement(current, opt.trajectory);
     current = opt.trajectory;
     sw.reset();
     const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
@@ -161,8 +189,9 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
     result.pois_from_optimization += rec.new_pois;
     result.timing.optimize_ms += rec.optimize_ms;
     result.timing.poi_ms += rec.poi_ms;
+    rec.converged = rec.max_displacement < options_.converge_tolerance;
     result.loops.push_back(rec);
-    if (rec.new_pois == 0 || deadline.expired()) break;
+    if (rec.new_pois == 0 || rec.converged || deadline.expired()) break;
   }
 
   // 4. Safety validation against the inflated long-term occupancy, with retries.
@@ -206,7 +235,8 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
   } else {
     // 5. Fall back to the search trajectory when it is safe itself.
     const SafetyReport optimized = result.safety;
-    const SafetyReport fallback = checkSafety(result.search.trajectory, map_, vehicle_, options_.safety);
+    const SafetyReport fallback =
+        checkSafety(result.search.trajectory, map_, vehicle_, options_.safety);
     if (fallback.safe()) {
       result.status = PlanStatus::kSuccess;
       result.used_search_fallback = true;
@@ -216,8 +246,8 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
                        "); returned the search trajectory";
     } else {
       result.status = PlanStatus::kUnsafe;
-      result.message = "no safe trajectory: optimised: " + optimized.reason +
-                       "; search: " + fallback.reason;
+      result.message =
+          "no safe trajectory: optimised: " + optimized.reason + "; search: " + fallback.reason;
       result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
     }
   }

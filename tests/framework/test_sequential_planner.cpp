@@ -17,7 +17,8 @@ struct Components {
     };
     map = registry->makeMap("test_map", params(PluginKind::kMap, "test_map"), {});
     searcher = registry->makeSearcher("test_line", params(PluginKind::kSearcher, "test_line"), {});
-    optimizer = registry->makeOptimizer("test_pass", params(PluginKind::kOptimizer, "test_pass"), {});
+    optimizer =
+        registry->makeOptimizer("test_pass", params(PluginKind::kOptimizer, "test_pass"), {});
     map->reset(Box3(Vec3(-5, -5, 0), Vec3(5, 5, 3)));
   }
 };
@@ -91,4 +92,57 @@ TEST(SequentialPlanner, WorkspaceBoxIsTheMapShrunkByTheBodyAndClippedInZ) {
   b = SequentialPlanner::workspaceBox(map, v, PlannerOptions{});
   EXPECT_FALSE(b.isEmpty());
   EXPECT_TRUE(b.center().isApprox(map.center()));
+}
+
+namespace {
+/// The heuristic map (it keeps POIs) with a wall beside the straight line at 0.3 m, inside
+/// its 0.5 m band, so every trajectory along the line exposes the wall's voxels as POIs.
+struct PoiComponents {
+  std::unique_ptr<PluginRegistry> bundled = test::bundledRegistry();
+  std::unique_ptr<PluginRegistry> registry = test::testRegistry();
+  PluginPtr<Map> map;
+  PluginPtr<Searcher> searcher;
+  PluginPtr<Optimizer> optimizer;
+  PoiComponents() {
+    const auto params = [](const PluginRegistry& r, PluginKind k, const char* n) {
+      return ParamSet::defaults(r.find(k, n).descriptor.schema, n);
+    };
+    map =
+        bundled->makeMap("heuristic_map", params(*bundled, PluginKind::kMap, "heuristic_map"), {});
+    searcher = registry->makeSearcher("test_line",
+                                      params(*registry, PluginKind::kSearcher, "test_line"), {});
+    optimizer = registry->makeOptimizer("test_pass",
+                                        params(*registry, PluginKind::kOptimizer, "test_pass"), {});
+    map->reset(Box3(Vec3(-5, -5, 0), Vec3(5, 5, 3)));
+    PointList wall;
+    for (double x = -2.0; x <= 2.0; x += 0.1)
+      for (double z = 0.05; z < 2.0; z += 0.1) wall.emplace_back(x, 0.35, z);
+    map->insertObstacles(wall);
+  }
+};
+}  // namespace
+
+TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
+  PoiComponents c;
+  const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
+  // The pass-through optimizer never moves the trajectory: converged after one loop,
+  // although that loop exposed new POIs.
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  const auto r = planner.plan(start, goal);
+  ASSERT_EQ(r.loops.size(), 1u);
+  EXPECT_GT(r.loops[0].new_pois, 0u);
+  EXPECT_TRUE(r.loops[0].converged);
+  EXPECT_EQ(r.loops[0].max_displacement, 0.0);
+
+  // Without the rule the loop runs on until no new POI appears: the second pass exposes
+  // the same obstacles as the first.
+  c.map->clearPois();
+  PlannerOptions only_pois;
+  only_pois.converge_tolerance = 0.0;
+  SequentialPlanner poi_rule(*c.map, *c.searcher, *c.optimizer, Vehicle{}, only_pois);
+  const auto r2 = poi_rule.plan(start, goal);
+  ASSERT_EQ(r2.loops.size(), 2u);
+  EXPECT_GT(r2.loops[0].new_pois, 0u);
+  EXPECT_EQ(r2.loops[1].new_pois, 0u);
+  EXPECT_FALSE(r2.loops[0].converged);
 }

@@ -24,14 +24,19 @@
 namespace poiplan {
 
 struct PlannerOptions {
-  int max_loops = 8;                 ///< most optimisations in the refinement loop
-  double time_budget_ms = 2000.0;    ///< for search plus every loop
+  int max_loops = 8;  ///< most optimisations in the refinement loop
+  /// The loop also stops when an optimisation moves no control point farther than this
+  /// [m] (the paper's "until no new POIs are detected or the trajectory converges"):
+  /// POIs a nearly unchanged trajectory exposes are the neighbouring surface voxels of
+  /// obstacles it already sees. 0: stop only when no new POI appears.
+  double converge_tolerance = 0.05;
+  double time_budget_ms = 2000.0;  ///< for search plus every loop
   /// Target spacing of B-spline control points along the path [m]; sets the knot
   /// interval. Much finer spacing makes the acceleration control points (q
   /// differences over dt^2) stiff and slows L-BFGS down (measured in
   /// plugins/nlopt_lbfgs/tests); 0.5 m is Fast-Planner's choice too.
   double control_point_spacing = 0.5;
-  int safety_retries = 2;            ///< re-optimisations when the safety check fails
+  int safety_retries = 2;               ///< re-optimisations when the safety check fails
   double obstacle_weight_growth = 4.0;  ///< factor on lambda_o per safety retry
   /// Ask the optimizer to keep every control point inside workspaceBox(): the
   /// generated scenes have neither ground nor ceiling, so without it the
@@ -58,9 +63,11 @@ struct LoopRecord {
   OptimizeStatus status = OptimizeStatus::kFailed;
   int iterations = 0;
   CostTerms cost;
-  std::size_t new_pois = 0;  ///< POIs the optimised trajectory exposed
+  std::size_t new_pois = 0;       ///< POIs the optimised trajectory exposed
+  double max_displacement = 0.0;  ///< [m] largest control point move of this optimisation
+  bool converged = false;         ///< max_displacement < converge_tolerance: the loop stopped here
   double optimize_ms = 0.0;
-  double poi_ms = 0.0;       ///< collecting closest obstacles and rebuilding the POI map
+  double poi_ms = 0.0;  ///< collecting closest obstacles and rebuilding the POI map
 };
 
 struct PlanTiming {
