@@ -254,7 +254,13 @@ medium, high) against the paper's 99.7 / 95.7 / 93.9 %; the loop count reaches t
 loop offers as POIs the closest obstacles of samples every voxel along each optimised
 trajectory, and in dense scenes each optimisation uncovers a few new ones, so the long tail
 comes from trajectories that slide along obstacles; keeping the trajectories inside the map
-does not shorten it. No validated trajectory collided (0 in 3,000 queries); 1 / 4 / 9
+does not shorten it. Nor does the paper's second stopping rule, "or the trajectory
+converges" (`planner.converge_tolerance`, 0.05 m): a quick run (30 queries per density,
+2026-12-13) gave the same counts with and without it, because in queries that need more
+than one loop every optimisation moves the control points by 0.26 to 1.1 m (9 of 12
+high-density queries, `report.json` `loop_details`):
+each loop's new POIs reshape the trajectory, and L-BFGS stops at its 200-evaluation cap in
+most first loops (600 evaluations changed the count of 1 of 7 such queries, from 4 to 1). No validated trajectory collided (0 in 3,000 queries); 1 / 4 / 9
 queries ended `unsafe` (the planner refused: neither the optimised nor the search
 trajectory passed the check) and 0 / 0 / 5 returned the search trajectory, every one of
 them because the optimised trajectory's body touched an obstacle. The 1,000 queries per
