@@ -17,6 +17,7 @@
 #include "poiplan/render.hpp"
 #include "poiplan/safety.hpp"
 #include "poiplan/trajectory_io.hpp"
+#include "param_json.hpp"
 
 namespace fs = std::filesystem;
 
@@ -696,14 +697,7 @@ nlohmann::json finiteOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nullptr;
 }
 
-nlohmann::json toJson(const ParamValue& v) {
-  if (auto b = std::get_if<bool>(&v)) return *b;
-  if (auto i = std::get_if<std::int64_t>(&v)) return *i;
-  if (auto d = std::get_if<double>(&v)) return *d;
-  if (auto s = std::get_if<std::string>(&v)) return *s;
-  const Vec3& x = std::get<Vec3>(v);
-  return nlohmann::json::array({x.x(), x.y(), x.z()});
-}
+using param_json::toJson;
 
 nlohmann::json toJson(const TimingStats& s) {
   return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
@@ -861,9 +855,7 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
                   {"searcher", config.searcher().plugin},
                   {"optimizer", config.optimizer().plugin}};
   nlohmann::json c = nlohmann::json::parse(configurationJson(config));
-  nlohmann::json fly = nlohmann::json::object();
-  for (const auto& [name, value] : config.fly().values()) fly[name] = toJson(value);
-  c["fly"] = fly;
+  c["fly"] = toJson(config.fly());
   j["config"] = c;
   return j.dump(2) + "\n";
 }

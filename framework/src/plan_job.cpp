@@ -9,6 +9,7 @@
 #include "poiplan/error.hpp"
 #include "poiplan/render.hpp"
 #include "poiplan/trajectory_io.hpp"
+#include "param_json.hpp"
 
 namespace fs = std::filesystem;
 
@@ -18,20 +19,7 @@ namespace {
 
 std::string formatPoint(const Vec3& p) { return formatValue(ParamValue(p)); }
 
-nlohmann::json toJson(const ParamValue& v) {
-  if (auto b = std::get_if<bool>(&v)) return *b;
-  if (auto i = std::get_if<std::int64_t>(&v)) return *i;
-  if (auto d = std::get_if<double>(&v)) return *d;
-  if (auto s = std::get_if<std::string>(&v)) return *s;
-  const Vec3& x = std::get<Vec3>(v);
-  return nlohmann::json::array({x.x(), x.y(), x.z()});
-}
-
-nlohmann::json toJson(const ParamSet& params) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, value] : params.values()) j[name] = toJson(value);
-  return j;
-}
+using param_json::toJson;
 
 nlohmann::json toJson(const TrajectoryMetrics& m) { return nlohmann::json::parse(m.toJson()); }
 
