@@ -15,6 +15,16 @@ option(POIPLAN_BUILD_TESTS "Build the test suite" ON)
 option(POIPLAN_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(POIPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(POIPLAN_WERROR "Treat warnings as errors" OFF)
+option(POIPLAN_CCACHE "Compile through ccache when it is installed" ON)
+# ccache makes a rebuild of unchanged sources (a second clone, the sanitizer build after a
+# branch switch) cost seconds; scripts/setup.sh sets CCACHE_BASEDIR so that clones share it.
+if(POIPLAN_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(POIPLAN_CCACHE_PROGRAM ccache)
+  if(POIPLAN_CCACHE_PROGRAM)
+    set(CMAKE_C_COMPILER_LAUNCHER ${POIPLAN_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${POIPLAN_CCACHE_PROGRAM})
+  endif()
+endif()
 
 include(GNUInstallDirs)
 # Layout of the build tree mirrors the install tree so that the plugin search

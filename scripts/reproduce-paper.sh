@@ -60,9 +60,11 @@ esac
 # Scene and query size: the paper's, or a small one in CI.
 FIXED=(); RANDOM_Q=(); FIG7_SCENE=()
 if [ $mode = ci ]; then
-  FIXED=(--set scene.size=[14,14,3] --set query.start=[-6,0,1.5] --set query.goal=[6,0,1.5])
-  RANDOM_Q=(--set scene.size=[16,16,3] --set query.distance=6)
-  FIG7_SCENE=(--set scene.size=[20,20,3] --set query.distance=6)
+  # CI's run must not depend on the machine's speed: no wall-clock budgets, only counts.
+  UNTIMED=(--set planner.time_budget_ms=0 --set searcher.params.time_budget_ms=0)
+  FIXED=(--set scene.size=[14,14,3] --set query.start=[-6,0,1.5] --set query.goal=[6,0,1.5] "${UNTIMED[@]}")
+  RANDOM_Q=(--set scene.size=[16,16,3] --set query.distance=6 "${UNTIMED[@]}")
+  FIG7_SCENE=(--set scene.size=[20,20,3] --set query.distance=6 "${UNTIMED[@]}")
 fi
 
 bench() { [ $report_only = 1 ] || "$POIPLAN" bench "$@"; }

@@ -9,7 +9,7 @@ POIPLAN_PACKAGES=(
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libyaml-cpp-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
-  libcairo2-dev libgtest-dev libbenchmark-dev
+  libcairo2-dev libgtest-dev libbenchmark-dev ccache
 )
 
 poiplan_install_packages() {
@@ -34,7 +34,18 @@ poiplan_build() {
   cmake --build "$dir" -j "$(nproc 2>/dev/null || echo 2)"
 }
 
+# The sanitizer build of scripts/test.sh: -O1 without debug info (about half the compile
+# time of RelWithDebInfo, and reports still name the functions), no benchmarks.
+poiplan_build_sanitized() {
+  poiplan_build "$1" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" \
+    -DPOIPLAN_SANITIZE=ON -DPOIPLAN_BUILD_BENCHMARKS=OFF
+}
+
 POIPLAN_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# ccache (used by CMakeLists.txt when installed) hashes paths relative to the clone, so that
+# another clone of the same sources, CI's for one, reuses what this one compiled.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$POIPLAN_ROOT}
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
 if [ "${BASH_SOURCE[0]}" = "$0" ]; then
   poiplan_install_packages
   build=${1:-$POIPLAN_ROOT/build}; shift || true

@@ -9,10 +9,7 @@ poiplan_build "$POIPLAN_ROOT/build"
 (cd "$POIPLAN_ROOT/build" && ctest -j "$jobs" --output-on-failure)
 if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   echo "poiplan: sanitizer build (address, undefined)" >&2
-  # -O1 without debug info: about half the compile time of RelWithDebInfo, and
-  # sanitizer reports still name the functions.
-  poiplan_build "$POIPLAN_ROOT/build-asan" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" \
-    -DPOIPLAN_SANITIZE=ON -DPOIPLAN_BUILD_BENCHMARKS=OFF
+  poiplan_build_sanitized "$POIPLAN_ROOT/build-asan"
   # The install test rebuilds a plugin outside the tree; once, in the plain build, is enough.
   (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
      ctest -j "$jobs" --output-on-failure -E '^install\.')

@@ -25,6 +25,11 @@ set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set(POIPLAN_EXE $<TARGET_FILE:poiplan>)
 set(TP --plugin-path ${TEST_PLUGIN_DIR})
+# Runs whose verdict must not depend on the machine's speed get no wall-clock budget: node,
+# iteration and loop counts end the work (docs/testing.md). UNTIMED_PLANNER is for the test
+# plugins, whose searcher has no budget of its own.
+set(UNTIMED_PLANNER --set planner.time_budget_ms=0)
+set(UNTIMED ${UNTIMED_PLANNER} --set searcher.params.time_budget_ms=0)
 function(poiplan_cli_test name code regex)
   add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${code} "${regex}" -- ${ARGN})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 60)
@@ -58,7 +63,7 @@ poiplan_cli_test(check_bad_choice 2 "map.params.label: = c is not allowed: one o
 poiplan_cli_test(check_bad_set_syntax 2 "--set 'd_map': expected KEY=VALUE"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set d_map)
 poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)
-poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 1"
+poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 2"
                  ${POIPLAN_EXE} --plugin-path ${TEST_BAD_PLUGIN_DIR} plugins)
 
 # An outside project builds a plugin with find_package(poiplan) against an installed copy.

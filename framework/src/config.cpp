@@ -58,8 +58,10 @@ const ParamSchema& plannerSchema() {
                      "the loop also stops when an optimisation moves no control point "
                      "farther than this (the paper's 'or the trajectory converges'); 0: "
                      "stop only when no new POI appears")
-          .addDouble("time_budget_ms", 2000.0, 1.0, 600000.0, "ms",
-                     "wall-clock budget of one plan (search plus all loops)")
+          .addDouble("time_budget_ms", 2000.0, 0.0, 600000.0, "ms",
+                     "wall-clock budget of one plan (search plus all loops); 0: no limit, "
+                     "so that only count limits (nodes, iterations, loops) end the work and "
+                     "the result does not depend on the machine's speed")
           .addDouble("control_point_spacing", 0.5, 0.02, 5.0, "m",
                      "target spacing of B-spline control points; sets the knot interval")
           .addInt("safety_retries", 2, 0, 10, "",

@@ -126,10 +126,10 @@ double maxDisplacement(const BSplineTrajectory& a, const BSplineTrajectory& b) {
 }
 }  // namespace
 
-PlanResult SequentialPlanner::plan(const State& start, const State& goal) {
+PlanResult SequentialPlanner::plan(const State& start, const State& goal, const Deadline& host) {
   PlanResult result;
   const Stopwatch total;
-  const Deadline deadline = Deadline::inMs(options_.time_budget_ms);
+  const Deadline deadline = host.tighten(options_.time_budget_ms);
 
   // 1. Search: the initial trajectory and the first POIs.
   result.search = searcher_.search(map_, start, goal, deadline);

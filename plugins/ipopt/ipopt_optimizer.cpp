@@ -361,7 +361,7 @@ OptimizeResult IpoptOptimizer::optimizeWith(const BSplineTrajectory& initial,
   options->SetNumericValue("tol", config_.tol);
   options->SetNumericValue("acceptable_tol", config_.acceptable_tol);
   options->SetIntegerValue("max_iter", config_.max_iterations);
-  if (!deadline.unlimited())
+  if (deadline.hasEndTime())
     options->SetNumericValue("max_cpu_time", std::max(1e-3, deadline.remainingMs() / 1000.0));
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.status = OptimizeStatus::kFailed;

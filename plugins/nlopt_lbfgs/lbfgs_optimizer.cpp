@@ -11,6 +11,8 @@ namespace poiplan::optim {
 namespace {
 struct CallbackData {
   const SplineObjective* objective = nullptr;
+  const Deadline* deadline = nullptr;
+  bool deadline_stop = false;  ///< the callback stopped the solver because the deadline expired
   int evaluations = 0;
   double best_f = std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
@@ -18,6 +20,12 @@ struct CallbackData {
 
 double callback(unsigned n, const double* x, double* grad, void* data) {
   auto* d = static_cast<CallbackData*>(data);
+  // NLopt's maxtime covers the end time; a stop condition is only seen by polling.
+  // Luksan's L-BFGS may report the stop as a generic failure, hence the flag.
+  if (d->evaluations > 0 && d->deadline->expired()) {
+    d->deadline_stop = true;
+    throw nlopt::forced_stop();
+  }
   ++d->evaluations;
   const double f = d->objective->evaluate(x, grad);
   if (f < d->best_f) {
@@ -38,13 +46,14 @@ OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsCo
   nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
   CallbackData data;
   data.objective = &objective;
+  data.deadline = &deadline;
   data.best_x = x;
   opt.set_min_objective(&callback, &data);
   opt.set_ftol_rel(config.ftol_rel);
   opt.set_xtol_rel(config.xtol_rel);
   opt.set_maxeval(config.max_iterations);
   opt.set_vector_storage(static_cast<unsigned>(config.memory));
-  if (!deadline.unlimited()) opt.set_maxtime(std::max(1e-4, deadline.remainingMs() / 1000.0));
+  if (deadline.hasEndTime()) opt.set_maxtime(std::max(1e-4, deadline.remainingMs() / 1000.0));
 
   double f = 0.0;
   try {
@@ -65,6 +74,10 @@ OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsCo
   } catch (const std::exception& e) {
     result.status = OptimizeStatus::kFailed;
     result.stop_reason = std::string("nlopt: ") + e.what();
+  }
+  if (data.deadline_stop) {
+    result.status = OptimizeStatus::kBudgetExceeded;
+    result.stop_reason = "deadline expired";
   }
   // NLopt returns its best point; keep ours if an exception left x elsewhere.
   if (!data.best_x.empty() && data.best_f < objective.evaluate(x.data(), nullptr)) x = data.best_x;

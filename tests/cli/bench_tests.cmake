@@ -5,7 +5,8 @@
 set(BENCH_OUT ${CMAKE_CURRENT_BINARY_DIR}/bench_cli)
 file(MAKE_DIRECTORY ${BENCH_OUT})
 set(BENCH_SMALL --set scene.size=[8,8,3] --set scene.density=low --set map.params.resolution=0.2
-    --set query.random_pairs=3 --set query.distance=4 --set query.min_clearance=0.4)
+    --set query.random_pairs=3 --set query.distance=4 --set query.min_clearance=0.4
+    ${UNTIMED_PLANNER})
 poiplan_cli_test(bench_writes_results 0
                  "bench bench_cli_run: 6 runs \\(2 configuration\\(s\\) x 3 trial\\(s\\)\\)"
                  ${POIPLAN_EXE} ${TP} bench ${CLI_DATA}/good.yaml ${CLI_DATA}/good.yaml@optimizer.params.d_opt=1.5

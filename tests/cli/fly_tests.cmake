@@ -8,13 +8,13 @@ set(FLY_OUT ${CMAKE_CURRENT_BINARY_DIR}/fly_out)
 set(FLY_CONFIG ${PROJECT_SOURCE_DIR}/configs/fly/pillars_depth.yaml)
 poiplan_cli_test(fly_writes_all_outputs 0 "flight outputs OK"
   bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_outputs.sh ${POIPLAN_EXE} ${FLY_CONFIG} ${FLY_OUT}/ok
-  --set fly.camera_width=80 --set fly.camera_height=60)
+  --set fly.camera_width=80 --set fly.camera_height=60 ${UNTIMED})
 poiplan_cli_test(fly_lidar_reaches_goal 0 "reached the goal"
   ${POIPLAN_EXE} fly ${PROJECT_SOURCE_DIR}/configs/fly/trees_lidar.yaml --out ${FLY_OUT}/lidar
-  --set fly.lidar_rays_horizontal=180 --set fly.lidar_rays_vertical=16)
+  --set fly.lidar_rays_horizontal=180 --set fly.lidar_rays_vertical=16 ${UNTIMED})
 # A goal inside a closed box (a point-cloud scene: voxel raycasting): never reached.
 poiplan_cli_test(fly_unreachable_goal_exits_1 1 "flight failed: time limit of 4 s reached"
-  ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/unreachable)
+  ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/unreachable ${UNTIMED})
 poiplan_cli_test(fly_start_in_obstacle_exits_2 2 "query.start = \\[5.5, 0, 1.5\\] is inside or touching an obstacle"
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --set query.start=[5.5,0,1.5] --set query.goal=[0,0,1.5]
   --out ${FLY_OUT}/inside)

@@ -3,10 +3,12 @@ set(PLAN_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/data/enclosed_goal.pcd)
 set(PLAN_OUT ${CMAKE_CURRENT_BINARY_DIR}/plan_out)
 poiplan_cli_test(plan_writes_all_outputs 0 "planned heuristic_map \\+ hybrid_astar \\+ nlopt_lbfgs"
   bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_outputs.sh ${POIPLAN_EXE} ${PROJECT_SOURCE_DIR}/configs/default.yaml
-  ${PLAN_OUT}/ok --set scene.size=[12,12,4] --set query.start=[-5,0,1.5] --set query.goal=[5,0,1.5])
+  ${PLAN_OUT}/ok --set scene.size=[12,12,4] --set query.start=[-5,0,1.5] --set query.goal=[5,0,1.5]
+  ${UNTIMED})
 poiplan_cli_test(plan_unreachable_goal_exits_1 1 "no trajectory: search failed"
   ${POIPLAN_EXE} plan ${PROJECT_SOURCE_DIR}/configs/default.yaml --scene ${PLAN_SCENE}
-  --start 0,0,1.5 --goal 5,0,1.5 --set planner.time_budget_ms=300 --out ${PLAN_OUT}/unreachable)
+  --start 0,0,1.5 --goal 5,0,1.5 ${UNTIMED} --set searcher.params.max_nodes=5000
+  --out ${PLAN_OUT}/unreachable)
 poiplan_cli_test(plan_start_in_obstacle_exits_2 2 "--start = \\[5.5, 0, 1.5\\] is inside or touching an obstacle"
   ${POIPLAN_EXE} plan ${PROJECT_SOURCE_DIR}/configs/default.yaml --scene ${PLAN_SCENE}
   --start 5.5,0,1.5 --goal 0,0,1.5 --out ${PLAN_OUT}/inside)

@@ -51,13 +51,14 @@ std::vector<SearcherCase> searcherCases() {
   std::vector<SearcherCase> cases{{"hybrid_astar", "hybrid_astar", {}},
                                   {"astar", "astar", {}},
                                   {"jps", "jps", {}}};
-  // Anytime planners stop at the iteration limit (deterministic), well inside the budget.
+  // Anytime planners stop at the iteration limit (deterministic). No searcher gets a
+  // wall-clock budget here (makeSearcher): counts end every search, so no verdict depends on
+  // the machine's speed.
   for (const char* planner : {"RRTConnect", "RRTstar", "InformedRRTstar", "BITstar"})
     cases.push_back({std::string("ompl_") + planner, "ompl",
                      {{"planner", std::string(planner)},
                       {"max_iterations", std::int64_t{600}},
-                      {"range", 1.5},
-                      {"time_budget_ms", 5000.0}}});
+                      {"range", 1.5}}});
   return cases;
 }
 
@@ -98,6 +99,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     const PluginInfo& info = registry().find(PluginKind::kSearcher, searcherCase().plugin);
     ParamSet p = ParamSet::defaults(info.descriptor.schema, "searcher '" + searcherCase().plugin + "'");
     p.set("d_sear", kDSear);
+    p.set("time_budget_ms", 0.0);
     for (const auto& [k, v] : searcherCase().params) p.set(k, v);
     for (const auto& [k, v] : extra) p.set(k, v);
     PluginContext ctx;
@@ -313,7 +315,7 @@ TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
   }
 }
 
-TEST_P(SearcherContract, UnreachableGoalEndsWithinTheBudget) {
+TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
   // A closed box shell around the goal, in a small map so that the grid searchers exhaust it.
   const Box3 outer(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35));
   PointList shell;
@@ -321,23 +323,31 @@ TEST_P(SearcherContract, UnreachableGoalEndsWithinTheBudget) {
     if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
   const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
   const bool grid = searcherCase().plugin == "astar" || searcherCase().plugin == "jps";
-  // The grid searchers must prove there is no path (a generous budget); the others must stop
-  // at their budget.
-  const double budget_ms = grid ? 5000.0 : 200.0;
-  auto searcher = makeSearcher(7, {{"time_budget_ms", budget_ms}});
-  const Stopwatch watch;
+  const bool sampling = searcherCase().plugin == "ompl";
+  // The grid searchers must prove there is no path (no deadline). The others must stop at the
+  // deadline: one that expires after a number of polls, so that the verdict does not depend on
+  // the machine's speed. The sampling planners get no iteration limit, so only the deadline
+  // can end them.
+  constexpr std::int64_t kPolls = 2000;
+  std::int64_t polls = 0;
+  const Deadline deadline = grid ? Deadline() : Deadline::when([&] { return ++polls > kPolls; });
+  std::map<std::string, ParamValue> extra;
+  if (sampling) extra["max_iterations"] = std::int64_t{1000000000};
+  auto searcher = makeSearcher(7, extra);
   const SearchResult r =
-      searcher->search(scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), Deadline());
-  const double elapsed = watch.elapsedMs();
+      searcher->search(scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), deadline);
   if (grid) {
     EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;  // the grid is exhausted
   } else {
     EXPECT_TRUE(r.status == SearchStatus::kNoPath || r.status == SearchStatus::kBudgetExceeded)
         << toString(r.status) << ": " << r.message;
+    // Once expired() says so, the searcher stops: a few more polls at most (its message).
+    EXPECT_LE(polls, kPolls + 5);
+    if (sampling) {
+      EXPECT_GT(polls, kPolls) << "the planner stopped before its deadline";
+    }
   }
   EXPECT_FALSE(r.message.empty());
-  // The budget ends the search; the slack covers the last expansion and sanitizer builds.
-  EXPECT_LT(elapsed, budget_ms + 1000.0);
 }
 
 TEST_P(SearcherContract, SameSeedGivesTheSameResult) {

@@ -31,7 +31,7 @@ vehicle: {max_vel: 3.0, max_acc: 2.0, radius: 0.15}
 map: {plugin: test_map, params: {resolution: 0.2, d_map: 0.5}}
 searcher: {plugin: test_line, params: {d_sear: 0.2}}
 optimizer: {plugin: test_pass, params: {d_opt: 1.0}}
-planner: {max_loops: 4, check_body: false}
+planner: {max_loops: 4, check_body: false, time_budget_ms: 0}
 query: {random_pairs: 3, distance: 4.0, min_clearance: 0.4, seed: 5}
 )";
 
@@ -191,16 +191,18 @@ TEST_F(BenchTest, AFailingTrialIsRecordedAndTheRunGoesOn) {
 
 TEST_F(BenchTest, AHungTrialIsKilledAfterTheTimeout) {
   const TrialFunction fn = [](const TrialContext& ctx, const PluginRegistry&) -> TrialRow {
-    if (ctx.trial == 0 && ctx.bench_config.label == "a") std::this_thread::sleep_for(std::chrono::seconds(20));
+    // Hangs for good: only the timeout can end this trial (else ctest's own limit fails the
+    // test), so the verdict does not depend on how long anything takes.
+    if (ctx.trial == 0 && ctx.bench_config.label == "a")
+      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     TrialRow row;
     row.status = "success";
     return row;
   };
   BenchSpec s = spec(1);
-  s.timeout_s = 0.3;
-  const auto t0 = std::chrono::steady_clock::now();
+  // Long enough that the other trial, which returns at once, finishes on a busy machine too.
+  s.timeout_s = 5.0;
   const BenchResult r = runBench(s, *registry_, "", fn);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   ASSERT_EQ(r.rows.size(), 2u);
   EXPECT_EQ(r.rows[0].status, "error");
   EXPECT_NE(r.rows[0].message.find("timeout"), std::string::npos) << r.rows[0].message;
@@ -356,8 +358,9 @@ TEST(BenchBundled, RealPlansFillEveryMeasure) {
   fs::create_directories(dir);
   std::ofstream(dir / "ours.yaml") << R"(scene: {generator: forest, density: high, size: [12, 12, 3], seed: 3}
 map: {plugin: heuristic_map, params: {resolution: 0.1, d_map: 0.5}}
-searcher: {plugin: hybrid_astar, params: {d_sear: 0.2}}
+searcher: {plugin: hybrid_astar, params: {d_sear: 0.2, time_budget_ms: 0}}
 optimizer: {plugin: nlopt_lbfgs, params: {d_opt: 1.0}}
+planner: {time_budget_ms: 0}
 query: {random_pairs: 3, distance: 8.0}
 )";
   BenchSpec s;

@@ -21,7 +21,10 @@ struct Stack {
   PluginPtr<Optimizer> optimizer;
   PlannerOptions planner;
 
-  explicit Stack(double search_budget_ms = 300.0) {
+  // No wall-clock budget (node and iteration counts end the work), so that no flight's
+  // outcome depends on how fast the machine is.
+  /// `max_nodes` > 0 replaces the searcher's node budget (failing searches end sooner).
+  explicit Stack(std::int64_t max_nodes = 0) {
     PluginContext ctx;
     ctx.vehicle = vehicle;
     const auto params = [&](PluginKind kind, const char* name) {
@@ -33,12 +36,13 @@ struct Stack {
     map = registry->makeMap("heuristic_map", m, ctx);
     ParamSet s = params(PluginKind::kSearcher, "hybrid_astar");
     s.set("d_sear", 0.2);
-    s.set("time_budget_ms", search_budget_ms);
+    s.set("time_budget_ms", 0.0);
+    if (max_nodes > 0) s.set("max_nodes", max_nodes);
     searcher = registry->makeSearcher("hybrid_astar", s, ctx);
     ParamSet o = params(PluginKind::kOptimizer, "nlopt_lbfgs");
     o.set("d_opt", 1.0);
     optimizer = registry->makeOptimizer("nlopt_lbfgs", o, ctx);
-    planner.time_budget_ms = 2.0 * search_budget_ms;
+    planner.time_budget_ms = 0.0;
   }
   FlightSimulator simulator(const FlightOptions& options) {
     return FlightSimulator(*map, *searcher, *optimizer, vehicle, planner, options);
@@ -204,7 +208,7 @@ TEST(Flight, ObstacleAppearingAheadIsSeenAvoidedAndTriggersAReplan) {
 }
 
 TEST(Flight, UnreachableGoalEndsAtTheTimeLimitWithoutCollision) {
-  Stack stack(60.0);
+  Stack stack(5000);  // each failed replan ends after 5,000 nodes
   FlightOptions options = testOptions();
   options.time_limit = 8.0;
   auto sim = stack.simulator(options);

@@ -6,6 +6,13 @@
 using namespace poiplan;
 
 namespace {
+/// The defaults without the wall-clock budget: no verdict depends on the machine's speed.
+PlannerOptions untimed() {
+  PlannerOptions o;
+  o.time_budget_ms = 0.0;
+  return o;
+}
+
 struct Components {
   std::unique_ptr<PluginRegistry> registry = test::testRegistry();
   PluginPtr<Map> map;
@@ -27,7 +34,7 @@ struct Components {
 TEST(SequentialPlanner, PlansAndValidatesInFreeSpace) {
   Components c;
   c.map->insertObstacles({Vec3(0, 3, 1)});
-  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, untimed());
   const State start{Vec3(-3, 0, 1)}, goal{Vec3(3, 0, 1)};
   const auto r = planner.plan(start, goal);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -42,7 +49,7 @@ TEST(SequentialPlanner, PlansAndValidatesInFreeSpace) {
 TEST(SequentialPlanner, ReportsUnsafeWhenNothingAvoidsTheObstacle) {
   Components c;
   c.map->insertObstacles({Vec3(0.05, 0.05, 1.05)});
-  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, untimed());
   const auto r = planner.plan(State{Vec3(-3, 0.05, 1.05)}, State{Vec3(3, 0.05, 1.05)});
   EXPECT_EQ(r.status, PlanStatus::kUnsafe);
   EXPECT_NE(r.message.find("no safe trajectory"), std::string::npos) << r.message;
@@ -52,7 +59,7 @@ TEST(SequentialPlanner, ReportsUnsafeWhenNothingAvoidsTheObstacle) {
 TEST(SequentialPlanner, SearchFailureIsReported) {
   Components c;
   c.map->insertObstacles({Vec3(-3, 0, 1)});
-  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, untimed());
   const auto r = planner.plan(State{Vec3(-3, 0, 1)}, State{Vec3(3, 0, 1)});
   EXPECT_EQ(r.status, PlanStatus::kSearchFailed);
   EXPECT_NE(r.message.find("start_infeasible"), std::string::npos) << r.message;
@@ -62,7 +69,7 @@ TEST(SequentialPlanner, RescalesTimeToMeetLimits) {
   Components c;
   Vehicle slow;
   slow.max_vel = 1.0;  // the test searcher times its line for the default 3 m/s
-  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, slow);
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, slow, untimed());
   const auto r = planner.plan(State{Vec3(-3, 0, 1)}, State{Vec3(3, 0, 1)});
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.time_rescaled);
@@ -127,7 +134,7 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
   const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
   // The pass-through optimizer never moves the trajectory: converged after one loop,
   // although that loop exposed new POIs.
-  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{});
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, untimed());
   const auto r = planner.plan(start, goal);
   ASSERT_EQ(r.loops.size(), 1u);
   EXPECT_GT(r.loops[0].new_pois, 0u);
@@ -137,7 +144,7 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
   // Without the rule the loop runs on until no new POI appears: the second pass exposes
   // the same obstacles as the first.
   c.map->clearPois();
-  PlannerOptions only_pois;
+  PlannerOptions only_pois = untimed();
   only_pois.converge_tolerance = 0.0;
   SequentialPlanner poi_rule(*c.map, *c.searcher, *c.optimizer, Vehicle{}, only_pois);
   const auto r2 = poi_rule.plan(start, goal);
@@ -145,4 +152,16 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
   EXPECT_GT(r2.loops[0].new_pois, 0u);
   EXPECT_EQ(r2.loops[1].new_pois, 0u);
   EXPECT_FALSE(r2.loops[0].converged);
+}
+
+TEST(SequentialPlanner, TheCallersDeadlineEndsTheLoop) {
+  PoiComponents c;
+  const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
+  PlannerOptions o = untimed();
+  o.converge_tolerance = 0.0;  // without a deadline: two loops (the test above)
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
+  // Polled by the planner after each loop (the test plugins never poll it): expired at once.
+  const auto r = planner.plan(start, goal, Deadline::expiredNow());
+  ASSERT_EQ(r.loops.size(), 1u);
+  EXPECT_GT(r.loops[0].new_pois, 0u);
 }

@@ -35,9 +35,13 @@ vehicle: {max_vel: 3.0, max_acc: 2.0, radius: 0.15}
 map: )" + map_yaml + R"(
 searcher: {plugin: hybrid_astar, params: {d_sear: 0.2}}
 optimizer: {plugin: nlopt_lbfgs, params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}}
-planner: {max_loops: 8}
+planner: {max_loops: 8, time_budget_ms: 0}
 )";
-  return Configuration::parse(yaml, "inline.yaml", sets, registry);
+  // No wall-clock budget anywhere (the planner's above, the searcher's here): node, iteration
+  // and loop counts end the work, so no verdict depends on how fast the machine is.
+  std::vector<std::string> all{"searcher.params.time_budget_ms=0"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return Configuration::parse(yaml, "inline.yaml", all, registry);
 }
 
 }  // namespace

@@ -27,7 +27,7 @@
 
 /// Bump on any change to Map, Searcher, Optimizer, ParamSchema, ParamSet,
 /// PluginContext, PluginDescriptor or the structs they pass.
-#define POIPLAN_PLUGIN_INTERFACE_VERSION 1u
+#define POIPLAN_PLUGIN_INTERFACE_VERSION 2u
 #define POIPLAN_PLUGIN_MAGIC 0x504f4950u /* "POIP" */
 #define POIPLAN_PLUGIN_ENTRY_SYMBOL "poiplan_plugin_manifest"
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "poiplan/deadline.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/optimizer.hpp"
 #include "poiplan/params.hpp"
@@ -30,7 +31,7 @@ struct PlannerOptions {
   /// POIs a nearly unchanged trajectory exposes are the neighbouring surface voxels of
   /// obstacles it already sees. 0: stop only when no new POI appears.
   double converge_tolerance = 0.05;
-  double time_budget_ms = 2000.0;  ///< for search plus every loop
+  double time_budget_ms = 2000.0;  ///< for search plus every loop; 0: no limit
   /// Target spacing of B-spline control points along the path [m]; sets the knot
   /// interval. Much finer spacing makes the acceleration control points (q
   /// differences over dt^2) stiff and slows L-BFGS down (measured in
@@ -102,7 +103,10 @@ class SequentialPlanner {
   /// The components must outlive the planner.
   SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer, const Vehicle& vehicle,
                     PlannerOptions options = {});
-  PlanResult plan(const State& start, const State& goal);
+  /// Search, then the POI refinement loop, then the safety check. The work stops at the
+  /// earlier of `host` (a caller's cancel condition, or a test's deterministic deadline) and
+  /// `time_budget_ms` from now.
+  PlanResult plan(const State& start, const State& goal, const Deadline& host = Deadline());
 
   /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
   static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);

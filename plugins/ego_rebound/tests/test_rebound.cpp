@@ -69,7 +69,7 @@ TEST(ReboundOptimizer, PushesTheTrajectoryOutOfAPillar) {
     return n;
   };
   ASSERT_GT(collisions(initial), 0);
-  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline::inMs(5000), 1.0, 1.0});
+  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0});
   EXPECT_EQ(collisions(r.trajectory), 0) << r.stop_reason << " it " << r.iterations << " cost " << r.initial_cost.total() << " -> " << r.final_cost.total() << " obst " << r.final_cost.obstacle;
   EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-9);
   EXPECT_LT(r.final_cost.obstacle, r.initial_cost.obstacle + 1e-12);

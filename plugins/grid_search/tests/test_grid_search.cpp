@@ -14,6 +14,14 @@ using test::ReferenceMap;
 
 State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
 
+/// The defaults without the wall-clock budget: node counts end these searches, so no verdict
+/// depends on how fast the machine is. Deadlines are tested with Deadline::afterChecks.
+GridSearchConfig untimed() {
+  GridSearchConfig c;
+  c.common.time_budget_ms = 0.0;
+  return c;
+}
+
 // Independent reference: Dijkstra over the free cell centres of the map (26-connected).
 double dijkstra(const ReferenceMap& map, const Vec3& a, const Vec3& b) {
   const double r = map.resolution();
@@ -64,7 +72,7 @@ double gridLength(const PointList& path, const ReferenceMap& map) {
 TEST(GridSearch, AStarAndJpsFindShortestGridPathsOnRandomGrids) {
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  GridSearchConfig config;
+  GridSearchConfig config = untimed();
   config.common.d_sear = 0.0;
   GridSearch astar(Algorithm::kAStar, config, Vehicle{});
   GridSearch jps(Algorithm::kJps, config, Vehicle{});
@@ -120,7 +128,7 @@ TEST_P(GridSearchScenes, DoorInAWallWithClearanceLimitsAndPois) {
   for (const auto& p : map.boxPoints(Box3(Vec3(2.95, 0, 0), Vec3(3.05, 4, 2))))
     if (!(std::abs(p.y() - 2.0) < 0.4 && std::abs(p.z() - 1.0) < 0.4)) wall.push_back(p);
   map.insertObstacles(wall);
-  GridSearch search(GetParam(), GridSearchConfig{}, Vehicle{});
+  GridSearch search(GetParam(), untimed(), Vehicle{});
   const State start = rest(Vec3(1, 1, 0.5)), goal = rest(Vec3(5, 3.2, 1.5));
   const SearchResult r = search.search(map, start, goal, Deadline());
   ASSERT_TRUE(r.ok()) << r.message;
@@ -152,7 +160,7 @@ TEST_P(GridSearchScenes, StatusesForBadEndpointsAndUnreachableGoals) {
   ReferenceMap map({0.1, 0.5, 0.0});
   map.reset(Box3(Vec3(0, 0, 0), Vec3(4, 2, 1)));
   map.insertBox(Box3(Vec3(1.95, 0, 0), Vec3(2.05, 2, 1)));  // a full wall
-  GridSearch search(GetParam(), GridSearchConfig{}, Vehicle{});
+  GridSearch search(GetParam(), untimed(), Vehicle{});
   EXPECT_EQ(search.search(map, rest(Vec3(2.0, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), Deadline()).status,
             SearchStatus::kStartInfeasible);
   EXPECT_EQ(search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(2.1, 1, 0.5)), Deadline()).status,
@@ -161,13 +169,16 @@ TEST_P(GridSearchScenes, StatusesForBadEndpointsAndUnreachableGoals) {
             SearchStatus::kGoalInfeasible);
   const SearchResult r = search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), Deadline());
   EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;
-  Deadline past = Deadline::inMs(1e-6);
-  while (!past.expired()) {
-  }
-  EXPECT_EQ(search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), past).status,
+  EXPECT_EQ(search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)),
+                          Deadline::expiredNow())
+                .status,
             SearchStatus::kBudgetExceeded);
+  // A deadline that expires after a few polls ends the search (a count, not the clock).
+  const SearchResult late = search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)),
+                                          Deadline::afterChecks(3));
+  EXPECT_EQ(late.status, SearchStatus::kBudgetExceeded) << late.message;
   if (GetParam() == Algorithm::kAStar) {
-    GridSearchConfig tiny;
+    GridSearchConfig tiny = untimed();
     tiny.max_nodes = 16;
     EXPECT_EQ(GridSearch(GetParam(), tiny, Vehicle{})
                   .search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), Deadline())

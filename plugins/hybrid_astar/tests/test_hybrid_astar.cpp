@@ -21,6 +21,14 @@ std::unique_ptr<ReferenceMap> makeMap(const Box3& bounds) {
 
 State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
 
+/// The defaults without the wall-clock budget: node counts end these searches, so no verdict
+/// depends on how fast the machine is. Deadlines are tested with Deadline::afterChecks.
+HybridAStarConfig untimed() {
+  HybridAStarConfig c;
+  c.common.time_budget_ms = 0.0;
+  return c;
+}
+
 double minClearance(const PolyTrajectory& traj, const PointList& obstacles) {
   double d = 1e9;
   for (const auto& s : traj.sampleEvery(0.01))
@@ -45,7 +53,7 @@ void expectValid(const SearchResult& r, const State& start, const State& goal, c
 
 TEST(HybridAStar, EmptyMapConnectsInOneShot) {
   auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(10, 4, 3)));
-  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  HybridAStar search(untimed(), Vehicle{});
   const State start = rest(Vec3(1, 2, 1.5)), goal = rest(Vec3(9, 2, 1.5));
   const SearchResult r = search.search(*map, start, goal, Deadline());
   expectValid(r, start, goal, Vehicle{});
@@ -58,7 +66,7 @@ TEST(HybridAStar, GoesAroundAWallWithClearanceAndRecordsItsPois) {
   auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
   const PointList wall = map->boxPoints(Box3(Vec3(3.95, 1.5, 0.0), Vec3(4.05, 4.5, 2.0)));
   map->insertObstacles(wall);
-  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  HybridAStar search(untimed(), Vehicle{});
   const State start = rest(Vec3(2, 3, 1)), goal = rest(Vec3(6, 3, 1));
   const SearchResult r = search.search(*map, start, goal, Deadline());
   expectValid(r, start, goal, Vehicle{});
@@ -74,7 +82,7 @@ TEST(HybridAStar, GoesAroundAWallWithClearanceAndRecordsItsPois) {
 TEST(HybridAStar, StartsFromAMovingState) {
   auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
   map->insertBox(Box3(Vec3(3.95, 1.5, 0.0), Vec3(4.05, 4.5, 2.0)));
-  HybridAStar search(HybridAStarConfig{}, Vehicle{});
+  HybridAStar search(untimed(), Vehicle{});
   const State start{Vec3(2, 3, 1), Vec3(1.5, -0.5, 0.2), Vec3(0.5, 0.3, 0.0)};
   const State goal = rest(Vec3(6, 3, 1));
   expectValid(search.search(*map, start, goal, Deadline()), start, goal, Vehicle{});
@@ -88,7 +96,7 @@ TEST(HybridAStar, ReportsInfeasibleEndpointsAndAnEnclosedGoal) {
   for (const auto& p : map->boxPoints(outer))
     if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.25) shell.push_back(p);
   map->insertObstacles(shell);
-  HybridAStarConfig config;
+  HybridAStarConfig config = untimed();
   config.prune_resolution = 0.25;  // a small state space that the search exhausts quickly
   HybridAStar search(config, Vehicle{});
   const State free = rest(Vec3(0.5, 0.5, 0.7));
@@ -107,16 +115,19 @@ TEST(HybridAStar, ReportsInfeasibleEndpointsAndAnEnclosedGoal) {
 TEST(HybridAStar, BudgetsEndTheSearch) {
   auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
   map->insertBox(Box3(Vec3(3.95, 0.0, 0.0), Vec3(4.05, 5.5, 2.0)));
-  HybridAStarConfig small;
+  HybridAStarConfig small = untimed();
   small.max_nodes = 16;
   const State start = rest(Vec3(2, 3, 1)), goal = rest(Vec3(6, 3, 1));
   EXPECT_EQ(HybridAStar(small, Vehicle{}).search(*map, start, goal, Deadline()).status,
             SearchStatus::kBudgetExceeded);
-  HybridAStar search(HybridAStarConfig{}, Vehicle{});
-  Deadline past = Deadline::inMs(1e-6);
-  while (!past.expired()) {
-  }
-  EXPECT_EQ(search.search(*map, start, goal, past).status, SearchStatus::kBudgetExceeded);
+  HybridAStar search(untimed(), Vehicle{});
+  EXPECT_EQ(search.search(*map, start, goal, Deadline::expiredNow()).status,
+            SearchStatus::kBudgetExceeded);
+  // The deadline is polled once per expansion: it ends the search at the expansion after the
+  // one where it expires, whatever the machine's speed.
+  const SearchResult r = search.search(*map, start, goal, Deadline::afterChecks(40));
+  EXPECT_EQ(r.status, SearchStatus::kBudgetExceeded) << r.message;
+  EXPECT_EQ(r.expanded_nodes, 41u);
 }
 
 TEST(HybridAStar, RejectsBadConfiguration) {

@@ -119,6 +119,21 @@ TEST(IpoptHessian, MatchesFiniteDifferencesOfTheLagrangianGradient) {
   EXPECT_LT(worst, 1e-4);
 }
 
+TEST(IpoptOptimizer, StopsAtItsDeadline) {
+  Vehicle v;
+  PluginContext ctx;
+  ctx.vehicle = v;
+  IpoptOptimizer opt(defaults(), ctx);
+  const auto initial = unevenLine(8.0, 14, 0.5);
+  ObjectiveWeights w;
+  w.lambda_f = 0.0;
+  // Ipopt polls the deadline once per iteration; this one expires at the third poll, so the
+  // solve ends there however fast the machine is (it needs more iterations to converge).
+  const auto r = opt.optimizeWith(initial, w, nullptr, Deadline::afterChecks(2));
+  EXPECT_EQ(r.status, OptimizeStatus::kBudgetExceeded) << r.stop_reason;
+  EXPECT_LE(r.iterations, 3);
+}
+
 TEST(IpoptOptimizer, SolutionSatisfiesTheLimits) {
   Vehicle v;  // 3 m/s, 2 m/s^2
   PluginContext ctx;
@@ -130,7 +145,7 @@ TEST(IpoptOptimizer, SolutionSatisfiesTheLimits) {
   ASSERT_GT(vmax0, v.max_vel);  // the start breaks the limit, so the test can fail
   ObjectiveWeights w;
   w.lambda_f = 0.0;  // constraints only
-  const auto r = opt.optimizeWith(initial, w, nullptr, Deadline::inMs(5000));
+  const auto r = opt.optimizeWith(initial, w, nullptr, Deadline());
   EXPECT_EQ(r.status, OptimizeStatus::kConverged) << r.stop_reason;
   for (const auto& p : r.trajectory.velocityControlPoints()) EXPECT_LE(p.norm(), v.max_vel + 1e-3);
   for (const auto& p : r.trajectory.accelerationControlPoints()) EXPECT_LE(p.norm(), v.max_acc + 1e-3);
@@ -156,7 +171,7 @@ TEST(IpoptOptimizer, PushesAwayFromAnObstacleWithinLimits) {
     return m;
   };
   ObjectiveWeights w;
-  const auto r = opt.optimizeWith(initial, w, ballTerm(ball, 0.3, 1.0), Deadline::inMs(5000));
+  const auto r = opt.optimizeWith(initial, w, ballTerm(ball, 0.3, 1.0), Deadline());
   EXPECT_NE(r.status, OptimizeStatus::kFailed) << r.stop_reason;
   EXPECT_LT(clearance(initial), 0.0);
   EXPECT_GT(clearance(r.trajectory), 0.8);
@@ -184,9 +199,9 @@ TEST(IpoptOptimizer, SolutionMeetsTheWorkspaceBounds) {
   w.lambda_o = 10.0;
   const Box3 box(Vec3(-1, -5, 0.3), Vec3(11, 5, 2.5));
   const auto bounded =
-      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline::inMs(10000), box);
+      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline(), box);
   const auto unbounded =
-      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline::inMs(10000));
+      opt.optimizeWith(initial, w, ballTerm(ball, 0.5, 1.0), Deadline());
   EXPECT_NE(bounded.status, OptimizeStatus::kFailed) << bounded.stop_reason;
   double unbounded_min = 1e9;
   for (const auto& q : unbounded.trajectory.controlPoints())
@@ -207,7 +222,7 @@ TEST(IpoptOptimizer, BoundaryStatesOutsideTheWorkspaceKeepItFeasible) {
   IpoptOptimizer opt(defaults(), PluginContext{});
   const auto initial = lineAt(0.1);  // start and goal below the floor of the box
   const Box3 box(Vec3(-1, -5, 0.3), Vec3(11, 5, 2.5));
-  const auto r = opt.optimizeWith(initial, ObjectiveWeights{}, nullptr, Deadline::inMs(10000), box);
+  const auto r = opt.optimizeWith(initial, ObjectiveWeights{}, nullptr, Deadline(), box);
   EXPECT_EQ(r.status, OptimizeStatus::kConverged) << r.stop_reason;
   EXPECT_LT((r.trajectory.startState().p - Vec3(0, 0, 0.1)).norm(), 1e-12);
   EXPECT_LT((r.trajectory.endState().p - Vec3(10, 0, 0.1)).norm(), 1e-12);

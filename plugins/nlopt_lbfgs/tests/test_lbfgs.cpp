@@ -38,11 +38,30 @@ TEST(LbfgsOptimizer, ReachesTheClearanceTargetWhereThereIsRoom) {
   LbfgsOptimizer opt(ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs"), PluginContext{});
   const double before = clearance(initial, pillar);
   ASSERT_LT(before, 0.5);
-  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline::inMs(5000), 1.0, 1.0});
+  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0});
   EXPECT_NE(r.status, OptimizeStatus::kFailed) << r.stop_reason;
   // Voxel centres are the obstacle points; the map's distance is to them too.
   EXPECT_GT(clearance(r.trajectory, pillar), 0.9 * 1.0) << r.stop_reason;
   EXPECT_LT(r.final_cost.total(), r.initial_cost.total());
+  EXPECT_LT((r.trajectory.startState().p - initial.startState().p).norm(), 1e-12);
+  EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
+}
+
+TEST(LbfgsOptimizer, StopsAtItsDeadline) {
+  auto registry = test::testRegistry();
+  PointList pillar;
+  auto map = pillarMap(*registry, &pillar);
+  PolyTrajectory line;
+  line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
+  const auto initial = fitBSpline(line, 0.2);
+  LbfgsOptimizer opt(ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs"), PluginContext{});
+  // Expires at its fourth poll: a deadline independent of the machine's speed. The solver
+  // needs far more than four evaluations here (the first test above), so only the deadline
+  // can stop it this early.
+  const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline::afterChecks(3), 1.0, 1.0});
+  EXPECT_EQ(r.status, OptimizeStatus::kBudgetExceeded) << r.stop_reason;
+  EXPECT_EQ(r.evaluations, 4);
+  // What it returns is still a trajectory with the fixed ends.
   EXPECT_LT((r.trajectory.startState().p - initial.startState().p).norm(), 1e-12);
   EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
 }

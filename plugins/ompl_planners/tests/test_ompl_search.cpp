@@ -18,7 +18,7 @@ class OmplPlanners : public ::testing::TestWithParam<std::string> {
     OmplConfig c;
     c.planner = GetParam();
     c.max_iterations = 1500;
-    c.common.time_budget_ms = 5000.0;
+    c.common.time_budget_ms = 0.0;  // iteration counts end the searches, not the clock
     return c;
   }
 };
@@ -51,18 +51,23 @@ TEST_P(OmplPlanners, DoorInAWallIsDeterministicPerSeed) {
   EXPECT_FALSE(ra.pois.empty());
 }
 
-TEST_P(OmplPlanners, UnreachableGoalEndsWithinTheBudget) {
+TEST_P(OmplPlanners, UnreachableGoalEndsAtTheDeadline) {
   ReferenceMap map({0.1, 0.5, 0.0});
   map.reset(Box3(Vec3(0, 0, 0), Vec3(4, 2, 1)));
   map.insertBox(Box3(Vec3(1.95, 0, 0), Vec3(2.05, 2, 1)));
   OmplConfig c = config();
-  c.common.time_budget_ms = 100.0;
   c.max_iterations = 1000000000;
   OmplSearch search(c, PluginContext{});
-  const Stopwatch watch;
-  const SearchResult r = search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), Deadline());
+  // The deadline expires at its 200th poll: OMPL's termination condition must end the
+  // planner there, however fast or slow the machine is.
+  std::int64_t polls = 0;
+  const Deadline deadline = Deadline::when([&] { return ++polls > 200; });
+  const SearchResult r =
+      search.search(map, rest(Vec3(0.5, 1, 0.5)), rest(Vec3(3.5, 1, 0.5)), deadline);
   EXPECT_EQ(r.status, SearchStatus::kBudgetExceeded) << r.message;
-  EXPECT_LT(watch.elapsedMs(), 100.0 + 1000.0);  // generous: sanitizer builds are slow
+  // Without the deadline the planner would run a billion iterations (the test would time out).
+  EXPECT_GT(polls, 200);
+  EXPECT_LT(polls, 1000);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, OmplPlanners, ::testing::ValuesIn(omplPlannerNames()),
