@@ -351,6 +351,46 @@ BENCHMARK(BM_MapDistanceQuery)
     ->Args({kPoint, 1})
     ->Args({kPoint, 0});
 
+/// The closest occupied voxel within r (the planner's POIs out to d_opt, issue 12), at points
+/// along random straight lines at flight height, as the planner samples trajectories.
+/// Arguments: r [cm], 1 = only points outside the 0.5 m band (where the bricks are needed).
+void BM_MapClosestWithin(benchmark::State& state) {
+  static const auto map = [] {
+    auto m = makeMap(kHeuristic, 0.5);
+    m->reset(forest().bounds);
+    m->insertObstacles(forest().points);
+    return m;
+  }();
+  const double r = double(state.range(0)) / 100.0;
+  const bool outside_only = state.range(1) != 0;
+  static const PointList all = [] {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-18.0, 18.0), uz(1.0, 2.0), dir(-1.0, 1.0);
+    PointList pts;
+    while (pts.size() < 8192) {
+      const Vec3 start(u(rng), u(rng), uz(rng));
+      const Vec3 step = Vec3(dir(rng), dir(rng), 0.0).normalized() * kRes;
+      Vec3 p = start;
+      for (int s = 0; s < 100; ++s, p += step)
+        if (map->occupancy(p) == Occupancy::kFree) pts.push_back(p);
+    }
+    return pts;
+  }();
+  PointList q;
+  for (const Vec3& p : all)
+    if (!outside_only || !map->longTermDistance(p).valid) q.push_back(p);
+  std::size_t k = 0, found = 0;
+  for (auto _ : state) {
+    const auto c = map->closestObstacleWithin(q[k], r);
+    found += c ? 1 : 0;
+    benchmark::DoNotOptimize(c);
+    k = (k + 1) % q.size();
+  }
+  state.counters["found"] = double(found) / double(state.iterations());
+  state.SetLabel(outside_only ? "outside the band" : "along lines");
+}
+BENCHMARK(BM_MapClosestWithin)->ArgsProduct({{100, 150}, {0, 1}});
+
 /// Nearest POI among n POIs (occupied voxels of a 10 x 10 m patch of the forest).
 /// Arguments: n, method (0 scan, 1 k-d tree).
 void BM_MapPoiQuery(benchmark::State& state) {

@@ -30,13 +30,15 @@ struct PlannerFixture {
   Vehicle vehicle;
   PlannerOptions options;
 
-  explicit PlannerFixture(const std::string& map_plugin, const std::string& optimizer_plugin) {
+  PlannerFixture(const std::string& map_plugin, const std::string& optimizer_plugin,
+                 const std::string& poi_radius) {
     registry = std::make_unique<PluginRegistry>(defaultSearchDirs({}));
     const std::string yaml = "scene: {generator: forest, density: medium, size: [40, 40, 5], seed: 7}\n"
                              "map: {plugin: " + map_plugin + "}\nsearcher: {plugin: hybrid_astar}\n"
                              "optimizer: {plugin: " + optimizer_plugin + "}\n"
                              "query: {random_pairs: 30, distance: 10, seed: 1}\n";
-    const auto config = Configuration::parse(yaml, "bench_planner", {}, *registry);
+    const auto config =
+        Configuration::parse(yaml, "bench_planner", {"planner.poi_radius=" + poi_radius}, *registry);
     scene = makeScene(config.scene(), config.query());
     truth = std::make_unique<GroundTruth>(scene.points);
     const auto ctx = config.context();
@@ -47,7 +49,7 @@ struct PlannerFixture {
     searcher = registry->makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
     optimizer = registry->makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
     pairs = sampleQueryPairs(scene, *truth, queryOptions(config.query()));
-    options = PlannerOptions::fromParams(config.planner());
+    options = config.plannerOptions();
   }
 };
 
@@ -58,12 +60,12 @@ double quantile(std::vector<double> v, double q) {
 }
 
 void planQueries(benchmark::State& state, const std::string& map_plugin,
-                 const std::string& optimizer_plugin) {
+                 const std::string& optimizer_plugin, const std::string& poi_radius = "d_opt") {
   static std::map<std::string, std::unique_ptr<PlannerFixture>> fixtures;
-  auto& f = fixtures[map_plugin + "/" + optimizer_plugin];
-  if (!f) f = std::make_unique<PlannerFixture>(map_plugin, optimizer_plugin);
+  auto& f = fixtures[map_plugin + "/" + optimizer_plugin + "/" + poi_radius];
+  if (!f) f = std::make_unique<PlannerFixture>(map_plugin, optimizer_plugin, poi_radius);
   std::vector<double> total, search, optimize;
-  std::size_t i = 0, within_two = 0, failures = 0;
+  std::size_t i = 0, within_two = 0, failures = 0, max_loops = 0;
   for (auto _ : state) {
     const QueryPair& q = f->pairs[i++ % f->pairs.size()];
     f->map->clearPois();
@@ -74,6 +76,7 @@ void planQueries(benchmark::State& state, const std::string& map_plugin,
     search.push_back(r.timing.search_ms);
     optimize.push_back(r.timing.optimize_ms + r.timing.poi_ms);
     within_two += r.loops.size() <= 2 ? 1 : 0;
+    max_loops = std::max(max_loops, r.loops.size());
     failures += r.ok() ? 0 : 1;
   }
   state.counters["total_median_ms"] = quantile(total, 0.5);
@@ -82,12 +85,17 @@ void planQueries(benchmark::State& state, const std::string& map_plugin,
   state.counters["loops_median_ms"] = quantile(optimize, 0.5);
   state.counters["within_2_loops"] = static_cast<double>(within_two) / static_cast<double>(total.size());
   state.counters["failures"] = static_cast<double>(failures);
+  state.counters["loops_max"] = static_cast<double>(max_loops);
 }
 
 }  // namespace
 
 // 90 plans = each of the 30 query pairs three times.
 BENCHMARK_CAPTURE(planQueries, heuristic_lbfgs, std::string("heuristic_map"), std::string("nlopt_lbfgs"))
+    ->Iterations(90)->Unit(benchmark::kMillisecond);
+// The paper's POI rule (band only), the default before issue 12.
+BENCHMARK_CAPTURE(planQueries, heuristic_lbfgs_band, std::string("heuristic_map"),
+                  std::string("nlopt_lbfgs"), std::string("band"))
     ->Iterations(90)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(planQueries, esdf_lbfgs, std::string("esdf_map"), std::string("nlopt_lbfgs"))
     ->Iterations(90)->Unit(benchmark::kMillisecond);

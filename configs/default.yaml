@@ -13,5 +13,6 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-planner: {max_loops: 8}
+# POIs out to d_opt (beyond the paper, docs/results.md); poi_radius: band is the paper's rule.
+planner: {max_loops: 8, poi_radius: d_opt}
 query: {start: [-18, 0, 1.5], goal: [18, 0, 1.5]}

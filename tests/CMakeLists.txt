@@ -61,6 +61,8 @@ poiplan_cli_test(check_plugin_validation 2 "map plugin 'test_map': label 'b' nee
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=b)
 poiplan_cli_test(check_bad_choice 2 "map.params.label: = c is not allowed: one of: a, b"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=c)
+poiplan_cli_test(check_bad_poi_radius 2 "--set planner.poi_radius=far: planner.poi_radius: = 'far' is not allowed: one of band"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set planner.poi_radius=far)
 poiplan_cli_test(check_bad_set_syntax 2 "--set 'd_map': expected KEY=VALUE"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set d_map)
 poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)

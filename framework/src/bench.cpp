@@ -622,7 +622,8 @@ const std::vector<std::string>& benchNumericColumns() {
       "map_ms", "search_ms", "fit_ms", "optimize_ms", "poi_ms", "safety_ms", "planning_ms",
       "total_ms", "trial_wall_ms", "cpu_ms",
       // the refinement loop
-      "loops", "pois", "pois_search", "pois_optimization", "map_pois", "safety_retries",
+      "loops", "pois", "pois_search", "pois_optimization", "pois_beyond", "map_pois",
+      "safety_retries",
       "used_search_fallback", "time_rescaled", "collision_free", "dynamics_ok", "collides",
       // the search trajectory
       "search_expanded_nodes", "search_generated_nodes", "search_cost", "search_path_length",
@@ -651,6 +652,9 @@ void fillPlanValues(PlanRun& run, const Vehicle& vehicle, TrialRow& row) {
   v["pois"] = static_cast<double>(r.pois_from_search + r.pois_from_optimization);
   v["pois_search"] = static_cast<double>(r.pois_from_search);
   v["pois_optimization"] = static_cast<double>(r.pois_from_optimization);
+  std::size_t beyond = r.pois_from_search_beyond;
+  for (const auto& l : r.loops) beyond += l.new_pois_beyond;
+  v["pois_beyond"] = static_cast<double>(beyond);
   v["safety_retries"] = r.safety_retries;
   v["used_search_fallback"] = r.used_search_fallback ? 1.0 : 0.0;
   v["time_rescaled"] = r.time_rescaled ? 1.0 : 0.0;

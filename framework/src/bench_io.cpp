@@ -316,6 +316,7 @@ std::string benchSummaryMarkdown(const BenchResult& result) {
   os << "## Search, POIs and refinement\n\n";
   table({{"pois_search", "POIs search"},
          {"pois_optimization", "POIs opt."},
+         {"pois_beyond", "POIs beyond band"},
          {"search_poi_error", "POI err. search [m]"},
          {"final_poi_error", "POI err. final [m]"},
          {"search_min_clearance", "search min cl. [m]"},

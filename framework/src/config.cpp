@@ -1,5 +1,7 @@
 #include "poiplan/config.hpp"
 
+#include "poiplan/sequential_planner.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -14,6 +16,7 @@
 
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
+#include "poiplan/sequential_planner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -77,6 +80,11 @@ const ParamSchema& plannerSchema() {
           .addDouble("z_max", 1000.0, -10000.0, 10000.0, "m",
                      "highest altitude (world z) of the control points; above the map's "
                      "top - vehicle.radius it has no effect")
+          .addString("poi_radius", "d_opt", {},
+                     "POI rule: 'band' (the paper's: a trajectory sample contributes its "
+                     "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "
+                     "to the optimizer's clearance target, for the search trajectory and "
+                     "every optimised one), or a radius in metres")
           .addBool("check_body", true,
                    "also sweep the vehicle's body sphere against occupied voxels (FCL)");
   return schema;
@@ -425,6 +433,16 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
          "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
              formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
   }
+  try {
+    c.plannerOptions();
+  } catch (const ConfigError& e) {
+    const YAML::Node planner = root["planner"];
+    std::string msg = e.what();
+    const std::string prefix = "planner.poi_radius ";
+    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    fail(loc, "planner.poi_radius",
+         planner && planner.IsMap() ? planner["poi_radius"] : YAML::Node(), msg);
+  }
   const YAML::Node scene = root["scene"];
   // Both written in the same place is ambiguous; a --set scene.file on top of
   // a generated scene is a clear request to plan in the file instead.
@@ -446,6 +464,11 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
       c.scene_.set("file", (fs::absolute(source_name).parent_path() / file).lexically_normal().string());
   }
   return c;
+}
+
+PlannerOptions Configuration::plannerOptions() const {
+  const ParamSet& o = optimizer_.params;
+  return PlannerOptions::fromParams(planner_, o.has("d_opt") ? o.getDouble("d_opt") : 0.0);
 }
 
 Vehicle Configuration::vehicle() const {

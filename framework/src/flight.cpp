@@ -743,7 +743,7 @@ FlightRun runFlight(const Configuration& config, const PluginRegistry& registry)
   checkEndpoint(world, vehicle, resolution, run.goal, "query.goal");
 
   FlightSimulator sim(*run.map, *run.searcher, *run.optimizer, vehicle,
-                      PlannerOptions::fromParams(config.planner()), run.options);
+                      config.plannerOptions(), run.options);
   run.result = sim.fly(run.world, run.start, run.goal);
   return run;
 }

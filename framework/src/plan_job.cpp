@@ -89,7 +89,7 @@ void planInPreparedScene(const Configuration& config, const PlanInputs& inputs, 
   validateQueryPoint(run.prepared, ctx.vehicle, run.goal.p, inputs.goal ? "--goal" : "query.goal");
 
   SequentialPlanner planner(*run.prepared.map, *run.searcher, *run.optimizer, ctx.vehicle,
-                            PlannerOptions::fromParams(config.planner()));
+                            config.plannerOptions());
   run.result = planner.plan(run.start, run.goal);
   if (run.result.trajectory) {
     run.metrics = computeMetrics(*run.result.trajectory, *run.prepared.truth, ctx.vehicle);
@@ -159,6 +159,11 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
   j["pois"] = r.pois_from_search + r.pois_from_optimization;
   j["pois_from_search"] = r.pois_from_search;
   j["pois_from_optimization"] = r.pois_from_optimization;
+  // POIs farther from their trajectory sample than the band (planner.poi_radius > band).
+  std::size_t beyond = r.pois_from_search_beyond;
+  for (const auto& l : r.loops) beyond += l.new_pois_beyond;
+  j["pois_beyond_band"] = beyond;
+  j["pois_from_search_beyond_band"] = r.pois_from_search_beyond;
   j["timing_ms"] = {{"map", run.prepared.map_ms},
                     {"search", r.timing.search_ms},
                     {"fit", r.timing.fit_ms},
@@ -179,6 +184,8 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
                      {"status", toString(l.status)},
                      {"iterations", l.iterations},
                      {"new_pois", l.new_pois},
+                     {"new_pois_band", l.new_pois_band},
+                     {"new_pois_beyond_band", l.new_pois_beyond},
                      {"max_displacement", l.max_displacement},
                      {"converged", l.converged},
                      {"optimize_ms", l.optimize_ms},

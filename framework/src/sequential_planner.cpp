@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <unordered_set>
 
 #include "poiplan/bspline_fit.hpp"
 #include "poiplan/deadline.hpp"
+#include "poiplan/error.hpp"
 
 namespace poiplan {
 
@@ -23,8 +25,27 @@ const char* toString(PlanStatus status) {
   return "?";
 }
 
-PlannerOptions PlannerOptions::fromParams(const ParamSet& p) {
+double parsePoiRadius(const std::string& value, double d_opt) {
+  if (value == "band") return 0.0;
+  if (value == "d_opt") {
+    if (!(d_opt > 0.0))
+      throw ConfigError("planner.poi_radius = d_opt, but the optimizer declares no d_opt > 0; "
+                        "give the radius in metres, or 'band'");
+    return d_opt;
+  }
+  char* end = nullptr;
+  const double r = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(r) || r < 0.0 ||
+      r > 100.0)
+    throw ConfigError("planner.poi_radius = '" + value +
+                      "' is not allowed: one of band (the paper's rule), d_opt (the "
+                      "optimizer's clearance target), or metres in [0, 100]");
+  return r;
+}
+
+PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   PlannerOptions o;
+  o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
   o.max_loops = static_cast<int>(p.getInt("max_loops"));
   o.converge_tolerance = p.getDouble("converge_tolerance");
   o.time_budget_ms = p.getDouble("time_budget_ms");
@@ -73,6 +94,18 @@ PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Traject
     if (auto c = map.closestObstacle(p)) out.push_back(*c);
   }
   return out;
+}
+
+void SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
+                                              double spacing, double radius, PointList* band,
+                                              PointList* beyond) {
+  const double width = map.bandWidth();
+  const double r = std::isfinite(width) ? std::max(radius, width) : radius;
+  for (const Vec3& p : traj.samplePositionsByArcLength(spacing)) {
+    const auto c = map.closestObstacleWithin(p, r);
+    if (!c) continue;
+    ((*c - p).norm() <= width ? band : beyond)->push_back(*c);
+  }
 }
 
 namespace {
@@ -145,6 +178,20 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   UniqueVoxels offered(map_);
   offered.add(result.search.pois, &result.pois);
   result.pois_from_search = map_.addPois(result.search.pois);
+  // The extended rule: the search trajectory's samples also learn their closest obstacles
+  // out to poi_radius, so the first optimisation already sees those beyond the band.
+  const bool extended = options_.poi_radius > 0.0 && map_.keepsPois();
+  const double poi_spacing = map_.resolution();
+  if (extended) {
+    PointList band, beyond;
+    closestObstaclesAlong(map_, result.search.trajectory, poi_spacing, options_.poi_radius,
+                          &band, &beyond);
+    offered.add(band, &result.pois);
+    offered.add(beyond, &result.pois);
+    result.pois_from_search += map_.addPois(band);
+    result.pois_from_search_beyond = map_.addPois(beyond);
+    result.pois_from_search += result.pois_from_search_beyond;
+  }
   result.timing.poi_ms += sw.elapsedMs();
 
   // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
@@ -164,7 +211,6 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // 3. Refinement loop: optimise until the result exposes no new POI, or until an
   //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
   //    are detected or the trajectory converges").
-  const double poi_spacing = map_.resolution();
   std::optional<Box3> workspace;
   if (options_.workspace_bounds) workspace = workspaceBox(map_.bounds(), vehicle_, options_);
   const auto request = [&](double obstacle_scale, double feasibility_scale) {
@@ -182,10 +228,22 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     rec.max_displacement = maxDisplacement(current, opt.trajectory);
     current = opt.trajectory;
     sw.reset();
-    const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
-    rec.new_pois = map_.addPois(exposed);
+    if (extended) {
+      PointList band, beyond;
+      closestObstaclesAlong(map_, current, poi_spacing, options_.poi_radius, &band, &beyond);
+      rec.new_pois_band = map_.addPois(band);
+      rec.new_pois_beyond = map_.addPois(beyond);
+      rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
+      if (rec.new_pois > 0) {
+        offered.add(band, &result.pois);
+        offered.add(beyond, &result.pois);
+      }
+    } else {
+      const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
+      rec.new_pois = rec.new_pois_band = map_.addPois(exposed);
+      if (rec.new_pois > 0) offered.add(exposed, &result.pois);
+    }
     rec.poi_ms = sw.elapsedMs();
-    if (rec.new_pois > 0) offered.add(exposed, &result.pois);
     result.pois_from_optimization += rec.new_pois;
     result.timing.optimize_ms += rec.optimize_ms;
     result.timing.poi_ms += rec.poi_ms;

@@ -17,6 +17,7 @@ OccupancyMap::OccupancyMap(const OccupancyConfig& config, double inflation)
 
 void OccupancyMap::resetOccupancy(const Box3& bounds_W) {
   occupancy_.reset(bounds_W);
+  bricks_.reset(occupancy_.grid());
   changes_.clear();
   last_update_ms_ = 0.0;
 }
@@ -24,17 +25,27 @@ void OccupancyMap::resetOccupancy(const Box3& bounds_W) {
 void OccupancyMap::insertFrame(const SensorFrame& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   occupancy_.insertFrame(frame, &changes_);
-  applyChanges(changes_);
-  changes_.clear();
+  commitChanges();
   last_update_ms_ = millisecondsSince(t0);
 }
 
 void OccupancyMap::insertObstacles(const PointList& points_W) {
   const auto t0 = std::chrono::steady_clock::now();
   occupancy_.insertObstacles(points_W, &changes_);
+  commitChanges();
+  last_update_ms_ = millisecondsSince(t0);
+}
+
+void OccupancyMap::commitChanges() {
+  bricks_.apply(changes_);
   applyChanges(changes_);
   changes_.clear();
-  last_update_ms_ = millisecondsSince(t0);
+}
+
+std::optional<Vec3> OccupancyMap::closestObstacleWithin(const Vec3& p_W, double radius_m) const {
+  const auto c = bricks_.closestWithin(p_W, radius_m);
+  if (!c) return std::nullopt;
+  return occupancy_.grid().centre(c->voxel);
 }
 
 MapStats OccupancyMap::occupancyStats() const {
@@ -42,7 +53,7 @@ MapStats OccupancyMap::occupancyStats() const {
   s.voxels = occupancy_.grid().size();
   s.occupied_voxels = occupancy_.occupiedCount();
   s.memory_bytes =
-      occupancy_.memoryBytes() +
+      occupancy_.memoryBytes() + bricks_.memoryBytes() +
       (changes_.occupied.capacity() + changes_.freed.capacity()) * sizeof(std::uint32_t);
   s.last_update_ms = last_update_ms_;
   return s;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "occupancy_grid.hpp"
+#include "occupied_bricks.hpp"
 #include "poiplan/map.hpp"
 
 namespace poiplan::map_common {
@@ -21,6 +22,8 @@ class OccupancyMap : public Map {
   Occupancy occupancy(const Vec3& p_W) const final { return occupancy_.occupancy(p_W); }
   double resolution() const final { return occupancy_.config().resolution; }
   Box3 bounds() const final { return occupancy_.grid().bounds(); }
+  /// Exact at any distance, from the brick index (occupied_bricks.hpp), not from the band.
+  std::optional<Vec3> closestObstacleWithin(const Vec3& p_W, double radius_m) const final;
 
   const OccupancyGrid& occupancyGrid() const { return occupancy_; }
 
@@ -35,7 +38,11 @@ class OccupancyMap : public Map {
   int inflationSq() const { return inflation_sq_; }
 
  private:
+  /// Applies the pending changes to the brick index and the distance layer, then clears them.
+  void commitChanges();
+
   OccupancyGrid occupancy_;
+  OccupiedBricks bricks_;
   OccupancyChanges changes_;
   int inflation_sq_ = 0;
   double last_update_ms_ = 0.0;

@@ -202,6 +202,59 @@ TEST_P(MapContract, ClosestObstacleIsWhereTheDistanceIsMeasured) {
   EXPECT_GT(known, 500);
 }
 
+TEST_P(MapContract, ClosestObstacleWithinMatchesBruteForceAtAnyDistance) {
+  std::mt19937 rng(26);
+  const auto m = make();
+  Truth truth{centresOf(randomVoxels(rng, 4, 12))};
+  m->insertObstacles(truth.centres);
+  // Queries inside and around the map, radii from 0 to beyond the band.
+  std::uniform_real_distribution<double> ux(-0.5, 3.7), uy(-0.5, 2.9), uz(-0.5, 2.1), ur(0.0, 2.5);
+  const auto check = [&](const char* phase) {
+    int found = 0, beyond_band = 0;
+    for (int q = 0; q < 1500; ++q) {
+      const Vec3 p(ux(rng), uy(rng), uz(rng));
+      const double r = ur(rng);
+      const double d = truth.nearest(p);
+      const auto c = m->closestObstacleWithin(p, r);
+      if (d > r + 1e-9) {
+        EXPECT_FALSE(c) << phase << ": " << p.transpose() << " r " << r << " nearest " << d;
+        continue;
+      }
+      if (d < r - 1e-9) {
+        ASSERT_TRUE(c) << phase << ": " << p.transpose() << " r " << r << " nearest " << d;
+      }
+      if (!c) continue;
+      ++found;
+      if (d > m->bandWidth()) ++beyond_band;
+      EXPECT_EQ(m->occupancy(*c), Occupancy::kOccupied) << phase;
+      EXPECT_NEAR((p - *c).norm(), d, 1e-9) << phase << ": " << p.transpose();
+    }
+    EXPECT_GT(found, 300) << phase;
+    if (!exactEverywhere()) {
+      EXPECT_GT(beyond_band, 100) << phase << ": the band alone would do";
+    }
+  };
+  check("known scene");
+  // Clear part of the scene by raycasting through it: the index follows the frames.
+  const Vec3 sensor(1.65, 1.25, 0.85);
+  SensorFrame f;
+  f.T_W_S.translation() = sensor;
+  f.max_range = 10.0;
+  for (std::size_t i = 0; i < truth.centres.size(); i += 2)
+    f.points_W.push_back(sensor + (truth.centres[i] - sensor).normalized() * 12.0);
+  for (int k = 0; k < 5; ++k) m->insertFrame(f);
+  PointList left;
+  for (int z = 0; z < 16; ++z)
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 32; ++x)
+        if (m->occupancy(centreOf(Vec3i(x, y, z))) == Occupancy::kOccupied)
+          left.push_back(centreOf(Vec3i(x, y, z)));
+  ASSERT_LT(left.size(), truth.centres.size());
+  ASSERT_FALSE(left.empty());
+  truth.centres = left;
+  check("after frames");
+}
+
 TEST_P(MapContract, IncrementalFramesEqualARebuild) {
   std::mt19937 rng(25);
   const auto m = make();

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "poiplan/error.hpp"
 #include "poiplan/sequential_planner.hpp"
 #include "test_support.hpp"
 
@@ -110,7 +111,8 @@ struct PoiComponents {
   PluginPtr<Map> map;
   PluginPtr<Searcher> searcher;
   PluginPtr<Optimizer> optimizer;
-  PoiComponents() {
+  /// `wall_y`: the wall's distance from the line (0.35 m: inside the band).
+  explicit PoiComponents(double wall_y = 0.35) {
     const auto params = [](const PluginRegistry& r, PluginKind k, const char* n) {
       return ParamSet::defaults(r.find(k, n).descriptor.schema, n);
     };
@@ -123,7 +125,7 @@ struct PoiComponents {
     map->reset(Box3(Vec3(-5, -5, 0), Vec3(5, 5, 3)));
     PointList wall;
     for (double x = -2.0; x <= 2.0; x += 0.1)
-      for (double z = 0.05; z < 2.0; z += 0.1) wall.emplace_back(x, 0.35, z);
+      for (double z = 0.05; z < 2.0; z += 0.1) wall.emplace_back(x, wall_y, z);
     map->insertObstacles(wall);
   }
 };
@@ -164,4 +166,52 @@ TEST(SequentialPlanner, TheCallersDeadlineEndsTheLoop) {
   const auto r = planner.plan(start, goal, Deadline::expiredNow());
   ASSERT_EQ(r.loops.size(), 1u);
   EXPECT_GT(r.loops[0].new_pois, 0u);
+}
+
+TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
+  // The wall's voxel centres lie 0.8 m from the line: outside the 0.5 m band.
+  const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
+  {
+    PoiComponents c(0.85);
+    ASSERT_EQ(c.map->bandWidth(), 0.5);
+    SequentialPlanner paper(*c.map, *c.searcher, *c.optimizer, Vehicle{}, untimed());
+    const auto r = paper.plan(start, goal);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.pois_from_search, 0u);  // the band knows nothing of the wall
+    ASSERT_EQ(r.loops.size(), 1u);
+    EXPECT_EQ(r.loops[0].new_pois, 0u);
+    EXPECT_TRUE(r.pois.empty());
+  }
+  PoiComponents c(0.85);
+  PlannerOptions o = untimed();
+  o.poi_radius = 1.5;
+  SequentialPlanner extended(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
+  const auto r = extended.plan(start, goal);
+  ASSERT_TRUE(r.ok()) << r.message;
+  // The search trajectory's samples find the wall; all of it lies beyond the band.
+  EXPECT_GT(r.pois_from_search_beyond, 10u);
+  EXPECT_EQ(r.pois_from_search, r.pois_from_search_beyond);
+  ASSERT_FALSE(r.pois.empty());
+  for (const Vec3& p : r.pois) {
+    EXPECT_EQ(c.map->occupancy(p), Occupancy::kOccupied) << p.transpose();
+    EXPECT_NEAR(p.y(), 0.85, 1e-9);  // the wall's voxel centres
+  }
+  // The pass-through optimizer leaves the line where it was: nothing new in the loop.
+  ASSERT_EQ(r.loops.size(), 1u);
+  EXPECT_EQ(r.loops[0].new_pois, 0u);
+  EXPECT_EQ(r.loops[0].new_pois_band + r.loops[0].new_pois_beyond, r.loops[0].new_pois);
+}
+
+TEST(SequentialPlanner, PoiRadiusIsReadFromTheConfiguration) {
+  EXPECT_EQ(parsePoiRadius("band", 1.0), 0.0);
+  EXPECT_EQ(parsePoiRadius("d_opt", 1.5), 1.5);
+  EXPECT_EQ(parsePoiRadius("0.75", 1.5), 0.75);
+  for (const char* bad : {"", "far", "-1", "1.5m", "nan", "1000"})
+    EXPECT_THROW(parsePoiRadius(bad, 1.0), ConfigError) << bad;
+  try {
+    parsePoiRadius("d_opt", 0.0);
+    FAIL() << "d_opt without an optimizer d_opt must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares no d_opt"), std::string::npos) << e.what();
+  }
 }

@@ -146,6 +146,21 @@ class ReferenceMap final : public Map {
     if (closest_[i] < 0 || distance_[i] > config_.d_map + 1e-6) return std::nullopt;
     return centre(cellOf(closest_[i]));
   }
+  /// Brute force over every occupied voxel centre.
+  std::optional<Vec3> closestObstacleWithin(const Vec3& p, double radius_m) const override {
+    std::optional<Vec3> best;
+    double best_d = radius_m;
+    for (std::size_t i = 0; i < occupied_.size(); ++i) {
+      if (!occupied_[i]) continue;
+      const Vec3 c = centre(cellOf(static_cast<std::int64_t>(i)));
+      const double d = (c - p).norm();
+      if (d <= best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    return best;
+  }
   double resolution() const override { return config_.resolution; }
   Box3 bounds() const override { return bounds_; }
   double bandWidth() const override { return config_.d_map; }

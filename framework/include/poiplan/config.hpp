@@ -20,6 +20,7 @@
 
 #include "poiplan/params.hpp"
 #include "poiplan/plugin.hpp"
+#include "poiplan/sequential_planner.hpp"
 
 namespace poiplan {
 
@@ -72,6 +73,8 @@ class Configuration {
 
   Vehicle vehicle() const;
   PluginContext context() const;
+  /// The planner section as options, poi_radius resolved against the optimizer's d_opt.
+  PlannerOptions plannerOptions() const;
 
   /// The fully resolved configuration (defaults filled in) as YAML, loadable again.
   std::string toYaml() const;

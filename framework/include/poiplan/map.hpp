@@ -77,6 +77,15 @@ class Map : public Component {
   virtual DistanceResult longTermDistance(const Vec3& p_W) const { return distance(p_W); }
   /// Centre of the occupied voxel closest to p, where the map knows it (c_oc, inside the band).
   virtual std::optional<Vec3> closestObstacle(const Vec3& p_W) const = 0;
+  /// Centre of the occupied voxel closest to p among those whose centre lies within
+  /// `radius_m` of p, at any distance from obstacles (the planner's POIs out to d_opt);
+  /// nothing when there is none. The maps of map_common answer exactly; this default only
+  /// knows what closestObstacle() knows (the band).
+  virtual std::optional<Vec3> closestObstacleWithin(const Vec3& p_W, double radius_m) const {
+    auto c = closestObstacle(p_W);
+    if (c && (*c - p_W).norm() <= radius_m) return c;
+    return std::nullopt;
+  }
 
   /// Adds obstacle points to the short-term POI set; returns how many were new.
   virtual std::size_t addPois(const PointList& /*pois_W*/) { return 0; }

@@ -46,10 +46,21 @@ struct PlannerOptions {
   double z_min = -1000.0;  ///< lowest altitude of the control points [m] (world z)
   double z_max = 1000.0;   ///< highest altitude of the control points [m] (world z)
   SafetyOptions safety;
+  /// POI rule. 0: the paper's (§3.2): a trajectory sample contributes its closest occupied
+  /// voxel only when the map's band knows it (within d_map). > 0 [m]: every sample of the
+  /// search trajectory and of each optimised one contributes its closest occupied voxel when
+  /// that is within this radius (and the band's, whichever is larger), so that obstacles just
+  /// outside the band reach the optimizer too (issue 12). Maps that keep no POIs ignore it.
+  double poi_radius = 0.0;
 
-  /// From the configuration's `planner` section (plannerSchema()).
-  static PlannerOptions fromParams(const ParamSet& params);
+  /// From the configuration's `planner` section (plannerSchema()). `d_opt` is the optimizer's
+  /// clearance target, for `poi_radius: d_opt`. @throw ConfigError for a bad poi_radius.
+  static PlannerOptions fromParams(const ParamSet& params, double d_opt = 0.0);
 };
+
+/// planner.poi_radius: "band" -> 0, "d_opt" -> d_opt, or metres in [0, 100].
+/// @throw ConfigError naming the value and the choices (and a missing d_opt).
+double parsePoiRadius(const std::string& value, double d_opt);
 
 enum class PlanStatus {
   kSuccess,       ///< a validated trajectory (possibly the search fallback)
@@ -65,6 +76,8 @@ struct LoopRecord {
   int iterations = 0;
   CostTerms cost;
   std::size_t new_pois = 0;       ///< POIs the optimised trajectory exposed
+  std::size_t new_pois_band = 0;    ///< of these, closer to their sample than the band width
+  std::size_t new_pois_beyond = 0;  ///< and farther (only with poi_radius > 0)
   double max_displacement = 0.0;  ///< [m] largest control point move of this optimisation
   bool converged = false;         ///< max_displacement < converge_tolerance: the loop stopped here
   double optimize_ms = 0.0;
@@ -90,7 +103,9 @@ struct PlanResult {
   std::vector<LoopRecord> loops;
   int safety_retries = 0;
   bool time_rescaled = false;
-  std::size_t pois_from_search = 0;        ///< new POIs the search contributed
+  std::size_t pois_from_search = 0;        ///< new POIs the search contributed (its own and,
+                                           ///< with poi_radius > 0, its samples' beyond the band)
+  std::size_t pois_from_search_beyond = 0;  ///< of these, from samples beyond the band
   std::size_t pois_from_optimization = 0;  ///< new POIs the loops contributed
   PointList pois;                          ///< every POI offered to the map (voxel centres, unique)
   SafetyReport safety;
@@ -110,6 +125,10 @@ class SequentialPlanner {
 
   /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
   static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);
+  /// The same out to `radius` [m] (closestObstacleWithin); those farther from their sample
+  /// than the map's band width go to `beyond`, the others to `band`.
+  static void closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing,
+                                    double radius, PointList* band, PointList* beyond);
 
   /// The box the optimizer keeps control points in: `map_bounds` shrunk by the
   /// body radius on every side, its z range clipped to [z_min, z_max]. An axis

@@ -1,0 +1,61 @@
+// A coarse index of the occupied voxels, for "the occupied voxel closest to p within r" at
+// any distance, not only inside a distance band (issue 12: POIs out to d_opt).
+//
+// The grid is cut into bricks of 8 x 8 x 8 voxels. Each brick keeps one bit per voxel (eight
+// 64-bit words, one per z layer, bit x + 8 y) and the number of bits set. An insert hands it
+// the voxels whose occupied state flipped, so keeping it costs two bit operations per flip.
+// A query visits the bricks that the sphere of radius r touches, nearest first, skips the
+// empty ones and those farther than the best voxel found so far, and measures only the set
+// bits of the others: the answer is exact (brute force over the occupied voxel centres).
+//
+// Memory: 72 bytes per 512 voxels (0.14 byte per voxel).
+// Thread safety: const queries may run concurrently; set/clear/reset need exclusive access.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "occupancy_grid.hpp"
+#include "voxel_grid.hpp"
+
+namespace poiplan::map_common {
+
+class OccupiedBricks {
+ public:
+  static constexpr int kEdge = 8;  ///< voxels per brick edge
+
+  /// Sizes the index for `grid`, every voxel free.
+  void reset(const VoxelGrid& grid);
+  void set(std::uint32_t voxel);
+  void clear(std::uint32_t voxel);
+  /// Applies the flips of one insert.
+  void apply(const OccupancyChanges& changes);
+
+  /// The occupied voxel whose centre is closest to p among those at most `radius` [m] from
+  /// it, with that distance; nothing when there is none (or p is not finite).
+  struct Closest {
+    std::uint32_t voxel = kNoVoxel;
+    double distance = 0.0;  ///< [m] from p to the voxel centre
+  };
+  std::optional<Closest> closestWithin(const Vec3& p_W, double radius) const;
+
+  std::size_t occupiedCount() const { return occupied_; }
+  std::size_t memoryBytes() const { return bricks_.capacity() * sizeof(Brick); }
+
+ private:
+  struct Brick {
+    std::array<std::uint64_t, kEdge> layers{};  ///< bit x + 8 y of layer z
+    std::uint32_t count = 0;
+  };
+  /// Brick index and bit of a voxel.
+  void locate(std::uint32_t voxel, std::size_t* brick, int* layer, int* bit) const;
+
+  VoxelGrid grid_;
+  Vec3i brick_dims_{Vec3i::Zero()};
+  std::vector<Brick> bricks_;
+  std::size_t occupied_ = 0;
+};
+
+}  // namespace poiplan::map_common
