@@ -24,7 +24,8 @@ namespace poiplan {
 const ParamSchema& sceneSchema() {
   static const ParamSchema schema =
       ParamSchema()
-          .addString("generator", "forest", {"forest", "buildings", "empty", "pillars", "trees"},
+          .addString("generator", "forest",
+                     {"forest", "buildings", "empty", "pillars", "trees", "poles", "boulders"},
                      "scene generator; ignored when `file` is given")
           .addString("file", "",
                      {}, "point cloud (.pcd or .ply) to plan in instead of a generated scene; "

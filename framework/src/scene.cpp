@@ -35,6 +35,38 @@ constexpr int kPillarRows = 3;                // pillars: a jittered 3 x 3 grid
 constexpr double kPillarRadius = 0.1;         // 0.2 m in diameter
 constexpr double kPillarJitter = 0.25;        // of the grid spacing, either way
 constexpr double kTreeRadiusMin = 0.1, kTreeRadiusMax = 0.25;
+// Shapes unlike the paper's, to measure generalisation (docs/scenes.md "Poles and boulders").
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kGroundThickness = 0.2;  // at least one lattice layer: max(this, resolution)
+constexpr double kPoleRadiusMin = 0.1, kPoleRadiusMax = 0.3;
+constexpr double kPoleTiltMax = 35.0 * kDegToRad;
+constexpr double kBoulderRadiusMin = 0.5, kBoulderRadiusMax = 1.5;  // horizontal semi-axes
+constexpr double kBoulderFlatMin = 0.5, kBoulderFlatMax = 1.0;      // vertical / smaller horizontal
+constexpr double kWireSpanMin = 3.0, kWireSpanMax = 8.0;            // between the posts
+constexpr double kWireLow = 0.8, kWireHigh = 3.0;                   // the band the wire stays in
+constexpr double kWireEndMin = 1.5;                                 // lowest post top
+constexpr double kWireSagMin = 0.2, kWireSagMax = 0.6;
+constexpr int kWireSegments = 8;
+constexpr double kWireRadius = 0.05;
+// A capsule at least this many cells thick (half a cell diagonal, sqrt(3)/2, plus rounding room)
+// holds the cell of every point of its segment, so its cells form an unbroken 26-connected line.
+constexpr double kWireRadiusPerCell = 0.88;
+constexpr double kPostRadius = 0.1;
+constexpr double kPlateLengthMin = 1.5, kPlateLengthMax = 3.0;
+constexpr double kPlateWidthMin = 0.8, kPlateWidthMax = 1.5;
+constexpr double kPlateThicknessMin = 0.1, kPlateThicknessMax = 0.2;
+constexpr double kPlateTiltMin = -15.0 * kDegToRad, kPlateTiltMax = 45.0 * kDegToRad;  // < 0: flat
+constexpr double kPlateHeightMin = 1.0, kPlateHeightMax = 3.0;
+constexpr double kCapsulePiece = 0.5;  // [m] a capsule is filled piece by piece (tight boxes)
+
+template <class Shape>
+bool inside(const Shape& shape, const Vec3& p) {
+  return shape.distance(p) <= 0.0;
+}
+// An ellipsoid's distance solves for a root; whether a point is inside needs none.
+bool inside(const Ellipsoid& e, const Vec3& p) {
+  return e.contains(p);
+}
 
 /// Centres o + (i + 0.5) r of a lattice anchored at the scene's lower corner o
 /// (where a Map's voxels start, Map::voxelCenter); collects the cells inside
@@ -58,7 +90,7 @@ class Lattice {
     return cells;
   }
 
-  /// Adds every cell of `box` whose centre satisfies shape.distance(centre) <= 0.
+  /// Adds every cell of `box` whose centre is inside the shape (shape.distance(centre) <= 0).
   template <class Shape>
   void fill(const Box3& box, const Shape& shape) {
     const auto [x0, x1] = range(box, 0);
@@ -67,7 +99,7 @@ class Lattice {
     for (long long i = x0; i <= x1; ++i)
       for (long long j = y0; j <= y1; ++j)
         for (long long k = z0; k <= z1; ++k)
-          if (shape.distance(centre(i, j, k)) <= 0.0) keys_.push_back(key(i, j, k));
+          if (inside(shape, centre(i, j, k))) keys_.push_back(key(i, j, k));
   }
 
   PointList points() {
@@ -120,6 +152,51 @@ Box3 boundingBox(const Wall& w) {
   return Box3(Vec3(w.base.x() - hx, w.base.y() - hy, w.base.z()),
               Vec3(w.base.x() + hx, w.base.y() + hy, w.base.z() + w.height));
 }
+
+Box3 boundingBox(const Ellipsoid& e) {
+  const double c = std::cos(e.yaw), s = std::sin(e.yaw);
+  const Vec3 h(std::hypot(c * e.radii.x(), s * e.radii.y()),
+               std::hypot(s * e.radii.x(), c * e.radii.y()), e.radii.z());
+  return Box3(e.centre - h, e.centre + h);
+}
+/// Half extents along the world axes of a box with the given rotation and half extents.
+Vec3 worldHalfExtents(const Eigen::Matrix3d& R, const Vec3& half) {
+  return R.cwiseAbs() * half;
+}
+Box3 boundingBox(const Plate& p) {
+  const Vec3 h = worldHalfExtents(p.R_W_P, p.half);
+  return Box3(p.centre - h, p.centre + h);
+}
+
+/// Boxes whose union holds the shape: one for most; a long slanted capsule in
+/// pieces, whose boxes are far smaller than the whole one's.
+template <class Shape>
+std::vector<Box3> coverBoxes(const Shape& shape) {
+  return {boundingBox(shape)};
+}
+std::vector<Box3> coverBoxes(const Capsule& c) {
+  const int pieces = std::max(1, static_cast<int>(std::ceil((c.b - c.a).norm() / kCapsulePiece)));
+  std::vector<Box3> boxes;
+  for (int n = 0; n < pieces; ++n) {
+    const Vec3 p = c.a + (c.b - c.a) * (static_cast<double>(n) / pieces);
+    const Vec3 q = c.a + (c.b - c.a) * (static_cast<double>(n + 1) / pieces);
+    const Vec3 r = Vec3::Constant(c.radius);
+    boxes.emplace_back(p.cwiseMin(q) - r, p.cwiseMax(q) + r);
+  }
+  return boxes;
+}
+
+/// A wire: two posts and the capsules of the line sagging between their tops;
+/// placed (and kept out) as one obstacle.
+struct WireSpan {
+  Cylinder post_a, post_b;
+  std::vector<Capsule> segments;
+  double distance(const Vec3& p) const {
+    double d = std::min(post_a.distance(p), post_b.distance(p));
+    for (const auto& s : segments) d = std::min(d, s.distance(p));
+    return d;
+  }
+};
 
 template <class Shape>
 bool clearOf(const Shape& shape, const SceneOptions& o) {
@@ -194,11 +271,67 @@ double Wall::distance(const Vec3& p) const {
   return std::sqrt(da * da + db * db + dz * dz);
 }
 
+double Capsule::distance(const Vec3& p) const {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return std::max(0.0, (p - (a + s * ab)).norm() - radius);
+}
+
+namespace {
+/// p in the ellipsoid's frame: x along its yaw, z up.
+Vec3 ellipsoidLocal(const Ellipsoid& e, const Vec3& p) {
+  const Vec3 q = p - e.centre;
+  const double c = std::cos(e.yaw), s = std::sin(e.yaw);
+  return Vec3(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
+}
+}  // namespace
+
+bool Ellipsoid::contains(const Vec3& p) const {
+  return ellipsoidLocal(*this, p).cwiseQuotient(radii).squaredNorm() <= 1.0;
+}
+
+double Ellipsoid::distance(const Vec3& p) const {
+  const Vec3 q = ellipsoidLocal(*this, p);
+  if (q.cwiseQuotient(radii).squaredNorm() <= 1.0) return 0.0;
+  // The nearest surface point of y (first octant, by symmetry) is x_i = e_i^2 y_i / (t + e_i^2)
+  // for the root t > 0 of F(t) = sum (e_i y_i / (t + e_i^2))^2 - 1. F is convex and decreasing
+  // there, so Newton's iterates from a point left of the root climb to it without overshooting.
+  const Vec3 y = q.cwiseAbs(), e = radii;
+  const Vec3 e2 = e.cwiseProduct(e), ey = e.cwiseProduct(y);
+  // F(t0) >= 0: each t0 + e_i^2 <= e_min |y|, so each term is at least (y_i / |y|)^2.
+  double t = std::max(0.0, e.minCoeff() * y.norm() - e2.maxCoeff());
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    double f = -1.0, df = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double ratio = ey[i] / (t + e2[i]);
+      f += ratio * ratio;
+      df -= 2.0 * ratio * ratio / (t + e2[i]);
+    }
+    if (!(f > 0.0) || !(df < 0.0)) break;
+    const double next = t - f / df;
+    if (!(next > t)) break;  // converged to rounding
+    t = next;
+  }
+  Vec3 x;
+  for (int i = 0; i < 3; ++i) x[i] = e2[i] * y[i] / (t + e2[i]);
+  return (x - y).norm();
+}
+
+double Plate::distance(const Vec3& p) const {
+  const Vec3 q = R_W_P.transpose() * (p - centre);
+  return (q.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+
 double Scene::primitiveDistance(const Vec3& p) const {
   double d = std::numeric_limits<double>::infinity();
   for (const auto& c : cylinders) d = std::min(d, c.distance(p));
   for (const auto& r : rings) d = std::min(d, r.distance(p));
   for (const auto& w : walls) d = std::min(d, w.distance(p));
+  for (const auto& c : capsules) d = std::min(d, c.distance(p));
+  for (const auto& e : ellipsoids) d = std::min(d, e.distance(p));
+  for (const auto& b : plates) d = std::min(d, b.distance(p));
+  if (ground) d = std::min(d, ground->distance(p));
   return d;
 }
 
@@ -220,9 +353,16 @@ ObstacleCounts obstacleCounts(const std::string& generator, Density density, con
     c.cylinders = kPillarRows * kPillarRows;  // whatever the density and size
   } else if (generator == "trees") {
     c.cylinders = scaled(80.0 * level);
+  } else if (generator == "poles") {
+    c.poles = scaled(60.0 * level);
+  } else if (generator == "boulders") {
+    c.boulders = scaled(20.0 * level);
+    c.wires = scaled(8.0 * level);
+    c.plates = scaled(10.0 * level);
   } else if (generator != "empty") {
     throw ConfigError("scene.generator: '" + generator +
-                      "' is not a generator; use forest, buildings, empty, pillars or trees");
+                      "' is not a generator; use boulders, buildings, empty, forest, pillars, "
+                      "poles or trees");
   }
   return c;
 }
@@ -246,7 +386,8 @@ Scene generateScene(const SceneOptions& o) {
     return lim > 0.0 ? rng.uniform(-lim, lim) : 0.0;
   };
 
-  // One engine for the whole scene, draws in a fixed order: all cylinders, then rings, then walls.
+  // One engine for the whole scene, draws in a fixed order: all cylinders, then rings, then
+  // walls, then the kinds of poles and boulders below.
   detail::SceneRandom rng(o.seed);
   if (o.generator == "pillars") {
     // Grid spacing a quarter of the extent: the middle pillar at the centre.
@@ -303,6 +444,100 @@ Scene generateScene(const SceneOptions& o) {
     w.base = Vec3(x, y, 0.0);
     return w;
   }, &scene.walls, &scene.unplaced);
+
+  // Poles and boulders stand on a ground slab, at least one lattice layer thick.
+  const bool poles = o.generator == "poles", boulders = o.generator == "boulders";
+  const double ground_top = std::max(kGroundThickness, o.resolution);
+  if (poles || boulders) {
+    Plate g;
+    g.centre = Vec3(0.0, 0.0, 0.5 * ground_top);
+    g.half = Vec3(0.5 * sx, 0.5 * sy, 0.5 * ground_top);
+    scene.ground = g;
+  }
+  // Then the draws in order: all poles; or all boulders, then wires, then plates.
+  place<Capsule>(counts.poles, o, rng, [&](detail::SceneRandom& g) {
+    Capsule c;
+    c.radius = g.uniform(kPoleRadiusMin, kPoleRadiusMax);
+    const double tilt = g.uniform(0.0, kPoleTiltMax);
+    const double azimuth = g.uniform(0.0, 2.0 * kPi);
+    // Foot at z = 0 (in the ground), top at the scene's top, like the forest's cylinders.
+    const double lean = sz * std::tan(tilt);
+    const Vec3 rise(lean * std::cos(azimuth), lean * std::sin(azimuth), sz);
+    const double x = inside(g, sx, 0.5 * std::fabs(rise.x()) + c.radius);
+    const double y = inside(g, sy, 0.5 * std::fabs(rise.y()) + c.radius);
+    c.a = Vec3(x, y, 0.0) - 0.5 * Vec3(rise.x(), rise.y(), 0.0);
+    c.b = c.a + rise;
+    return c;
+  }, &scene.capsules, &scene.unplaced);
+  place<Ellipsoid>(counts.boulders, o, rng, [&](detail::SceneRandom& g) {
+    Ellipsoid e;
+    e.radii.x() = g.uniform(kBoulderRadiusMin, kBoulderRadiusMax);
+    e.radii.y() = g.uniform(kBoulderRadiusMin, kBoulderRadiusMax);
+    e.radii.z() = g.uniform(kBoulderFlatMin, kBoulderFlatMax) * e.radii.head<2>().minCoeff();
+    e.yaw = g.uniform(0.0, kPi);
+    const double x = inside(g, sx, e.radii.head<2>().maxCoeff());
+    const double y = inside(g, sy, e.radii.head<2>().maxCoeff());
+    // From half sunk (centre at the ground's top) to resting on it.
+    const double z = ground_top + g.uniform(0.0, 1.0) * e.radii.z();
+    e.centre = Vec3(x, y, z);
+    return e;
+  }, &scene.ellipsoids, &scene.unplaced);
+  const double wire_radius = std::max(kWireRadius, kWireRadiusPerCell * o.resolution);
+  const double wire_high = std::min(kWireHigh, sz), wire_end_min = std::min(kWireEndMin, wire_high);
+  std::vector<WireSpan> wires;
+  place<WireSpan>(counts.wires, o, rng, [&](detail::SceneRandom& g) {
+    const double span = g.uniform(kWireSpanMin, kWireSpanMax);
+    const double heading = g.uniform(0.0, kPi);
+    const double h_a = g.uniform(wire_end_min, wire_high);
+    const double h_b = g.uniform(wire_end_min, wire_high);
+    // The lowest point of the line stays at kWireLow or above.
+    const double sag = std::min(g.uniform(kWireSagMin, kWireSagMax),
+                                std::max(0.0, std::min(h_a, h_b) - kWireLow));
+    const Vec3 along(span * std::cos(heading), span * std::sin(heading), 0.0);
+    const double x = inside(g, sx, 0.5 * std::fabs(along.x()) + kPostRadius);
+    const double y = inside(g, sy, 0.5 * std::fabs(along.y()) + kPostRadius);
+    const Vec3 foot_a = Vec3(x, y, 0.0) - 0.5 * along, foot_b = foot_a + along;
+    WireSpan w;
+    w.post_a = Cylinder{foot_a, kPostRadius, 0.0, h_a};
+    w.post_b = Cylinder{foot_b, kPostRadius, 0.0, h_b};
+    // A parabola through the post tops, `sag` below their chord at the middle (a shallow
+    // catenary), as a polyline of capsules joined end to end.
+    const Vec3 top_a(foot_a.x(), foot_a.y(), h_a), top_b(foot_b.x(), foot_b.y(), h_b);
+    const auto line = [&](double u) {
+      Vec3 p = top_a + u * (top_b - top_a);
+      p.z() -= 4.0 * sag * u * (1.0 - u);
+      return p;
+    };
+    for (int k = 0; k < kWireSegments; ++k)
+      w.segments.push_back(Capsule{line(static_cast<double>(k) / kWireSegments),
+                                   line(static_cast<double>(k + 1) / kWireSegments), wire_radius});
+    return w;
+  }, &wires, &scene.unplaced);
+  for (const auto& w : wires) {
+    scene.cylinders.push_back(w.post_a);
+    scene.cylinders.push_back(w.post_b);
+    scene.capsules.insert(scene.capsules.end(), w.segments.begin(), w.segments.end());
+  }
+  place<Plate>(counts.plates, o, rng, [&](detail::SceneRandom& g) {
+    Plate p;
+    p.half.x() = 0.5 * g.uniform(kPlateLengthMin, kPlateLengthMax);
+    p.half.y() = 0.5 * g.uniform(kPlateWidthMin, kPlateWidthMax);
+    p.half.z() = 0.5 * g.uniform(kPlateThicknessMin, kPlateThicknessMax);
+    const double yaw = g.uniform(0.0, kPi);
+    // A quarter lie flat; the others slant across their length by up to kPlateTiltMax.
+    const double tilt = std::max(0.0, g.uniform(kPlateTiltMin, kPlateTiltMax));
+    p.R_W_P = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(tilt, Vec3::UnitX()))
+                  .toRotationMatrix();
+    const Vec3 h = worldHalfExtents(p.R_W_P, p.half);
+    const double x = inside(g, sx, h.x());
+    const double y = inside(g, sy, h.y());
+    // Centre 1 to 3 m up, moved so the plate stays between the ground's top and the scene's.
+    const double zlo = std::max(kPlateHeightMin, ground_top + h.z());
+    const double zhi = std::min(kPlateHeightMax, sz - h.z());
+    const double z = zlo <= zhi ? g.uniform(zlo, zhi) : 0.5 * sz;
+    p.centre = Vec3(x, y, z);
+    return p;
+  }, &scene.plates, &scene.unplaced);
   if (scene.unplaced > 0)
     spdlog::warn("scene: {} obstacle(s) could not be placed at least {:g} m from the keep-out "
                  "points in {} draws each; the scene has fewer obstacles",
@@ -310,17 +545,35 @@ Scene generateScene(const SceneOptions& o) {
 
   Lattice lattice(scene.bounds, o.resolution);
   double cells = 0.0;
-  for (const auto& c : scene.cylinders) cells += lattice.cellsIn(boundingBox(c));
-  for (const auto& r : scene.rings) cells += lattice.cellsIn(boundingBox(r));
-  for (const auto& w : scene.walls) cells += lattice.cellsIn(boundingBox(w));
+  const auto count = [&](const auto& shapes) {
+    for (const auto& shape : shapes)
+      for (const Box3& box : coverBoxes(shape)) cells += lattice.cellsIn(box);
+  };
+  const auto fill = [&](const auto& shapes) {
+    for (const auto& shape : shapes)
+      for (const Box3& box : coverBoxes(shape)) lattice.fill(box, shape);
+  };
+  std::vector<Plate> ground;
+  if (scene.ground) ground.push_back(*scene.ground);
+  count(scene.cylinders);
+  count(scene.rings);
+  count(scene.walls);
+  count(scene.capsules);
+  count(scene.ellipsoids);
+  count(scene.plates);
+  count(ground);
   if (cells > kMaxSampledVoxels)
     throw ConfigError(fmt::format(
         "scene: sampling {} at resolution {:g} m would visit {:.3g} lattice cells (limit {:.3g}); "
         "raise scene.resolution or shrink scene.size",
         formatSize(o.size), o.resolution, cells, kMaxSampledVoxels));
-  for (const auto& c : scene.cylinders) lattice.fill(boundingBox(c), c);
-  for (const auto& r : scene.rings) lattice.fill(boundingBox(r), r);
-  for (const auto& w : scene.walls) lattice.fill(boundingBox(w), w);
+  fill(scene.cylinders);
+  fill(scene.rings);
+  fill(scene.walls);
+  fill(scene.capsules);
+  fill(scene.ellipsoids);
+  fill(scene.plates);
+  fill(ground);
   scene.points = lattice.points();
 
   std::string what;
@@ -334,6 +587,13 @@ Scene generateScene(const SceneOptions& o) {
                        2.0 * kPillarRadius);
   else if (o.generator == "trees")
     what = fmt::format("trees ({}): {} trunks", toString(o.density), scene.cylinders.size());
+  else if (poles)
+    what = fmt::format("poles ({}): {} tilted poles on the ground", toString(o.density),
+                       scene.capsules.size());
+  else if (boulders)
+    what = fmt::format("boulders ({}): {} boulders, {} wires, {} plates, ground",
+                       toString(o.density), scene.ellipsoids.size(), wires.size(),
+                       scene.plates.size());
   else
     what = "empty scene";
   scene.description = fmt::format("{}; {}, seed {}; {} points at {:g} m", what, formatSize(o.size),

@@ -1,5 +1,6 @@
-// Scenes to plan in (paper §4.1, Fig. 3): generated forests and buildings,
-// or a point-cloud file, and random start/goal queries in them.
+// Scenes to plan in (paper §4.1, Fig. 3): generated forests and buildings
+// (and, to measure generalisation, tilted poles and boulders with wires and
+// plates), or a point-cloud file, and random start/goal queries in them.
 //
 // A generated scene is a deterministic function of its options: the same
 // seed gives the same cloud on every platform (std::mt19937_64, whose output
@@ -14,11 +15,12 @@
 // exactly these voxels occupied, and the ground-truth distance to the points
 // is the paper's d_O, the distance to the centres of occupied voxels (Eq. 4).
 //
-// Shapes: see Cylinder, Ring, Wall. Counts: obstacleCounts().
+// Shapes: see Cylinder, Ring, Wall, Capsule, Ellipsoid, Plate. Counts: obstacleCounts().
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,19 +65,52 @@ struct Wall {
   double distance(const Vec3& p) const;
 };
 
-/// How many obstacles of each kind a generator places.
+/// A solid capsule: the points within `radius` of the segment from a to b
+/// (a tilted pole, or one piece of a hanging wire).
+struct Capsule {
+  Vec3 a{Vec3::Zero()}, b{Vec3::UnitZ()};  ///< the segment's ends
+  double radius = 0.2;                     ///< [m]
+  double distance(const Vec3& p) const;
+};
+
+/// A solid ellipsoid (a boulder): semi-axes radii.x() along (cos yaw, sin yaw, 0),
+/// radii.y() across it, radii.z() up.
+struct Ellipsoid {
+  Vec3 centre{Vec3::Zero()};
+  double yaw = 0.0;                 ///< [rad]
+  Vec3 radii{Vec3::Constant(1.0)};  ///< [m], all > 0
+  /// Exactly the test distance(p) == 0 makes, without solving for the distance.
+  bool contains(const Vec3& p) const;
+  /// Euclidean distance to the solid; outside, Newton's method on the (convex)
+  /// equation of the nearest surface point, converged to rounding.
+  double distance(const Vec3& p) const;
+};
+
+/// A solid box of any orientation: a plate, an overhang, the ground slab.
+struct Plate {
+  Vec3 centre{Vec3::Zero()};
+  Eigen::Matrix3d R_W_P{Eigen::Matrix3d::Identity()};  ///< rotation; columns: the box's axes in W
+  Vec3 half{0.5, 0.5, 0.05};                           ///< [m] half extents along those axes
+  double distance(const Vec3& p) const;
+};
+
+/// How many obstacles of each kind a generator places. A wire is one span: two
+/// posts (cylinders) and the capsules of its sagging line.
 struct ObstacleCounts {
   std::size_t cylinders = 0, rings = 0, walls = 0;
+  std::size_t poles = 0, boulders = 0, wires = 0, plates = 0;
 };
 /// Forest: 40/30, 80/60, 120/90 cylinders/rings per 40 m x 40 m (paper §4.1);
-/// buildings: 20, 40, 60 walls per 40 m x 40 m; both scaled with the footprint
-/// area size.x * size.y / 1600 m^2 and rounded; empty: none.
+/// buildings: 20, 40, 60 walls; trees: 80, 160, 240 cylinders; poles: 60, 120,
+/// 180 poles; boulders: 20/8/10, 40/16/20, 60/24/30 boulders/wires/plates; all
+/// per 40 m x 40 m, scaled with the footprint area size.x * size.y / 1600 m^2
+/// and rounded; pillars: 9 cylinders; empty: none.
 /// @throw ConfigError for an unknown generator.
 ObstacleCounts obstacleCounts(const std::string& generator, Density density, const Vec3& size);
 
 /// What to generate.
 struct SceneOptions {
-  std::string generator = "forest";  ///< forest, buildings, pillars, trees or empty
+  std::string generator = "forest";  ///< forest, buildings, pillars, trees, poles, boulders, empty
   Density density = Density::kMedium;
   Vec3 size{40.0, 40.0, 5.0};        ///< [m]
   std::uint64_t seed = 7;
@@ -96,12 +131,19 @@ struct Scene {
   std::vector<Cylinder> cylinders;
   std::vector<Ring> rings;
   std::vector<Wall> walls;
+  std::vector<Capsule> capsules;      ///< poles; or wire segments, eight per wire in order
+  std::vector<Ellipsoid> ellipsoids;  ///< boulders
+  std::vector<Plate> plates;
+  std::optional<Plate> ground;        ///< the ground slab over the footprint (poles, boulders)
   /// Obstacles the generator could not place clear of the keep-out points (warned).
   std::size_t unplaced = 0;
 
   /// Distance to the nearest obstacle solid [m] (infinity without primitives).
   double primitiveDistance(const Vec3& p) const;
-  bool hasPrimitives() const { return !cylinders.empty() || !rings.empty() || !walls.empty(); }
+  bool hasPrimitives() const {
+    return !cylinders.empty() || !rings.empty() || !walls.empty() || !capsules.empty() ||
+           !ellipsoids.empty() || !plates.empty() || ground.has_value();
+  }
 };
 
 /// Generates a scene. @throw ConfigError for bad options (unknown generator,
