@@ -76,6 +76,80 @@ std::optional<double> hitWall(const WallBox& w, const Vec3& o, const Vec3& d) {
   return enter(lo, hi);
 }
 
+/// Where o + t d (d a unit vector) is within `radius` of `c`: t in [lo, hi]; false if nowhere.
+bool sphereSpan(const Vec3& c, double radius, const Vec3& o, const Vec3& d, double* lo,
+                double* hi) {
+  const Vec3 oc = o - c;
+  const double b = oc.dot(d);
+  const double disc = b * b - (oc.squaredNorm() - radius * radius);
+  if (disc < 0.0) return false;
+  const double s = std::sqrt(disc);
+  *lo = -b - s;
+  *hi = -b + s;
+  return true;
+}
+
+/// A capsule is the union of two balls and the cylinder between them, each convex:
+/// the ray enters the union where it first enters one of them.
+std::optional<double> hitCapsule(const Capsule& c, const Vec3& o, const Vec3& d) {
+  std::optional<double> best;
+  const auto keep = [&best](std::optional<double> t) {
+    if (t && (!best || *t < *best)) best = t;
+  };
+  for (const Vec3& end : {c.a, c.b}) {
+    double lo, hi;
+    if (sphereSpan(end, c.radius, o, d, &lo, &hi)) keep(enter(lo, hi));
+  }
+  const Vec3 axis = c.b - c.a;
+  const double length = axis.norm();
+  if (length <= 0.0) return best;
+  const Vec3 w = axis / length;
+  const Vec3 q = o - c.a;
+  // The ray and its start across the axis: a quadratic for the side, a slab along the axis.
+  const Vec3 q_perp = q - q.dot(w) * w, d_perp = d - d.dot(w) * w;
+  double lo = -kInf, hi = kInf;
+  const double a = d_perp.squaredNorm();
+  const double cc = q_perp.squaredNorm() - c.radius * c.radius;
+  if (a < kTinyDirection) {
+    if (cc > 0.0) return best;  // parallel to the axis, outside the side
+  } else {
+    const double half_b = q_perp.dot(d_perp);
+    const double disc = half_b * half_b - a * cc;
+    if (disc < 0.0) return best;
+    const double s = std::sqrt(disc);
+    lo = (-half_b - s) / a;
+    hi = (-half_b + s) / a;
+  }
+  if (slab(q.dot(w), d.dot(w), 0.0, length, &lo, &hi)) keep(enter(lo, hi));
+  return best;
+}
+
+/// In the ellipsoid's frame scaled by its radii the solid is the unit ball; t is unchanged.
+std::optional<double> hitEllipsoid(const Ellipsoid& e, const Vec3& o, const Vec3& d) {
+  const double c = std::cos(e.yaw), s = std::sin(e.yaw);
+  const auto local = [&](const Vec3& v) {
+    Vec3 l;
+    l.x() = (c * v.x() + s * v.y()) / e.radii.x();
+    l.y() = (-s * v.x() + c * v.y()) / e.radii.y();
+    l.z() = v.z() / e.radii.z();
+    return l;
+  };
+  const Vec3 q = local(o - e.centre), v = local(d);
+  const double a = v.squaredNorm(), half_b = q.dot(v), cc = q.squaredNorm() - 1.0;
+  const double disc = half_b * half_b - a * cc;
+  if (disc < 0.0) return std::nullopt;
+  const double root = std::sqrt(disc);
+  return enter((-half_b - root) / a, (-half_b + root) / a);
+}
+
+std::optional<double> hitPlate(const Plate& p, const Vec3& o, const Vec3& d) {
+  const Vec3 ol = p.R_W_P.transpose() * (o - p.centre), dl = p.R_W_P.transpose() * d;
+  double lo = -kInf, hi = kInf;
+  for (int k = 0; k < 3; ++k)
+    if (!slab(ol[k], dl[k], -p.half[k], p.half[k], &lo, &hi)) return std::nullopt;
+  return enter(lo, hi);
+}
+
 /// Sphere tracing inside the ring's bounding sphere; Ring::distance is the exact
 /// Euclidean distance to the solid torus, so no step passes through its surface.
 std::optional<double> hitRing(const Ring& r, const Vec3& o, const Vec3& d, double t_max) {
@@ -105,6 +179,9 @@ struct RaycastWorld::Impl {
   std::vector<Ring> rings;
   std::vector<WallBox> walls;
   std::vector<Wall> wall_shapes;  ///< for culling by exact distance
+  std::vector<Capsule> capsules;
+  std::vector<Ellipsoid> ellipsoids;
+  std::vector<Plate> plates;  ///< the scene's plates and its ground
   // Voxelised points.
   Vec3 origin{Vec3::Zero()};
   double res = 0.1;
@@ -120,9 +197,22 @@ struct RaycastWorld::Impl {
     std::vector<const Cylinder*> cylinders;
     std::vector<const Ring*> rings;
     std::vector<const WallBox*> walls;
+    std::vector<const Capsule*> capsules;
+    std::vector<const Ellipsoid*> ellipsoids;
+    std::vector<const Plate*> plates;
+    bool empty() const {
+      return cylinders.empty() && rings.empty() && walls.empty() && capsules.empty() &&
+             ellipsoids.empty() && plates.empty();
+    }
   };
   Nearby nearby(const Vec3& o, double range) const {
     Nearby out;
+    for (const auto& c : capsules)
+      if (c.distance(o) <= range) out.capsules.push_back(&c);
+    for (const auto& e : ellipsoids)
+      if (e.distance(o) <= range) out.ellipsoids.push_back(&e);
+    for (const auto& p : plates)
+      if (p.distance(o) <= range) out.plates.push_back(&p);
     for (const auto& c : cylinders)
       if (c.distance(o) <= range) out.cylinders.push_back(&c);
     for (const auto& r : rings)
@@ -138,6 +228,12 @@ struct RaycastWorld::Impl {
       if (auto t = hitCylinder(*c, o, d); t && *t < best) best = *t;
     for (const WallBox* w : near.walls)
       if (auto t = hitWall(*w, o, d); t && *t < best) best = *t;
+    for (const Capsule* c : near.capsules)
+      if (auto t = hitCapsule(*c, o, d); t && *t < best) best = *t;
+    for (const Ellipsoid* e : near.ellipsoids)
+      if (auto t = hitEllipsoid(*e, o, d); t && *t < best) best = *t;
+    for (const Plate* p : near.plates)
+      if (auto t = hitPlate(*p, o, d); t && *t < best) best = *t;
     for (const Ring* r : near.rings)
       if (auto t = hitRing(*r, o, d, std::min(best, max_range)); t && *t < best) best = *t;
     return best <= max_range ? best : kInf;
@@ -190,6 +286,10 @@ RaycastWorld::RaycastWorld(const Scene& scene) : impl_(std::make_unique<Impl>())
     m.rings = scene.rings;
     m.wall_shapes = scene.walls;
     for (const auto& w : scene.walls) m.walls.emplace_back(w);
+    m.capsules = scene.capsules;
+    m.ellipsoids = scene.ellipsoids;
+    m.plates = scene.plates;
+    if (scene.ground) m.plates.push_back(*scene.ground);
     return;
   }
   if (!(scene.resolution > 0.0))
@@ -246,7 +346,7 @@ void RaycastWorld::castAll(const Vec3& origin_W, const PointList& dirs_W, double
   if (!origin_W.allFinite() || !(max_range > 0.0)) return;
   if (m.primitives) {
     const Impl::Nearby near = m.nearby(origin_W, max_range);
-    if (near.cylinders.empty() && near.rings.empty() && near.walls.empty()) return;
+    if (near.empty()) return;
     for (std::size_t i = 0; i < dirs_W.size(); ++i)
       (*ranges)[i] = m.castPrimitives(near, origin_W, dirs_W[i], max_range);
   } else {

@@ -1,7 +1,10 @@
 // Simulated sensors against brute-force ray marching, and their frames in a real map.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 #include <unordered_set>
 
 #include "poiplan/error.hpp"
@@ -135,6 +138,129 @@ TEST(RaycastWorld, PrimitivesMatchBruteForceMarching) {
   SimulatedSensor lidar = SimulatedSensor::lidar(lc);
   const SensorScan scan = lidar.capture(world, sensorPose(Vec3(0.5, 0.5, 1.0), 0.3));
   expectMatchesBruteForce(scan, inside, on_surface, lc.max_range, 2e-3, 1e-5);
+}
+
+TEST(RaycastWorld, NewGeneratorPrimitivesMatchBruteForceMarching) {
+  // Poles, boulders, wires, plates and the ground of generated scenes, each looked at.
+  for (const char* generator : {"poles", "boulders"}) {
+    SCOPED_TRACE(generator);
+    SceneOptions o;
+    o.generator = generator;
+    o.density = Density::kHigh;
+    o.size = Vec3(12, 12, 4);
+    o.seed = 3;
+    const Scene scene = generateScene(o);
+    const RaycastWorld world(scene);
+    ASSERT_TRUE(world.usesPrimitives());
+    // primitiveDistance(p) <= 0, without solving for the ellipsoids' distances.
+    const auto inside = [&](const Vec3& p) {
+      const auto in = [&p](const auto& shapes) {
+        return std::any_of(shapes.begin(), shapes.end(),
+                           [&p](const auto& s) { return s.distance(p) <= 0.0; });
+      };
+      return scene.ground->distance(p) <= 0.0 || in(scene.capsules) || in(scene.cylinders) ||
+             in(scene.plates) ||
+             std::any_of(scene.ellipsoids.begin(), scene.ellipsoids.end(),
+                         [&p](const Ellipsoid& e) { return e.contains(p); });
+    };
+    const auto on_surface = [&](const Vec3& p) { return scene.primitiveDistance(p) < 1e-5; };
+
+    // A point on one primitive of each kind; the camera 2 m from it, looking at it.
+    std::vector<std::pair<std::string, Vec3>> targets;
+    const auto wire = [](const Capsule& c) { return c.radius < 0.1; };
+    for (const auto& c : scene.capsules) {
+      const Vec3 p = wire(c) ? c.a : c.a + (c.b - c.a) * (1.5 / (c.b.z() - c.a.z()));
+      targets.emplace_back(wire(c) ? "wire" : "pole", p);
+      if (targets.size() == 2) break;
+    }
+    if (!scene.ellipsoids.empty()) targets.emplace_back("boulder", scene.ellipsoids[0].centre);
+    if (!scene.plates.empty()) targets.emplace_back("plate", scene.plates[0].centre);
+    std::set<std::string> kinds_hit;
+    const auto kindAt = [&](const Vec3& p) -> std::string {
+      for (const auto& c : scene.capsules)
+        if (c.distance(p) < 1e-5) return wire(c) ? "wire" : "pole";
+      for (const auto& e : scene.ellipsoids)
+        if (e.distance(p) < 1e-5) return "boulder";
+      for (const auto& b : scene.plates)
+        if (b.distance(p) < 1e-5) return "plate";
+      if (scene.ground->distance(p) < 1e-5) return "ground";
+      return "other";
+    };
+
+    DepthCameraConfig cam;
+    cam.width = 24;
+    cam.height = 18;
+    cam.max_range = 4.0;
+    SimulatedSensor camera = SimulatedSensor::depthCamera(cam);
+    for (const auto& [kind, target] : targets) {
+      SCOPED_TRACE(kind);
+      bool looked = false;
+      for (int k = 0; k < 8 && !looked; ++k) {
+        const double heading = k * kPi / 4;
+        Vec3 eye = target + 2.0 * Vec3(std::cos(heading), std::sin(heading), 0.0);
+        eye.z() = std::clamp(eye.z(), 0.8, 3.5);
+        if (!scene.bounds.contains(eye) || scene.primitiveDistance(eye) < 0.3) continue;
+        const Vec3 to = target - eye;
+        const SensorScan scan = camera.capture(world, sensorPose(eye, std::atan2(to.y(), to.x())));
+        expectMatchesBruteForce(scan, inside, on_surface, cam.max_range, 2e-3, 1e-5);
+        for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+          if (std::isfinite(scan.ranges[i]))
+            kinds_hit.insert(kindAt(eye + scan.ranges[i] * scan.directions_W[i]));
+        looked = true;
+      }
+      EXPECT_TRUE(looked) << "no free point 2 m from the " << kind;
+    }
+    LidarConfig lc;
+    lc.rays_horizontal = 48;
+    lc.rays_vertical = 8;
+    lc.elevation_min_deg = -40.0;
+    lc.max_range = 4.5;
+    SimulatedSensor lidar = SimulatedSensor::lidar(lc);
+    const SensorScan scan = lidar.capture(world, sensorPose(Vec3(0.3, -0.2, 1.5), 0.3));
+    if (scene.primitiveDistance(Vec3(0.3, -0.2, 1.5)) > 0.0)
+      expectMatchesBruteForce(scan, inside, on_surface, lc.max_range, 2e-3, 1e-5);
+
+    const std::set<std::string> want =
+        o.generator == "poles" ? std::set<std::string>{"pole", "ground"}
+                               : std::set<std::string>{"boulder", "wire", "plate", "ground"};
+    for (const auto& kind : want) EXPECT_TRUE(kinds_hit.count(kind)) << kind << " never hit";
+  }
+}
+
+TEST(RaycastWorld, CapsuleEllipsoidAndPlateHitsAreExact) {
+  // Rays with hand-computed entry points, from outside and from inside.
+  Scene s;
+  s.bounds = Box3(Vec3(-5, -5, 0), Vec3(5, 5, 4));
+  s.capsules.push_back(Capsule{Vec3(2, 0, 1), Vec3(2, 0, 3), 0.5});
+  s.ellipsoids.push_back(Ellipsoid{Vec3(-2, 0, 1), kPi / 2, Vec3(1.0, 0.5, 0.25)});
+  Plate plate;
+  plate.centre = Vec3(0, 3, 2);
+  plate.half = Vec3(1.0, 0.5, 0.1);
+  s.plates.push_back(plate);
+  Plate ground;
+  ground.centre = Vec3(0, 0, 0.1);
+  ground.half = Vec3(5, 5, 0.1);
+  s.ground = ground;
+  const RaycastWorld world(s);
+  const Vec3 o(0, 0, 1);
+  const auto cast = [&](const Vec3& from, const Vec3& d) {
+    const auto t = world.cast(from, d.normalized(), 10.0);
+    return t ? *t : -1.0;
+  };
+  EXPECT_NEAR(cast(o, Vec3::UnitX()), 1.5, 1e-12);               // the capsule's side
+  EXPECT_NEAR(cast(Vec3(2, 0, 4), -Vec3::UnitZ()), 0.5, 1e-12);  // its top cap
+  // Slanted onto the cap: the ball |p - (2, 0, 3)| = 0.5 from 1 m above its centre.
+  const Vec3 slant = Vec3(0.3, 0, -1).normalized();
+  const double b = Vec3(0, 0, 1).dot(slant);
+  EXPECT_NEAR(cast(Vec3(2, 0, 4), slant), -b - std::sqrt(b * b - (1.0 - 0.25)), 1e-12);
+  EXPECT_NEAR(cast(o, -Vec3::UnitX()), 2.0 - 0.5, 1e-12);  // the ellipsoid, its 0.5 m semi-axis
+  EXPECT_NEAR(cast(Vec3(-2, 3, 1), -Vec3::UnitY()), 2.0, 1e-12);  // its 1 m one, along y
+  EXPECT_NEAR(cast(Vec3(-2, 0, 3), -Vec3::UnitZ()), 2.0 - 0.25, 1e-12);
+  EXPECT_NEAR(cast(Vec3(0, 3, 3), -Vec3::UnitZ()), 0.9, 1e-12);    // the plate's top
+  EXPECT_NEAR(cast(Vec3(0, 0, 3.5), -Vec3::UnitZ()), 3.3, 1e-12);  // the ground's top
+  EXPECT_EQ(cast(Vec3(2, 0, 2), Vec3::UnitY()), 0.0);              // inside the capsule
+  EXPECT_EQ(cast(Vec3(-2, 0, 1), Vec3::UnitY()), 0.0);             // inside the ellipsoid
+  EXPECT_LT(cast(Vec3(0, 0, 1.5), Vec3(0, -1, 0.3)), 0.0);         // up and away: a miss
 }
 
 TEST(RaycastWorld, VoxelisedPointsMatchBruteForceMarching) {

@@ -5,9 +5,11 @@
 // RaycastWorld casts exact rays into a Scene:
 //  - a scene with analytic primitives (every generated scene) is cast against
 //    the solids themselves: cylinders in closed form (a quadratic for the side,
-//    two planes for the caps), walls as oriented boxes (slabs), rings (solid
-//    tori) by sphere tracing their exact Euclidean distance inside their
-//    bounding sphere, to within kRingHitTolerance;
+//    two planes for the caps), walls, plates and the ground as oriented boxes
+//    (slabs), capsules as two balls and a cylinder (quadratics), ellipsoids as
+//    the unit ball in their scaled frame, rings (solid tori) by sphere tracing
+//    their exact Euclidean distance inside their bounding sphere, to within
+//    kRingHitTolerance;
 //  - a scene without primitives (a point-cloud file) is voxelised: every cell
 //    of spacing scene.resolution, anchored at scene.bounds.min() (the layout of
 //    Map::voxelCenter), that holds a point is a solid cube, and a 3-D DDA
