@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "bench_command.hpp"
@@ -128,7 +129,10 @@ int writeScene(const GlobalOptions& g, const std::string& path,
     const bool start_inside = fixed_query && scene.bounds.contains(start);
     const double z = start_inside ? start.z() : scene.bounds.center().z();
     poiplan::TopView view(scene.bounds, scene.description);
-    view.drawFootprint(scene.points, scene.resolution);
+    // The ground slab would grey the whole footprint: show what stands on it.
+    const double ground_top = scene.ground ? scene.ground->centre.z() + scene.ground->half.z()
+                                           : -std::numeric_limits<double>::infinity();
+    view.drawFootprint(scene.points, scene.resolution, ground_top);
     view.drawObstacles(scene.points, z, 0.0, scene.resolution);
     if (start_inside && scene.bounds.contains(goal)) view.drawStartGoal(start, goal);
     view.save(out_png);

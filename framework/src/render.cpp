@@ -349,9 +349,12 @@ void TopView::drawObstacles(const PointList& points, double z, double band, doub
                    fmt::format("obstacles at z = {:g} m", z));
 }
 
-void TopView::drawFootprint(const PointList& points, double cell_size) {
-  impl_->paintPoints(points, [](const Vec3&) { return true; }, cell_size, kFootprintGrey);
-  impl_->addLegend(Impl::Kind::kSwatch, kFootprintGrey, "obstacles at any height");
+void TopView::drawFootprint(const PointList& points, double cell_size, double z_above) {
+  impl_->paintPoints(
+      points, [z_above](const Vec3& p) { return p.z() > z_above; }, cell_size, kFootprintGrey);
+  impl_->addLegend(Impl::Kind::kSwatch, kFootprintGrey,
+                   std::isfinite(z_above) ? fmt::format("obstacles above {:g} m", z_above)
+                                          : std::string("obstacles at any height"));
 }
 
 void TopView::drawPois(const PointList& pois) {

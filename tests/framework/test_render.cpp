@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <queue>
 
 #include "poiplan/error.hpp"
@@ -134,6 +135,14 @@ TEST_F(Render, ObstaclesOfTheSliceAreBlackAndPathsAreDrawn) {
   EXPECT_LT(green.r, 0.3);
   view.save(path("layers.png"));
   EXPECT_GT(summarizePng(path("layers.png")).distinct_colours, 20u);
+}
+
+TEST_F(Render, FootprintCanLeaveOutTheGround) {
+  // A ground cell (its centre below the slab's top at 0.2 m) and a boulder's cell above it.
+  TopView view(kBounds, "ground", 20.0);
+  view.drawFootprint({Vec3(1.05, 1.05, 0.15), Vec3(-2.05, 1.05, 0.25)}, 0.1, 0.2);
+  EXPECT_LT(colourDistance(*view.plotColour(Vec3(1.05, 1.05, 0)), Rgb{1, 1, 1}), 1e-9);
+  EXPECT_GT(colourDistance(*view.plotColour(Vec3(-2.05, 1.05, 0)), Rgb{1, 1, 1}), 0.1);
 }
 
 TEST_F(Render, ErrorHeatMapsAndBarChartHaveContent) {
@@ -305,16 +314,21 @@ TEST(DocImages, Write) {
   const Vec3 start(-18, 0, 1.5), goal(18, 0, 1.5);
 
   // Fig. 3: the generated scenes, top views at flight height.
-  for (const auto& [generator, density] :
-       {std::pair<const char*, Density>{"forest", Density::kLow}, {"forest", Density::kMedium},
-        {"forest", Density::kHigh}, {"buildings", Density::kMedium}}) {
+  for (const auto& [generator, density] : {std::pair<const char*, Density>{"forest", Density::kLow},
+                                           {"forest", Density::kMedium},
+                                           {"forest", Density::kHigh},
+                                           {"buildings", Density::kMedium},
+                                           {"poles", Density::kMedium},
+                                           {"boulders", Density::kMedium}}) {
     SceneOptions o;
     o.generator = generator;
     o.density = density;
     o.keep_out = {start, goal};
     const Scene s = generateScene(o);
     TopView view(s.bounds, s.description, 16.0);
-    view.drawFootprint(s.points, s.resolution);
+    view.drawFootprint(s.points, s.resolution,
+                       s.ground ? s.ground->centre.z() + s.ground->half.z()
+                                : -std::numeric_limits<double>::infinity());
     view.drawObstacles(s.points, 1.55, 0.0, s.resolution);
     view.drawStartGoal(start, goal);
     const std::string name = std::string("scene_") + generator +

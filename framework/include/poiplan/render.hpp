@@ -20,6 +20,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,8 +79,10 @@ class TopView {
   /// (band <= 0: one cell, i.e. the obstacle voxels of the slice's layer).
   void drawObstacles(const PointList& points_W, double z, double band = 0.0,
                      double cell_size = 0.1);
-  /// Every point projected onto the ground, light grey (obstacles above or below a slice).
-  void drawFootprint(const PointList& points_W, double cell_size = 0.1);
+  /// Every point above `z_above` projected onto the ground, light grey (obstacles above or
+  /// below a slice); a scene's ground slab is left out by passing its top.
+  void drawFootprint(const PointList& points_W, double cell_size = 0.1,
+                     double z_above = -std::numeric_limits<double>::infinity());
   void drawPois(const PointList& pois_W);
   /// A polyline with a dark halo so it reads on any background.
   void drawPath(const PointList& path_W, const Rgb& colour, const std::string& label,
