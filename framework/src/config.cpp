@@ -489,7 +489,14 @@ PluginContext Configuration::context() const {
 
 std::string Configuration::toYaml() const {
   YAML::Node root(YAML::NodeType::Map);
-  root["scene"] = toNode(scene_, sceneSchema());
+  // Only the keys of this scene's kind: a file scene written with a generator would not load
+  // again ("both 'scene.file' and 'scene.generator' are given"), and the others are ignored.
+  YAML::Node scene = toNode(scene_, sceneSchema());
+  const bool from_file = !scene_.getString("file").empty();
+  for (const char* key : from_file ? std::vector<const char*>{"generator", "density", "size", "seed"}
+                                   : std::vector<const char*>{"file", "margin"})
+    scene.remove(key);
+  root["scene"] = scene;
   root["vehicle"] = toNode(vehicle_, vehicleSchema());
   const auto component = [](const ComponentConfig& cc) {
     YAML::Node n(YAML::NodeType::Map);

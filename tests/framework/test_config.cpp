@@ -70,6 +70,23 @@ TEST(Configuration, ResolvedYamlRoundTrips) {
   EXPECT_NE(yaml.find("resolution: 0.1"), std::string::npos);  // defaults written out
 }
 
+TEST(Configuration, ResolvedYamlOfAFileSceneKeepsOnlyItsKeysAndLoadsAgain) {
+  auto registry = test::testRegistry();
+  // What `poiplan bench` does with every configuration: resolve, write, parse again.
+  const auto c = Configuration::parse(kGood, "cfg.yaml", {"scene.file=/data/x.pcd"}, *registry);
+  const std::string yaml = c.toYaml();
+  const std::string scene = yaml.substr(yaml.find("scene:"), yaml.find("vehicle:") - yaml.find("scene:"));
+  EXPECT_NE(scene.find("file: /data/x.pcd"), std::string::npos) << scene;
+  for (const char* gone : {"generator:", "density:", "size:", "seed:"})
+    EXPECT_EQ(scene.find(gone), std::string::npos) << gone << " in\n" << scene;
+  const auto again = Configuration::parse(yaml, "resolved.yaml", {"scene.seed=3"}, *registry);
+  EXPECT_EQ(again.scene().getString("file"), "/data/x.pcd");
+  // And a generated scene has no file or margin.
+  const std::string generated = Configuration::parse(kGood, "cfg.yaml", {}, *registry).toYaml();
+  EXPECT_EQ(generated.find("file:"), std::string::npos);
+  EXPECT_EQ(generated.find("margin:"), std::string::npos);
+}
+
 TEST(Configuration, UnknownKeyHasLineAndSuggestion) {
   const std::string msg = errorOf("map:\n  plugin: test_map\n  params:\n    resolutoin: 0.2\n"
                                   "searcher: {plugin: test_line}\noptimizer: {plugin: test_pass}\n");
