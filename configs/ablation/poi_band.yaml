@@ -12,5 +12,5 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.5, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-planner: {max_loops: 8, poi_radius: band}
+planner: {max_loops: 8, poi_radius: band, poi_tolerance: 0}   # the paper's POI and loop rules
 query: {random_pairs: 20, distance: 15.0, seed: 41}

@@ -15,5 +15,5 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-planner: {max_loops: 8, poi_radius: band}   # the paper's POI rule (band only)
+planner: {max_loops: 8, poi_radius: band, poi_tolerance: 0}   # the paper's POI and loop rules
 query: {random_pairs: 1000, distance: 10.0, seed: 1}

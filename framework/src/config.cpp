@@ -86,6 +86,14 @@ const ParamSchema& plannerSchema() {
                      "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "
                      "to the optimizer's clearance target, for the search trajectory and "
                      "every optimised one), or a radius in metres")
+          .addDouble("poi_corridor", 0.5, 0.0, 10.0, "m",
+                     "with a poi_radius: points this far to the four sides of every third "
+                     "trajectory sample contribute their closest obstacles too, those the "
+                     "optimizer moves toward (fewer loops); 0: the samples only")
+          .addDouble("poi_tolerance", 0.1, 0.0, 10.0, "m",
+                     "the loop runs again only while a trajectory sample's closest obstacle is "
+                     "nearer than the map's distance there by more than this; 0: while any new "
+                     "POI appears (the paper's rule)")
           .addBool("check_body", true,
                    "also sweep the vehicle's body sphere against occupied voxels (FCL)");
   return schema;

@@ -186,6 +186,7 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
                      {"new_pois", l.new_pois},
                      {"new_pois_band", l.new_pois_band},
                      {"new_pois_beyond_band", l.new_pois_beyond},
+                     {"informative_samples", l.informative},
                      {"max_displacement", l.max_displacement},
                      {"converged", l.converged},
                      {"optimize_ms", l.optimize_ms},

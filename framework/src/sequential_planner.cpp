@@ -46,6 +46,8 @@ double parsePoiRadius(const std::string& value, double d_opt) {
 PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   PlannerOptions o;
   o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
+  o.poi_tolerance = p.getDouble("poi_tolerance");
+  o.poi_corridor = p.getDouble("poi_corridor");
   o.max_loops = static_cast<int>(p.getInt("max_loops"));
   o.converge_tolerance = p.getDouble("converge_tolerance");
   o.time_budget_ms = p.getDouble("time_budget_ms");
@@ -96,16 +98,45 @@ PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Traject
   return out;
 }
 
-void SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
-                                              double spacing, double radius, PointList* band,
-                                              PointList* beyond) {
+SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
+                                                              const Trajectory& traj,
+                                                              double spacing, double radius,
+                                                              double tolerance, double corridor) {
+  Exposed out;
   const double width = map.bandWidth();
   const double r = std::isfinite(width) ? std::max(radius, width) : radius;
-  for (const Vec3& p : traj.samplePositionsByArcLength(spacing)) {
-    const auto c = map.closestObstacleWithin(p, r);
+  const PointList samples = traj.samplePositionsByArcLength(spacing);
+  for (const Vec3& p : samples) {
+    const auto c = radius > 0.0 ? map.closestObstacleWithin(p, r) : map.closestObstacle(p);
     if (!c) continue;
-    ((*c - p).norm() <= width ? band : beyond)->push_back(*c);
+    const double d = (*c - p).norm();
+    (d <= width ? out.band : out.beyond).push_back(*c);
+    const DistanceResult known = map.distance(p);
+    if (!known.valid || known.distance > d + tolerance) ++out.informative;
   }
+  // The corridor: points `corridor` to the four sides of every third sample also contribute
+  // their closest obstacles, those the optimizer will push the trajectory toward. Without
+  // them each loop's move exposes the next ones, and the loop runs on (docs/results.md).
+  if (radius > 0.0 && corridor > 0.0) {
+    for (std::size_t i = 0; i < samples.size(); i += 3) {
+      const Vec3 t = (samples[std::min(i + 1, samples.size() - 1)] - samples[i > 0 ? i - 1 : 0]);
+      if (t.norm() < 1e-9) continue;
+      const Vec3 u = t.normalized();
+      Vec3 n1 = u.cross(Vec3::UnitZ());
+      if (n1.norm() < 1e-6) n1 = u.cross(Vec3::UnitX());
+      n1.normalize();
+      const Vec3 n2 = u.cross(n1);
+      for (const Vec3& off : {n1, Vec3(-n1), n2, Vec3(-n2)}) {
+        const Vec3 q = samples[i] + corridor * off;
+        const Occupancy o = map.occupancy(q);
+        if (o == Occupancy::kOccupied || o == Occupancy::kOutOfBounds) continue;
+        const auto c = map.closestObstacleWithin(q, r);
+        if (!c) continue;
+        ((*c - samples[i]).norm() <= width ? out.band : out.beyond).push_back(*c);
+      }
+    }
+  }
+  return out;
 }
 
 namespace {
@@ -183,13 +214,13 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   const bool extended = options_.poi_radius > 0.0 && map_.keepsPois();
   const double poi_spacing = map_.resolution();
   if (extended) {
-    PointList band, beyond;
-    closestObstaclesAlong(map_, result.search.trajectory, poi_spacing, options_.poi_radius,
-                          &band, &beyond);
-    offered.add(band, &result.pois);
-    offered.add(beyond, &result.pois);
-    result.pois_from_search += map_.addPois(band);
-    result.pois_from_search_beyond = map_.addPois(beyond);
+    const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
+                                      options_.poi_radius, options_.poi_tolerance,
+                                      options_.poi_corridor);
+    offered.add(e.band, &result.pois);
+    offered.add(e.beyond, &result.pois);
+    result.pois_from_search += map_.addPois(e.band);
+    result.pois_from_search_beyond = map_.addPois(e.beyond);
     result.pois_from_search += result.pois_from_search_beyond;
   }
   result.timing.poi_ms += sw.elapsedMs();
@@ -228,20 +259,18 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     rec.max_displacement = maxDisplacement(current, opt.trajectory);
     current = opt.trajectory;
     sw.reset();
-    if (extended) {
-      PointList band, beyond;
-      closestObstaclesAlong(map_, current, poi_spacing, options_.poi_radius, &band, &beyond);
-      rec.new_pois_band = map_.addPois(band);
-      rec.new_pois_beyond = map_.addPois(beyond);
+    {
+      const Exposed e = exposeObstacles(map_, current, poi_spacing,
+                                        extended ? options_.poi_radius : 0.0,
+                                        options_.poi_tolerance, options_.poi_corridor);
+      rec.new_pois_band = map_.addPois(e.band);
+      rec.new_pois_beyond = map_.addPois(e.beyond);
       rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
+      rec.informative = e.informative;
       if (rec.new_pois > 0) {
-        offered.add(band, &result.pois);
-        offered.add(beyond, &result.pois);
+        offered.add(e.band, &result.pois);
+        offered.add(e.beyond, &result.pois);
       }
-    } else {
-      const PointList exposed = closestObstaclesAlong(map_, current, poi_spacing);
-      rec.new_pois = rec.new_pois_band = map_.addPois(exposed);
-      if (rec.new_pois > 0) offered.add(exposed, &result.pois);
     }
     rec.poi_ms = sw.elapsedMs();
     result.pois_from_optimization += rec.new_pois;
@@ -249,7 +278,9 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     result.timing.poi_ms += rec.poi_ms;
     rec.converged = rec.max_displacement < options_.converge_tolerance;
     result.loops.push_back(rec);
-    if (rec.new_pois == 0 || rec.converged || deadline.expired()) break;
+    const bool nothing_new =
+        rec.new_pois == 0 || (options_.poi_tolerance > 0.0 && rec.informative == 0);
+    if (nothing_new || rec.converged || deadline.expired()) break;
   }
 
   // 4. Safety validation against the inflated long-term occupancy, with retries.

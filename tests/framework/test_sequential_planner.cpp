@@ -148,6 +148,7 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
   c.map->clearPois();
   PlannerOptions only_pois = untimed();
   only_pois.converge_tolerance = 0.0;
+  only_pois.poi_tolerance = 0.0;  // the paper's rule: any new POI loops again
   SequentialPlanner poi_rule(*c.map, *c.searcher, *c.optimizer, Vehicle{}, only_pois);
   const auto r2 = poi_rule.plan(start, goal);
   ASSERT_EQ(r2.loops.size(), 2u);
@@ -161,6 +162,7 @@ TEST(SequentialPlanner, TheCallersDeadlineEndsTheLoop) {
   const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
   PlannerOptions o = untimed();
   o.converge_tolerance = 0.0;  // without a deadline: two loops (the test above)
+  o.poi_tolerance = 0.0;
   SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   // Polled by the planner after each loop (the test plugins never poll it): expired at once.
   const auto r = planner.plan(start, goal, Deadline::expiredNow());
@@ -185,6 +187,7 @@ TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
   PoiComponents c(0.85);
   PlannerOptions o = untimed();
   o.poi_radius = 1.5;
+  o.poi_corridor = 0.0;  // the samples alone (the corridor: the test below)
   SequentialPlanner extended(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   const auto r = extended.plan(start, goal);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -214,4 +217,39 @@ TEST(SequentialPlanner, PoiRadiusIsReadFromTheConfiguration) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("declares no d_opt"), std::string::npos) << e.what();
   }
+}
+
+TEST(SequentialPlanner, PoiToleranceEndsTheLoopWhenNewPoisTellNothingNew) {
+  PoiComponents c;
+  const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
+  // The paper's rule: the second pass of the pass-through optimizer exposes no new POI, so
+  // two loops (LoopStopsWhenTheTrajectoryConverges). With a tolerance, the first loop's POIs
+  // are the band's own closest voxels: the map's distance already knows them, so one loop.
+  PlannerOptions o = untimed();
+  o.converge_tolerance = 0.0;
+  o.poi_tolerance = 0.05;
+  SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
+  const auto r = planner.plan(start, goal);
+  ASSERT_EQ(r.loops.size(), 1u);
+  EXPECT_GT(r.loops[0].new_pois, 0u);
+  EXPECT_EQ(r.loops[0].informative, 0u);
+}
+
+TEST(SequentialPlanner, PoiCorridorSeesObstaclesBesideTheTrajectory) {
+  // A wall 1.3 m from the line: beyond a 1.0 m radius of the line's samples, within it of
+  // points 0.5 m to the side.
+  const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
+  const auto run = [&](double corridor) {
+    PoiComponents c(1.35);
+    PlannerOptions o = untimed();
+    o.poi_radius = 1.0;
+    o.poi_corridor = corridor;
+    SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
+    const auto r = planner.plan(start, goal);
+    EXPECT_TRUE(r.ok()) << r.message;
+    for (const Vec3& p : r.pois) EXPECT_EQ(c.map->occupancy(p), Occupancy::kOccupied);
+    return r.pois.size();
+  };
+  EXPECT_EQ(run(0.0), 0u);
+  EXPECT_GT(run(0.5), 5u);
 }

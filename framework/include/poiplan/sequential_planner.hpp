@@ -52,6 +52,15 @@ struct PlannerOptions {
   /// that is within this radius (and the band's, whichever is larger), so that obstacles just
   /// outside the band reach the optimizer too (issue 12). Maps that keep no POIs ignore it.
   double poi_radius = 0.0;
+  /// Loop rule [m]. 0: the paper's: loop again while any new POI appears. > 0: loop again only
+  /// while some trajectory sample's closest obstacle is nearer, by more than this, than the
+  /// map's distance there (a POI that tells the optimizer something new); POIs that only
+  /// repeat what the map knows (neighbouring voxels of known obstacles) are still added.
+  double poi_tolerance = 0.1;
+  /// With poi_radius > 0 [m]: points this far to the four sides of every third trajectory
+  /// sample contribute their closest obstacles too, so that an optimisation already knows the
+  /// obstacles it moves the trajectory toward (fewer loops). 0: only the samples themselves.
+  double poi_corridor = 0.5;
 
   /// From the configuration's `planner` section (plannerSchema()). `d_opt` is the optimizer's
   /// clearance target, for `poi_radius: d_opt`. @throw ConfigError for a bad poi_radius.
@@ -78,6 +87,7 @@ struct LoopRecord {
   std::size_t new_pois = 0;       ///< POIs the optimised trajectory exposed
   std::size_t new_pois_band = 0;    ///< of these, closer to their sample than the band width
   std::size_t new_pois_beyond = 0;  ///< and farther (only with poi_radius > 0)
+  std::size_t informative = 0;      ///< samples that learnt a nearer obstacle (poi_tolerance)
   double max_displacement = 0.0;  ///< [m] largest control point move of this optimisation
   bool converged = false;         ///< max_displacement < converge_tolerance: the loop stopped here
   double optimize_ms = 0.0;
@@ -125,10 +135,21 @@ class SequentialPlanner {
 
   /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
   static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);
-  /// The same out to `radius` [m] (closestObstacleWithin); those farther from their sample
-  /// than the map's band width go to `beyond`, the others to `band`.
-  static void closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing,
-                                    double radius, PointList* band, PointList* beyond);
+
+  /// Closest obstacles of a trajectory's samples, split by where they come from.
+  struct Exposed {
+    PointList band;    ///< closer to their sample than the map's band width
+    PointList beyond;  ///< farther (only with a radius beyond the band)
+    /// Samples whose closest obstacle is nearer than the map's current distance there by more
+    /// than the tolerance: what the optimizer does not know yet.
+    std::size_t informative = 0;
+  };
+  /// Every `spacing` along `traj`: the closest occupied voxel within `radius` (0: the band's,
+  /// closestObstacle; else closestObstacleWithin, at least out to the band), judged against
+  /// the map's distance before the POIs are added; with a radius, also those of the points
+  /// `corridor` to the sides (PlannerOptions::poi_corridor; not counted as informative).
+  static Exposed exposeObstacles(const Map& map, const Trajectory& traj, double spacing,
+                                 double radius, double tolerance, double corridor = 0.0);
 
   /// The box the optimizer keeps control points in: `map_bounds` shrunk by the
   /// body radius on every side, its z range clipped to [z_min, z_max]. An axis
