@@ -371,8 +371,10 @@ void BM_MapClosestWithin(benchmark::State& state) {
       const Vec3 start(u(rng), u(rng), uz(rng));
       const Vec3 step = Vec3(dir(rng), dir(rng), 0.0).normalized() * kRes;
       Vec3 p = start;
-      for (int s = 0; s < 100; ++s, p += step)
-        if (map->occupancy(p) == Occupancy::kFree) pts.push_back(p);
+      for (int s = 0; s < 100; ++s, p += step) {
+        const Occupancy o = map->occupancy(p);  // a known scene leaves free space unknown
+        if (o != Occupancy::kOccupied && o != Occupancy::kOutOfBounds) pts.push_back(p);
+      }
     }
     return pts;
   }();

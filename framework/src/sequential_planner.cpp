@@ -106,8 +106,29 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   const double width = map.bandWidth();
   const double r = std::isfinite(width) ? std::max(radius, width) : radius;
   const PointList samples = traj.samplePositionsByArcLength(spacing);
+  // The closest obstacle of a point lies within d + |step| of the next point (the triangle
+  // inequality), so each query may search a smaller radius than the last answer allows: the
+  // same answer, fewer bricks visited.
+  struct Chain {
+    Vec3 p{Vec3::Zero()};
+    double d = -1.0;  ///< the last answer's distance; < 0: none
+    double radius(const Vec3& q, double r) const {
+      return d < 0.0 ? r : std::min(r, d + (q - p).norm() + 1e-9);
+    }
+    void record(const Vec3& q, const std::optional<Vec3>& c) {
+      p = q;
+      d = c ? (*c - q).norm() : -1.0;
+    }
+  };
+  Chain along;
   for (const Vec3& p : samples) {
-    const auto c = radius > 0.0 ? map.closestObstacleWithin(p, r) : map.closestObstacle(p);
+    std::optional<Vec3> c;
+    if (radius > 0.0) {
+      c = map.closestObstacleWithin(p, along.radius(p, r));
+      along.record(p, c);
+    } else {
+      c = map.closestObstacle(p);
+    }
     if (!c) continue;
     const double d = (*c - p).norm();
     (d <= width ? out.band : out.beyond).push_back(*c);
@@ -118,6 +139,7 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   // their closest obstacles, those the optimizer will push the trajectory toward. Without
   // them each loop's move exposes the next ones, and the loop runs on (docs/results.md).
   if (radius > 0.0 && corridor > 0.0) {
+    Chain side[4];
     for (std::size_t i = 0; i < samples.size(); i += 3) {
       const Vec3 t = (samples[std::min(i + 1, samples.size() - 1)] - samples[i > 0 ? i - 1 : 0]);
       if (t.norm() < 1e-9) continue;
@@ -126,11 +148,16 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
       if (n1.norm() < 1e-6) n1 = u.cross(Vec3::UnitX());
       n1.normalize();
       const Vec3 n2 = u.cross(n1);
-      for (const Vec3& off : {n1, Vec3(-n1), n2, Vec3(-n2)}) {
-        const Vec3 q = samples[i] + corridor * off;
+      const Vec3 offsets[4] = {n1, -n1, n2, -n2};
+      for (int k = 0; k < 4; ++k) {
+        const Vec3 q = samples[i] + corridor * offsets[k];
         const Occupancy o = map.occupancy(q);
-        if (o == Occupancy::kOccupied || o == Occupancy::kOutOfBounds) continue;
-        const auto c = map.closestObstacleWithin(q, r);
+        if (o == Occupancy::kOccupied || o == Occupancy::kOutOfBounds) {
+          side[k].d = -1.0;
+          continue;
+        }
+        const auto c = map.closestObstacleWithin(q, side[k].radius(q, r));
+        side[k].record(q, c);
         if (!c) continue;
         ((*c - samples[i]).norm() <= width ? out.band : out.beyond).push_back(*c);
       }
@@ -212,7 +239,10 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // The extended rule: the search trajectory's samples also learn their closest obstacles
   // out to poi_radius, so the first optimisation already sees those beyond the band.
   const bool extended = options_.poi_radius > 0.0 && map_.keepsPois();
-  const double poi_spacing = map_.resolution();
+  // The paper samples every voxel. Out to a radius, neighbouring samples mostly share their
+  // closest obstacle, and each query costs more: every second voxel (measured in
+  // docs/performance.md, "Planner").
+  const double poi_spacing = map_.resolution() * (extended ? 2.0 : 1.0);
   if (extended) {
     const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
                                       options_.poi_radius, options_.poi_tolerance,

@@ -199,9 +199,11 @@ TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
     EXPECT_EQ(c.map->occupancy(p), Occupancy::kOccupied) << p.transpose();
     EXPECT_NEAR(p.y(), 0.85, 1e-9);  // the wall's voxel centres
   }
-  // The pass-through optimizer leaves the line where it was: nothing new in the loop.
+  // The pass-through optimizer leaves the line where it was: the loop's samples (at other
+  // places along it) may add a neighbouring wall voxel, but none the map did not know
+  // within the tolerance, so one loop.
   ASSERT_EQ(r.loops.size(), 1u);
-  EXPECT_EQ(r.loops[0].new_pois, 0u);
+  EXPECT_EQ(r.loops[0].informative, 0u);
   EXPECT_EQ(r.loops[0].new_pois_band + r.loops[0].new_pois_beyond, r.loops[0].new_pois);
 }
 
