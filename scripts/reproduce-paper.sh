@@ -328,6 +328,7 @@ measured in that run; nothing is copied from elsewhere except the columns marked
   sample standard deviations are over the successful trials. Per-trial rows, summaries,
   the OMPL benchmark log and all figures are in the bench folders (\`${R#"$ROOT"/}/\`, not in git).
 - How \`poiplan bench\` works, its files and its options: [performance.md](performance.md#whole-runs-poiplan-bench).
+- These runs use the paper's POI and loop rules (\`configs/paper/*\`: \`poi_radius: band\`, \`poi_tolerance: 0\`). POIs out to \`d_opt\`, the default since 2026-12-16, against the full-information oracle on ten scene kinds, and Fig. 7 with them: [results-poi.md](results-poi.md).
 
 EOF
 
