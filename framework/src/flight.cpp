@@ -303,12 +303,12 @@ TimingStats timingStats(std::vector<double> v) {
 
 FlightSimulator::FlightSimulator(Map& map, Searcher& searcher, Optimizer& optimizer,
                                  const Vehicle& vehicle, PlannerOptions planner,
-                                 FlightOptions options)
+                                 FlightOptions options, ComponentNames names)
     : map_(map),
       vehicle_(vehicle),
       options_(std::move(options)),
       safety_(planner.safety),
-      planner_(map, searcher, optimizer, vehicle, std::move(planner)) {}
+      planner_(map, searcher, optimizer, vehicle, std::move(planner), std::move(names)) {}
 
 FlightSimulator::~FlightSimulator() = default;
 
@@ -743,7 +743,8 @@ FlightRun runFlight(const Configuration& config, const PluginRegistry& registry)
   checkEndpoint(world, vehicle, resolution, run.goal, "query.goal");
 
   FlightSimulator sim(*run.map, *run.searcher, *run.optimizer, vehicle,
-                      config.plannerOptions(), run.options);
+                      config.plannerOptions(), run.options,
+                      {config.map().plugin, config.searcher().plugin, config.optimizer().plugin});
   run.result = sim.fly(run.world, run.start, run.goal);
   return run;
 }

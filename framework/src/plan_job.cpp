@@ -89,7 +89,8 @@ void planInPreparedScene(const Configuration& config, const PlanInputs& inputs, 
   validateQueryPoint(run.prepared, ctx.vehicle, run.goal.p, inputs.goal ? "--goal" : "query.goal");
 
   SequentialPlanner planner(*run.prepared.map, *run.searcher, *run.optimizer, ctx.vehicle,
-                            config.plannerOptions());
+                            config.plannerOptions(),
+                            {config.map().plugin, config.searcher().plugin, config.optimizer().plugin});
   run.result = planner.plan(run.start, run.goal);
   if (run.result.trajectory) {
     run.metrics = computeMetrics(*run.result.trajectory, *run.prepared.truth, ctx.vehicle);

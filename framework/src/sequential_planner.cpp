@@ -10,6 +10,7 @@
 #include "poiplan/bspline_fit.hpp"
 #include "poiplan/deadline.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/plugin_contracts.hpp"
 
 namespace poiplan {
 
@@ -21,6 +22,8 @@ const char* toString(PlanStatus status) {
       return "search_failed";
     case PlanStatus::kUnsafe:
       return "unsafe";
+    case PlanStatus::kPluginContract:
+      return "plugin_contract";
   }
   return "?";
 }
@@ -82,12 +85,48 @@ Box3 SequentialPlanner::workspaceBox(const Box3& map_bounds, const Vehicle& vehi
 }
 
 SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer,
-                                     const Vehicle& vehicle, PlannerOptions options)
+                                     const Vehicle& vehicle, PlannerOptions options,
+                                     ComponentNames names)
     : map_(map),
       searcher_(searcher),
       optimizer_(optimizer),
       vehicle_(vehicle),
-      options_(std::move(options)) {}
+      options_(std::move(options)),
+      names_(std::move(names)) {}
+
+namespace {
+/// What an exception of any type says, for a message that names the plugin.
+std::string describeCurrentException() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return std::string("an exception: ") + e.what();
+  } catch (...) {
+    return "an exception of a type that is not std::exception";
+  }
+}
+}  // namespace
+
+std::optional<OptimizeResult> SequentialPlanner::optimizeChecked(const BSplineTrajectory& input,
+                                                                 const OptimizeRequest& request,
+                                                                 PlanResult* result) {
+  const std::string who = "optimizer '" + names_.optimizer + "'";
+  const double budget_ms = request.deadline.remainingMs();
+  const Stopwatch sw;
+  std::string broken;
+  std::optional<OptimizeResult> out;
+  try {
+    out = optimizer_.optimize(map_, input, request);
+  } catch (...) {
+    broken = "threw " + describeCurrentException();
+  }
+  if (broken.empty()) broken = contracts::checkOptimizeResult(*out, input);
+  if (broken.empty()) broken = contracts::checkPunctuality(sw.elapsedMs(), budget_ms);
+  if (broken.empty()) return out;
+  result->status = PlanStatus::kPluginContract;
+  result->message = who + " broke its contract: " + broken;
+  return std::nullopt;
+}
 
 PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
                                                    double spacing) {
@@ -222,8 +261,27 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   const Stopwatch total;
   const Deadline deadline = host.tighten(options_.time_budget_ms);
 
-  // 1. Search: the initial trajectory and the first POIs.
-  result.search = searcher_.search(map_, start, goal, deadline);
+  // 1. Search: the initial trajectory and the first POIs. What the searcher returns is
+  //    checked before anything uses it (plugin_contracts.hpp).
+  {
+    const double budget_ms = deadline.remainingMs();
+    std::string broken;
+    try {
+      result.search = searcher_.search(map_, start, goal, deadline);
+    } catch (...) {
+      broken = "threw " + describeCurrentException();
+    }
+    if (broken.empty() && result.search.ok())
+      broken = contracts::checkSearchResult(result.search, start, goal);
+    if (broken.empty()) broken = contracts::checkPunctuality(total.elapsedMs(), budget_ms);
+    if (!broken.empty()) {
+      result.search.trajectory = PolyTrajectory();  // not to be drawn or judged
+      result.status = PlanStatus::kPluginContract;
+      result.message = "searcher '" + names_.searcher + "' broke its contract: " + broken;
+      result.timing.search_ms = result.timing.total_ms = total.elapsedMs();
+      return result;
+    }
+  }
   result.timing.search_ms = result.search.time_ms > 0.0 ? result.search.time_ms : total.elapsedMs();
   if (!result.search.ok()) {
     result.status = PlanStatus::kSearchFailed;
@@ -281,7 +339,12 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     LoopRecord rec;
     rec.index = loop;
     sw.reset();
-    OptimizeResult opt = optimizer_.optimize(map_, current, request(1.0, 1.0));
+    std::optional<OptimizeResult> checked = optimizeChecked(current, request(1.0, 1.0), &result);
+    if (!checked) {
+      result.timing.total_ms = total.elapsedMs();
+      return result;
+    }
+    OptimizeResult& opt = *checked;
     rec.optimize_ms = sw.elapsedMs();
     rec.status = opt.status;
     rec.iterations = opt.iterations;
@@ -318,7 +381,9 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   result.safety = checkSafety(current, map_, vehicle_, options_.safety);
   result.timing.safety_ms += sw.elapsedMs();
   double obstacle_scale = 1.0;
-  for (int retry = 0; retry < options_.safety_retries && !result.safety.safe(); ++retry) {
+  // The retries honour the plan's deadline too.
+  for (int retry = 0;
+       retry < options_.safety_retries && !result.safety.safe() && !deadline.expired(); ++retry) {
     ++result.safety_retries;
     if (!result.safety.collision_free) {
       // Teach the map the obstacle it hit, then push harder.
@@ -328,14 +393,24 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       }
       obstacle_scale *= options_.obstacle_weight_growth;
       sw.reset();
-      current = optimizer_.optimize(map_, current, request(obstacle_scale, 1.0)).trajectory;
+      auto retried = optimizeChecked(current, request(obstacle_scale, 1.0), &result);
+      if (!retried) {
+        result.timing.total_ms = total.elapsedMs();
+        return result;
+      }
+      current = retried->trajectory;
       result.timing.optimize_ms += sw.elapsedMs();
     } else if (atRest(start) && atRest(goal)) {
       current = stretchTime(current, result.safety, vehicle_);
       result.time_rescaled = true;
     } else {
       sw.reset();
-      current = optimizer_.optimize(map_, current, request(obstacle_scale, 10.0)).trajectory;
+      auto retried = optimizeChecked(current, request(obstacle_scale, 10.0), &result);
+      if (!retried) {
+        result.timing.total_ms = total.elapsedMs();
+        return result;
+      }
+      current = retried->trajectory;
       result.timing.optimize_ms += sw.elapsedMs();
     }
     sw.reset();

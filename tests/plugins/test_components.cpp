@@ -2,8 +2,11 @@
 // over inserted points, a straight-line searcher and a pass-through optimizer.
 // They are built into tests/plugins only and never installed.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <thread>
 #include <tuple>
 
 #include "poiplan/error.hpp"
@@ -81,19 +84,33 @@ class BruteForceMap final : public Map {
   std::set<Key> occupied_;
 };
 
+/// Sleeps until the deadline's end time has passed by `past_ms` (a plugin that ignores it).
+void overrun(const Deadline& deadline, double past_ms) {
+  const double left = deadline.hasEndTime() ? deadline.remainingMs() : 0.0;
+  std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left + past_ms));
+}
+
 /// Straight line at constant speed (a minimum-jerk segment); no obstacle avoidance.
+/// `fault` makes it break the Searcher contract on purpose (the host's checks are tested).
 class StraightLineSearcher final : public Searcher {
  public:
-  StraightLineSearcher(const ParamSet&, const PluginContext& ctx) : vehicle_(ctx.vehicle) {}
+  StraightLineSearcher(const ParamSet& p, const PluginContext& ctx)
+      : vehicle_(ctx.vehicle), fault_(p.getString("fault")) {}
   SearchResult search(const Map& map, const State& start, const State& goal,
-                      const Deadline&) override {
+                      const Deadline& deadline) override {
     SearchResult r;
     if (map.occupancy(start.p) == Occupancy::kOccupied) {
       r.status = SearchStatus::kStartInfeasible;
       return r;
     }
-    const double T = std::max(0.1, 2.0 * (goal.p - start.p).norm() / vehicle_.max_vel);
-    r.trajectory.append(PolySegment::minimumJerk(start, goal, T));
+    if (fault_ == "throw_std") throw std::runtime_error("test_line failed on purpose");
+    if (fault_ == "throw_int") throw 42;
+    if (fault_ == "late") overrun(deadline, 1500.0);
+    const State from = fault_ == "wrong_start" ? State{start.p + Vec3(0.7, 0, 0)} : start;
+    const double T = std::max(0.1, 2.0 * (goal.p - from.p).norm() / vehicle_.max_vel);
+    if (fault_ != "empty") r.trajectory.append(PolySegment::minimumJerk(from, goal, T));
+    if (fault_ == "nan")
+      r.trajectory.append(PolySegment::minimumJerk(goal, State{Vec3::Constant(NAN)}, 1.0));
     r.waypoints = {start.p, goal.p};
     r.status = SearchStatus::kSuccess;
     return r;
@@ -101,19 +118,32 @@ class StraightLineSearcher final : public Searcher {
 
  private:
   Vehicle vehicle_;
+  std::string fault_;
 };
 
+/// Returns its input. `fault` makes it break the Optimizer contract on purpose.
 class PassThroughOptimizer final : public Optimizer {
  public:
-  PassThroughOptimizer(const ParamSet&, const PluginContext&) {}
+  PassThroughOptimizer(const ParamSet& p, const PluginContext&) : fault_(p.getString("fault")) {}
   OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
-                          const OptimizeRequest&) override {
+                          const OptimizeRequest& request) override {
+    if (fault_ == "throw_int") throw 42;
+    if (fault_ == "late") overrun(request.deadline, 1500.0);
     OptimizeResult r;
     r.trajectory = initial;
+    if (fault_ == "empty") r.trajectory = BSplineTrajectory();
+    PointList q = initial.controlPoints();
+    if (fault_ == "moved_ends" && !q.empty()) q.front() += Vec3(0.0, 0.3, 0.0);
+    if (fault_ == "nan" && q.size() > 6) q[q.size() / 2] = Vec3::Constant(NAN);
+    if (fault_ == "moved_ends" || fault_ == "nan")
+      r.trajectory = BSplineTrajectory(q, initial.knotInterval());
     r.status = OptimizeStatus::kConverged;
     r.stop_reason = "pass-through";
     return r;
   }
+
+ private:
+  std::string fault_;
 };
 
 ParamSchema mapSchema() {
@@ -132,7 +162,14 @@ POIPLAN_PLUGINS(
     poiplan::makeMapPlugin<BruteForceMap>("test_map", "0.0.1", "brute-force test map", mapSchema()),
     poiplan::makeSearcherPlugin<StraightLineSearcher>(
         "test_line", "0.0.1", "straight-line test searcher",
-        poiplan::ParamSchema().addDouble("d_sear", 0.2, 0.0, 5.0, "m", "clearance")),
+        poiplan::ParamSchema()
+            .addDouble("d_sear", 0.2, 0.0, 5.0, "m", "clearance")
+            .addString("fault", "none",
+                       {"none", "wrong_start", "empty", "nan", "throw_std", "throw_int", "late"},
+                       "breaks the Searcher contract on purpose")),
     poiplan::makeOptimizerPlugin<PassThroughOptimizer>(
         "test_pass", "0.0.1", "pass-through test optimizer",
-        poiplan::ParamSchema().addDouble("d_opt", 1.0, 0.0, 10.0, "m", "clearance target")))
+        poiplan::ParamSchema()
+            .addDouble("d_opt", 1.0, 0.0, 10.0, "m", "clearance target")
+            .addString("fault", "none", {"none", "empty", "moved_ends", "nan", "throw_int", "late"},
+                       "breaks the Optimizer contract on purpose")))

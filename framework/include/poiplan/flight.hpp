@@ -187,7 +187,7 @@ TimingStats timingStats(std::vector<double> values_ms);
 class FlightSimulator {
  public:
   FlightSimulator(Map& map, Searcher& searcher, Optimizer& optimizer, const Vehicle& vehicle,
-                  PlannerOptions planner, FlightOptions options);
+                  PlannerOptions planner, FlightOptions options, ComponentNames names = {});
   ~FlightSimulator();
 
   /// Resets the map over the world's bounds (all unknown), takes the first frame at

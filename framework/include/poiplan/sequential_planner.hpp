@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,10 @@ enum class PlanStatus {
   kSuccess,       ///< a validated trajectory (possibly the search fallback)
   kSearchFailed,  ///< the searcher found no initial trajectory
   kUnsafe,        ///< neither the optimised nor the search trajectory passed validation
+  /// A plugin broke its contract (plugin_contracts.hpp): it threw, returned a trajectory that
+  /// is empty, not finite or ends elsewhere, moved fixed control points, or overran its
+  /// deadline. The message names the plugin and the rule.
+  kPluginContract,
 };
 const char* toString(PlanStatus status);
 
@@ -123,11 +128,18 @@ struct PlanResult {
   bool ok() const { return status == PlanStatus::kSuccess; }
 };
 
+/// The plugins' names, for messages that blame the right one.
+struct ComponentNames {
+  std::string map = "map";
+  std::string searcher = "searcher";
+  std::string optimizer = "optimizer";
+};
+
 class SequentialPlanner {
  public:
   /// The components must outlive the planner.
   SequentialPlanner(Map& map, Searcher& searcher, Optimizer& optimizer, const Vehicle& vehicle,
-                    PlannerOptions options = {});
+                    PlannerOptions options = {}, ComponentNames names = {});
   /// Search, then the POI refinement loop, then the safety check. The work stops at the
   /// earlier of `host` (a caller's cancel condition, or a test's deterministic deadline) and
   /// `time_budget_ms` from now.
@@ -159,11 +171,17 @@ class SequentialPlanner {
                            const PlannerOptions& options);
 
  private:
+  /// The optimizer's result for `input`, checked (plugin_contracts.hpp); nothing, with the
+  /// result's status and message set, when the optimizer threw or broke its contract.
+  std::optional<OptimizeResult> optimizeChecked(const BSplineTrajectory& input,
+                                                const OptimizeRequest& request, PlanResult* result);
+
   Map& map_;
   Searcher& searcher_;
   Optimizer& optimizer_;
   Vehicle vehicle_;
   PlannerOptions options_;
+  ComponentNames names_;
 };
 
 }  // namespace poiplan

@@ -1,0 +1,90 @@
+#include "poiplan/plugin_contracts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace poiplan::contracts {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string fmt(const Vec3& v) {
+  std::ostringstream os;
+  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return os.str();
+}
+
+bool finite(const TrajectorySample& s) {
+  return s.p.allFinite() && s.v.allFinite() && s.a.allFinite();
+}
+
+/// "" when `got` is within `tol` of `want`, else what differs.
+std::string compare(const char* what, const Vec3& got, const Vec3& want, double tol,
+                    const char* unit) {
+  const double d = (got - want).norm();
+  if (d <= tol) return "";
+  return std::string(what) + " " + fmt(got) + ", " + fmt(d) + " " + unit + " from the requested " +
+         fmt(want) + " (allowed " + fmt(tol) + " " + unit + ")";
+}
+
+}  // namespace
+
+std::string checkSearchResult(const SearchResult& result, const State& start, const State& goal) {
+  const PolyTrajectory& t = result.trajectory;
+  if (!std::isfinite(t.duration())) return "the trajectory's duration is not finite";
+  if (t.empty()) return "success with an empty trajectory";
+  for (double time = 0.0;; time = std::min(time + 0.05, t.duration())) {
+    if (!finite(t.sample(time)))
+      return "the trajectory is not finite at t = " + fmt(time) + " s";
+    if (time >= t.duration()) break;
+  }
+  const TrajectorySample a = t.sample(0.0), b = t.sample(t.duration());
+  for (const std::string& broken :
+       {compare("it starts at", a.p, start.p, kEndPositionTol, "m"),
+        compare("its start velocity", a.v, start.v, kEndVelocityTol, "m/s"),
+        compare("its start acceleration", a.a, start.a, kEndAccelerationTol, "m/s^2"),
+        compare("it ends at", b.p, goal.p, kEndPositionTol, "m"),
+        compare("its end velocity", b.v, goal.v, kEndVelocityTol, "m/s"),
+        compare("its end acceleration", b.a, goal.a, kEndAccelerationTol, "m/s^2")})
+    if (!broken.empty()) return broken;
+  return "";
+}
+
+std::string checkOptimizeResult(const OptimizeResult& result, const BSplineTrajectory& input) {
+  const PointList& q = result.trajectory.controlPoints();
+  const PointList& q0 = input.controlPoints();
+  if (q.size() < 6)
+    return "it returned " + std::to_string(q.size()) + " control points (at least 6 needed)";
+  const double dt = result.trajectory.knotInterval();
+  if (!(std::isfinite(dt) && dt > 0.0)) return "its knot interval " + fmt(dt) + " s is not > 0";
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!q[i].allFinite()) return "control point " + std::to_string(i) + " is not finite";
+  if (q0.size() >= 6) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t head = k, tail = q.size() - 1 - k, tail0 = q0.size() - 1 - k;
+      if ((q[head] - q0[head]).norm() > kFixedControlPointTol)
+        return "it moved fixed control point " + std::to_string(head) + " from " + fmt(q0[head]) +
+               " to " + fmt(q[head]) + " (the first and last three fix the boundary states)";
+      if ((q[tail] - q0[tail0]).norm() > kFixedControlPointTol)
+        return "it moved fixed control point " + std::to_string(tail) + " from " +
+               fmt(q0[tail0]) + " to " + fmt(q[tail]) +
+               " (the first and last three fix the boundary states)";
+    }
+  }
+  return "";
+}
+
+std::string checkPunctuality(double elapsed_ms, double budget_ms) {
+  if (!std::isfinite(budget_ms)) return "";
+  const double allowed = budget_ms + std::max(kLateGraceMs, budget_ms);
+  if (elapsed_ms <= allowed) return "";
+  return "it took " + fmt(elapsed_ms) + " ms with " + fmt(budget_ms) +
+         " ms left on its deadline (allowed " + fmt(allowed) + " ms)";
+}
+
+}  // namespace poiplan::contracts
