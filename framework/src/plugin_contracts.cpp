@@ -2,22 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "poiplan/params.hpp"
 
 namespace poiplan::contracts {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-std::string fmt(const Vec3& v) {
-  std::ostringstream os;
-  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return os.str();
-}
+// The configuration's own number format (params.hpp), so messages read like the YAML.
+std::string fmt(double v) { return formatValue(ParamValue(v)); }
+std::string fmt(const Vec3& v) { return formatValue(ParamValue(v)); }
 
 bool finite(const TrajectorySample& s) {
   return s.p.allFinite() && s.v.allFinite() && s.a.allFinite();

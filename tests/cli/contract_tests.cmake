@@ -8,7 +8,7 @@ set(CONTRACT_PLAN ${POIPLAN_EXE} ${TP} plan ${CLI_DATA}/good.yaml --set scene.si
 function(contract_test name regex)
   poiplan_cli_test(contract.${name} 1 "${regex}" ${CONTRACT_PLAN} --out ${CONTRACT_OUT}/${name} ${ARGN})
 endfunction()
-contract_test(searcher_wrong_start "searcher 'test_line' broke its contract: it starts at \\(-4.3, 0, 1.5\\), 0.7 m from the requested \\(-5, 0, 1.5\\) \\(allowed 0.001 m\\)"
+contract_test(searcher_wrong_start "searcher 'test_line' broke its contract: it starts at \\[-4.3, 0, 1.5\\], 0.7 m from the requested \\[-5, 0, 1.5\\] \\(allowed 0.001 m\\)"
               --set searcher.params.fault=wrong_start ${UNTIMED_PLANNER})
 contract_test(searcher_empty "searcher 'test_line' broke its contract: success with an empty trajectory"
               --set searcher.params.fault=empty ${UNTIMED_PLANNER})
