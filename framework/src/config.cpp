@@ -90,6 +90,9 @@ const ParamSchema& plannerSchema() {
                      "with a poi_radius: points this far to the four sides of every third "
                      "trajectory sample contribute their closest obstacles too, those the "
                      "optimizer moves toward (fewer loops); 0: the samples only")
+          .addBool("poi_search_samples", true,
+                   "with a poi_radius: the search trajectory's samples contribute POIs before "
+                   "the first optimisation, beside the searcher's own (false: for the ablation)")
           .addDouble("poi_tolerance", 0.1, 0.0, 10.0, "m",
                      "the loop runs again only while a trajectory sample's closest obstacle is "
                      "nearer than the map's distance there by more than this; 0: while any new "

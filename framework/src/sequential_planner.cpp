@@ -51,6 +51,7 @@ PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
   o.poi_tolerance = p.getDouble("poi_tolerance");
   o.poi_corridor = p.getDouble("poi_corridor");
+  o.poi_search_samples = p.getBool("poi_search_samples");
   o.max_loops = static_cast<int>(p.getInt("max_loops"));
   o.converge_tolerance = p.getDouble("converge_tolerance");
   o.time_budget_ms = p.getDouble("time_budget_ms");
@@ -301,7 +302,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // closest obstacle, and each query costs more: every second voxel (measured in
   // docs/performance.md, "Planner").
   const double poi_spacing = map_.resolution() * (extended ? 2.0 : 1.0);
-  if (extended) {
+  if (extended && options_.poi_search_samples) {
     const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
                                       options_.poi_radius, options_.poi_tolerance,
                                       options_.poi_corridor);

@@ -84,10 +84,12 @@ class BruteForceMap final : public Map {
   std::set<Key> occupied_;
 };
 
-/// Sleeps until the deadline's end time has passed by `past_ms` (a plugin that ignores it).
-void overrun(const Deadline& deadline, double past_ms) {
+/// Sleeps a second longer than the host allows after the deadline (plugin_contracts.hpp:
+/// the budget it had plus the larger of 100 ms and that budget again): a plugin that ignores it.
+void overrun(const Deadline& deadline) {
   const double left = deadline.hasEndTime() ? deadline.remainingMs() : 0.0;
-  std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left + past_ms));
+  std::this_thread::sleep_for(
+      std::chrono::duration<double, std::milli>(left + std::max(100.0, left) + 1000.0));
 }
 
 /// Straight line at constant speed (a minimum-jerk segment); no obstacle avoidance.
@@ -105,7 +107,7 @@ class StraightLineSearcher final : public Searcher {
     }
     if (fault_ == "throw_std") throw std::runtime_error("test_line failed on purpose");
     if (fault_ == "throw_int") throw 42;
-    if (fault_ == "late") overrun(deadline, 1500.0);
+    if (fault_ == "late") overrun(deadline);
     const State from = fault_ == "wrong_start" ? State{start.p + Vec3(0.7, 0, 0)} : start;
     const double T = std::max(0.1, 2.0 * (goal.p - from.p).norm() / vehicle_.max_vel);
     if (fault_ != "empty") r.trajectory.append(PolySegment::minimumJerk(from, goal, T));
@@ -128,7 +130,7 @@ class PassThroughOptimizer final : public Optimizer {
   OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override {
     if (fault_ == "throw_int") throw 42;
-    if (fault_ == "late") overrun(request.deadline, 1500.0);
+    if (fault_ == "late") overrun(request.deadline);
     OptimizeResult r;
     r.trajectory = initial;
     if (fault_ == "empty") r.trajectory = BSplineTrajectory();

@@ -62,6 +62,10 @@ struct PlannerOptions {
   /// sample contribute their closest obstacles too, so that an optimisation already knows the
   /// obstacles it moves the trajectory toward (fewer loops). 0: only the samples themselves.
   double poi_corridor = 0.5;
+  /// With poi_radius > 0: the search trajectory's samples (and corridor) contribute POIs
+  /// before the first optimisation, beside the searcher's own (those of its primitives inside
+  /// the band). false: only the optimised trajectories' samples do (for the ablation).
+  bool poi_search_samples = true;
 
   /// From the configuration's `planner` section (plannerSchema()). `d_opt` is the optimizer's
   /// clearance target, for `poi_radius: d_opt`. @throw ConfigError for a bad poi_radius.
