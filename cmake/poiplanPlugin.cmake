@@ -6,17 +6,53 @@
 # the bundled plugins; from an outside project it lands in the project's own
 # build folder (point `--plugin-path` or POIPLAN_PLUGIN_PATH at it) and installs
 # into ${CMAKE_INSTALL_LIBDIR}/poiplan/plugins of that project's prefix.
+# The interface headers a plugin is compiled against (plugin.hpp and everything of poiplan it
+# includes). Their contents make the interface fingerprint in every plugin's manifest, so that
+# the loader refuses a plugin built against other headers, even when no size changed.
+set(POIPLAN_INTERFACE_HEADERS component.hpp deadline.hpp map.hpp optimizer.hpp params.hpp
+    plugin.hpp searcher.hpp trajectory.hpp types.hpp)
+
+# poiplan_interface_fingerprint(OUT INCLUDE_DIR): the first 16 hex digits of the SHA-256 of the
+# interface headers under INCLUDE_DIR/poiplan.
+function(poiplan_interface_fingerprint out include_dir)
+  set(all "")
+  foreach(h ${POIPLAN_INTERFACE_HEADERS})
+    if(NOT EXISTS "${include_dir}/poiplan/${h}")
+      message(FATAL_ERROR "poiplan: interface header ${include_dir}/poiplan/${h} not found")
+    endif()
+    file(READ "${include_dir}/poiplan/${h}" text)
+    string(APPEND all "${h}\n${text}")
+  endforeach()
+  string(SHA256 hash "${all}")
+  string(SUBSTRING "${hash}" 0 16 hash)
+  set(${out} "${hash}" PARENT_SCOPE)
+endfunction()
+
 function(poiplan_add_plugin NAME)
   cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "poiplan_add_plugin(${NAME}): SOURCES is empty")
   endif()
   add_library(${NAME} MODULE ${ARG_SOURCES})
-  if(TARGET poiplan::framework)
+  if(TARGET poiplan::framework AND NOT TARGET poiplan_framework)
     target_link_libraries(${NAME} PRIVATE poiplan::framework ${ARG_LIBRARIES})
+    get_target_property(include_dirs poiplan::framework INTERFACE_INCLUDE_DIRECTORIES)
   else()
     target_link_libraries(${NAME} PRIVATE poiplan_framework poiplan_warnings ${ARG_LIBRARIES})
+    set(include_dirs ${POIPLAN_INTERFACE_INCLUDE_DIR})
   endif()
+  # The fingerprint of the headers this plugin is compiled against.
+  set(interface_dir "")
+  foreach(d ${include_dirs})
+    if(NOT interface_dir AND EXISTS "${d}/poiplan/plugin.hpp")
+      set(interface_dir "${d}")
+    endif()
+  endforeach()
+  if(NOT interface_dir)
+    message(FATAL_ERROR "poiplan_add_plugin(${NAME}): no poiplan/plugin.hpp in ${include_dirs}")
+  endif()
+  poiplan_interface_fingerprint(fingerprint "${interface_dir}")
+  target_compile_definitions(${NAME} PRIVATE POIPLAN_INTERFACE_FINGERPRINT="${fingerprint}")
   set_target_properties(${NAME} PROPERTIES
     OUTPUT_NAME poiplan_${NAME}
     PREFIX lib

@@ -16,7 +16,14 @@ target_link_libraries(poiplan_framework
   PUBLIC Eigen3::Eigen
   PRIVATE poiplan_warnings yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json nanoflann::nanoflann
           PkgConfig::CAIRO fcl Threads::Threads ${CMAKE_DL_LIBS})
+# The host's interface fingerprint: the same function every plugin's build runs on the headers
+# it is compiled against (cmake/poiplanPlugin.cmake).
+set(POIPLAN_INTERFACE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include CACHE INTERNAL "")
+poiplan_interface_fingerprint(POIPLAN_HOST_FINGERPRINT ${POIPLAN_INTERFACE_INCLUDE_DIR})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/include/poiplan/plugin.hpp)
 target_compile_definitions(poiplan_framework PRIVATE
+  POIPLAN_INTERFACE_FINGERPRINT="${POIPLAN_HOST_FINGERPRINT}"
   POIPLAN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_PLUGIN_SUBDIR="${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_VERSION="${PROJECT_VERSION}")

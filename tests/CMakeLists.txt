@@ -18,7 +18,8 @@ endforeach()
 
 file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
 poiplan_add_test(framework_tests SOURCES ${FRAMEWORK_TEST_SOURCES})
-add_dependencies(framework_tests test_components test_bad_version test_bad_size test_no_entry)
+add_dependencies(framework_tests test_components test_bad_version test_bad_size test_bad_fingerprint
+                 test_no_entry)
 
 # Command-line contract: exit statuses and messages of the real `poiplan`.
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
@@ -66,7 +67,7 @@ poiplan_cli_test(check_bad_poi_radius 2 "--set planner.poi_radius=far: planner.p
 poiplan_cli_test(check_bad_set_syntax 2 "--set 'd_map': expected KEY=VALUE"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set d_map)
 poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)
-poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 2"
+poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 3"
                  ${POIPLAN_EXE} --plugin-path ${TEST_BAD_PLUGIN_DIR} plugins)
 
 # An outside project builds a plugin with find_package(poiplan) against an installed copy.

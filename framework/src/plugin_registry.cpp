@@ -74,6 +74,14 @@ std::string compareManifest(const PoiplanPluginManifest& plugin) {
              " with the same compiler";
     }
   }
+  // Sizes can agree while a virtual was added or a field moved: the headers' hash cannot.
+  const std::string fp = plugin.interface_fingerprint ? plugin.interface_fingerprint : "none";
+  if (fp != kHostManifest.interface_fingerprint) {
+    return "interface fingerprint " + fp + " of the plugin does not match the host's " +
+           kHostManifest.interface_fingerprint +
+           ": it was compiled against other interface headers; rebuild it against this "
+           "poiplan's installed headers with poiplan_add_plugin()";
+  }
   return {};
 }
 

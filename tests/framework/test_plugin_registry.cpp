@@ -71,7 +71,7 @@ TEST(PluginRegistry, RefusesWrongInterfaceVersion) {
     FAIL() << "expected PluginError";
   } catch (const PluginError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("interface version 999 does not match the host's 2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("interface version 999 does not match the host's 3"), std::string::npos) << msg;
     EXPECT_NE(msg.find("rebuild the plugin"), std::string::npos) << msg;
   }
 }
@@ -88,6 +88,25 @@ TEST(PluginRegistry, RefusesTypeSizeMismatchNamingBothSides) {
   }
 }
 
+TEST(PluginRegistry, RefusesOtherInterfaceHeadersByFingerprintNamingBoth) {
+  try {
+    PluginRegistry::loadLibrary(badPlugin("test_bad_fingerprint"));
+    FAIL() << "expected PluginError";
+  } catch (const PluginError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("interface fingerprint 0123456789abcdef of the plugin does not match the "
+                       "host's "),
+              std::string::npos)
+        << msg;
+    // The host's own value, 16 hex digits, is named too.
+    const auto at = msg.find("host's ");
+    ASSERT_NE(at, std::string::npos);
+    const std::string host = msg.substr(at + 7, 16);
+    EXPECT_EQ(host.find_first_not_of("0123456789abcdef"), std::string::npos) << host;
+    EXPECT_NE(host, "0123456789abcdef");
+  }
+}
+
 TEST(PluginRegistry, RefusesLibraryWithoutEntry) {
   EXPECT_THROW(PluginRegistry::loadLibrary(badPlugin("test_no_entry")), PluginError);
   EXPECT_THROW(PluginRegistry::loadLibrary("/nonexistent/libx.so"), PluginError);
@@ -96,7 +115,7 @@ TEST(PluginRegistry, RefusesLibraryWithoutEntry) {
 TEST(PluginRegistry, ScanRecordsRejectedAndKeepsGood) {
   PluginRegistry registry({{POIPLAN_TEST_BAD_PLUGIN_DIR, "bad"}, {POIPLAN_TEST_PLUGIN_DIR, "good"}});
   EXPECT_EQ(registry.plugins().size(), 3u);
-  EXPECT_EQ(registry.rejected().size(), 3u);
+  EXPECT_EQ(registry.rejected().size(), 4u);
 }
 
 TEST(PluginRegistry, MissingPluginListsPathsAndFoundPlugins) {

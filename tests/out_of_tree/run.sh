@@ -33,4 +33,15 @@ grep -q "iterations" <<<"$desc" || { echo "FAIL: describe did not print the sche
 cmake --install "$work/build" >/dev/null
 "$prefix/bin/poiplan" plugins | grep -q "example_smoother.*$prefix/lib/poiplan/plugins" \
   || { echo "FAIL: the plugin installed into the prefix is not found"; exit 1; }
+# A plugin compiled against other interface headers (here: a changed map.hpp in a copy of the
+# installed headers) is refused by its fingerprint, although every type size is the same.
+cp -r "$prefix" "$work/other"
+echo "// changed: a new virtual would go here" >>"$work/other/include/poiplan/map.hpp"
+cmake -S "$src" -B "$work/build-other" -DCMAKE_PREFIX_PATH="$work/other" -DCMAKE_BUILD_TYPE=Release \
+      >"$work/configure-other.log" || { cat "$work/configure-other.log"; exit 1; }
+cmake --build "$work/build-other" -j2 >"$work/build-other.log" || { cat "$work/build-other.log"; exit 1; }
+refused=$("$prefix/bin/poiplan" --plugin-path "$work/build-other" plugins 2>&1)
+echo "$refused"
+grep -q "interface fingerprint [0-9a-f]* of the plugin does not match the host's [0-9a-f]*" <<<"$refused" \
+  || { echo "FAIL: a plugin built against other headers was not refused by fingerprint"; exit 1; }
 echo PASS

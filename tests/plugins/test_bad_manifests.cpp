@@ -1,10 +1,10 @@
 // Shared objects whose manifests the loader must refuse. Which one is built
-// is chosen by a compile definition: BAD_VERSION, BAD_SIZE, or NO_ENTRY.
+// is chosen by a compile definition: BAD_VERSION, BAD_SIZE, BAD_FINGERPRINT or NO_ENTRY.
 #include <vector>
 
 #include "poiplan/plugin.hpp"
 
-#if defined(BAD_VERSION) || defined(BAD_SIZE)
+#if defined(BAD_VERSION) || defined(BAD_SIZE) || defined(BAD_FINGERPRINT)
 static void describeNothing(std::vector<poiplan::PluginDescriptor>* out) {
   // Must never run: the loader refuses the manifest first.
   out->clear();
@@ -16,8 +16,11 @@ poiplan_plugin_manifest() {
   static PoiplanPluginManifest m = POIPLAN_MANIFEST_INITIALIZER(&describeNothing);
 #if defined(BAD_VERSION)
   m.interface_version = 999;
-#else
+#elif defined(BAD_SIZE)
   m.sizeof_map += 8;
+#else
+  // Every size as the host's, but built against other headers (a virtual added, say).
+  m.interface_fingerprint = "0123456789abcdef";
 #endif
   return &m;
 }

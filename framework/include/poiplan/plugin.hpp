@@ -27,7 +27,12 @@
 
 /// Bump on any change to Map, Searcher, Optimizer, ParamSchema, ParamSet,
 /// PluginContext, PluginDescriptor or the structs they pass.
-#define POIPLAN_PLUGIN_INTERFACE_VERSION 2u
+#define POIPLAN_PLUGIN_INTERFACE_VERSION 3u
+/// Set by poiplan_add_plugin() (cmake/poiplanPlugin.cmake) from the headers the plugin is
+/// compiled against; the loader refuses a plugin whose fingerprint is not the host's.
+#ifndef POIPLAN_INTERFACE_FINGERPRINT
+#define POIPLAN_INTERFACE_FINGERPRINT "none"
+#endif
 #define POIPLAN_PLUGIN_MAGIC 0x504f4950u /* "POIP" */
 #define POIPLAN_PLUGIN_ENTRY_SYMBOL "poiplan_plugin_manifest"
 
@@ -115,6 +120,8 @@ struct PoiplanPluginManifest {
   std::uint32_t sizeof_search_result;
   std::uint32_t sizeof_optimize_result;
   const char* built_with;           ///< "poiplan 0.1.0 / GCC 12.2.0", for messages
+  /// Hash of the interface headers it was compiled against (POIPLAN_INTERFACE_FINGERPRINT).
+  const char* interface_fingerprint;
   /// Fills the plugin's descriptors. Called only after every check passed.
   void (*describe)(std::vector<poiplan::PluginDescriptor>* out);
 };
@@ -141,6 +148,7 @@ typedef const PoiplanPluginManifest* (*PoiplanPluginEntry)();
    sizeof(::poiplan::SearchResult),                                                          \
    sizeof(::poiplan::OptimizeResult),                                                        \
    "poiplan interface " POIPLAN_DETAIL_STR(POIPLAN_PLUGIN_INTERFACE_VERSION) " / GCC " __VERSION__, \
+   POIPLAN_INTERFACE_FINGERPRINT,                                                            \
    describe_fn}
 
 /// Declares the plugins of this shared object. Use once per shared object.
