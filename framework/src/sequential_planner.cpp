@@ -177,7 +177,7 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   }
   // The corridor: points `corridor` to the four sides of every third sample also contribute
   // their closest obstacles, those the optimizer will push the trajectory toward. Without
-  // them each loop's move exposes the next ones, and the loop runs on (docs/results.md).
+  // them each loop's move exposes the next ones, and the loop runs on (docs/results-poi.md).
   if (radius > 0.0 && corridor > 0.0) {
     Chain side[4];
     for (std::size_t i = 0; i < samples.size(); i += 3) {
