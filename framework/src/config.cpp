@@ -174,6 +174,12 @@ class Locator {
   std::vector<ConfigOverride> overrides_;
 };
 
+/// The optimizer's clearance target (the common name d_opt), or 0 when it declares none.
+double optimizerDOpt(const ComponentConfig& optimizer) {
+  const ParamSet& p = optimizer.params;
+  return p.has("d_opt") ? p.getDouble("d_opt") : 0.0;
+}
+
 [[noreturn]] void fail(const Locator& loc, const std::string& key, const YAML::Node& node,
                        const std::string& problem) {
   throw ConfigError(loc.where(key, node) + ": " + key + ": " + problem);
@@ -446,14 +452,11 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
              formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
   }
   try {
-    c.plannerOptions();
+    parsePoiRadius(c.planner_.getString("poi_radius"), optimizerDOpt(c.optimizer_));
   } catch (const ConfigError& e) {
     const YAML::Node planner = root["planner"];
-    std::string msg = e.what();
-    const std::string prefix = "planner.poi_radius ";
-    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
     fail(loc, "planner.poi_radius",
-         planner && planner.IsMap() ? planner["poi_radius"] : YAML::Node(), msg);
+         planner && planner.IsMap() ? planner["poi_radius"] : YAML::Node(), e.what());
   }
   const YAML::Node scene = root["scene"];
   // Both written in the same place is ambiguous; a --set scene.file on top of
@@ -479,8 +482,7 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
 }
 
 PlannerOptions Configuration::plannerOptions() const {
-  const ParamSet& o = optimizer_.params;
-  return PlannerOptions::fromParams(planner_, o.has("d_opt") ? o.getDouble("d_opt") : 0.0);
+  return PlannerOptions::fromParams(planner_, optimizerDOpt(optimizer_));
 }
 
 Vehicle Configuration::vehicle() const {

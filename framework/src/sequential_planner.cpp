@@ -32,15 +32,15 @@ double parsePoiRadius(const std::string& value, double d_opt) {
   if (value == "band") return 0.0;
   if (value == "d_opt") {
     if (!(d_opt > 0.0))
-      throw ConfigError("planner.poi_radius = d_opt, but the optimizer declares no d_opt > 0; "
-                        "give the radius in metres, or 'band'");
+      throw ConfigError("= d_opt, but the optimizer declares no d_opt > 0; give the radius in "
+                        "metres, or 'band'");
     return d_opt;
   }
   char* end = nullptr;
   const double r = std::strtod(value.c_str(), &end);
   if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(r) || r < 0.0 ||
       r > 100.0)
-    throw ConfigError("planner.poi_radius = '" + value +
+    throw ConfigError("= '" + value +
                       "' is not allowed: one of band (the paper's rule), d_opt (the "
                       "optimizer's clearance target), or metres in [0, 100]");
   return r;
@@ -48,7 +48,11 @@ double parsePoiRadius(const std::string& value, double d_opt) {
 
 PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   PlannerOptions o;
-  o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
+  try {
+    o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("planner.poi_radius: ") + e.what());
+  }
   o.poi_tolerance = p.getDouble("poi_tolerance");
   o.poi_corridor = p.getDouble("poi_corridor");
   o.poi_search_samples = p.getBool("poi_search_samples");
@@ -129,21 +133,15 @@ std::optional<OptimizeResult> SequentialPlanner::optimizeChecked(const BSplineTr
   return std::nullopt;
 }
 
-PointList SequentialPlanner::closestObstaclesAlong(const Map& map, const Trajectory& traj,
-                                                   double spacing) {
-  PointList out;
-  for (const Vec3& p : traj.samplePositionsByArcLength(spacing)) {
-    if (auto c = map.closestObstacle(p)) out.push_back(*c);
-  }
-  return out;
-}
-
 SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
                                                               const Trajectory& traj,
                                                               double spacing, double radius,
                                                               double tolerance, double corridor) {
   Exposed out;
   const double width = map.bandWidth();
+  const auto keep = [&](const Vec3& c, const Vec3& from) {
+    ((c - from).norm() <= width ? out.band : out.beyond).push_back(c);
+  };
   const double r = std::isfinite(width) ? std::max(radius, width) : radius;
   const PointList samples = traj.samplePositionsByArcLength(spacing);
   // The closest obstacle of a point lies within d + |step| of the next point (the triangle
@@ -171,7 +169,7 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
     }
     if (!c) continue;
     const double d = (*c - p).norm();
-    (d <= width ? out.band : out.beyond).push_back(*c);
+    keep(*c, p);
     const DistanceResult known = map.distance(p);
     if (!known.valid || known.distance > d + tolerance) ++out.informative;
   }
@@ -198,8 +196,7 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
         }
         const auto c = map.closestObstacleWithin(q, side[k].radius(q, r));
         side[k].record(q, c);
-        if (!c) continue;
-        ((*c - samples[i]).norm() <= width ? out.band : out.beyond).push_back(*c);
+        if (c) keep(*c, samples[i]);
       }
     }
   }
@@ -386,27 +383,23 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   for (int retry = 0;
        retry < options_.safety_retries && !result.safety.safe() && !deadline.expired(); ++retry) {
     ++result.safety_retries;
-    if (!result.safety.collision_free) {
-      // Teach the map the obstacle it hit, then push harder.
-      if (auto c = map_.closestObstacle(result.safety.first_unsafe_p)) {
-        offered.add({*c}, &result.pois);
-        result.pois_from_optimization += map_.addPois({*c});
-      }
-      obstacle_scale *= options_.obstacle_weight_growth;
-      sw.reset();
-      auto retried = optimizeChecked(current, request(obstacle_scale, 1.0), &result);
-      if (!retried) {
-        result.timing.total_ms = total.elapsedMs();
-        return result;
-      }
-      current = retried->trajectory;
-      result.timing.optimize_ms += sw.elapsedMs();
-    } else if (atRest(start) && atRest(goal)) {
+    if (result.safety.collision_free && atRest(start) && atRest(goal)) {
       current = stretchTime(current, result.safety, vehicle_);
       result.time_rescaled = true;
     } else {
+      // A collision: teach the map the obstacle it hit, then push harder. Limits broken
+      // between non-resting states: weigh feasibility more.
+      double feasibility_scale = 10.0;
+      if (!result.safety.collision_free) {
+        if (auto c = map_.closestObstacle(result.safety.first_unsafe_p)) {
+          offered.add({*c}, &result.pois);
+          result.pois_from_optimization += map_.addPois({*c});
+        }
+        obstacle_scale *= options_.obstacle_weight_growth;
+        feasibility_scale = 1.0;
+      }
       sw.reset();
-      auto retried = optimizeChecked(current, request(obstacle_scale, 10.0), &result);
+      auto retried = optimizeChecked(current, request(obstacle_scale, feasibility_scale), &result);
       if (!retried) {
         result.timing.total_ms = total.elapsedMs();
         return result;

@@ -17,11 +17,7 @@ void OccupiedBricks::reset(const VoxelGrid& grid) {
 void OccupiedBricks::locate(std::uint32_t voxel, std::size_t* brick, int* layer,
                             int* bit) const {
   const Vec3i c = grid_.coord(voxel);
-  const Vec3i b(c.x() / kEdge, c.y() / kEdge, c.z() / kEdge);
-  *brick = static_cast<std::size_t>(b.x()) +
-           static_cast<std::size_t>(brick_dims_.x()) *
-               (static_cast<std::size_t>(b.y()) +
-                static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(b.z()));
+  *brick = brickIndex(c.x() / kEdge, c.y() / kEdge, c.z() / kEdge);
   *layer = c.z() % kEdge;
   *bit = c.x() % kEdge + kEdge * (c.y() % kEdge);
 }
@@ -91,10 +87,7 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
     for (int by = lo[1]; by <= hi[1]; ++by) {
       const double gyz = gz + axisGap2(1, by);
       if (gyz >= best2) continue;
-      const std::size_t row =
-          static_cast<std::size_t>(brick_dims_.x()) *
-          (static_cast<std::size_t>(by) +
-           static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(bz));
+      const std::size_t row = brickIndex(0, by, bz);
       for (int bx = lo[0]; bx <= hi[0]; ++bx) {
         if (bricks_[row + static_cast<std::size_t>(bx)].count == 0) continue;
         const double g = gyz + axisGap2(0, bx);
@@ -107,11 +100,7 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   std::uint32_t best = kNoVoxel;
   for (const Candidate& c : candidates) {
     if (c.gap2 >= best2) break;
-    const Brick& brick =
-        bricks_[static_cast<std::size_t>(c.bx) +
-                static_cast<std::size_t>(brick_dims_.x()) *
-                    (static_cast<std::size_t>(c.by) +
-                     static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(c.bz))];
+    const Brick& brick = bricks_[brickIndex(c.bx, c.by, c.bz)];
     const int x0 = c.bx * kEdge, y0 = c.by * kEdge, z0 = c.bz * kEdge;
     for (int layer = 0; layer < kEdge; ++layer) {
       std::uint64_t word = brick.layers[static_cast<std::size_t>(layer)];

@@ -49,6 +49,13 @@ class OccupiedBricks {
     std::array<std::uint64_t, kEdge> layers{};  ///< bit x + 8 y of layer z
     std::uint32_t count = 0;
   };
+  /// Linear index of brick (bx, by, bz), x fastest as the voxels'.
+  std::size_t brickIndex(int bx, int by, int bz) const {
+    return static_cast<std::size_t>(bx) +
+           static_cast<std::size_t>(brick_dims_.x()) *
+               (static_cast<std::size_t>(by) +
+                static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(bz));
+  }
   /// Brick index and bit of a voxel.
   void locate(std::uint32_t voxel, std::size_t* brick, int* layer, int* bit) const;
 

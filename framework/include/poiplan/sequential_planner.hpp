@@ -73,7 +73,8 @@ struct PlannerOptions {
 };
 
 /// planner.poi_radius: "band" -> 0, "d_opt" -> d_opt, or metres in [0, 100].
-/// @throw ConfigError naming the value and the choices (and a missing d_opt).
+/// @throw ConfigError "= VALUE ..." naming the value and the choices (and a missing d_opt);
+/// the caller puts the key in front.
 double parsePoiRadius(const std::string& value, double d_opt);
 
 enum class PlanStatus {
@@ -149,8 +150,6 @@ class SequentialPlanner {
   /// `time_budget_ms` from now.
   PlanResult plan(const State& start, const State& goal, const Deadline& host = Deadline());
 
-  /// Closest occupied voxels (inside the map's band) of points every `spacing` along `traj`.
-  static PointList closestObstaclesAlong(const Map& map, const Trajectory& traj, double spacing);
 
   /// Closest obstacles of a trajectory's samples, split by where they come from.
   struct Exposed {
