@@ -79,9 +79,9 @@ if(POIPLAN_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# --- install: headers, library, poiplan, bundled plugins and a CMake package ---
+# --- install: headers, libraries, poiplan, bundled plugins and a CMake package ---
 include(CMakePackageConfigHelpers)
-install(EXPORT poiplanTargets NAMESPACE poiplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+# Each library installs its own targets file (framework/CMakeLists.txt), one per component.
 configure_package_config_file(cmake/poiplanConfig.cmake.in
   ${PROJECT_BINARY_DIR}/poiplanConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan

@@ -1,3 +1,3 @@
 add_executable(poiplan poiplan_main.cpp plan_command.cpp reference_command.cpp fly_command.cpp bench_command.cpp)
-target_link_libraries(poiplan PRIVATE poiplan_framework poiplan_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(poiplan PRIVATE poiplan_experiments poiplan_sim poiplan_io poiplan_render poiplan_warnings CLI11::CLI11 spdlog::spdlog)
 install(TARGETS poiplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

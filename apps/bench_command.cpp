@@ -5,13 +5,15 @@
 #include <iostream>
 
 #include "bench_command.hpp"
-#include "poiplan/bench.hpp"
+#include "poiplan/experiments/bench.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
 
 namespace fs = std::filesystem;
 
 namespace poiplan::app {
+
+using namespace poiplan::experiments;
 
 namespace {
 

@@ -5,9 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "poiplan/plan_job.hpp"
+#include "poiplan/experiments/plan_job.hpp"
+#include "poiplan/experiments/sections.hpp"
 
 namespace poiplan::app {
+
+using namespace poiplan::sim;
+using namespace poiplan::experiments;
 
 /// Parses "X,Y,Z" (also "[X, Y, Z]"). @throw InputError naming `flag`.
 Vec3 parsePoint(const std::string& text, const std::string& flag);

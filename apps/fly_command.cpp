@@ -7,16 +7,20 @@
 #include <sstream>
 
 #include "poiplan/config.hpp"
-#include "poiplan/flight.hpp"
+#include "poiplan/experiments/fly_job.hpp"
+#include "poiplan/experiments/sections.hpp"
 #include "poiplan/plugin_registry.hpp"
 
 namespace poiplan::app {
+
+using namespace poiplan::sim;
+using namespace poiplan::experiments;
 
 int flyCommand(const std::vector<std::string>& plugin_paths, const std::string& config_path,
                const std::vector<std::string>& sets, const std::string& out_dir) {
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
-  const auto config = Configuration::load(config_path, sets, registry);
+  const auto config = poiplan::experiments::loadConfiguration(config_path, sets, registry);
   const FlightRun run = runFlight(config, registry);
   writeFlightOutputs(out_dir, config, run);
 

@@ -17,12 +17,14 @@
 #include "bench_command.hpp"
 #include "commands.hpp"
 #include "fly_command.hpp"
+#include "poiplan/assembly.hpp"
 #include "poiplan/config.hpp"
+#include "poiplan/experiments/sections.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
-#include "poiplan/pointcloud_io.hpp"
-#include "poiplan/render.hpp"
-#include "poiplan/scene.hpp"
+#include "poiplan/io/pointcloud_io.hpp"
+#include "poiplan/render/render.hpp"
+#include "poiplan/sim/scene.hpp"
 
 namespace {
 
@@ -93,13 +95,9 @@ int describePlugin(const GlobalOptions& g, const std::string& name) {
 int checkConfig(const GlobalOptions& g, const std::string& path,
                 const std::vector<std::string>& sets, bool print) {
   const auto registry = makeRegistry(g);
-  const auto config = poiplan::Configuration::load(path, sets, registry);
-  const auto ctx = config.context();
+  const auto config = poiplan::experiments::loadConfiguration(path, sets, registry);
   // Building the objects runs each plugin's own cross-parameter validation.
-  auto map = registry.makeMap(config.map().plugin, config.map().params, ctx);
-  auto searcher = registry.makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
-  auto optimizer =
-      registry.makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
+  (void)poiplan::buildComponents(config, registry);
   if (print) std::cout << config.toYaml();
   std::cerr << path << ": OK (map " << config.map().plugin << ", searcher "
             << config.searcher().plugin << ", optimizer " << config.optimizer().plugin << ")\n";
@@ -112,23 +110,23 @@ int writeScene(const GlobalOptions& g, const std::string& path,
                const std::vector<std::string>& sets, const std::string& out_cloud,
                const std::string& out_png) {
   const auto registry = makeRegistry(g);
-  const auto config = poiplan::Configuration::load(path, sets, registry);
+  const auto config = poiplan::experiments::loadConfiguration(path, sets, registry);
   const auto t0 = std::chrono::steady_clock::now();
-  const poiplan::Scene scene = poiplan::makeScene(config.scene(), config.query());
+  const poiplan::sim::Scene scene = poiplan::sim::makeScene(config.section("scene"), config.section("query"));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const std::string ext = std::filesystem::path(out_cloud).extension().string();
   if (ext == ".ply" || ext == ".PLY")
-    poiplan::writePly(out_cloud, scene.points);
+    poiplan::io::writePly(out_cloud, scene.points);
   else
-    poiplan::writePcd(out_cloud, scene.points);
+    poiplan::io::writePcd(out_cloud, scene.points);
   if (!out_png.empty()) {
     // The slice at the configured flight height (the start's), else mid-height.
-    const bool fixed_query = config.query().getInt("random_pairs") == 0;
-    const poiplan::Vec3 start = config.query().getVec3("start"), goal = config.query().getVec3("goal");
+    const bool fixed_query = config.section("query").getInt("random_pairs") == 0;
+    const poiplan::Vec3 start = config.section("query").getVec3("start"), goal = config.section("query").getVec3("goal");
     const bool start_inside = fixed_query && scene.bounds.contains(start);
     const double z = start_inside ? start.z() : scene.bounds.center().z();
-    poiplan::TopView view(scene.bounds, scene.description);
+    poiplan::render::TopView view(scene.bounds, scene.description);
     // The ground slab would grey the whole footprint: show what stands on it.
     const double ground_top = scene.ground ? scene.ground->centre.z() + scene.ground->half.z()
                                            : -std::numeric_limits<double>::infinity();
@@ -238,7 +236,7 @@ int main(int argc, char** argv) {
     if (*plugins) return describe.empty() ? listPlugins(g) : describePlugin(g, describe);
     if (*check) return checkConfig(g, config_path, sets, print);
     if (*plan) {
-      poiplan::PlanInputs inputs;
+      poiplan::experiments::PlanInputs inputs;
       inputs.scene_file = scene_path;
       if (!start.empty()) inputs.start = poiplan::app::parsePoint(start, "--start");
       if (!goal.empty()) inputs.goal = poiplan::app::parsePoint(goal, "--goal");

@@ -1,7 +1,7 @@
 // Map kernels (issue #4; results in docs/performance.md "Maps").
 //
 // Scene: the medium forest of the paper (40 x 40 x 5 m, 80 cylinders and 60
-// rings, solid, 0.1 m; poiplan/scene.hpp, seed 7). Sensor frames are cast
+// rings, solid, 0.1 m; poiplan/sim/scene.hpp, seed 7). Sensor frames are cast
 // against the scene's voxels: a 320 x 240 depth camera (5 m) and a 32 x 938-ray
 // LiDAR (10 m) flying along x at 1.5 m height, 0.1 m between frames; rays that
 // hit nothing are reported beyond the range (free space to the range).
@@ -20,11 +20,12 @@
 #include "heuristic_map.hpp"
 #include "poi_set.hpp"
 #include "point_map.hpp"
-#include "poiplan/scene.hpp"
+#include "poiplan/sim/scene.hpp"
 
 namespace {
 
 using namespace poiplan;
+using namespace poiplan::sim;
 
 constexpr double kRes = 0.1;
 

@@ -9,13 +9,16 @@
 #include <memory>
 #include <vector>
 
+#include "poiplan/assembly.hpp"
+#include "poiplan/experiments/sections.hpp"
 #include "poiplan/config.hpp"
-#include "poiplan/ground_truth.hpp"
+#include "poiplan/sim/ground_truth.hpp"
 #include "poiplan/plugin_registry.hpp"
-#include "poiplan/scene.hpp"
+#include "poiplan/sim/scene.hpp"
 #include "poiplan/sequential_planner.hpp"
 
 using namespace poiplan;
+using namespace poiplan::sim;
 
 namespace {
 
@@ -38,17 +41,19 @@ struct PlannerFixture {
                              "optimizer: {plugin: " + optimizer_plugin + "}\n"
                              "query: {random_pairs: 30, distance: 10, seed: 1}\n";
     const auto config =
-        Configuration::parse(yaml, "bench_planner", {"planner.poi_radius=" + poi_radius}, *registry);
-    scene = makeScene(config.scene(), config.query());
+        experiments::parseConfiguration(yaml, "bench_planner", {"planner.poi_radius=" + poi_radius},
+                                        *registry);
+    scene = makeScene(config.section("scene"), config.section("query"));
     truth = std::make_unique<GroundTruth>(scene.points);
     const auto ctx = config.context();
     vehicle = ctx.vehicle;
-    map = registry->makeMap(config.map().plugin, config.map().params, ctx);
+    Components c = buildComponents(config, *registry);
+    map = std::move(c.map);
     map->reset(scene.bounds);
     map->insertObstacles(scene.points);
-    searcher = registry->makeSearcher(config.searcher().plugin, config.searcher().params, ctx);
-    optimizer = registry->makeOptimizer(config.optimizer().plugin, config.optimizer().params, ctx);
-    pairs = sampleQueryPairs(scene, *truth, queryOptions(config.query()));
+    searcher = std::move(c.searcher);
+    optimizer = std::move(c.optimizer);
+    pairs = sampleQueryPairs(scene, *truth, queryOptions(config.section("query")));
     options = config.plannerOptions();
   }
 };

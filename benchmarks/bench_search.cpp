@@ -1,7 +1,7 @@
 // Searcher kernels (issue #5; results in docs/performance.md "Searchers").
 //
 // Table 1's setting: the medium forest (40 x 40 x 5 m, 80 cylinders and 60
-// rings, solid, 0.1 m; poiplan/scene.hpp, seed 7) in the heuristic map
+// rings, solid, 0.1 m; poiplan/sim/scene.hpp, seed 7) in the heuristic map
 // (d_map 0.5 m, its default inflation of one voxel, built with
 // insertObstacles), d_sear 0.2 m, v_max 3 m/s, a_max 2 m/s^2, and 30 queries
 // of exactly 10 m between points of at least 0.5 m clearance at 1-2 m height
@@ -29,8 +29,8 @@
 #include "grid_search.hpp"
 #include "heuristic_map.hpp"
 #include "hybrid_astar.hpp"
-#include "poiplan/ground_truth.hpp"
-#include "poiplan/scene.hpp"
+#include "poiplan/sim/ground_truth.hpp"
+#include "poiplan/sim/scene.hpp"
 #ifdef POIPLAN_BENCH_WITH_OMPL
 #include "ompl_search.hpp"
 #endif
@@ -38,6 +38,7 @@
 namespace {
 
 using namespace poiplan;
+using namespace poiplan::sim;
 
 /// A scene, its map and its queries.
 struct Table1 {

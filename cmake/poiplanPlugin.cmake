@@ -1,7 +1,7 @@
 # poiplan_add_plugin(NAME SOURCES src... [LIBRARIES lib...] [NO_INSTALL] [OUTPUT_DIRECTORY dir])
 #
 # Builds one poiplan plugin: a MODULE library (a shared object meant for dlopen)
-# named libpoiplan_<NAME>.so that links against the poiplan framework. In the
+# named libpoiplan_<NAME>.so that links against the poiplan core (libpoiplan). In the
 # poiplan tree it lands in the build tree's plugin folder and installs beside
 # the bundled plugins; from an outside project it lands in the project's own
 # build folder (point `--plugin-path` or POIPLAN_PLUGIN_PATH at it) and installs
@@ -34,11 +34,12 @@ function(poiplan_add_plugin NAME)
     message(FATAL_ERROR "poiplan_add_plugin(${NAME}): SOURCES is empty")
   endif()
   add_library(${NAME} MODULE ${ARG_SOURCES})
-  if(TARGET poiplan::framework AND NOT TARGET poiplan_framework)
-    target_link_libraries(${NAME} PRIVATE poiplan::framework ${ARG_LIBRARIES})
-    get_target_property(include_dirs poiplan::framework INTERFACE_INCLUDE_DIRECTORIES)
+  # The core only: a plugin sees the interfaces, never the I/O, simulation or rendering.
+  if(TARGET poiplan::core AND NOT TARGET poiplan_core)
+    target_link_libraries(${NAME} PRIVATE poiplan::core ${ARG_LIBRARIES})
+    get_target_property(include_dirs poiplan::core INTERFACE_INCLUDE_DIRECTORIES)
   else()
-    target_link_libraries(${NAME} PRIVATE poiplan_framework poiplan_warnings ${ARG_LIBRARIES})
+    target_link_libraries(${NAME} PRIVATE poiplan_core poiplan_warnings ${ARG_LIBRARIES})
     set(include_dirs ${POIPLAN_INTERFACE_INCLUDE_DIR})
   endif()
   # The fingerprint of the headers this plugin is compiled against.

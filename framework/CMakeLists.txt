@@ -1,34 +1,69 @@
-# libpoiplan: interfaces, plugin loading, configuration, the sequential
-# planner, geometry and I/O. No dependency on any plugin.
-file(GLOB_RECURSE POIPLAN_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(poiplan_framework SHARED ${POIPLAN_FRAMEWORK_SOURCES})
-add_library(poiplan::framework ALIAS poiplan_framework)
-set_target_properties(poiplan_framework PROPERTIES
-  OUTPUT_NAME poiplan
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME framework)
-target_include_directories(poiplan_framework PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(poiplan_framework PUBLIC cxx_std_17)
-target_link_libraries(poiplan_framework
+# The framework's libraries, one folder each, layered by dependency (docs/architecture.md):
+#
+#   core         libpoiplan              interfaces, types, parameters and configuration,
+#                                        plugin loading, trajectories and fitting, safety
+#                                        check, SequentialPlanner. Public: Eigen only.
+#   io           libpoiplan_io           point clouds (PCD, PLY), trajectory.csv, atomic files
+#   sim          libpoiplan_sim          scenes, ground truth, metrics, sensors, flight simulator
+#   render       libpoiplan_render       the cairo toolkit: top views, bar and line charts
+#   experiments  libpoiplan_experiments  the plan, fly and bench jobs and their sections
+#
+# Each library depends only on those above it; every third-party dependency but Eigen is
+# private to the one library that uses it. Plugins link the core only.
+
+# poiplan_add_library(NAME <folder> EXPORT <component> [PUBLIC libs...] [PRIVATE libs...])
+function(poiplan_add_library folder)
+  cmake_parse_arguments(ARG "" "OUTPUT_NAME" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/src/*.cpp)
+  set(target poiplan_${folder})
+  add_library(${target} SHARED ${sources})
+  add_library(poiplan::${folder} ALIAS ${target})
+  if(NOT ARG_OUTPUT_NAME)
+    set(ARG_OUTPUT_NAME poiplan_${folder})
+  endif()
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME ${ARG_OUTPUT_NAME}
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    EXPORT_NAME ${folder})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE poiplan_warnings ${ARG_PRIVATE})
+  install(TARGETS ${target} EXPORT poiplan-${folder}-targets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${folder}/include/poiplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT poiplan-${folder}-targets NAMESPACE poiplan::
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+endfunction()
+
+poiplan_add_library(core OUTPUT_NAME poiplan
   PUBLIC Eigen3::Eigen
-  PRIVATE poiplan_warnings yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json nanoflann::nanoflann
-          PkgConfig::CAIRO fcl Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
+poiplan_add_library(io
+  PUBLIC poiplan_core
+  PRIVATE spdlog::spdlog)
+poiplan_add_library(sim
+  PUBLIC poiplan_core poiplan_io
+  PRIVATE spdlog::spdlog nanoflann::nanoflann)
+poiplan_add_library(render
+  PUBLIC poiplan_core poiplan_sim
+  PRIVATE poiplan_io PkgConfig::CAIRO spdlog::spdlog)
+poiplan_add_library(experiments
+  PUBLIC poiplan_core poiplan_sim
+  PRIVATE poiplan_io poiplan_render spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+
 # The host's interface fingerprint: the same function every plugin's build runs on the headers
 # it is compiled against (cmake/poiplanPlugin.cmake).
-set(POIPLAN_INTERFACE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include CACHE INTERNAL "")
+set(POIPLAN_INTERFACE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/core/include CACHE INTERNAL "")
 poiplan_interface_fingerprint(POIPLAN_HOST_FINGERPRINT ${POIPLAN_INTERFACE_INCLUDE_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${CMAKE_CURRENT_SOURCE_DIR}/include/poiplan/plugin.hpp)
-target_compile_definitions(poiplan_framework PRIVATE
+             ${CMAKE_CURRENT_SOURCE_DIR}/core/include/poiplan/plugin.hpp)
+target_compile_definitions(poiplan_core PRIVATE
   POIPLAN_INTERFACE_FINGERPRINT="${POIPLAN_HOST_FINGERPRINT}"
   POIPLAN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_PLUGIN_SUBDIR="${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_VERSION="${PROJECT_VERSION}")
-
-install(TARGETS poiplan_framework EXPORT poiplanTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/poiplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_compile_definitions(poiplan_experiments PRIVATE POIPLAN_VERSION="${PROJECT_VERSION}")

@@ -10,16 +10,30 @@ file(GLOB CONTRACT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/co
      ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 foreach(src ${CONTRACT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  poiplan_add_test(${name} SOURCES ${src})
+  # The integration tests run whole jobs (experiments); the contract suites need the core only.
+  if(src MATCHES "/integration/")
+    poiplan_add_test(${name} SOURCES ${src} LIBRARIES poiplan_experiments)
+  else()
+    poiplan_add_test(${name} SOURCES ${src})
+  endif()
   if(POIPLAN_BUNDLED_PLUGINS)
     add_dependencies(${name} ${POIPLAN_BUNDLED_PLUGINS})
   endif()
 endforeach()
 
-file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
-poiplan_add_test(framework_tests SOURCES ${FRAMEWORK_TEST_SOURCES})
-add_dependencies(framework_tests test_components test_bad_version test_bad_size test_bad_fingerprint
-                 test_no_entry)
+# One executable per framework library (tests/<library>/test_*.cpp), linked to that library
+# (and what it needs) only.
+set(io_test_libraries poiplan_io)
+set(sim_test_libraries poiplan_sim fcl)
+set(render_test_libraries poiplan_render PkgConfig::CAIRO)
+set(experiments_test_libraries poiplan_experiments PkgConfig::CAIRO)
+set(core_test_libraries fcl)  # the reference of the exact capsule-box test
+foreach(library core io sim render experiments)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${library}/test_*.cpp)
+  poiplan_add_test(${library}_tests SOURCES ${sources} LIBRARIES ${${library}_test_libraries})
+  add_dependencies(${library}_tests test_components test_bad_version test_bad_size
+                   test_bad_fingerprint test_no_entry)
+endforeach()
 
 # Command-line contract: exit statuses and messages of the real `poiplan`.
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)

@@ -5,7 +5,7 @@
 add_library(poiplan_map_common STATIC voxel_grid.cpp occupancy_grid.cpp occupancy_map.cpp map_params.cpp
             point_kdtree.cpp occupied_bricks.cpp)
 target_include_directories(poiplan_map_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poiplan_map_common PUBLIC poiplan_framework PRIVATE poiplan_warnings
+target_link_libraries(poiplan_map_common PUBLIC poiplan_core PRIVATE poiplan_warnings
                       nanoflann::nanoflann)
 set_target_properties(poiplan_map_common PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

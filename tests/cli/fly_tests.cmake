@@ -1,8 +1,9 @@
 # `poiplan fly` end to end through the bundled plugins: outputs and exit statuses.
-# The flight tests in framework_tests (test_flight.cpp, test_sensors.cpp) load the
-# bundled plugins from the build tree too.
+# The flight tests in sim_tests (test_flight.cpp, test_sensors.cpp) and the job tests in
+# experiments_tests load the bundled plugins from the build tree too.
 if(POIPLAN_BUNDLED_PLUGINS)
-  add_dependencies(framework_tests ${POIPLAN_BUNDLED_PLUGINS})
+  add_dependencies(sim_tests ${POIPLAN_BUNDLED_PLUGINS})
+  add_dependencies(experiments_tests ${POIPLAN_BUNDLED_PLUGINS})
 endif()
 set(FLY_OUT ${CMAKE_CURRENT_BINARY_DIR}/fly_out)
 set(FLY_CONFIG ${PROJECT_SOURCE_DIR}/configs/fly/pillars_depth.yaml)

@@ -4,12 +4,17 @@
 #include <filesystem>
 #include <fstream>
 
+#include "poiplan/assembly.hpp"
+#include "poiplan/experiments/sections.hpp"
 #include "poiplan/error.hpp"
-#include "poiplan/plan_job.hpp"
-#include "poiplan/pointcloud_io.hpp"
+#include "poiplan/experiments/plan_job.hpp"
+#include "poiplan/io/pointcloud_io.hpp"
 #include "test_support.hpp"
 
 using namespace poiplan;
+using namespace poiplan::sim;
+using namespace poiplan::io;
+using namespace poiplan::experiments;
 namespace fs = std::filesystem;
 
 namespace {
@@ -41,7 +46,7 @@ planner: {max_loops: 8, time_budget_ms: 0}
   // and loop counts end the work, so no verdict depends on how fast the machine is.
   std::vector<std::string> all{"searcher.params.time_budget_ms=0"};
   all.insert(all.end(), sets.begin(), sets.end());
-  return Configuration::parse(yaml, "inline.yaml", all, registry);
+  return poiplan::experiments::parseConfiguration(yaml, "inline.yaml", all, registry);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@ set(TEST_BAD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/bad_plugins CACHE INTERNAL "
 
 add_library(poiplan_test_support INTERFACE)
 target_include_directories(poiplan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poiplan_test_support INTERFACE poiplan_framework GTest::gtest GTest::gtest_main)
+target_link_libraries(poiplan_test_support INTERFACE poiplan_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(poiplan_test_support INTERFACE
   POIPLAN_TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
   POIPLAN_TEST_BAD_PLUGIN_DIR="${TEST_BAD_PLUGIN_DIR}"

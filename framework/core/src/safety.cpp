@@ -1,0 +1,153 @@
+#include "poiplan/safety.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace poiplan {
+
+namespace {
+
+std::string formatPoint(const Vec3& p) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+double segmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& box_min, const Vec3& box_max) {
+  // The squared distance from a + s (b - a) to the box is convex and piecewise quadratic in s,
+  // with pieces that change where the point crosses a face plane of the box. Each piece's
+  // minimum is found in closed form; the smallest over the pieces in [0, 1] is the answer.
+  const Vec3 d = b - a;
+  std::array<double, 8> cuts{};
+  std::size_t n = 0;
+  cuts[n++] = 0.0;
+  cuts[n++] = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) continue;
+    for (const double bound : {box_min[i], box_max[i]}) {
+      const double s = (bound - a[i]) / d[i];
+      if (s > 0.0 && s < 1.0) cuts[n++] = s;
+    }
+  }
+  std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(n));
+  const auto squared = [&](double s) {
+    const Vec3 p = a + s * d;
+    return (p - p.cwiseMax(box_min).cwiseMin(box_max)).squaredNorm();
+  };
+  double best = std::min(squared(0.0), squared(1.0));
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double s0 = cuts[k], s1 = cuts[k + 1];
+    if (!(s1 > s0)) continue;
+    // On this piece every axis is below, inside or above the box throughout.
+    const Vec3 mid = a + 0.5 * (s0 + s1) * d;
+    double num = 0.0, den = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      double bound;
+      if (mid[i] < box_min[i]) bound = box_min[i];
+      else if (mid[i] > box_max[i]) bound = box_max[i];
+      else continue;
+      num -= d[i] * (a[i] - bound);
+      den += d[i] * d[i];
+    }
+    const double s = den > 0.0 ? std::clamp(num / den, s0, s1) : s0;
+    best = std::min(best, squared(s));
+  }
+  return std::sqrt(best);
+}
+
+namespace {
+
+/// A capsule from a to b with radius r touches an occupied voxel (as a box)?
+bool sweptBodyCollides(const Map& map, const Vec3& a, const Vec3& b, double r) {
+  const double res = map.resolution();
+  const Vec3 half = Vec3::Constant(0.5 * res);
+  // Every voxel whose box can touch the capsule lies in this axis-aligned box.
+  const Vec3 lo = a.cwiseMin(b) - Vec3::Constant(r + res);
+  const Vec3 hi = a.cwiseMax(b) + Vec3::Constant(r + res);
+  const Vec3 c0 = map.voxelCenter(lo);
+  const int nx = static_cast<int>(std::ceil((hi.x() - c0.x()) / res)) + 1;
+  const int ny = static_cast<int>(std::ceil((hi.y() - c0.y()) / res)) + 1;
+  const int nz = static_cast<int>(std::ceil((hi.z() - c0.z()) / res)) + 1;
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      for (int k = 0; k < nz; ++k) {
+        const Vec3 c = c0 + Vec3(i, j, k) * res;
+        if (map.occupancy(c) != Occupancy::kOccupied) continue;
+        // Cheap reject: farther than radius + half the voxel diagonal from the segment.
+        const double s = len > 1e-9 ? std::clamp((c - a).dot(d) / (len * len), 0.0, 1.0) : 0.0;
+        if ((a + s * d - c).norm() > r + 0.87 * res) continue;
+        if (segmentBoxDistance(a, b, c - half, c + half) <= r) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// False when the long-term map proves no occupied voxel is near enough for
+/// the body swept from a to b to touch it (most samples), so the voxels are not visited.
+bool bodyMayTouch(const Map& map, const Vec3& a, const Vec3& b, double r) {
+  const double reach = r + 0.87 * map.resolution() + (b - a).norm();
+  const DistanceResult d = map.longTermDistance(a);
+  if (d.valid) return d.distance <= reach;
+  // Unknown distance: beyond the band, which is wide enough, or no band at all.
+  return !(map.bandWidth() > reach);
+}
+
+}  // namespace
+
+SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Vehicle& vehicle,
+                         const SafetyOptions& options) {
+  SafetyReport report;
+  const double dt = std::min(0.01, 0.25 * map.resolution() / std::max(vehicle.max_vel, 0.1));
+  const auto samples = trajectory.sampleEvery(dt);
+  report.samples = samples.size();
+  const auto collide = [&](const TrajectorySample& s, const std::string& why) {
+    if (!report.collision_free) return;
+    report.collision_free = false;
+    report.first_unsafe_t = s.t;
+    report.first_unsafe_p = s.p;
+    std::ostringstream os;
+    os.precision(3);
+    os << std::fixed << why << " at t = " << s.t << " s, p = " << formatPoint(s.p);
+    report.reason = os.str();
+  };
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto& s = samples[i];
+    report.max_speed = std::max(report.max_speed, s.v.norm());
+    report.max_acc = std::max(report.max_acc, s.a.norm());
+    if (!report.collision_free) continue;
+    const Occupancy occ = map.occupancy(s.p);
+    if (occ == Occupancy::kOutOfBounds) {
+      collide(s, "the trajectory leaves the map");
+    } else if (map.isInflatedOccupied(s.p)) {
+      collide(s, "the trajectory enters the inflated occupancy");
+    } else if (options.check_body && vehicle.radius > 0.0 && i + 1 < samples.size() &&
+               bodyMayTouch(map, s.p, samples[i + 1].p, vehicle.radius) &&
+               sweptBodyCollides(map, s.p, samples[i + 1].p, vehicle.radius)) {
+      collide(s, "the vehicle body (radius " + std::to_string(vehicle.radius) +
+                     " m) touches an occupied voxel");
+    }
+  }
+  const double vlim = vehicle.max_vel * (1.0 + options.limit_tolerance);
+  const double alim = vehicle.max_acc * (1.0 + options.limit_tolerance);
+  if (report.max_speed > vlim || report.max_acc > alim) {
+    report.dynamics_ok = false;
+    std::ostringstream os;
+    os.precision(3);
+    os << std::fixed << "dynamic limits exceeded: max speed " << report.max_speed << " m/s (limit "
+       << vehicle.max_vel << "), max acceleration " << report.max_acc << " m/s^2 (limit "
+       << vehicle.max_acc << ")";
+    report.reason = report.reason.empty() ? os.str() : report.reason + "; " + os.str();
+  }
+  return report;
+}
+
+}  // namespace poiplan

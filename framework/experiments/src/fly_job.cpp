@@ -1,0 +1,286 @@
+// `poiplan fly`: a configuration's flight run end to end, and its outputs.
+#include "poiplan/experiments/fly_job.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "poiplan/assembly.hpp"
+#include "poiplan/error.hpp"
+#include "poiplan/experiments/plan_job.hpp"
+#include "poiplan/experiments/sections.hpp"
+#include "poiplan/io/trajectory_io.hpp"
+#include "poiplan/render/render.hpp"
+#include "param_json.hpp"
+
+namespace fs = std::filesystem;
+
+namespace poiplan::experiments {
+
+using namespace poiplan::io;
+using namespace poiplan::sim;
+using namespace poiplan::render;
+
+// ------------------------------------------------------------- `poiplan fly` ---
+
+namespace {
+
+std::string formatPoint(const Vec3& p) {
+  return formatValue(ParamValue(p));
+}
+
+void checkEndpoint(const FlightWorld& world, const Vehicle& vehicle, double resolution,
+                   const Vec3& p, const std::string& what) {
+  const Box3& b = world.scene.bounds;
+  if (!b.contains(p))
+    throw InputError(what + " = " + formatPoint(p) + " is outside the map, which spans " +
+                     formatPoint(b.min()) + " to " + formatPoint(b.max()) +
+                     "; choose a point inside it");
+  const double clearance = std::min(world.clearance(p), world.truth.distance(p));
+  const double need = vehicle.radius + resolution;
+  if (clearance < need)
+    throw InputError(
+        fmt::format("{} = {} is inside or touching an obstacle (nearest obstacle "
+                    "{:.3g} m away; the vehicle needs {:.3g} m: its radius plus one "
+                    "voxel); move it into free space",
+                    what, formatPoint(p), clearance, need));
+}
+
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nullptr;
+}
+
+using param_json::toJson;
+
+nlohmann::json toJson(const TimingStats& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
+}
+
+nlohmann::json toJson(const Vec3& p) {
+  return nlohmann::json::array({p.x(), p.y(), p.z()});
+}
+
+void appendNumber(std::string& out, double v, int decimals) {
+  out += std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("inf");
+}
+
+}  // namespace
+
+FlightRun runFlight(const Configuration& config, const PluginRegistry& registry) {
+  FlightRun run;
+  const auto ctx = config.context();
+  const Vehicle vehicle = ctx.vehicle;
+  run.options = FlightOptions::fromParams(config.section("fly"));
+  // Build every plugin first: a bad parameter fails before any work is done.
+  Components components = buildComponents(config, registry);
+  run.map = std::move(components.map);
+  run.searcher = std::move(components.searcher);
+  run.optimizer = std::move(components.optimizer);
+  const double resolution = run.map->resolution();
+  // The searcher refuses a goal closer than d_sear (the common name) to an obstacle.
+  const ParamSet& sp = config.searcher().params;
+  if (sp.has("d_sear")) run.options.local_goal_clearance = sp.getDouble("d_sear") + resolution;
+
+  run.world = std::make_shared<FlightWorld>(makeScene(config.section("scene"), config.section("query")));
+  const FlightWorld& world = *run.world;
+  if (config.section("query").getInt("random_pairs") > 0) {
+    auto q = queryOptions(config.section("query"));
+    q.count = 1;
+    const auto pairs = sampleQueryPairs(world.scene, world.truth, q);
+    run.start = pairs.front().start;
+    run.goal = pairs.front().goal;
+  } else {
+    run.start = config.section("query").getVec3("start");
+    run.goal = config.section("query").getVec3("goal");
+  }
+  checkEndpoint(world, vehicle, resolution, run.start, "query.start");
+  checkEndpoint(world, vehicle, resolution, run.goal, "query.goal");
+
+  FlightSimulator sim(*run.map, *run.searcher, *run.optimizer, vehicle,
+                      config.plannerOptions(), run.options,
+                      {config.map().plugin, config.searcher().plugin, config.optimizer().plugin});
+  run.result = sim.fly(run.world, run.start, run.goal);
+  return run;
+}
+
+std::string flightCsv(const FlightResult& r) {
+  std::string out =
+      "t,x,y,z,vx,vy,vz,replans,plan_ms,map_ms,plan_cpu_ms,map_cpu_ms,ref_x,ref_y,ref_z,yaw,"
+      "clearance,event\n";
+  out.reserve(out.size() + r.samples.size() * 140);
+  for (const FlightSample& s : r.samples) {
+    appendNumber(out, s.t, 6);
+    for (const Vec3* v : {&s.p, &s.v})
+      for (int i = 0; i < 3; ++i) {
+        out += ',';
+        appendNumber(out, (*v)[i], 6);
+      }
+    out += ',' + std::to_string(s.replans) + ',';
+    if (s.plan_ms >= 0.0) appendNumber(out, s.plan_ms, 4);
+    out += ',';
+    if (s.map_ms >= 0.0) appendNumber(out, s.map_ms, 4);
+    out += ',';
+    if (s.plan_ms >= 0.0) appendNumber(out, s.plan_cpu_ms, 4);
+    out += ',';
+    if (s.map_ms >= 0.0) appendNumber(out, s.map_cpu_ms, 4);
+    for (int i = 0; i < 3; ++i) {
+      out += ',';
+      appendNumber(out, s.reference.p[i], 6);
+    }
+    out += ',';
+    appendNumber(out, s.yaw, 6);
+    out += ',';
+    appendNumber(out, s.clearance, 6);
+    out += ',' + s.event + '\n';
+  }
+  return out;
+}
+
+std::string flightSummaryJson(const Configuration& config, const FlightRun& run) {
+  const FlightResult& r = run.result;
+  std::vector<double> plan_ms, plan_cpu_ms, map_ms, map_cpu_ms, cast_ms;
+  std::map<std::string, std::size_t> reasons;
+  for (const auto& rec : r.replan_log) {
+    plan_ms.push_back(rec.plan_ms);
+    plan_cpu_ms.push_back(rec.plan_cpu_ms);
+    ++reasons[toString(rec.reason)];
+  }
+  for (const auto& f : r.frames) {
+    map_ms.push_back(f.update_ms);
+    map_cpu_ms.push_back(f.update_cpu_ms);
+    cast_ms.push_back(f.cast_ms);
+  }
+  nlohmann::json j;
+  j["success"] = r.success();
+  j["status"] = toString(r.status);
+  j["reason"] = r.reason;
+  j["flight_time"] = r.flight_time;
+  j["path_length"] = r.path_length;
+  j["min_clearance"] = finiteOrNull(r.min_clearance);
+  j["clearance_reference"] = r.clearance_reference;
+  j["collisions"] = r.collisions;
+  j["collision_time"] = r.collision_time;
+  j["final_goal_distance"] = r.final_goal_distance;
+  j["max_speed"] = r.max_speed;
+  j["replans"] = r.replans;
+  j["failed_replans"] = r.failed_replans;
+  j["brakes"] = r.brakes;
+  j["escapes"] = r.escapes;
+  std::size_t fallbacks = 0;
+  for (const auto& rec : r.replan_log) fallbacks += rec.used_search_fallback ? 1 : 0;
+  j["search_fallbacks"] = fallbacks;
+  j["replan_attempts_by_reason"] = reasons;
+  j["continuity"] = {{"max_position_jump", r.max_position_jump},
+                     {"max_velocity_jump", r.max_velocity_jump}};
+  nlohmann::json log = nlohmann::json::array();
+  for (const auto& rec : r.replan_log) {
+    nlohmann::json e = {{"t", rec.t},
+                        {"reason", toString(rec.reason)},
+                        {"success", rec.success},
+                        {"plan_ms", rec.plan_ms},
+                        {"plan_cpu_ms", rec.plan_cpu_ms},
+                        {"start", toJson(rec.start.p)},
+                        {"speed", rec.start.v.norm()},
+                        {"local_goal", toJson(rec.local_goal)},
+                        {"local_goal_moved", rec.local_goal_moved},
+                        {"pois", rec.pois}};
+    if (!rec.success) e["message"] = rec.message;
+    if (rec.braked) e["braked"] = true;
+    if (rec.escaped) e["escaped"] = true;
+    if (rec.used_search_fallback) e["used_search_fallback"] = true;
+    log.push_back(e);
+  }
+  j["replan_log"] = log;
+  j["planning_ms"] = toJson(timingStats(plan_ms));
+  j["map_update_ms"] = toJson(timingStats(map_ms));
+  j["planning_cpu_ms"] = toJson(timingStats(plan_cpu_ms));
+  j["map_update_cpu_ms"] = toJson(timingStats(map_cpu_ms));
+  j["sensor_cast_ms"] = toJson(timingStats(cast_ms));
+  j["frames"] = r.frames.size();
+  j["sensor"] = r.sensor;
+  j["start"] = toJson(r.start);
+  j["goal"] = toJson(r.goal);
+  j["scene"] = {{"description", run.world->scene.description},
+                {"raycast", run.world->raycast.usesPrimitives() ? "primitives" : "voxels"}};
+  const MapStats ms = run.map->stats();
+  j["map"] = {{"voxels", ms.voxels},
+              {"occupied_voxels", ms.occupied_voxels},
+              {"memory_bytes", ms.memory_bytes}};
+  j["plugins"] = {{"map", config.map().plugin},
+                  {"searcher", config.searcher().plugin},
+                  {"optimizer", config.optimizer().plugin}};
+  nlohmann::json c = nlohmann::json::parse(configurationJson(config));
+  c["fly"] = toJson(config.section("fly"));
+  j["config"] = c;
+  return j.dump(2) + "\n";
+}
+
+void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
+  const Map& map = *run.map;
+  const FlightResult& r = run.result;
+  const double z = run.start.z();
+  // The scene's description up to its point count (the title must fit the picture).
+  std::string scene = run.world->scene.description;
+  if (const auto cut = scene.find(';', scene.find(';') + 1); cut != std::string::npos)
+    scene.resize(cut);
+  const std::string verdict =
+      r.success() ? "reached the goal"
+                  : std::string(toString(r.status)) + (r.collisions ? ", collided" : "");
+  TopView view(map.bounds(), fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict,
+                                         r.flight_time, r.path_length));
+  // The long-term map, as in Fig. 11: its distance band, free space seen beyond the band
+  // at the top of the scale, and grey ("no value") where the sensor never looked.
+  const double band =
+      std::isfinite(map.bandWidth()) && map.bandWidth() > 0.0 ? map.bandWidth() : 2.0;
+  view.drawField(
+      [&map, band](const Vec3& p) -> std::optional<double> {
+        const DistanceResult d = map.longTermDistance(p);
+        if (d.valid) return std::min(d.distance, band);
+        if (map.occupancy(p) == Occupancy::kUnknown) return std::nullopt;
+        return band;
+      },
+      z, 0.0, band, map.resolution(), fmt::format("distance [m] at z = {:g} m", z),
+      ColourRamp::kDistance);
+  view.drawObstacles(run.world->scene.points, z, 0.0, run.world->scene.resolution);
+  PointList path;
+  path.reserve(r.samples.size());
+  for (const auto& s : r.samples) path.push_back(s.p);
+  view.drawPath(path, Rgb{0.10, 0.75, 0.25}, "flown path", 2.5);
+  // Replan points as small crosses of a fixed size on screen, over the path.
+  const Box3 b = map.bounds();
+  const double arm = 5.0 * std::max(b.sizes().x(), b.sizes().y()) / 800.0;
+  std::size_t ok = 0, failed = 0;
+  for (const auto& rec : r.replan_log) (rec.success ? ok : failed) += 1;
+  const std::string ok_label = fmt::format("replans ({})", ok);
+  const std::string failed_label = fmt::format("failed replans ({})", failed);
+  for (const auto& rec : r.replan_log) {
+    const Vec3& c = rec.start.p;
+    const Rgb colour = rec.success ? Rgb{0.85, 0.10, 0.75} : Rgb{1.0, 0.55, 0.0};
+    const std::string& label = rec.success ? ok_label : failed_label;
+    view.drawPath({c + Vec3(-arm, -arm, 0), c + Vec3(arm, arm, 0)}, colour, label, 1.5);
+    view.drawPath({c + Vec3(-arm, arm, 0), c + Vec3(arm, -arm, 0)}, colour, label, 1.5);
+  }
+  view.drawStartGoal(run.start, run.goal);
+  view.save(png_path);
+}
+
+void writeFlightOutputs(const std::string& dir, const Configuration& config, const FlightRun& run) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError("cannot create output folder '" + dir + "': " + ec.message());
+  const fs::path d(dir);
+  writeFileAtomically((d / "flight.csv").string(), flightCsv(run.result));
+  writeFileAtomically((d / "summary.json").string(), flightSummaryJson(config, run));
+  writeFileAtomically((d / "config.yaml").string(), config.toYaml());
+  const std::string png = (d / "flight.png").string();
+  const std::string tmp = png + ".tmp.png";
+  drawFlightPicture(tmp, run);
+  fs::rename(tmp, png, ec);
+  if (ec) throw FileError("cannot write '" + png + "': " + ec.message());
+}
+
+}  // namespace poiplan::experiments

@@ -1,0 +1,267 @@
+// Closed-loop flight in simulation (issue #8; the paper's onboard experiments, §4.2).
+//
+// The map starts unknown over the scene's bounds and is built only from the
+// frames of a simulated sensor (sensors.hpp) while the vehicle flies:
+//
+//   every step (FlightOptions::step):   advance the reference along the current
+//        trajectory; the vehicle follows it (perfect tracking, or a first-order lag);
+//        judge the true clearance against the ground truth
+//   every frame (sensor_rate):          capture from the vehicle's pose, heading along
+//        the reference velocity; Map::insertFrame (timed); check the rest of the
+//        current trajectory against the map (checkSafety)
+//   replan when:  the rest of the trajectory is no longer safe      (kCollisionAhead)
+//                 the remaining path is shorter than replan_distance (kHorizonEnd)
+//                 replan_interval has passed since the last attempt (kTimer)
+//        A trajectory that ends at the goal is only replaced when it becomes unsafe.
+//        Each replan starts from the reference state (p, v, a) at that instant, so
+//        the command stays continuous, and plans to the local goal (localGoal())
+//        at rest: every trajectory is also a stop, so when a replan fails the
+//        vehicle keeps flying the current one while it is safe, and while it is not
+//        safe further ahead than a stop along it needs; then it brakes along the
+//        trajectory's own path (or straight, brakingTrajectory(), when that stays
+//        safe longer), within the limits.
+//   stop:  within goal_tolerance of the goal, or at time_limit.
+//
+// Simulated time is independent of the wall clock: planning and map updates are
+// timed but take no simulated time (the loop is deterministic for a given seed
+// unless a planning budget runs out).
+//
+// POIs: the short-term map is cleared before every replan by default
+// (keep_pois false): POIs describe the obstacles that shaped one plan (paper
+// §3.3.2), and clearing keeps each plan's cost independent of the flight's
+// history. keep_pois true lets them accumulate.
+//
+// Thread safety: one flight per FlightSimulator at a time; it mutates the map.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "poiplan/sim/ground_truth.hpp"
+#include "poiplan/map.hpp"
+#include "poiplan/optimizer.hpp"
+#include "poiplan/params.hpp"
+#include "poiplan/sim/scene.hpp"
+#include "poiplan/searcher.hpp"
+#include "poiplan/sim/sensors.hpp"
+#include "poiplan/sequential_planner.hpp"
+
+namespace poiplan::sim {
+
+enum class TrackingMode {
+  kPerfect,  ///< the vehicle is where the reference is
+  kLag,      ///< first-order lag: dp/dt = (p_ref - p) / lag_time_constant
+};
+
+/// Settings of a flight: the configuration's `fly` section (flySchema()).
+struct FlightOptions {
+  SensorKind sensor = SensorKind::kDepthCamera;
+  DepthCameraConfig camera;
+  LidarConfig lidar;
+  double sensor_rate_hz = 15.0;
+  std::uint64_t seed = 1;        ///< sensor noise and LiDAR pattern
+  double horizon = 5.0;          ///< [m] distance to the local goal
+  double replan_interval = 0.5;  ///< [s] timer
+  double replan_distance = 2.0;  ///< [m] replan when less path than this is left
+  double goal_tolerance = 0.2;   ///< [m]
+  double time_limit = 60.0;      ///< [s] of simulated time
+  double step = 0.01;            ///< [s] control and log step
+  TrackingMode tracking = TrackingMode::kPerfect;
+  double lag_time_constant = 0.1;  ///< [s]
+  bool keep_pois = false;
+  double local_goal_search = 2.0;  ///< [m] farthest a blocked local goal is moved
+  /// Clearance [m] a local goal needs in the map; the fly command sets it from the
+  /// searcher's d_sear and the vehicle's radius (0: one voxel).
+  double local_goal_clearance = 0.0;
+
+  /// From the configuration's `fly` section. @throw ConfigError for values that do not fit.
+  static FlightOptions fromParams(const ParamSet& params);
+  /// The sensor these options describe. @throw ConfigError (see SimulatedSensor).
+  SimulatedSensor makeSensor() const;
+};
+
+/// What the vehicle flies in: the scene, its ground truth and what the sensor sees.
+struct FlightWorld {
+  /// @throw ConfigError (see RaycastWorld).
+  explicit FlightWorld(Scene scene);
+  Scene scene;
+  GroundTruth truth;
+  RaycastWorld raycast;
+  /// True clearance of p: distance to the primitives' solids when the scene has
+  /// primitives (exact), else to the nearest scene point.
+  double clearance(const Vec3& p_W) const;
+  /// "primitives" or "points": what clearance() measures against.
+  const char* clearanceReference() const;
+};
+
+/// The configuration's `fly` section (registered by the experiments library); its defaults
+/// are FlightOptions', DepthCameraConfig's and LidarConfig's.
+const ParamSchema& flySchema();
+
+enum class ReplanReason { kInitial, kTimer, kHorizonEnd, kCollisionAhead };
+const char* toString(ReplanReason reason);
+
+/// One replanning attempt.
+struct ReplanRecord {
+  double t = 0.0;  ///< [s] simulated time
+  ReplanReason reason = ReplanReason::kInitial;
+  bool success = false;
+  std::string message;  ///< the planner's, when it failed
+  State start;          ///< the reference state the plan started from
+  State planned_start;  ///< the new trajectory at its t = 0 (when success)
+  Vec3 local_goal{Vec3::Zero()};
+  bool local_goal_moved = false;      ///< the nominal local goal was blocked
+  bool to_goal = false;               ///< the local goal was the goal itself
+  bool braked = false;                ///< failed, the current trajectory was unsafe: braking
+  bool escaped = false;               ///< failed on a refused start: stepping away from an obstacle
+  bool used_search_fallback = false;  ///< the planner returned its search trajectory
+  double plan_ms = 0.0;               ///< wall clock of SequentialPlanner::plan
+  double plan_cpu_ms = 0.0;           ///< its thread CPU time (robust to a shared machine)
+  std::size_t pois = 0;               ///< POIs the plan offered to the map
+};
+
+/// One sensor frame.
+struct FrameRecord {
+  double t = 0.0;
+  double update_ms = 0.0;      ///< wall clock of Map::insertFrame
+  double update_cpu_ms = 0.0;  ///< its thread CPU time
+  double cast_ms = 0.0;        ///< wall clock of the simulated raycasting
+  std::size_t rays = 0, hits = 0;
+  bool trajectory_unsafe = false;  ///< the rest of the trajectory entered inflated occupancy
+};
+
+/// One control step of the log.
+struct FlightSample {
+  double t = 0.0;
+  Vec3 p{Vec3::Zero()}, v{Vec3::Zero()};  ///< the vehicle (actual)
+  State reference;
+  double yaw = 0.0;         ///< [rad] sensor heading
+  double clearance = 0.0;   ///< [m] true, FlightWorld::clearance
+  std::size_t replans = 0;  ///< successful replans so far (the initial plan included)
+  double plan_ms = -1.0;    ///< planning time of a replan attempt in this step, -1 none
+  double map_ms = -1.0;     ///< map update time of a frame in this step, -1 none
+  double plan_cpu_ms = 0.0, map_cpu_ms = 0.0;  ///< the same in thread CPU time
+  std::string event;  ///< "frame", "replan:timer", "replan_failed:...", "brake", ...
+};
+
+enum class FlightStatus { kFlying, kReachedGoal, kTimeLimit };
+const char* toString(FlightStatus status);
+
+struct FlightResult {
+  FlightStatus status = FlightStatus::kFlying;
+  std::string reason;  ///< in words; why it did not succeed when it did not
+  Vec3 start{Vec3::Zero()}, goal{Vec3::Zero()};
+  double flight_time = 0.0;     ///< [s] simulated
+  double path_length = 0.0;     ///< [m] flown by the vehicle
+  double min_clearance = 0.0;   ///< [m] true, over every step
+  double max_speed = 0.0;       ///< [m/s] of the vehicle
+  std::size_t collisions = 0;   ///< entries into collision (true clearance < vehicle radius)
+  double collision_time = 0.0;  ///< [s] spent in collision
+  double final_goal_distance = 0.0;
+  std::size_t replans = 0;  ///< successful plans, the initial one included
+  std::size_t failed_replans = 0;
+  std::size_t brakes = 0;
+  std::size_t escapes = 0;
+  /// Largest jump of the reference at a replan (new trajectory at t = 0 vs the old reference).
+  double max_position_jump = 0.0, max_velocity_jump = 0.0;
+  std::vector<FlightSample> samples;
+  std::vector<ReplanRecord> replan_log;
+  std::vector<FrameRecord> frames;
+  std::string sensor;  ///< SimulatedSensor::description()
+  std::string clearance_reference;
+
+  bool reachedGoal() const { return status == FlightStatus::kReachedGoal; }
+  /// The flight's verdict: the goal reached without touching an obstacle.
+  bool success() const { return reachedGoal() && collisions == 0; }
+};
+
+/// Summary statistics of a list of timings.
+struct TimingStats {
+  std::size_t count = 0;
+  double mean = 0.0, median = 0.0, max = 0.0;
+};
+TimingStats timingStats(std::vector<double> values_ms);
+
+/// The closed loop over given components. The components must outlive it.
+class FlightSimulator {
+ public:
+  FlightSimulator(Map& map, Searcher& searcher, Optimizer& optimizer, const Vehicle& vehicle,
+                  PlannerOptions planner, FlightOptions options, ComponentNames names = {});
+  ~FlightSimulator();
+
+  /// Resets the map over the world's bounds (all unknown), takes the first frame at
+  /// `start` (at rest, heading to the goal) and plans. @throw ConfigError (sensor).
+  void begin(std::shared_ptr<const FlightWorld> world, const Vec3& start, const Vec3& goal);
+  /// Replaces the world from now on (an obstacle that appears mid-flight).
+  void setWorld(std::shared_ptr<const FlightWorld> world);
+  /// Advances one step; no-op once finished().
+  void step();
+  bool finished() const { return result_.status != FlightStatus::kFlying; }
+  /// begin(), then step() until finished(); returns result().
+  const FlightResult& fly(std::shared_ptr<const FlightWorld> world, const Vec3& start,
+                          const Vec3& goal);
+
+  double time() const { return t_; }
+  const State& reference() const { return reference_; }
+  const Vec3& position() const { return p_; }
+  /// The trajectory being flown and the simulated time it started at.
+  const Trajectory* trajectory() const { return trajectory_.get(); }
+  double trajectoryStart() const { return trajectory_t0_; }
+  const FlightResult& result() const { return result_; }
+  const Map& map() const { return map_; }
+
+  /// The local goal from `p` (see docs/flight.md "Local goal"): the goal when it is within
+  /// the horizon, else the point `horizon` along the straight line to it; when that point
+  /// is out of the map, in inflated occupancy or closer than `clearance` to an obstacle in
+  /// the map, the free candidate nearest to the goal on the smallest ring (16 directions
+  /// horizontally, plus up and down) of radius k voxels around it, up to
+  /// `search_radius`; the nominal point when none is free. Sets *moved when it moved it.
+  static Vec3 localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
+                        double clearance, double search_radius, bool* moved = nullptr);
+  /// A stop from `s` within the limits: a minimum-jerk quintic to rest, the shortest
+  /// duration (by steps of 10 %) whose sampled speed and acceleration keep the limits.
+  static PolyTrajectory brakingTrajectory(const State& s, const Vehicle& vehicle);
+  /// A short move from `s` (slow) to rest where the map has `clearance`, straight along
+  /// the long-term distance gradient, never closer to an obstacle than at its start;
+  /// nothing when the map gives no gradient there or that point is not clear.
+  static std::optional<PolyTrajectory> escapeTrajectory(const Map& map, const State& s,
+                                                        const Vehicle& vehicle, double clearance);
+
+ private:
+  void takeFrame(FlightSample* sample);
+  /// Time from t0 on `traj` of its first sample in inflated occupancy; infinity when none.
+  double firstUnsafeTime(const Trajectory& traj, double t0) const;
+  bool restIsSafe() const;
+  /// After a failed replan: keep the current trajectory while a stop along it can still
+  /// wait a frame, else brake along its path (or straight, when that stays safe longer).
+  void keepOrBrake(ReplanRecord* rec, FlightSample* sample);
+  void replan(ReplanReason reason, FlightSample* sample);
+  void finish(FlightStatus status, const std::string& reason);
+
+  Map& map_;
+  Vehicle vehicle_;
+  FlightOptions options_;
+  SafetyOptions safety_;  ///< the planner's, for checking the trajectory ahead
+  SequentialPlanner planner_;
+  std::unique_ptr<SimulatedSensor> sensor_;
+  std::shared_ptr<const FlightWorld> world_;
+  FlightResult result_;
+  Vec3 goal_{Vec3::Zero()};
+  double t_ = 0.0;
+  std::size_t step_index_ = 0;
+  double next_frame_t_ = 0.0;
+  double last_attempt_t_ = 0.0;
+  State reference_;
+  Vec3 p_{Vec3::Zero()}, v_{Vec3::Zero()};
+  double yaw_ = 0.0;
+  bool in_collision_ = false;
+  std::shared_ptr<const Trajectory> trajectory_;
+  double trajectory_t0_ = 0.0;
+  bool trajectory_to_goal_ = false;
+  bool trajectory_is_stop_ = false;  ///< the current trajectory is a brake
+};
+
+}  // namespace poiplan::sim
