@@ -5,7 +5,10 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +24,7 @@
 #include "poiplan/config.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/plugin_contracts.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/io/pointcloud_io.hpp"
 #include "poiplan/render/render.hpp"
@@ -144,7 +148,45 @@ int writeScene(const GlobalOptions& g, const std::string& path,
 
 }  // namespace
 
+namespace {
+
+/// A crash (a plugin's segfault, say) prints which plugin call it happened in, then ends the
+/// process with the same signal, so the exit status and any core dump are those of the crash.
+/// Only async-signal-safe calls: write() and raise().
+void onCrash(int sig) {
+  const char* what = sig == SIGSEGV ? "SIGSEGV (segmentation fault)"
+                     : sig == SIGBUS ? "SIGBUS (bus error)"
+                     : sig == SIGFPE ? "SIGFPE (arithmetic error)"
+                     : sig == SIGILL ? "SIGILL (illegal instruction)"
+                                     : "a fatal signal";
+  const auto put = [](const char* text) {
+    std::size_t n = 0;
+    while (text[n] != '\0') ++n;
+    if (::write(STDERR_FILENO, text, n) < 0) return;
+  };
+  const char* call = poiplan::contracts::currentPluginCall();
+  put("error: poiplan crashed with ");
+  put(what);
+  if (call[0] != '\0') {
+    put(" inside ");
+    put(call);
+    put("; the plugin crashed: report it to its authors, or try another plugin");
+  } else {
+    put(" (please report it)");
+  }
+  put("\n");
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void installCrashHandler() {
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, onCrash);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  installCrashHandler();
   auto logger = spdlog::stderr_color_mt("poiplan");
   logger->set_pattern("%^%l%$: %v");
   spdlog::set_default_logger(logger);

@@ -1,4 +1,4 @@
-# The host's checks of what plugins return (issue 13, framework/include/poiplan/plugin_contracts.hpp):
+# The host's checks of what plugins return (issue 13, framework/core/include/poiplan/plugin_contracts.hpp):
 # the test plugins break the Searcher and Optimizer contracts on purpose (their `fault`
 # parameter). Each breach is a planning failure: exit 1, one error line naming the plugin and
 # the rule, and report.json written with status plugin_contract. Included at the end of
@@ -35,6 +35,21 @@ contract_test(optimizer_throws_non_standard "optimizer 'test_pass' broke its con
               --set optimizer.params.fault=throw_int ${UNTIMED_PLANNER})
 contract_test(optimizer_late "optimizer 'test_pass' broke its contract: it took [0-9.]+ ms with [0-9.]+ ms left on its deadline"
               --set optimizer.params.fault=late --set planner.time_budget_ms=1000)
+# A map's answers are checked where the host uses them: at the start and goal, along every
+# trajectory it exposes obstacles of, in the safety check.
+contract_test(map_nan_distance "map 'test_map' broke its contract: distance\\(\\[-5, 0, 1.5\\]\\) is valid but not finite"
+              --set map.params.fault=nan_distance ${UNTIMED_PLANNER})
+contract_test(map_short_gradient "map 'test_map' broke its contract: distance\\(\\[-5, 0, 1.5\\]\\) is valid \\(source long_term\\) with a gradient of length 0.5"
+              --set map.params.fault=short_gradient ${UNTIMED_PLANNER})
+contract_test(map_far_obstacle "map 'test_map' broke its contract: the closest obstacle to .* is .*, outside the map's bounds"
+              --set map.params.fault=far_obstacle --set planner.poi_radius=band ${UNTIMED_PLANNER})
+contract_test(map_throws "map 'test_map' broke its contract: threw an exception: test_map failed on purpose"
+              --set map.params.fault=throw ${UNTIMED_PLANNER})
+# A plugin that crashes the process is named (the signal's own exit status, 139 for SIGSEGV).
+poiplan_cli_test(contract.searcher_segfault_named 139
+                 "crashed with SIGSEGV \\(segmentation fault\\) inside searcher 'test_line' in search\\(\\)"
+                 ${CONTRACT_PLAN} --out ${CONTRACT_OUT}/segfault --set searcher.params.fault=segfault
+                 ${UNTIMED_PLANNER})
 # The report is written, with the status and the message.
 add_test(NAME contract.report_written
          COMMAND bash -c "grep -q '\"status\": \"plugin_contract\"' ${CONTRACT_OUT}/optimizer_moved_ends/report.json && grep -q 'moved fixed control point' ${CONTRACT_OUT}/optimizer_moved_ends/report.json && echo PASS")

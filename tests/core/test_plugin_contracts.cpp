@@ -83,3 +83,49 @@ TEST(PluginContracts, PunctualityAllowsTheBudgetTwiceOrTheGrace) {
   EXPECT_EQ(checkPunctuality(4000.0, 2000.0), "");
   EXPECT_NE(checkPunctuality(4001.0, 2000.0).find("left on its deadline"), std::string::npos);
 }
+
+TEST(MapContractChecks, DistanceAnswers) {
+  const Vec3 p(1, 2, 3);
+  EXPECT_EQ(checkDistance(DistanceResult{}, p), "");  // invalid: nothing promised
+  EXPECT_EQ(checkDistance({0.4, Vec3::UnitX(), true, DistanceSource::kLongTerm}, p), "");
+  EXPECT_EQ(checkDistance({0.4, Vec3(1.2, 0.9, 0.0), true, DistanceSource::kField}, p), "");
+  EXPECT_EQ(checkDistance({0.4, Vec3(4.0, 0.0, 0.0), true, DistanceSource::kBlended}, p), "");
+  EXPECT_NE(checkDistance({NAN, Vec3::UnitX(), true, DistanceSource::kField}, p).find("not finite"),
+            std::string::npos);
+  EXPECT_NE(checkDistance({0.4, Vec3(NAN, 0, 0), true, DistanceSource::kBlended}, p).find("gradient"),
+            std::string::npos);
+  EXPECT_NE(checkDistance({0.4, Vec3(0.9, 0, 0), true, DistanceSource::kShortTerm}, p).find("unit"),
+            std::string::npos);
+  EXPECT_EQ(checkDistance({0.4, Vec3(1.0005, 0, 0), true, DistanceSource::kShortTerm}, p), "");
+  EXPECT_NE(checkDistance({0.4, Vec3(1.2, 1.2, 1.2), true, DistanceSource::kField}, p).find("sqrt(3)"),
+            std::string::npos);
+}
+
+TEST(MapContractChecks, ClosestObstacleAnswers) {
+  const Box3 bounds(Vec3(0, 0, 0), Vec3(4, 4, 2));
+  const Vec3 p(1, 1, 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(checkClosestObstacle(std::nullopt, p, 0.5, 0.1, bounds), "");
+  EXPECT_EQ(checkClosestObstacle(Vec3(1.4, 1, 1), p, 0.5, 0.1, bounds), "");
+  EXPECT_EQ(checkClosestObstacle(Vec3(3.9, 3.9, 1.9), p, inf, 0.1, bounds), "");
+  EXPECT_NE(checkClosestObstacle(Vec3(1.7, 1, 1), p, 0.5, 0.1, bounds).find("beyond the radius"),
+            std::string::npos);
+  EXPECT_NE(checkClosestObstacle(Vec3(9, 1, 1), p, inf, 0.1, bounds).find("outside the map"),
+            std::string::npos);
+  EXPECT_NE(checkClosestObstacle(Vec3(NAN, 1, 1), p, inf, 0.1, bounds).find("not finite"),
+            std::string::npos);
+}
+
+TEST(PluginCallScope, NamesTheInnermostCallAndRestoresTheOuter) {
+  EXPECT_STREQ(currentPluginCall(), "");
+  {
+    const PluginCallScope outer("searcher 'a' in search()");
+    EXPECT_STREQ(currentPluginCall(), "searcher 'a' in search()");
+    {
+      const PluginCallScope inner(std::string(400, 'x'));
+      EXPECT_EQ(std::string(currentPluginCall()), std::string(255, 'x'));  // cut, terminated
+    }
+    EXPECT_STREQ(currentPluginCall(), "searcher 'a' in search()");
+  }
+  EXPECT_STREQ(currentPluginCall(), "");
+}

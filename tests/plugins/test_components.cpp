@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -16,11 +18,14 @@ namespace {
 
 using namespace poiplan;
 
-/// Occupied voxel centres in a set; distance by brute force over them.
+/// Occupied voxel centres in a set; distance by brute force over them. `fault` makes it break
+/// the Map contract on purpose: a NaN distance, a gradient of half length from the band, a
+/// closest obstacle 100 m away, or an exception from distance().
 class BruteForceMap final : public Map {
  public:
   BruteForceMap(const ParamSet& p, const PluginContext&)
-      : resolution_(p.getDouble("resolution")), d_map_(p.getDouble("d_map")) {
+      : resolution_(p.getDouble("resolution")), d_map_(p.getDouble("d_map")),
+        fault_(p.getString("fault")) {
     if (p.getString("label") == "b" && p.getInt("count") == 0)
       throw ConfigError("label 'b' needs count > 0; set map.params.count");
   }
@@ -42,6 +47,9 @@ class BruteForceMap final : public Map {
   }
   DistanceResult distance(const Vec3& p) const override {
     DistanceResult r;
+    if (fault_ == "throw") throw std::logic_error("test_map failed on purpose");
+    if (fault_ == "nan_distance") return {std::numeric_limits<double>::quiet_NaN(), Vec3::UnitX(), true, DistanceSource::kField};
+    if (fault_ == "short_gradient") return {0.3, Vec3(0.5, 0.0, 0.0), true, DistanceSource::kLongTerm};
     auto c = nearest(p);
     if (!c) return r;
     r.valid = true;
@@ -50,7 +58,10 @@ class BruteForceMap final : public Map {
     r.source = DistanceSource::kField;
     return r;
   }
-  std::optional<Vec3> closestObstacle(const Vec3& p) const override { return nearest(p); }
+  std::optional<Vec3> closestObstacle(const Vec3& p) const override {
+    if (fault_ == "far_obstacle") return p + Vec3(100.0, 0.0, 0.0);
+    return nearest(p);
+  }
   double resolution() const override { return resolution_; }
   Box3 bounds() const override { return bounds_; }
   double bandWidth() const override { return d_map_; }
@@ -80,6 +91,7 @@ class BruteForceMap final : public Map {
     return best;
   }
   double resolution_, d_map_;
+  std::string fault_;
   Box3 bounds_;
   std::set<Key> occupied_;
 };
@@ -108,6 +120,7 @@ class StraightLineSearcher final : public Searcher {
     if (fault_ == "throw_std") throw std::runtime_error("test_line failed on purpose");
     if (fault_ == "throw_int") throw 42;
     if (fault_ == "late") overrun(deadline);
+    if (fault_ == "segfault") std::raise(SIGSEGV);
     const State from = fault_ == "wrong_start" ? State{start.p + Vec3(0.7, 0, 0)} : start;
     const double T = std::max(0.1, 2.0 * (goal.p - from.p).norm() / vehicle_.max_vel);
     if (fault_ != "empty") r.trajectory.append(PolySegment::minimumJerk(from, goal, T));
@@ -155,7 +168,10 @@ ParamSchema mapSchema() {
       .addString("label", "a", {"a", "b"}, "a choice")
       .addBool("flag", false, "a switch")
       .addInt("count", 0, 0, 100, "", "a count")
-      .addVec3("offset", Vec3::Zero(), -10.0, 10.0, "m", "a vector");
+      .addVec3("offset", Vec3::Zero(), -10.0, 10.0, "m", "a vector")
+      .addString("fault", "none",
+                 {"none", "nan_distance", "short_gradient", "far_obstacle", "throw"},
+                 "breaks the Map contract on purpose");
 }
 
 }  // namespace
@@ -167,7 +183,8 @@ POIPLAN_PLUGINS(
         poiplan::ParamSchema()
             .addDouble("d_sear", 0.2, 0.0, 5.0, "m", "clearance")
             .addString("fault", "none",
-                       {"none", "wrong_start", "empty", "nan", "throw_std", "throw_int", "late"},
+                       {"none", "wrong_start", "empty", "nan", "throw_std", "throw_int", "late",
+                        "segfault"},
                        "breaks the Searcher contract on purpose")),
     poiplan::makeOptimizerPlugin<PassThroughOptimizer>(
         "test_pass", "0.0.1", "pass-through test optimizer",

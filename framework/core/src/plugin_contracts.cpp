@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "poiplan/params.hpp"
 
@@ -26,6 +27,39 @@ std::string compare(const char* what, const Vec3& got, const Vec3& want, double 
 }
 
 }  // namespace
+
+std::string checkDistance(const DistanceResult& r, const Vec3& p) {
+  if (!r.valid) return "";
+  const std::string at = "distance(" + fmt(p) + ") ";
+  if (!std::isfinite(r.distance)) return at + "is valid but not finite";
+  if (!r.gradient.allFinite()) return at + "is valid with a gradient that is not finite";
+  const double g = r.gradient.norm();
+  const bool exact =
+      r.source == DistanceSource::kLongTerm || r.source == DistanceSource::kShortTerm;
+  if (exact && std::abs(g - 1.0) > kUnitGradientTol)
+    return at + "is valid (source " + toString(r.source) + ") with a gradient of length " + fmt(g) +
+           "; an exact distance has a unit gradient (allowed " + fmt(kUnitGradientTol) + ")";
+  if (r.source == DistanceSource::kField && g > kFieldGradientMax)
+    return at + "has a gradient of length " + fmt(g) +
+           "; a distance field's gradient is at most sqrt(3) long";
+  return "";
+}
+
+std::string checkClosestObstacle(const std::optional<Vec3>& obstacle, const Vec3& p, double radius,
+                                 double slack, const Box3& bounds) {
+  if (!obstacle) return "";
+  const std::string at = "the closest obstacle to " + fmt(p) + " ";
+  if (!obstacle->allFinite()) return at + "is not finite";
+  const Box3 grown(bounds.min() - Vec3::Constant(slack), bounds.max() + Vec3::Constant(slack));
+  if (!grown.contains(*obstacle))
+    return at + "is " + fmt(*obstacle) + ", outside the map's bounds " + fmt(bounds.min()) +
+           " to " + fmt(bounds.max());
+  const double d = (*obstacle - p).norm();
+  if (std::isfinite(radius) && d > radius + slack)
+    return at + "is " + fmt(*obstacle) + ", " + fmt(d) + " m away, beyond the radius " +
+           fmt(radius) + " m it was asked within";
+  return "";
+}
 
 std::string checkSearchResult(const SearchResult& result, const State& start, const State& goal) {
   const PolyTrajectory& t = result.trajectory;
@@ -79,5 +113,20 @@ std::string checkPunctuality(double elapsed_ms, double budget_ms) {
   return "it took " + fmt(elapsed_ms) + " ms with " + fmt(budget_ms) +
          " ms left on its deadline (allowed " + fmt(allowed) + " ms)";
 }
+
+namespace {
+thread_local char current_call[256] = {0};
+}  // namespace
+
+PluginCallScope::PluginCallScope(const std::string& what) {
+  std::memcpy(previous_, current_call, sizeof previous_);
+  const std::size_t n = std::min(what.size(), sizeof current_call - 1);
+  std::memcpy(current_call, what.data(), n);
+  current_call[n] = '\0';
+}
+
+PluginCallScope::~PluginCallScope() { std::memcpy(current_call, previous_, sizeof previous_); }
+
+const char* currentPluginCall() { return current_call; }
 
 }  // namespace poiplan::contracts

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <unordered_set>
@@ -121,6 +122,7 @@ std::optional<OptimizeResult> SequentialPlanner::optimizeChecked(const BSplineTr
   std::string broken;
   std::optional<OptimizeResult> out;
   try {
+    const contracts::PluginCallScope scope(who + " in optimize()");
     out = optimizer_.optimize(map_, input, request);
   } catch (...) {
     broken = "threw " + describeCurrentException();
@@ -144,6 +146,12 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   };
   const double r = std::isfinite(width) ? std::max(radius, width) : radius;
   const PointList samples = traj.samplePositionsByArcLength(spacing);
+  // The host checks every answer it uses (plugin_contracts.hpp); the first breach ends the scan.
+  const double slack = 0.87 * map.resolution() + 1e-9;
+  const Box3 bounds = map.bounds();
+  const auto breach = [&](std::string broken) {
+    if (out.broken.empty()) out.broken = std::move(broken);
+  };
   // The closest obstacle of a point lies within d + |step| of the next point (the triangle
   // inequality), so each query may search a smaller radius than the last answer allows: the
   // same answer, fewer bricks visited.
@@ -162,15 +170,24 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   for (const Vec3& p : samples) {
     std::optional<Vec3> c;
     if (radius > 0.0) {
-      c = map.closestObstacleWithin(p, along.radius(p, r));
+      const double within = along.radius(p, r);
+      c = map.closestObstacleWithin(p, within);
+      breach(contracts::checkClosestObstacle(c, p, within, slack, bounds));
       along.record(p, c);
     } else {
       c = map.closestObstacle(p);
+      // closestObstacle() answers where the map knows it (the band, or everywhere for a full
+      // field): only its finiteness and the map's bounds are checked.
+      breach(contracts::checkClosestObstacle(c, p, std::numeric_limits<double>::infinity(), slack,
+                                             bounds));
     }
+    if (!out.broken.empty()) return out;
     if (!c) continue;
     const double d = (*c - p).norm();
     keep(*c, p);
     const DistanceResult known = map.distance(p);
+    breach(contracts::checkDistance(known, p));
+    if (!out.broken.empty()) return out;
     if (!known.valid || known.distance > d + tolerance) ++out.informative;
   }
   // The corridor: points `corridor` to the four sides of every third sample also contribute
@@ -194,7 +211,10 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
           side[k].d = -1.0;
           continue;
         }
-        const auto c = map.closestObstacleWithin(q, side[k].radius(q, r));
+        const double within = side[k].radius(q, r);
+        const auto c = map.closestObstacleWithin(q, within);
+        breach(contracts::checkClosestObstacle(c, q, within, slack, bounds));
+        if (!out.broken.empty()) return out;
         side[k].record(q, c);
         if (c) keep(*c, samples[i]);
       }
@@ -258,6 +278,27 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   PlanResult result;
   const Stopwatch total;
   const Deadline deadline = host.tighten(options_.time_budget_ms);
+  // Every map call the host makes: an exception or an answer that breaks the map's contract
+  // (plugin_contracts.hpp) ends the plan with kPluginContract, naming the map.
+  const auto mapBroke = [&](const std::function<std::string()>& call) {
+    std::string broken;
+    try {
+      const contracts::PluginCallScope scope("map '" + names_.map + "'");
+      broken = call();
+    } catch (...) {
+      broken = "threw " + describeCurrentException();
+    }
+    if (broken.empty()) return false;
+    result.status = PlanStatus::kPluginContract;
+    result.message = "map '" + names_.map + "' broke its contract: " + broken;
+    result.timing.total_ms = total.elapsedMs();
+    return true;
+  };
+  if (mapBroke([&] {
+        std::string broken = contracts::checkDistance(map_.distance(start.p), start.p);
+        return broken.empty() ? contracts::checkDistance(map_.distance(goal.p), goal.p) : broken;
+      }))
+    return result;
 
   // 1. Search: the initial trajectory and the first POIs. What the searcher returns is
   //    checked before anything uses it (plugin_contracts.hpp).
@@ -265,6 +306,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     const double budget_ms = deadline.remainingMs();
     std::string broken;
     try {
+      const contracts::PluginCallScope scope("searcher '" + names_.searcher + "' in search()");
       result.search = searcher_.search(map_, start, goal, deadline);
     } catch (...) {
       broken = "threw " + describeCurrentException();
@@ -291,7 +333,11 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   Stopwatch sw;
   UniqueVoxels offered(map_);
   offered.add(result.search.pois, &result.pois);
-  result.pois_from_search = map_.addPois(result.search.pois);
+  if (mapBroke([&] {
+        result.pois_from_search = map_.addPois(result.search.pois);
+        return std::string();
+      }))
+    return result;
   // The extended rule: the search trajectory's samples also learn their closest obstacles
   // out to poi_radius, so the first optimisation already sees those beyond the band.
   const bool extended = options_.poi_radius > 0.0 && map_.keepsPois();
@@ -299,16 +345,20 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // closest obstacle, and each query costs more: every second voxel (measured in
   // docs/performance.md, "Planner").
   const double poi_spacing = map_.resolution() * (extended ? 2.0 : 1.0);
-  if (extended && options_.poi_search_samples) {
-    const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
-                                      options_.poi_radius, options_.poi_tolerance,
-                                      options_.poi_corridor);
-    offered.add(e.band, &result.pois);
-    offered.add(e.beyond, &result.pois);
-    result.pois_from_search += map_.addPois(e.band);
-    result.pois_from_search_beyond = map_.addPois(e.beyond);
-    result.pois_from_search += result.pois_from_search_beyond;
-  }
+  if (extended && options_.poi_search_samples &&
+      mapBroke([&] {
+        const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
+                                          options_.poi_radius, options_.poi_tolerance,
+                                          options_.poi_corridor);
+        if (!e.broken.empty()) return e.broken;
+        offered.add(e.band, &result.pois);
+        offered.add(e.beyond, &result.pois);
+        result.pois_from_search += map_.addPois(e.band);
+        result.pois_from_search_beyond = map_.addPois(e.beyond);
+        result.pois_from_search += result.pois_from_search_beyond;
+        return std::string();
+      }))
+    return result;
   result.timing.poi_ms += sw.elapsedMs();
 
   // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
@@ -350,18 +400,23 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     rec.max_displacement = maxDisplacement(current, opt.trajectory);
     current = opt.trajectory;
     sw.reset();
-    {
-      const Exposed e = exposeObstacles(map_, current, poi_spacing,
-                                        extended ? options_.poi_radius : 0.0,
-                                        options_.poi_tolerance, options_.poi_corridor);
-      rec.new_pois_band = map_.addPois(e.band);
-      rec.new_pois_beyond = map_.addPois(e.beyond);
-      rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
-      rec.informative = e.informative;
-      if (rec.new_pois > 0) {
-        offered.add(e.band, &result.pois);
-        offered.add(e.beyond, &result.pois);
-      }
+    if (mapBroke([&] {
+          const Exposed e = exposeObstacles(map_, current, poi_spacing,
+                                            extended ? options_.poi_radius : 0.0,
+                                            options_.poi_tolerance, options_.poi_corridor);
+          if (!e.broken.empty()) return e.broken;
+          rec.new_pois_band = map_.addPois(e.band);
+          rec.new_pois_beyond = map_.addPois(e.beyond);
+          rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
+          rec.informative = e.informative;
+          if (rec.new_pois > 0) {
+            offered.add(e.band, &result.pois);
+            offered.add(e.beyond, &result.pois);
+          }
+          return std::string();
+        })) {
+      result.loops.push_back(rec);
+      return result;
     }
     rec.poi_ms = sw.elapsedMs();
     result.pois_from_optimization += rec.new_pois;
@@ -376,7 +431,13 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
 
   // 4. Safety validation against the inflated long-term occupancy, with retries.
   sw.reset();
-  result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+  const auto checkedSafety = [&](const Trajectory& t, SafetyReport* out) {
+    return !mapBroke([&] {
+      *out = checkSafety(t, map_, vehicle_, options_.safety);
+      return std::string();
+    });
+  };
+  if (!checkedSafety(current, &result.safety)) return result;
   result.timing.safety_ms += sw.elapsedMs();
   double obstacle_scale = 1.0;
   // The retries honour the plan's deadline too.
@@ -391,10 +452,18 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       // between non-resting states: weigh feasibility more.
       double feasibility_scale = 10.0;
       if (!result.safety.collision_free) {
-        if (auto c = map_.closestObstacle(result.safety.first_unsafe_p)) {
-          offered.add({*c}, &result.pois);
-          result.pois_from_optimization += map_.addPois({*c});
-        }
+        if (mapBroke([&] {
+              const Vec3 p = result.safety.first_unsafe_p;
+              const auto c = map_.closestObstacle(p);
+              std::string broken = contracts::checkClosestObstacle(
+                  c, p, std::numeric_limits<double>::infinity(), 0.87 * map_.resolution() + 1e-9,
+                  map_.bounds());
+              if (!broken.empty() || !c) return broken;
+              offered.add({*c}, &result.pois);
+              result.pois_from_optimization += map_.addPois({*c});
+              return std::string();
+            }))
+          return result;
         obstacle_scale *= options_.obstacle_weight_growth;
         feasibility_scale = 1.0;
       }
@@ -408,13 +477,13 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       result.timing.optimize_ms += sw.elapsedMs();
     }
     sw.reset();
-    result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+    if (!checkedSafety(current, &result.safety)) return result;
     result.timing.safety_ms += sw.elapsedMs();
   }
   if (result.safety.collision_free && !result.safety.dynamics_ok && atRest(start) && atRest(goal)) {
     current = stretchTime(current, result.safety, vehicle_);
     result.time_rescaled = true;
-    result.safety = checkSafety(current, map_, vehicle_, options_.safety);
+    if (!checkedSafety(current, &result.safety)) return result;
   }
 
   if (result.safety.safe()) {
@@ -423,8 +492,8 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   } else {
     // 5. Fall back to the search trajectory when it is safe itself.
     const SafetyReport optimized = result.safety;
-    const SafetyReport fallback =
-        checkSafety(result.search.trajectory, map_, vehicle_, options_.safety);
+    SafetyReport fallback;
+    if (!checkedSafety(result.search.trajectory, &fallback)) return result;
     if (fallback.safe()) {
       result.status = PlanStatus::kSuccess;
       result.used_search_fallback = true;

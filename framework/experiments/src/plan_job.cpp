@@ -227,7 +227,12 @@ void drawPlanPicture(const std::string& png_path, const PlanRun& run) {
   const double z = map.voxelCenter(run.start.p).z();  // one voxel layer, not the boundary of two
   TopView view(map.bounds(), run.prepared.scene.description + " | " +
                                  std::string(toString(run.result.status)));
-  view.drawDistanceSlice(map, z);
+  // A map that broke its contract may throw here too: the picture goes without its slice.
+  try {
+    view.drawDistanceSlice(map, z);
+  } catch (...) {
+    spdlog::warn("plan.png: drawn without the distance slice: the map threw while drawing it");
+  }
   view.drawObstacles(run.prepared.scene.points, z, 0.0, map.resolution());
   if (!run.result.pois.empty()) view.drawPois(run.result.pois);
   if (run.result.search.ok())

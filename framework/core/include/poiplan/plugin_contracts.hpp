@@ -8,6 +8,9 @@
 
 #include <string>
 
+#include <optional>
+
+#include "poiplan/map.hpp"
 #include "poiplan/optimizer.hpp"
 #include "poiplan/searcher.hpp"
 
@@ -33,8 +36,45 @@ std::string checkSearchResult(const SearchResult& result, const State& start, co
 /// and the first and last three control points where `input` had them.
 std::string checkOptimizeResult(const OptimizeResult& result, const BSplineTrajectory& input);
 
+/// How far from unit length a gradient the map marks exact (DistanceSource kLongTerm, kShortTerm)
+/// may be.
+inline constexpr double kUnitGradientTol = 1e-3;
+/// The longest gradient an interpolated distance field (kField) may report: trilinear
+/// interpolation of a 1-Lipschitz grid keeps each component within 1.
+inline constexpr double kFieldGradientMax = 1.7320508075688772 + 1e-6;
+
+/// The broken rule of a map's distance answer at `p`, or "": when valid, a finite distance and
+/// a finite gradient, of unit length for the exact sources (long-term band, short-term POI
+/// proxy) and at most sqrt(3) long for an interpolated field (kField). A blend (Eq. 3) is only
+/// required to be finite: the derivative of its weight makes its gradient longer than 1.
+std::string checkDistance(const DistanceResult& result, const Vec3& p);
+
+/// The broken rule of a closest-obstacle answer for `p` within `radius` (infinite: any), or "":
+/// a finite point inside the map's `bounds` and no farther than `radius` from `p`, both up to
+/// `slack` (half a voxel diagonal).
+std::string checkClosestObstacle(const std::optional<Vec3>& obstacle, const Vec3& p, double radius,
+                                 double slack, const Box3& bounds);
+
 /// The broken rule of a call that took `elapsed_ms` with `budget_ms` left on its deadline
 /// (infinite: no end time), or "".
 std::string checkPunctuality(double elapsed_ms, double budget_ms);
+
+/// Marks the plugin call the host is in on this thread, so that a crash handler can name the
+/// plugin that crashed (apps/poiplan_main.cpp installs one). Scopes nest; the innermost wins.
+class PluginCallScope {
+ public:
+  /// `what`: e.g. "searcher 'hybrid_astar' in search()"; cut to 255 characters.
+  explicit PluginCallScope(const std::string& what);
+  ~PluginCallScope();
+  PluginCallScope(const PluginCallScope&) = delete;
+  PluginCallScope& operator=(const PluginCallScope&) = delete;
+
+ private:
+  char previous_[256];
+};
+
+/// The innermost PluginCallScope's text on this thread, or "" outside any. Safe to call from a
+/// signal handler (it reads a thread-local buffer).
+const char* currentPluginCall();
 
 }  // namespace poiplan::contracts

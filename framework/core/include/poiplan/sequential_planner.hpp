@@ -158,6 +158,8 @@ class SequentialPlanner {
     /// Samples whose closest obstacle is nearer than the map's current distance there by more
     /// than the tolerance: what the optimizer does not know yet.
     std::size_t informative = 0;
+    /// The first answer of the map that broke its contract (plugin_contracts.hpp), or "".
+    std::string broken;
   };
   /// Every `spacing` along `traj`: the closest occupied voxel within `radius` (0: the band's,
   /// closestObstacle; else closestObstacleWithin, at least out to the band), judged against
