@@ -15,6 +15,8 @@ foreach(src ${CONTRACT_TEST_SOURCES})
     add_dependencies(${name} ${POIPLAN_BUNDLED_PLUGINS})
   endif()
 endforeach()
+# The optimizer suite also shows that its rules catch the test plugin's faults.
+add_dependencies(optimizer_contract_test test_components)
 
 file(GLOB FRAMEWORK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/framework/test_*.cpp)
 poiplan_add_test(framework_tests SOURCES ${FRAMEWORK_TEST_SOURCES})

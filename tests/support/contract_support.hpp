@@ -1,0 +1,190 @@
+// What the contract suites (tests/contracts) need to find the plugins they test, in the
+// poiplan tree and installed with the package (share/poiplan/contracts), where a third party
+// builds them with poiplan_add_contract_tests() (cmake/poiplanContracts.cmake).
+//
+// Which plugins a suite runs:
+//   POIPLAN_CONTRACT_PLUGIN=<name>      run the suite on this one plugin only (of the suite's
+//                                       kind); it must load, else every test fails saying why
+//   POIPLAN_CONTRACT_PLUGIN_PATH=<dir>  where to look for it (':'-separated folders); unset:
+//                                       the usual search (POIPLAN_PLUGIN_PATH, the install prefix)
+//   POIPLAN_CONTRACT_PARAMS="k=v k=v"   parameter overrides for that plugin, separated by
+//                                       white space ("[1, 2, 3]" may hold spaces)
+// Without POIPLAN_CONTRACT_PLUGIN a suite runs over the bundled plugins of the build tree (in
+// the poiplan tree, where POIPLAN_BUILD_PLUGIN_DIR is defined).
+//
+// Header-only and free of build-tree paths, so that it installs as it is.
+#pragma once
+
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "poiplan/error.hpp"
+#include "poiplan/plugin_registry.hpp"
+
+namespace poiplan::contract {
+
+inline std::optional<std::string> environment(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  return std::string(v);
+}
+
+/// The one plugin to test (POIPLAN_CONTRACT_PLUGIN), when a third party's plugin is tested.
+inline std::optional<std::string> pluginUnderTest() {
+  return environment("POIPLAN_CONTRACT_PLUGIN");
+}
+
+/// `bundled` in the poiplan tree; only POIPLAN_CONTRACT_PLUGIN when it is set.
+inline std::vector<std::string> pluginsToTest(std::vector<std::string> bundled) {
+  if (const auto one = pluginUnderTest()) return {*one};
+  return bundled;
+}
+
+/// True when a suite may use the bundled plugins (the poiplan tree, no single plugin chosen):
+/// plugin-specific expectations and the bundled-only quality tests run only then.
+inline bool bundledRun() {
+#ifdef POIPLAN_BUILD_PLUGIN_DIR
+  return !pluginUnderTest();
+#else
+  return false;
+#endif
+}
+
+/// The folders the suites load plugins from (see the header comment).
+inline std::vector<SearchDir> contractSearchDirs() {
+  if (const auto path = environment("POIPLAN_CONTRACT_PLUGIN_PATH")) {
+    std::vector<SearchDir> dirs;
+    std::stringstream in(*path);
+    for (std::string dir; std::getline(in, dir, ':');)
+      if (!dir.empty()) dirs.push_back({dir, "POIPLAN_CONTRACT_PLUGIN_PATH"});
+    return dirs;
+  }
+#ifdef POIPLAN_BUILD_PLUGIN_DIR
+  if (!pluginUnderTest()) return {{POIPLAN_BUILD_PLUGIN_DIR, "build tree"}};
+#endif
+  return defaultSearchDirs({});
+}
+
+inline std::unique_ptr<PluginRegistry> contractRegistry() {
+  return std::make_unique<PluginRegistry>(contractSearchDirs());
+}
+
+/// Whether `registry` holds a plugin of `kind` named `name`.
+inline bool hasPlugin(const PluginRegistry& registry, PluginKind kind, const std::string& name) {
+  for (const auto& p : registry.plugins())
+    if (p.descriptor.kind == kind && p.descriptor.name == name) return true;
+  return false;
+}
+
+/// Why `name` is missing: the registry's own message (folders searched, did-you-mean) and
+/// every library it refused (a wrong interface version or fingerprint), for a failing test.
+inline std::string whyMissing(const PluginRegistry& registry, PluginKind kind,
+                              const std::string& name) {
+  std::string why;
+  try {
+    registry.find(kind, name);
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  for (const auto& r : registry.rejected()) why += "\n  refused " + r.path + ": " + r.reason;
+  return why;
+}
+
+/// Splits POIPLAN_CONTRACT_PARAMS at white space outside brackets.
+inline std::vector<std::string> splitOverrides(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  for (const char c : text) {
+    if (c == '[') ++depth;
+    if (c == ']') --depth;
+    if (depth <= 0 && (c == ' ' || c == '\t' || c == '\n')) {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+/// `text` read as a value of `spec`'s type. @throw ConfigError naming the key and the type.
+inline ParamValue parseOverride(const ParamSpec& spec, const std::string& text) {
+  const auto bad = [&]() {
+    return ConfigError("POIPLAN_CONTRACT_PARAMS: " + spec.name + " = '" + text +
+                       "' is not a " + toString(spec.type));
+  };
+  try {
+    std::size_t used = 0;
+    switch (spec.type) {
+      case ParamType::kBool:
+        if (text == "true") return true;
+        if (text == "false") return false;
+        throw bad();
+      case ParamType::kInt: {
+        const long long v = std::stoll(text, &used);
+        if (used != text.size()) throw bad();
+        return static_cast<std::int64_t>(v);
+      }
+      case ParamType::kDouble: {
+        const double v = std::stod(text, &used);
+        if (used != text.size()) throw bad();
+        return v;
+      }
+      case ParamType::kString:
+        return text;
+      case ParamType::kVec3: {
+        std::string s = text;
+        for (char& c : s)
+          if (c == '[' || c == ']' || c == ',') c = ' ';
+        std::istringstream in(s);
+        Vec3 v;
+        if (!(in >> v.x() >> v.y() >> v.z())) throw bad();
+        std::string rest;
+        if (in >> rest) throw bad();
+        return v;
+      }
+    }
+  } catch (const std::logic_error&) {  // std::stod / std::stoll
+    throw bad();
+  }
+  throw bad();
+}
+
+/// Applies POIPLAN_CONTRACT_PARAMS to `params` (resolved against `schema`), after the suite's
+/// own settings, so that a third party can adapt its plugin to the suite's scenes.
+/// @throw ConfigError on an unknown key, a malformed value or one out of range.
+inline void applyOverrides(const ParamSchema& schema, ParamSet* params) {
+  const auto text = environment("POIPLAN_CONTRACT_PARAMS");
+  if (!text) return;
+  for (const std::string& item : splitOverrides(*text)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("POIPLAN_CONTRACT_PARAMS: '" + item + "': expected KEY=VALUE");
+    const std::string key = item.substr(0, eq);
+    const ParamSpec* spec = schema.find(key);
+    if (!spec) {
+      std::string msg = "POIPLAN_CONTRACT_PARAMS: unknown key '" + key + "' for " + params->owner();
+      if (const auto hint = didYouMean(key, schema.names())) msg += "; did you mean '" + *hint + "'";
+      throw ConfigError(msg);
+    }
+    const ParamValue value = parseOverride(*spec, item.substr(eq + 1));
+    if (const auto why = ParamSchema::checkValue(*spec, value))
+      throw ConfigError("POIPLAN_CONTRACT_PARAMS: " + key + ": " + *why);
+    params->set(key, value);
+  }
+}
+
+/// Sets `key` when the plugin declares it (a suite's scene settings: resolution, d_map, ...).
+inline void setIfDeclared(const ParamSchema& schema, ParamSet* params, const std::string& key,
+                          ParamValue value) {
+  if (schema.find(key)) params->set(key, std::move(value));
+}
+
+}  // namespace poiplan::contract
