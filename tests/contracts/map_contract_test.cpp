@@ -1,5 +1,9 @@
 // The Map contract, run over every bundled map plugin loaded with dlopen from
-// the build tree (heuristic_map, esdf_map, point_map).
+// the build tree (heuristic_map, esdf_map, point_map), or over one third-party map
+// (contract_support.hpp: POIPLAN_CONTRACT_PLUGIN). The scenes use 0.1 m voxels over
+// [0, 3.2] x [0, 2.4] x [0, 1.6] m: the suite sets `resolution` (and `d_map` = 0.5 m) when
+// the plugin declares them. Expectations that hold for the bundled maps' shared occupancy
+// model only (its parameter checks, the number of misses that clear a voxel) run for them.
 //
 // References are brute force over the occupied voxel centres (the paper's d_O,
 // Eq. 4). "Inside the band" means d_O(p) <= bandWidth() - resolution, where the
@@ -13,9 +17,11 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 
+#include "contract_support.hpp"
 #include "poiplan/error.hpp"
-#include "test_support.hpp"
 
 namespace poiplan {
 namespace {
@@ -24,7 +30,7 @@ constexpr double kRes = 0.1;
 const Box3 kBounds(Vec3(0, 0, 0), Vec3(3.2, 2.4, 1.6));
 
 const PluginRegistry& registry() {
-  static const auto r = test::bundledRegistry();
+  static const auto r = contract::contractRegistry();
   return *r;
 }
 
@@ -72,17 +78,28 @@ PointList centresOf(const std::set<std::tuple<int, int, int>>& voxels) {
 
 class MapContract : public ::testing::TestWithParam<std::string> {
  protected:
+  void SetUp() override {
+    if (contract::hasPlugin(registry(), PluginKind::kMap, GetParam())) return;
+    if (contract::bundledRun()) GTEST_SKIP() << "map plugin '" << GetParam() << "' is not built";
+    FAIL() << contract::whyMissing(registry(), PluginKind::kMap, GetParam());
+  }
   ParamSet params() const {
     const PluginInfo& info = registry().find(PluginKind::kMap, GetParam());
-    ParamSet p = ParamSet::defaults(info.descriptor.schema, "map '" + GetParam() + "'");
-    p.set("resolution", kRes);
-    if (info.descriptor.schema.find("d_map")) p.set("d_map", 0.5);
+    const ParamSchema& schema = info.descriptor.schema;
+    ParamSet p = ParamSet::defaults(schema, "map '" + GetParam() + "'");
+    contract::setIfDeclared(schema, &p, "resolution", kRes);
+    contract::setIfDeclared(schema, &p, "d_map", 0.5);
+    contract::applyOverrides(schema, &p);
     return p;
   }
   PluginPtr<Map> make(const ParamSet& p) const { return registry().makeMap(GetParam(), p, {}); }
   PluginPtr<Map> make() const {
     auto m = make(params());
     m->reset(kBounds);
+    // Every scene of the suite is laid out on this grid.
+    if (std::abs(m->resolution() - kRes) > 1e-12)
+      throw std::runtime_error("the map's resolution is " + std::to_string(m->resolution()) +
+                               " m; the suite's scenes need 0.1 m (POIPLAN_CONTRACT_PARAMS)");
     return m;
   }
   bool exactEverywhere() const { return std::isinf(make()->bandWidth()); }
@@ -374,7 +391,9 @@ TEST_P(MapContract, RepeatedMissesClearAnObstacle) {
     ++misses;
   }
   EXPECT_EQ(m->occupancy(obstacle), Occupancy::kFree);
-  EXPECT_EQ(misses, 4);  // from the upper clamp 0.97 down through 0.8 with p_miss 0.35
+  if (contract::bundledRun()) {
+    EXPECT_EQ(misses, 4);  // from the upper clamp 0.97 down through 0.8 with p_miss 0.35
+  }
   EXPECT_FALSE(m->isInflatedOccupied(obstacle));
   EXPECT_FALSE(m->closestObstacle(obstacle));
   const DistanceResult r = m->distance(obstacle);
@@ -447,11 +466,14 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
       EXPECT_NE(m.find(expect), std::string::npos) << m;
     }
   };
-  refused("p_hit", 0.4, "p_hit = 0.4");
-  refused("p_occupied", 0.98, "p_occupied = 0.98");
-  refused("clamp_max", 0.75, "clamp_max = 0.75");
-  if (registry().find(PluginKind::kMap, GetParam()).descriptor.schema.find("blend_width"))
-    refused("blend_width", 0.7, "blend_width = 0.7 m exceeds d_map = 0.5 m");
+  // The bundled maps' occupancy model checks its parameters against each other.
+  if (contract::bundledRun()) {
+    refused("p_hit", 0.4, "p_hit = 0.4");
+    refused("p_occupied", 0.98, "p_occupied = 0.98");
+    refused("clamp_max", 0.75, "clamp_max = 0.75");
+    if (registry().find(PluginKind::kMap, GetParam()).descriptor.schema.find("blend_width"))
+      refused("blend_width", 0.7, "blend_width = 0.7 m exceeds d_map = 0.5 m");
+  }
 
   const auto m = make(params());
   try {
@@ -469,7 +491,8 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledMaps, MapContract,
-                         ::testing::Values("heuristic_map", "esdf_map", "point_map"),
+                         ::testing::ValuesIn(contract::pluginsToTest(
+                             {"heuristic_map", "esdf_map", "point_map"})),
                          [](const ::testing::TestParamInfo<std::string>& plugin) {
                            return plugin.param;
                          });

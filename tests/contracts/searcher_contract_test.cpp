@@ -1,9 +1,11 @@
 // The Searcher contract, run over every bundled searcher loaded with dlopen
-// from the build tree: hybrid_astar, astar, jps, and ompl with each planner.
+// from the build tree: hybrid_astar, astar, jps, and ompl with each planner; or
+// over one third-party searcher (contract_support.hpp: POIPLAN_CONTRACT_PLUGIN),
+// which gets d_sear = 0.2 m and no time budget of its own when it declares them.
 //
-// Maps: the header-only reference map (tests/support/reference_map.hpp) and
-// each bundled map plugin (heuristic_map, esdf_map, point_map; skipped when
-// not built). Scenes are small and their obstacles sit on voxel centres, so the
+// Maps: the header-only reference map (tests/support/reference_map.hpp) and, in
+// the poiplan tree, each bundled map plugin (heuristic_map, esdf_map, point_map;
+// skipped when not built). Scenes are small and their obstacles sit on voxel centres, so the
 // ground truth is brute force over the obstacle points (= the occupied voxel
 // centres).
 //
@@ -22,9 +24,9 @@
 #include <random>
 #include <set>
 
+#include "contract_support.hpp"
 #include "poiplan/error.hpp"
 #include "reference_map.hpp"
-#include "test_support.hpp"
 
 namespace poiplan {
 namespace {
@@ -36,7 +38,7 @@ const double kClearanceTol = (0.5 * std::sqrt(3.0) + 0.25) * kRes;
 const Box3 kBounds(Vec3(0, 0, 0), Vec3(6, 4, 2));
 
 const PluginRegistry& registry() {
-  static const auto r = test::bundledRegistry();
+  static const auto r = contract::contractRegistry();
   return *r;
 }
 
@@ -48,6 +50,7 @@ struct SearcherCase {
 };
 
 std::vector<SearcherCase> searcherCases() {
+  if (const auto one = contract::pluginUnderTest()) return {{*one, *one, {}}};
   std::vector<SearcherCase> cases{{"hybrid_astar", "hybrid_astar", {}},
                                   {"astar", "astar", {}},
                                   {"jps", "jps", {}}};
@@ -82,10 +85,11 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   const std::string& mapName() const { return std::get<1>(GetParam()); }
 
   void SetUp() override {
-    bool found = false;
-    for (const auto& p : registry().plugins())
-      found |= p.descriptor.kind == PluginKind::kSearcher && p.descriptor.name == searcherCase().plugin;
-    if (!found) GTEST_SKIP() << "searcher plugin '" << searcherCase().plugin << "' is not built";
+    if (!contract::hasPlugin(registry(), PluginKind::kSearcher, searcherCase().plugin)) {
+      if (contract::bundledRun())
+        GTEST_SKIP() << "searcher plugin '" << searcherCase().plugin << "' is not built";
+      FAIL() << contract::whyMissing(registry(), PluginKind::kSearcher, searcherCase().plugin);
+    }
     if (mapName() != "reference") {
       bool map_found = false;
       for (const auto& p : registry().plugins())
@@ -97,11 +101,13 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   PluginPtr<Searcher> makeSearcher(std::uint64_t seed = 7,
                                    const std::map<std::string, ParamValue>& extra = {}) const {
     const PluginInfo& info = registry().find(PluginKind::kSearcher, searcherCase().plugin);
-    ParamSet p = ParamSet::defaults(info.descriptor.schema, "searcher '" + searcherCase().plugin + "'");
-    p.set("d_sear", kDSear);
-    p.set("time_budget_ms", 0.0);
+    const ParamSchema& schema = info.descriptor.schema;
+    ParamSet p = ParamSet::defaults(schema, "searcher '" + searcherCase().plugin + "'");
+    contract::setIfDeclared(schema, &p, "d_sear", kDSear);
+    contract::setIfDeclared(schema, &p, "time_budget_ms", 0.0);
     for (const auto& [k, v] : searcherCase().params) p.set(k, v);
     for (const auto& [k, v] : extra) p.set(k, v);
+    contract::applyOverrides(schema, &p);
     PluginContext ctx;
     ctx.seed = seed;
     return registry().makeSearcher(searcherCase().plugin, p, ctx);
@@ -405,7 +411,8 @@ TEST_P(SearcherContract, HybridAStarCostIsBoundedBelowByTheOptimalConnection) {
 std::vector<ContractParam> contractParams() {
   std::vector<ContractParam> out;
   for (const auto& c : searcherCases())
-    for (const char* map : {"reference", "heuristic_map", "esdf_map", "point_map"}) out.emplace_back(c, map);
+    for (const char* map : {"reference", "heuristic_map", "esdf_map", "point_map"})
+      if (contract::bundledRun() || std::string(map) == "reference") out.emplace_back(c, map);
   return out;
 }
 
