@@ -82,13 +82,18 @@ endif()
 # --- install: headers, library, poiplan, bundled plugins and a CMake package ---
 include(CMakePackageConfigHelpers)
 install(EXPORT poiplanTargets NAMESPACE poiplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+# The contract suites and the header-only support they need, for poiplan_add_contract_tests().
+set(POIPLAN_CONTRACTS_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/poiplan/contracts)
 configure_package_config_file(cmake/poiplanConfig.cmake.in
   ${PROJECT_BINARY_DIR}/poiplanConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan
-  PATH_VARS POIPLAN_PLUGIN_INSTALL_DIR)
+  PATH_VARS POIPLAN_PLUGIN_INSTALL_DIR POIPLAN_CONTRACTS_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/poiplanConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/poiplanConfig.cmake ${PROJECT_BINARY_DIR}/poiplanConfigVersion.cmake
-        cmake/poiplanPlugin.cmake
+        cmake/poiplanPlugin.cmake cmake/poiplanContracts.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/poiplan)
+install(FILES tests/contracts/map_contract_test.cpp tests/contracts/searcher_contract_test.cpp
+        tests/contracts/optimizer_contract_test.cpp tests/support/contract_support.hpp
+        tests/support/reference_map.hpp DESTINATION ${POIPLAN_CONTRACTS_INSTALL_DIR})
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/poiplan/configs)

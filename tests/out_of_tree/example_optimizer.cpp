@@ -14,11 +14,17 @@ class LaplacianSmoother final : public poiplan::Optimizer {
     poiplan::OptimizeResult r;
     r.trajectory = initial;
     auto& q = r.trajectory.mutableControlPoints();
-    for (; r.iterations < iterations_ && !request.deadline.expired(); ++r.iterations) {
-      for (std::size_t i = 3; i + 3 < q.size(); ++i) q[i] += step_ * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
-    }
     r.status = poiplan::OptimizeStatus::kMaxIterations;
     r.stop_reason = "fixed iteration count";
+    for (; r.iterations < iterations_; ++r.iterations) {
+      if (request.deadline.expired()) {
+        // A result cut short says so (the Optimizer contract).
+        r.status = poiplan::OptimizeStatus::kBudgetExceeded;
+        r.stop_reason = "deadline expired";
+        break;
+      }
+      for (std::size_t i = 3; i + 3 < q.size(); ++i) q[i] += step_ * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
+    }
     return r;
   }
 

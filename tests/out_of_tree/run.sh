@@ -1,19 +1,29 @@
 #!/usr/bin/env bash
 # run.sh BUILD_DIR SOURCE_DIR: installs the build into a temporary prefix,
-# builds SOURCE_DIR's plugin against it with find_package(poiplan), and checks
-# that the installed `poiplan` lists the bundled plugins and the new one and
-# can describe it.
+# builds SOURCE_DIR's plugin against it with find_package(poiplan), runs the
+# installed Optimizer contract suite on it (poiplan_add_contract_tests, ctest),
+# and checks that the installed `poiplan` lists the bundled plugins and the new
+# one and can describe it, and that a plugin built against other interface
+# headers is refused by its fingerprint. POIPLAN_OOT_JOBS: build jobs (2).
 set -euo pipefail
 build=$1; src=$2
+jobs=${POIPLAN_OOT_JOBS:-2}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" >"$work/install.log"
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_INSTALL_PREFIX="$prefix" >"$work/configure.log" \
   || { cat "$work/configure.log"; exit 1; }
-cmake --build "$work/build" -j2 >"$work/build.log" || { cat "$work/build.log"; exit 1; }
+cmake --build "$work/build" -j"$jobs" >"$work/build.log" || { cat "$work/build.log"; exit 1; }
 plugin_dir=$work/build
 ls "$plugin_dir"/libpoiplan_example_optimizer.so
+# The installed contract suite, built by poiplan_add_contract_tests, passes on the plugin.
+ls "$prefix"/share/poiplan/contracts/optimizer_contract_test.cpp
+(cd "$work/build" && ctest --output-on-failure >"$work/ctest.log" 2>&1) \
+  || { cat "$work/ctest.log"; echo "FAIL: the contract suite failed on the out-of-tree plugin"; exit 1; }
+grep -E "tests passed|Total Test" "$work/ctest.log"
+grep -q "contract.optimizer.*example_smoother" "$work/ctest.log" \
+  || { cat "$work/ctest.log"; echo "FAIL: ctest did not run the contract suite on example_smoother"; exit 1; }
 out=$("$prefix/bin/poiplan" --plugin-path "$plugin_dir" plugins)
 echo "$out"
 grep -q "example_smoother.*$plugin_dir/libpoiplan_example_optimizer.so" <<<"$out" \
@@ -39,9 +49,16 @@ cp -r "$prefix" "$work/other"
 echo "// changed: a new virtual would go here" >>"$work/other/include/poiplan/map.hpp"
 cmake -S "$src" -B "$work/build-other" -DCMAKE_PREFIX_PATH="$work/other" -DCMAKE_BUILD_TYPE=Release \
       >"$work/configure-other.log" || { cat "$work/configure-other.log"; exit 1; }
-cmake --build "$work/build-other" -j2 >"$work/build-other.log" || { cat "$work/build-other.log"; exit 1; }
+cmake --build "$work/build-other" -j"$jobs" >"$work/build-other.log" || { cat "$work/build-other.log"; exit 1; }
 refused=$("$prefix/bin/poiplan" --plugin-path "$work/build-other" plugins 2>&1)
 echo "$refused"
 grep -q "interface fingerprint [0-9a-f]* of the plugin does not match the host's [0-9a-f]*" <<<"$refused" \
   || { echo "FAIL: a plugin built against other headers was not refused by fingerprint"; exit 1; }
+# The contract suite refuses it too, naming the fingerprint.
+if (cd "$work/build-other" && ctest -R KeepsTheContractOnAnEmptyMap --output-on-failure \
+      >"$work/ctest-other.log" 2>&1); then
+  cat "$work/ctest-other.log"; echo "FAIL: the contract suite passed on a plugin with another fingerprint"; exit 1
+fi
+grep -q "refused .*interface fingerprint" "$work/ctest-other.log" \
+  || { cat "$work/ctest-other.log"; echo "FAIL: the contract suite did not name the fingerprint"; exit 1; }
 echo PASS

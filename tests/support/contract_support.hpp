@@ -10,7 +10,10 @@
 //   POIPLAN_CONTRACT_PARAMS="k=v k=v"   parameter overrides for that plugin, separated by
 //                                       white space ("[1, 2, 3]" may hold spaces)
 // Without POIPLAN_CONTRACT_PLUGIN a suite runs over the bundled plugins of the build tree (in
-// the poiplan tree, where POIPLAN_BUILD_PLUGIN_DIR is defined).
+// the poiplan tree, where POIPLAN_BUILD_PLUGIN_DIR is defined). poiplan_add_contract_tests()
+// compiles the three settings in as defaults (POIPLAN_CONTRACT_DEFAULT_PLUGIN, ..._PLUGIN_PATH,
+// ..._PARAMS), so that its executable tests the plugin it was built for without an environment;
+// the environment variables still override them.
 //
 // Header-only and free of build-tree paths, so that it installs as it is.
 #pragma once
@@ -28,15 +31,28 @@
 
 namespace poiplan::contract {
 
-inline std::optional<std::string> environment(const char* name) {
+/// The environment variable `name`, else `fallback` (a compiled-in default); unset when both
+/// are empty.
+inline std::optional<std::string> setting(const char* name, const char* fallback = "") {
   const char* v = std::getenv(name);
-  if (!v || !*v) return std::nullopt;
-  return std::string(v);
+  if (v && *v) return std::string(v);
+  if (fallback && *fallback) return std::string(fallback);
+  return std::nullopt;
 }
+
+#ifndef POIPLAN_CONTRACT_DEFAULT_PLUGIN
+#define POIPLAN_CONTRACT_DEFAULT_PLUGIN ""
+#endif
+#ifndef POIPLAN_CONTRACT_DEFAULT_PLUGIN_PATH
+#define POIPLAN_CONTRACT_DEFAULT_PLUGIN_PATH ""
+#endif
+#ifndef POIPLAN_CONTRACT_DEFAULT_PARAMS
+#define POIPLAN_CONTRACT_DEFAULT_PARAMS ""
+#endif
 
 /// The one plugin to test (POIPLAN_CONTRACT_PLUGIN), when a third party's plugin is tested.
 inline std::optional<std::string> pluginUnderTest() {
-  return environment("POIPLAN_CONTRACT_PLUGIN");
+  return setting("POIPLAN_CONTRACT_PLUGIN", POIPLAN_CONTRACT_DEFAULT_PLUGIN);
 }
 
 /// `bundled` in the poiplan tree; only POIPLAN_CONTRACT_PLUGIN when it is set.
@@ -57,7 +73,8 @@ inline bool bundledRun() {
 
 /// The folders the suites load plugins from (see the header comment).
 inline std::vector<SearchDir> contractSearchDirs() {
-  if (const auto path = environment("POIPLAN_CONTRACT_PLUGIN_PATH")) {
+  if (const auto path =
+          setting("POIPLAN_CONTRACT_PLUGIN_PATH", POIPLAN_CONTRACT_DEFAULT_PLUGIN_PATH)) {
     std::vector<SearchDir> dirs;
     std::stringstream in(*path);
     for (std::string dir; std::getline(in, dir, ':');)
@@ -161,7 +178,7 @@ inline ParamValue parseOverride(const ParamSpec& spec, const std::string& text) 
 /// own settings, so that a third party can adapt its plugin to the suite's scenes.
 /// @throw ConfigError on an unknown key, a malformed value or one out of range.
 inline void applyOverrides(const ParamSchema& schema, ParamSet* params) {
-  const auto text = environment("POIPLAN_CONTRACT_PARAMS");
+  const auto text = setting("POIPLAN_CONTRACT_PARAMS", POIPLAN_CONTRACT_DEFAULT_PARAMS);
   if (!text) return;
   for (const std::string& item : splitOverrides(*text)) {
     const auto eq = item.find('=');
