@@ -22,7 +22,6 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <map>
 
 #include "contract_support.hpp"
 #include "poiplan/bspline_fit.hpp"
@@ -53,8 +52,12 @@ const PluginRegistry& registry() {
   return *r;
 }
 
-std::string fmt(const Vec3& v) { return formatValue(ParamValue(v)); }
-std::string fmt(double v) { return formatValue(ParamValue(v)); }
+std::string fmt(const Vec3& v) {
+  return formatValue(ParamValue(v));
+}
+std::string fmt(double v) {
+  return formatValue(ParamValue(v));
+}
 
 // --- scenes and inputs -------------------------------------------------------------------
 
@@ -74,12 +77,18 @@ Scene makeScene(const std::vector<Box3>& boxes) {
   s.map->insertObstacles(s.obstacles);
   return s;
 }
-Scene emptyScene() { return makeScene({}); }
+Scene emptyScene() {
+  return makeScene({});
+}
 /// A 0.2 m square pillar over the full height at (5, 0.3).
-Scene pillarScene() { return makeScene({Box3(Vec3(4.9, 0.2, 0.0), Vec3(5.1, 0.4, 3.0))}); }
+Scene pillarScene() {
+  return makeScene({Box3(Vec3(4.9, 0.2, 0.0), Vec3(5.1, 0.4, 3.0))});
+}
 /// A 0.2 m thick slab at z 1.0..1.2 over the whole width around x = 5: a trajectory below it
 /// is pushed towards the floor.
-Scene slabScene() { return makeScene({Box3(Vec3(4.5, -3.0, 1.0), Vec3(5.5, 3.0, 1.2))}); }
+Scene slabScene() {
+  return makeScene({Box3(Vec3(4.5, -3.0, 1.0), Vec3(5.5, 3.0, 1.2))});
+}
 
 /// A minimum-jerk connection fitted with knots at most 0.2 s apart, as the planner fits a
 /// search result (about 0.5 m between control points at these speeds).
@@ -88,7 +97,9 @@ BSplineTrajectory connection(const State& from, const State& to, double duration
   t.append(PolySegment::minimumJerk(from, to, duration));
   return fitBSpline(t, 0.2);
 }
-State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
+State rest(const Vec3& p) {
+  return State{p, Vec3::Zero(), Vec3::Zero()};
+}
 /// Rest to rest along x at height z and offset y.
 BSplineTrajectory straightLine(double y, double z) {
   return connection(rest(Vec3(0, y, z)), rest(Vec3(10, y, z)), 7.0);
@@ -111,15 +122,16 @@ double groundTruthClearance(const Trajectory& t, const PointList& obstacles) {
 
 using MakeOptimizer = std::function<PluginPtr<Optimizer>()>;
 
-OptimizeRequest unlimited() { return OptimizeRequest{}; }
+OptimizeRequest unlimited() {
+  return OptimizeRequest{};
+}
 
 /// What a result for `input` breaks, or "": the host's checks (>= 6 finite control points, a
 /// positive knot interval, the fixed ends), the input's knot interval (with the fixed control
 /// points it keeps the boundary states), a status of the enum, non-negative counts, a finite
 /// non-negative time and cost terms, and a stop reason.
 std::string checkResult(const OptimizeResult& r, const BSplineTrajectory& input) {
-  if (std::string broken = contracts::checkOptimizeResult(r, input); !broken.empty())
-    return broken;
+  if (std::string broken = contracts::checkOptimizeResult(r, input); !broken.empty()) return broken;
   const double dt = r.trajectory.knotInterval(), dt0 = input.knotInterval();
   if (std::abs(dt - dt0) > 1e-12 * dt0)
     return "its knot interval " + fmt(dt) + " s differs from the input's " + fmt(dt0) +
@@ -132,8 +144,8 @@ std::string checkResult(const OptimizeResult& r, const BSplineTrajectory& input)
   if (r.evaluations < 0) return "evaluations = " + std::to_string(r.evaluations) + " < 0";
   if (!(std::isfinite(r.time_ms) && r.time_ms >= 0.0))
     return "time_ms = " + fmt(r.time_ms) + " is not a finite time >= 0";
-  for (const auto& [what, c] : {std::pair{"initial_cost", r.initial_cost},
-                                std::pair{"final_cost", r.final_cost}})
+  for (const auto& [what, c] :
+       {std::pair{"initial_cost", r.initial_cost}, std::pair{"final_cost", r.final_cost}})
     for (const double term : {c.smoothness, c.obstacle, c.feasibility})
       if (!(std::isfinite(term) && term >= 0.0))
         return std::string(what) + " has a term " + fmt(term) + " that is not finite and >= 0";
@@ -154,8 +166,7 @@ std::string checkUnlimited(const MakeOptimizer& make, const Map& map,
 }
 
 bool sameResult(const OptimizeResult& a, const OptimizeResult& b) {
-  return a.status == b.status && a.iterations == b.iterations &&
-         a.evaluations == b.evaluations &&
+  return a.status == b.status && a.iterations == b.iterations && a.evaluations == b.evaluations &&
          a.trajectory.knotInterval() == b.trajectory.knotInterval() &&
          a.trajectory.controlPoints() == b.trajectory.controlPoints();
 }
@@ -189,12 +200,11 @@ struct CountingDeadline {
 /// returns a result that keeps the contract, polls the expired deadline at most a few more
 /// times, and reports kBudgetExceeded unless it returns what it returns without a deadline
 /// (it finished before it had to look).
-std::string checkDeadline(const MakeOptimizer& make, const Map& map,
-                          const BSplineTrajectory& input, int polls) {
+std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSplineTrajectory& input,
+                          int polls) {
   const OptimizeResult full = make()->optimize(map, input, unlimited());
   const auto judge = [&](const OptimizeResult& r, const std::string& which) -> std::string {
-    if (std::string broken = checkResult(r, input); !broken.empty())
-      return which + ": " + broken;
+    if (std::string broken = checkResult(r, input); !broken.empty()) return which + ": " + broken;
     if (r.status != OptimizeStatus::kBudgetExceeded && !sameResult(r, full))
       return which + ": it returned " + toString(r.status) + " (" + r.stop_reason +
              ") with a result other than its unlimited one: a result cut short by the deadline "
@@ -259,7 +269,8 @@ class OptimizerContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     if (contract::hasPlugin(registry(), PluginKind::kOptimizer, GetParam())) return;
-    if (contract::bundledRun()) GTEST_SKIP() << "optimizer plugin '" << GetParam() << "' is not built";
+    if (contract::bundledRun())
+      GTEST_SKIP() << "optimizer plugin '" << GetParam() << "' is not built";
     FAIL() << contract::whyMissing(registry(), PluginKind::kOptimizer, GetParam());
   }
 
@@ -382,7 +393,8 @@ class FaultyOptimizer final : public Optimizer {
         }
         break;
       }
-      for (std::size_t i = 3; i + 3 < q.size(); ++i) q[i] += 0.05 * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
+      for (std::size_t i = 3; i + 3 < q.size(); ++i)
+        q[i] += 0.05 * (0.5 * (q[i - 1] + q[i + 1]) - q[i]);
     }
     if (fault_ == "claims_the_deadline") r.status = OptimizeStatus::kBudgetExceeded;
     if (fault_ == "remembers") calls_ += 1;
@@ -395,7 +407,8 @@ class FaultyOptimizer final : public Optimizer {
     if (fault_ == "negative_time") r.time_ms = -1.0;
     if (fault_ == "nan_cost") r.final_cost.obstacle = std::numeric_limits<double>::quiet_NaN();
     if (fault_ == "no_reason") r.stop_reason.clear();
-    if (fault_ == "too_few_points") r.trajectory = BSplineTrajectory(PointList(q.begin(), q.begin() + 5), 0.2);
+    if (fault_ == "too_few_points")
+      r.trajectory = BSplineTrajectory(PointList(q.begin(), q.begin() + 5), 0.2);
     return r;
   }
 
@@ -416,7 +429,8 @@ TEST(OptimizerContractSuite, CatchesEachFault) {
   const auto line = straightLine(0.3, 1.5), low = straightLine(0.0, 0.5);
   const auto all = [&](const MakeOptimizer& make) {
     for (const std::string& broken :
-         {checkUnlimited(make, *empty.map, line), checkUnlimited(make, *pillar.map, fromAMovingStart()),
+         {checkUnlimited(make, *empty.map, line),
+          checkUnlimited(make, *pillar.map, fromAMovingStart()),
           checkDeadline(make, *pillar.map, line, 0), checkDeadline(make, *pillar.map, line, 3),
           checkDeterministic(make, *pillar.map, line),
           checkWorkspace(make, *slab.map, low, kWorkspace, kStrongPush)})
@@ -424,9 +438,9 @@ TEST(OptimizerContractSuite, CatchesEachFault) {
     return std::string();
   };
   EXPECT_EQ(all(faulty("none")), "");
-  for (const char* fault : {"hides_the_deadline", "ignores_the_deadline", "claims_the_deadline", "remembers",
-                            "random", "ignores_the_workspace", "stretches_time", "negative_time",
-                            "nan_cost", "no_reason", "too_few_points"}) {
+  for (const char* fault : {"hides_the_deadline", "ignores_the_deadline", "claims_the_deadline",
+                            "remembers", "random", "ignores_the_workspace", "stretches_time",
+                            "negative_time", "nan_cost", "no_reason", "too_few_points"}) {
     const std::string broken = all(faulty(fault));
     EXPECT_NE(broken, "") << fault << " was not caught";
     RecordProperty(fault, broken);

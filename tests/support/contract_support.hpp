@@ -134,8 +134,8 @@ inline std::vector<std::string> splitOverrides(const std::string& text) {
 /// `text` read as a value of `spec`'s type. @throw ConfigError naming the key and the type.
 inline ParamValue parseOverride(const ParamSpec& spec, const std::string& text) {
   const auto bad = [&]() {
-    return ConfigError("POIPLAN_CONTRACT_PARAMS: " + spec.name + " = '" + text +
-                       "' is not a " + toString(spec.type));
+    return ConfigError("POIPLAN_CONTRACT_PARAMS: " + spec.name + " = '" + text + "' is not a " +
+                       toString(spec.type));
   };
   try {
     std::size_t used = 0;
@@ -188,7 +188,8 @@ inline void applyOverrides(const ParamSchema& schema, ParamSet* params) {
     const ParamSpec* spec = schema.find(key);
     if (!spec) {
       std::string msg = "POIPLAN_CONTRACT_PARAMS: unknown key '" + key + "' for " + params->owner();
-      if (const auto hint = didYouMean(key, schema.names())) msg += "; did you mean '" + *hint + "'";
+      if (const auto hint = didYouMean(key, schema.names()))
+        msg += "; did you mean '" + *hint + "'";
       throw ConfigError(msg);
     }
     const ParamValue value = parseOverride(*spec, item.substr(eq + 1));
