@@ -20,6 +20,8 @@ foreach(src ${CONTRACT_TEST_SOURCES})
     add_dependencies(${name} ${POIPLAN_BUNDLED_PLUGINS})
   endif()
 endforeach()
+# The optimizer suite also shows that its rules catch the test plugin's faults.
+add_dependencies(optimizer_contract_test test_components)
 
 # One executable per framework library (tests/<library>/test_*.cpp), linked to that library
 # (and what it needs) only.
