@@ -186,7 +186,7 @@ TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
   }
   PoiComponents c(0.85);
   PlannerOptions o = untimed();
-  o.poi_radius = 1.5;
+  o.poi_radius = "1.5";
   o.poi_corridor = 0.0;  // the samples alone (the corridor: the test below)
   SequentialPlanner extended(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   const auto r = extended.plan(start, goal);
@@ -244,7 +244,7 @@ TEST(SequentialPlanner, PoiCorridorSeesObstaclesBesideTheTrajectory) {
   const auto run = [&](double corridor) {
     PoiComponents c(1.35);
     PlannerOptions o = untimed();
-    o.poi_radius = 1.0;
+    o.poi_radius = "1";
     o.poi_corridor = corridor;
     SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
     const auto r = planner.plan(start, goal);

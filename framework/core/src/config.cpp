@@ -24,61 +24,68 @@ namespace poiplan {
 
 // ---------------------------------------------------------------- schemas ---
 
+// Each default is the struct's own (Vehicle, PlannerOptions): declared once.
+
 const ParamSchema& vehicleSchema() {
-  static const ParamSchema schema =
-      ParamSchema()
-          .addDouble("max_vel", 3.0, 0.01, 100.0, "m/s", "speed limit")
-          .addDouble("max_acc", 2.0, 0.01, 100.0, "m/s^2", "acceleration limit")
-          .addDouble("radius", 0.15, 0.0, 5.0, "m",
-                     "body sphere radius: swept by the safety check, kept inside the map's bounds");
+  static const ParamSchema schema = [] {
+    const Vehicle d;
+    return ParamSchema()
+        .addDouble("max_vel", d.max_vel, 0.01, 100.0, "m/s", "speed limit")
+        .addDouble("max_acc", d.max_acc, 0.01, 100.0, "m/s^2", "acceleration limit")
+        .addDouble("radius", d.radius, 0.0, 5.0, "m",
+                   "body sphere radius: swept by the safety check, kept inside the map's bounds");
+  }();
   return schema;
 }
 
 const ParamSchema& plannerSchema() {
-  static const ParamSchema schema =
-      ParamSchema()
-          .addInt("max_loops", 8, 1, 100, "", "most optimisation loops of POI refinement")
-          .addDouble("converge_tolerance", 0.05, 0.0, 10.0, "m",
-                     "the loop also stops when an optimisation moves no control point "
-                     "farther than this (the paper's 'or the trajectory converges'); 0: "
-                     "stop only when no new POI appears")
-          .addDouble("time_budget_ms", 2000.0, 0.0, 600000.0, "ms",
-                     "wall-clock budget of one plan (search plus all loops); 0: no limit, "
-                     "so that only count limits (nodes, iterations, loops) end the work and "
-                     "the result does not depend on the machine's speed")
-          .addDouble("control_point_spacing", 0.5, 0.02, 5.0, "m",
-                     "target spacing of B-spline control points; sets the knot interval")
-          .addInt("safety_retries", 2, 0, 10, "",
-                  "re-optimisations when the result fails the safety check")
-          .addDouble("obstacle_weight_growth", 4.0, 1.0, 100.0, "",
-                     "factor on lambda_o at each safety retry")
-          .addBool("workspace_bounds", true,
-                   "keep every control point inside the map's bounds shrunk by vehicle.radius "
-                   "and within z_min..z_max (so the curve stays inside too)")
-          .addDouble("z_min", -1000.0, -10000.0, 10000.0, "m",
-                     "lowest altitude (world z) of the control points; below the map's "
-                     "bottom + vehicle.radius it has no effect")
-          .addDouble("z_max", 1000.0, -10000.0, 10000.0, "m",
-                     "highest altitude (world z) of the control points; above the map's "
-                     "top - vehicle.radius it has no effect")
-          .addString("poi_radius", "d_opt", {},
-                     "POI rule: 'band' (the paper's: a trajectory sample contributes its "
-                     "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "
-                     "to the optimizer's clearance target, for the search trajectory and "
-                     "every optimised one), or a radius in metres")
-          .addDouble("poi_corridor", 0.5, 0.0, 10.0, "m",
-                     "with a poi_radius: points this far to the four sides of every third "
-                     "trajectory sample contribute their closest obstacles too, those the "
-                     "optimizer moves toward (fewer loops); 0: the samples only")
-          .addBool("poi_search_samples", true,
-                   "with a poi_radius: the search trajectory's samples contribute POIs before "
-                   "the first optimisation, beside the searcher's own (false: for the ablation)")
-          .addDouble("poi_tolerance", 0.1, 0.0, 10.0, "m",
-                     "the loop runs again only while a trajectory sample's closest obstacle is "
-                     "nearer than the map's distance there by more than this; 0: while any new "
-                     "POI appears (the paper's rule)")
-          .addBool("check_body", true,
-                   "also sweep the vehicle's body sphere against occupied voxels (an exact capsule-box test)");
+  static const ParamSchema schema = [] {
+    const PlannerOptions d;
+    return ParamSchema()
+        .addInt("max_loops", d.max_loops, 1, 100, "", "most optimisation loops of POI refinement")
+        .addDouble("converge_tolerance", d.converge_tolerance, 0.0, 10.0, "m",
+                   "the loop also stops when an optimisation moves no control point "
+                   "farther than this (the paper's 'or the trajectory converges'); 0: "
+                   "stop only when no new POI appears")
+        .addDouble("time_budget_ms", d.time_budget_ms, 0.0, 600000.0, "ms",
+                   "wall-clock budget of one plan (search plus all loops); 0: no limit, "
+                   "so that only count limits (nodes, iterations, loops) end the work and "
+                   "the result does not depend on the machine's speed")
+        .addDouble("control_point_spacing", d.control_point_spacing, 0.02, 5.0, "m",
+                   "target spacing of B-spline control points; sets the knot interval")
+        .addInt("safety_retries", d.safety_retries, 0, 10, "",
+                "re-optimisations when the result fails the safety check")
+        .addDouble("obstacle_weight_growth", d.obstacle_weight_growth, 1.0, 100.0, "",
+                   "factor on lambda_o at each safety retry")
+        .addBool("workspace_bounds", d.workspace_bounds,
+                 "keep every control point inside the map's bounds shrunk by vehicle.radius "
+                 "and within z_min..z_max (so the curve stays inside too)")
+        .addDouble("z_min", d.z_min, -10000.0, 10000.0, "m",
+                   "lowest altitude (world z) of the control points; below the map's "
+                   "bottom + vehicle.radius it has no effect")
+        .addDouble("z_max", d.z_max, -10000.0, 10000.0, "m",
+                   "highest altitude (world z) of the control points; above the map's "
+                   "top - vehicle.radius it has no effect")
+        .addString("poi_radius", d.poi_radius, {},
+                   "POI rule: 'band' (the paper's: a trajectory sample contributes its "
+                   "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "
+                   "to the optimizer's clearance target, for the search trajectory and "
+                   "every optimised one), or a radius in metres")
+        .addDouble("poi_corridor", d.poi_corridor, 0.0, 10.0, "m",
+                   "with a poi_radius: points this far to the four sides of every third "
+                   "trajectory sample contribute their closest obstacles too, those the "
+                   "optimizer moves toward (fewer loops); 0: the samples only")
+        .addBool("poi_search_samples", d.poi_search_samples,
+                 "with a poi_radius: the search trajectory's samples contribute POIs before "
+                 "the first optimisation, beside the searcher's own (false: for the ablation)")
+        .addDouble("poi_tolerance", d.poi_tolerance, 0.0, 10.0, "m",
+                   "the loop runs again only while a trajectory sample's closest obstacle is "
+                   "nearer than the map's distance there by more than this; 0: while any new "
+                   "POI appears (the paper's rule)")
+        .addBool("check_body", d.safety.check_body,
+                 "also sweep the vehicle's body sphere against occupied voxels (an exact "
+                 "capsule-box test)");
+  }();
   return schema;
 }
 

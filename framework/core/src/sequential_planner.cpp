@@ -49,8 +49,10 @@ double parsePoiRadius(const std::string& value, double d_opt) {
 
 PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   PlannerOptions o;
+  o.poi_radius = p.getString("poi_radius");
+  o.d_opt = d_opt;
   try {
-    o.poi_radius = parsePoiRadius(p.getString("poi_radius"), d_opt);
+    (void)parsePoiRadius(o.poi_radius, d_opt);
   } catch (const ConfigError& e) {
     throw ConfigError(std::string("planner.poi_radius: ") + e.what());
   }
@@ -68,6 +70,11 @@ PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   o.z_max = p.getDouble("z_max");
   o.safety.check_body = p.getBool("check_body");
   return o;
+}
+
+double PlannerOptions::resolvedPoiRadius() const {
+  if (poi_radius == "d_opt" && !(d_opt > 0.0)) return 0.0;
+  return parsePoiRadius(poi_radius, d_opt);
 }
 
 Box3 SequentialPlanner::workspaceBox(const Box3& map_bounds, const Vehicle& vehicle,
@@ -98,7 +105,8 @@ SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& op
       optimizer_(optimizer),
       vehicle_(vehicle),
       options_(std::move(options)),
-      names_(std::move(names)) {}
+      names_(std::move(names)),
+      poi_radius_(options_.resolvedPoiRadius()) {}
 
 namespace {
 /// What an exception of any type says, for a message that names the plugin.
@@ -340,7 +348,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     return result;
   // The extended rule: the search trajectory's samples also learn their closest obstacles
   // out to poi_radius, so the first optimisation already sees those beyond the band.
-  const bool extended = options_.poi_radius > 0.0 && map_.keepsPois();
+  const bool extended = poi_radius_ > 0.0 && map_.keepsPois();
   // The paper samples every voxel. Out to a radius, neighbouring samples mostly share their
   // closest obstacle, and each query costs more: every second voxel (measured in
   // docs/performance.md, "Planner").
@@ -348,7 +356,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   if (extended && options_.poi_search_samples &&
       mapBroke([&] {
         const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
-                                          options_.poi_radius, options_.poi_tolerance,
+                                          poi_radius_, options_.poi_tolerance,
                                           options_.poi_corridor);
         if (!e.broken.empty()) return e.broken;
         offered.add(e.band, &result.pois);
@@ -402,7 +410,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     sw.reset();
     if (mapBroke([&] {
           const Exposed e = exposeObstacles(map_, current, poi_spacing,
-                                            extended ? options_.poi_radius : 0.0,
+                                            extended ? poi_radius_ : 0.0,
                                             options_.poi_tolerance, options_.poi_corridor);
           if (!e.broken.empty()) return e.broken;
           rec.new_pois_band = map_.addPois(e.band);

@@ -47,22 +47,26 @@ struct PlannerOptions {
   double z_min = -1000.0;  ///< lowest altitude of the control points [m] (world z)
   double z_max = 1000.0;   ///< highest altitude of the control points [m] (world z)
   SafetyOptions safety;
-  /// POI rule. 0: the paper's (§3.2): a trajectory sample contributes its closest occupied
-  /// voxel only when the map's band knows it (within d_map). > 0 [m]: every sample of the
+  /// POI rule, as `planner.poi_radius` is written. "band": the paper's (§3.2), a trajectory
+  /// sample contributes its closest occupied voxel only when the map's band knows it (within
+  /// d_map). "d_opt" (out to d_opt below) or a radius in metres ("1.5"): every sample of the
   /// search trajectory and of each optimised one contributes its closest occupied voxel when
-  /// that is within this radius (and the band's, whichever is larger), so that obstacles just
+  /// that is within the radius (and the band's, whichever is larger), so that obstacles just
   /// outside the band reach the optimizer too (issue 12). Maps that keep no POIs ignore it.
-  double poi_radius = 0.0;
+  std::string poi_radius = "d_opt";
+  /// The optimizer's clearance target [m] that poi_radius "d_opt" stands for (fromParams takes
+  /// it from optimizer.params.d_opt); 0: the optimizer declares none, and "d_opt" is "band".
+  double d_opt = 0.0;
   /// Loop rule [m]. 0: the paper's: loop again while any new POI appears. > 0: loop again only
   /// while some trajectory sample's closest obstacle is nearer, by more than this, than the
   /// map's distance there (a POI that tells the optimizer something new); POIs that only
   /// repeat what the map knows (neighbouring voxels of known obstacles) are still added.
   double poi_tolerance = 0.1;
-  /// With poi_radius > 0 [m]: points this far to the four sides of every third trajectory
+  /// With a radius [m]: points this far to the four sides of every third trajectory
   /// sample contribute their closest obstacles too, so that an optimisation already knows the
   /// obstacles it moves the trajectory toward (fewer loops). 0: only the samples themselves.
   double poi_corridor = 0.5;
-  /// With poi_radius > 0: the search trajectory's samples (and corridor) contribute POIs
+  /// With a radius: the search trajectory's samples (and corridor) contribute POIs
   /// before the first optimisation, beside the searcher's own (those of its primitives inside
   /// the band). false: only the optimised trajectories' samples do (for the ablation).
   bool poi_search_samples = true;
@@ -70,6 +74,9 @@ struct PlannerOptions {
   /// From the configuration's `planner` section (plannerSchema()). `d_opt` is the optimizer's
   /// clearance target, for `poi_radius: d_opt`. @throw ConfigError for a bad poi_radius.
   static PlannerOptions fromParams(const ParamSet& params, double d_opt = 0.0);
+  /// poi_radius in metres: 0 for the band's rule. @throw ConfigError for a value that is none of
+  /// band, d_opt and metres in [0, 100].
+  double resolvedPoiRadius() const;
 };
 
 /// planner.poi_radius: "band" -> 0, "d_opt" -> d_opt, or metres in [0, 100].
@@ -187,6 +194,7 @@ class SequentialPlanner {
   Vehicle vehicle_;
   PlannerOptions options_;
   ComponentNames names_;
+  double poi_radius_;  ///< options_.resolvedPoiRadius()
 };
 
 }  // namespace poiplan
