@@ -14,7 +14,7 @@
 
 #include <vector>
 
-#include "lbfgs_optimizer.hpp"
+#include "lbfgs_solve.hpp"
 #include "local_astar.hpp"
 #include "poiplan/optimizer.hpp"
 

@@ -1,7 +1,6 @@
-find_package(NLopt REQUIRED)
 add_library(poiplan_nlopt_lbfgs_core STATIC lbfgs_optimizer.cpp)
 target_include_directories(poiplan_nlopt_lbfgs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poiplan_nlopt_lbfgs_core PUBLIC poiplan_optim_common NLopt::nlopt PRIVATE poiplan_warnings)
+target_link_libraries(poiplan_nlopt_lbfgs_core PUBLIC poiplan_lbfgs_common PRIVATE poiplan_warnings)
 set_target_properties(poiplan_nlopt_lbfgs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 poiplan_add_plugin(nlopt_lbfgs SOURCES plugin.cpp LIBRARIES poiplan_nlopt_lbfgs_core)
 if(POIPLAN_BUILD_TESTS)
