@@ -29,25 +29,11 @@ using namespace poiplan::render;
 
 namespace {
 
-std::string formatPoint(const Vec3& p) {
-  return formatValue(ParamValue(p));
-}
-
+/// A flight's start or goal against the world's true clearance (checkQueryPoint).
 void checkEndpoint(const FlightWorld& world, const Vehicle& vehicle, double resolution,
                    const Vec3& p, const std::string& what) {
-  const Box3& b = world.scene.bounds;
-  if (!b.contains(p))
-    throw InputError(what + " = " + formatPoint(p) + " is outside the map, which spans " +
-                     formatPoint(b.min()) + " to " + formatPoint(b.max()) +
-                     "; choose a point inside it");
-  const double clearance = std::min(world.clearance(p), world.truth.distance(p));
-  const double need = vehicle.radius + resolution;
-  if (clearance < need)
-    throw InputError(
-        fmt::format("{} = {} is inside or touching an obstacle (nearest obstacle "
-                    "{:.3g} m away; the vehicle needs {:.3g} m: its radius plus one "
-                    "voxel); move it into free space",
-                    what, formatPoint(p), clearance, need));
+  checkQueryPoint(world.scene.bounds, std::min(world.clearance(p), world.truth.distance(p)),
+                  vehicle.radius + resolution, false, p, what);
 }
 
 nlohmann::json finiteOrNull(double v) {

@@ -53,17 +53,14 @@ PreparedScene prepareScene(const Configuration& config, const PluginRegistry& re
   return out;
 }
 
-void validateQueryPoint(const PreparedScene& prepared, const Vehicle& vehicle, const Vec3& p,
-                        const std::string& what) {
-  const Box3& b = prepared.map->bounds();
-  if (!b.contains(p)) {
+void checkQueryPoint(const Box3& bounds, double clearance, double need, bool blocked, const Vec3& p,
+                     const std::string& what) {
+  if (!bounds.contains(p)) {
     throw InputError(what + " = " + formatPoint(p) + " is outside the map, which spans " +
-                     formatPoint(b.min()) + " to " + formatPoint(b.max()) +
+                     formatPoint(bounds.min()) + " to " + formatPoint(bounds.max()) +
                      "; choose a point inside it");
   }
-  const double clearance = prepared.truth->distance(p);
-  const double need = vehicle.radius + prepared.map->resolution();
-  if (clearance < need || prepared.map->isInflatedOccupied(p)) {
+  if (clearance < need || blocked) {
     std::ostringstream os;
     os.precision(3);
     os << what << " = " << formatPoint(p) << " is inside or touching an obstacle (nearest obstacle "
@@ -71,6 +68,13 @@ void validateQueryPoint(const PreparedScene& prepared, const Vehicle& vehicle, c
        << " m: its radius plus one voxel); move it into free space";
     throw InputError(os.str());
   }
+}
+
+void validateQueryPoint(const PreparedScene& prepared, const Vehicle& vehicle, const Vec3& p,
+                        const std::string& what) {
+  checkQueryPoint(prepared.map->bounds(), prepared.truth->distance(p),
+                  vehicle.radius + prepared.map->resolution(), prepared.map->isInflatedOccupied(p),
+                  p, what);
 }
 
 namespace {

@@ -1,19 +1,17 @@
 // Line charts, chart grids and picture tiles (charts.hpp).
 #include "poiplan/render/charts.hpp"
 
+#include "canvas.hpp"
+
 #include <cairo.h>
-#include <dlfcn.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <tuple>
 #include <stdexcept>
@@ -26,106 +24,18 @@ namespace fs = std::filesystem;
 
 namespace poiplan::render {
 
+using namespace canvas;
+
 using namespace poiplan::io;
 using namespace poiplan::sim;
 
 namespace {
 
-constexpr const char* kFont = "DejaVu Sans";
 
 // A palette that stays apart in print and for common colour-vision deficiencies (Okabe-Ito).
 constexpr Rgb kPalette[] = {{0.00, 0.45, 0.70}, {0.90, 0.62, 0.00}, {0.00, 0.62, 0.45},
                             {0.80, 0.40, 0.00}, {0.35, 0.70, 0.90}, {0.80, 0.60, 0.70},
                             {0.45, 0.45, 0.45}, {0.94, 0.89, 0.26}};
-
-#if defined(__SANITIZE_ADDRESS__)
-// As in render.cpp: cairo's and fontconfig's process-wide font caches live until exit by
-// design; free them at exit in sanitizer builds so LeakSanitizer stays quiet.
-void releaseFontCachesAtExit() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    std::atexit([] {
-      cairo_debug_reset_static_data();
-      if (void* fini = dlsym(RTLD_DEFAULT, "FcFini")) reinterpret_cast<void (*)()>(fini)();
-    });
-  });
-}
-#else
-void releaseFontCachesAtExit() {}
-#endif
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-SurfacePtr makeSurface(int w, int h) {
-  SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, std::max(1, w), std::max(1, h)));
-  if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cairo: cannot create a " + std::to_string(w) + "x" + std::to_string(h) +
-                             " image");
-  return s;
-}
-
-void savePng(cairo_surface_t* surface, const std::string& path) {
-  std::string bytes;
-  const auto write = [](void* closure, const unsigned char* data, unsigned int length) {
-    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-    return CAIRO_STATUS_SUCCESS;
-  };
-  if (cairo_surface_write_to_png_stream(surface, write, &bytes) != CAIRO_STATUS_SUCCESS)
-    throw FileError("cannot encode picture '" + path + "'");
-  writeFileAtomically(path, bytes);
-}
-
-/// Draws `s` with its ink box aligned at (x, y): align 0 = left/top, 0.5 centre, 1 right/bottom.
-double text(cairo_t* cr, const std::string& s, double x, double y, double size, double align_x,
-            double align_y, bool bold = false, bool vertical = false) {
-  releaseFontCachesAtExit();
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_save(cr);
-  cairo_translate(cr, x, y);
-  if (vertical) cairo_rotate(cr, -M_PI / 2.0);
-  cairo_move_to(cr, -e.x_bearing - align_x * e.width, -e.y_bearing - align_y * e.height);
-  cairo_show_text(cr, s.c_str());
-  cairo_restore(cr);
-  return e.width;
-}
-
-/// Tick positions covering [lo, hi] with a 1-2-5 step.
-std::vector<double> ticks(double lo, double hi, int target = 5) {
-  const double range = hi - lo;
-  if (!(range > 0)) return {lo};
-  const double raw = range / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
-  std::vector<double> out;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
-    out.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
-  return out;
-}
-
-std::string tickLabel(double v) {
-  char buf[32];
-  if (std::abs(v) >= 1e4 || (std::abs(v) < 1e-3 && v != 0.0))
-    std::snprintf(buf, sizeof buf, "%.0e", v);
-  else
-    std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 void drawLineChart(cairo_t* cr, const LineChart& c, double ox, double oy, double W, double H) {
   for (const auto& s : c.series)
@@ -179,7 +89,7 @@ void drawLineChart(cairo_t* cr, const LineChart& c, double ox, double oy, double
   if (log_y) {
     for (double v = ylo; v <= yhi * 1.0001; v *= 10.0) yt.push_back(v);
   } else {
-    yt = ticks(ylo, yhi);
+    yt = niceTicks(ylo, yhi, 5);
   }
   for (double v : yt) {
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
@@ -187,14 +97,14 @@ void drawLineChart(cairo_t* cr, const LineChart& c, double ox, double oy, double
     cairo_line_to(cr, left + pw, Y(v));
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, tickLabel(v), left - 6, Y(v), 11, 1.0, 0.5);
+    text(cr, tickLabel(v, log_y ? v : niceStep(yhi - ylo, 5)), left - 6, Y(v), 11, 1.0, 0.5);
   }
-  for (double v : ticks(xlo, xhi, 6)) {
+  for (double v : niceTicks(xlo, xhi, 6)) {
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     cairo_move_to(cr, X(v), top + ph);
     cairo_line_to(cr, X(v), top + ph + 4);
     cairo_stroke(cr);
-    text(cr, tickLabel(v), X(v), top + ph + 7, 11, 0.5, 0.0);
+    text(cr, tickLabel(v, niceStep(xhi - xlo, 6)), X(v), top + ph + 7, 11, 0.5, 0.0);
   }
   cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
   cairo_rectangle(cr, left, top, pw, ph);
@@ -345,16 +255,7 @@ void tilePngs(const std::vector<std::vector<std::string>>& rows,
   double label_w = 0;
   if (!row_labels.empty()) {
     // Wide enough for the longest label in the bold 14 px face used below.
-    SurfacePtr probe = makeSurface(1, 1);
-    ContextPtr pc(cairo_create(probe.get()));
-    releaseFontCachesAtExit();
-    cairo_select_font_face(pc.get(), kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-    cairo_set_font_size(pc.get(), 14);
-    for (const auto& l : row_labels) {
-      cairo_text_extents_t e;
-      cairo_text_extents(pc.get(), l.c_str(), &e);
-      label_w = std::max(label_w, e.width + 20.0);
-    }
+    for (const auto& l : row_labels) label_w = std::max(label_w, textSize(l, 14, true).width + 20.0);
   }
   const double head = title.empty() ? 8 : 40,
                col_head = column_labels.empty() ? 0 : 26;

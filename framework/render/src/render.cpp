@@ -1,14 +1,13 @@
 #include "poiplan/render/render.hpp"
 
+#include "canvas.hpp"
+
 #include <cairo.h>
-#include <dlfcn.h>
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
-#include <mutex>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -19,6 +18,8 @@
 
 namespace poiplan::render {
 
+using namespace canvas;
+
 using namespace poiplan::io;
 using namespace poiplan::sim;
 
@@ -27,7 +28,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kAutoPlotPixels = 800;
 constexpr int kMaxPlotPixels = 8000;
-constexpr const char* kFont = "DejaVu Sans";
 
 // Layout of the chrome around the plot [pixels].
 constexpr int kMarginLeft = 72, kMarginBottom = 56, kMarginTop = 46, kPanelWidth = 200;
@@ -81,90 +81,6 @@ std::uint32_t argb(const Rgb& c, double alpha = 1.0) {
   // CAIRO_FORMAT_ARGB32 is premultiplied, native-endian 0xAARRGGBB.
   return (byte(alpha) << 24) | (byte(c.r * alpha) << 16) | (byte(c.g * alpha) << 8) |
          byte(c.b * alpha);
-}
-
-void setColour(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
-}
-
-/// A "nice" tick step (1, 2 or 5 times a power of ten) giving at most about `max_ticks` ticks.
-double niceStep(double range, double max_ticks) {
-  const double raw = range / std::max(1.0, max_ticks);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double norm = raw / mag;
-  return (norm <= 1.0 ? 1.0 : norm <= 2.0 ? 2.0 : norm <= 5.0 ? 5.0 : 10.0) * mag;
-}
-
-std::string tickLabel(double v, double step) {
-  if (std::fabs(v) < step * 1e-6) v = 0.0;  // no "-0"
-  return fmt::format("{:g}", std::round(v / step * 1e6) / 1e6 * step);
-}
-
-#if defined(__SANITIZE_ADDRESS__)
-// cairo's toy font faces and fontconfig's configuration are process-wide
-// caches that live until exit by design, which LeakSanitizer reports as leaks.
-// In sanitizer builds only, free them at exit (FcFini looked up at run time:
-// libfontconfig is loaded by cairo, the framework does not link it itself).
-void releaseFontCachesAtExit() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    std::atexit([] {
-      cairo_debug_reset_static_data();
-      if (void* fini = dlsym(RTLD_DEFAULT, "FcFini")) reinterpret_cast<void (*)()>(fini)();
-    });
-  });
-}
-#else
-void releaseFontCachesAtExit() {}
-#endif
-
-struct TextSize {
-  double width, height;
-};
-
-TextSize text(cairo_t* cr, const std::string& s, double x, double y, double size, double align_x,
-              double align_y, bool bold = false) {
-  releaseFontCachesAtExit();
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  // align 0 = left/top, 0.5 = centre, 1 = right/bottom of the ink box.
-  cairo_move_to(cr, x - e.x_bearing - align_x * e.width, y - e.y_bearing - align_y * e.height);
-  cairo_show_text(cr, s.c_str());
-  return {e.width, e.height};
-}
-
-/// Owns a cairo surface or context.
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-SurfacePtr makeSurface(int w, int h) {
-  SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, std::max(1, w), std::max(1, h)));
-  if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(std::string("cairo: cannot create a ") + std::to_string(w) + "x" +
-                             std::to_string(h) + " image: " +
-                             cairo_status_to_string(cairo_surface_status(s.get())));
-  return s;
-}
-
-void savePng(cairo_surface_t* surface, const std::string& path) {
-  std::string bytes;
-  const auto write = [](void* closure, const unsigned char* data, unsigned int length) {
-    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-    return CAIRO_STATUS_SUCCESS;
-  };
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, write, &bytes);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw FileError("cannot encode picture '" + path + "': " + cairo_status_to_string(status));
-  writeFileAtomically(path, bytes);
 }
 
 /// A raster of cells to paint into the plot with nearest-neighbour scaling.

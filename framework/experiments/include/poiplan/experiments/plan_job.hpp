@@ -46,6 +46,11 @@ PreparedScene prepareScene(const Configuration& config, const PluginRegistry& re
 PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
                            Scene scene, std::shared_ptr<const GroundTruth> truth);
 
+/// Checks a query position: inside `bounds`, not `blocked`, and at least `need` from the nearest
+/// obstacle (`clearance`). @throw InputError naming `what`, the value and the fix.
+void checkQueryPoint(const Box3& bounds, double clearance, double need, bool blocked, const Vec3& p,
+                     const std::string& what);
+
 /// Checks a query position against the scene: inside the map, and clear of
 /// obstacles by at least the vehicle's radius (and one voxel).
 /// @throw InputError naming `what` ("query.start" or "--start"), the value and the fix.
