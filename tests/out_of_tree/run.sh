@@ -24,6 +24,52 @@ ls "$prefix"/share/poiplan/contracts/optimizer_contract_test.cpp
 grep -E "tests passed|Total Test" "$work/ctest.log"
 grep -q "contract.optimizer.*example_smoother" "$work/ctest.log" \
   || { cat "$work/ctest.log"; echo "FAIL: ctest did not run the contract suite on example_smoother"; exit 1; }
+# A plugin links the core only: no cairo, FCL, spdlog (or the header-only nanoflann and
+# nlohmann-json, whose headers the core's public headers do not include), and ldd resolves at
+# most 10 libraries (issue 13).
+libs=$(ldd "$plugin_dir"/libpoiplan_example_optimizer.so)
+echo "$libs"
+count=$(grep -c . <<<"$libs")
+echo "ldd: $count libraries"
+[ "$count" -le 10 ] || { echo "FAIL: the plugin resolves $count libraries (at most 10)"; exit 1; }
+if grep -Eq "cairo|fcl|spdlog|fmt|octomap|ccd|X11|fontconfig" <<<"$libs"; then
+  echo "FAIL: the plugin links more than the core (libpoiplan, yaml-cpp) and the C++ runtime"; exit 1
+fi
+if grep -Elq "nlohmann|nanoflann|cairo|fcl/|spdlog" "$prefix"/include/poiplan/*.hpp; then
+  echo "FAIL: a core header includes a private dependency"; exit 1
+fi
+# docs/library.md's program, extracted from the page, built against the installed package
+# (find_package(poiplan COMPONENTS io)) and run on a generated forest.
+lib_src=$src/library
+docs=$src/../../docs/library.md
+mkdir -p "$work/library"
+cp "$lib_src"/CMakeLists.txt "$work/library/"
+sed -n '/<!-- library example: begin -->/,/<!-- library example: end -->/p' "$docs" \
+  | sed '1,2d;$d' | sed '$d' >"$work/library/plan_once.cpp"
+grep -q "int main" "$work/library/plan_once.cpp" || { echo "FAIL: no program in $docs"; exit 1; }
+cmake -S "$work/library" -B "$work/library-build" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release >"$work/library-configure.log" \
+  || { cat "$work/library-configure.log"; exit 1; }
+cmake --build "$work/library-build" -j"$jobs" >"$work/library-build.log" \
+  || { cat "$work/library-build.log"; echo "FAIL: docs/library.md's program does not build"; exit 1; }
+"$prefix/bin/poiplan" scene "$prefix/share/poiplan/configs/default.yaml" \
+  --set scene.size=[20,12,4] --set query.start=[-8,0,1.5] --set query.goal=[8,0,1.5] \
+  --out "$work/forest.pcd" >/dev/null 2>&1
+planned=$(env -u POIPLAN_PLUGIN_PATH "$work/library-build/plan_once" "$lib_src/forest.yaml" \
+          "$work/forest.pcd" -8,0,1.5 8,0,1.5)
+head -3 <<<"$planned"
+last=$(tail -1 <<<"$planned")
+echo "last sample: $last"
+# The trajectory ends at the goal, at rest.
+awk '{ d = sqrt(($2 - 8)^2 + $3^2 + ($4 - 1.5)^2); if (d > 1e-3 || $5 > 1e-3) exit 1 }' <<<"$last" \
+  || { echo "FAIL: the library example's trajectory does not end at the goal at rest"; exit 1; }
+# A configuration with a section only the experiments know is refused with the section named.
+if env -u POIPLAN_PLUGIN_PATH "$work/library-build/plan_once" "$prefix/share/poiplan/configs/default.yaml" \
+     "$work/forest.pcd" -8,0,1.5 8,0,1.5 2>"$work/refused.log"; then
+  echo "FAIL: the core accepted the experiments' sections"; exit 1
+fi
+grep -q "scene: unknown section" "$work/refused.log" \
+  || { cat "$work/refused.log"; echo "FAIL: the unknown section is not named"; exit 1; }
 out=$("$prefix/bin/poiplan" --plugin-path "$plugin_dir" plugins)
 echo "$out"
 grep -q "example_smoother.*$plugin_dir/libpoiplan_example_optimizer.so" <<<"$out" \
