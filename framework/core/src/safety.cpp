@@ -35,7 +35,8 @@ double segmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& box_min, con
       if (s > 0.0 && s < 1.0) cuts[n++] = s;
     }
   }
-  std::sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(n));
+  for (std::size_t i = 1; i < n; ++i)  // insertion sort: at most eight values
+    for (std::size_t j = i; j > 0 && cuts[j - 1] > cuts[j]; --j) std::swap(cuts[j - 1], cuts[j]);
   const auto squared = [&](double s) {
     const Vec3 p = a + s * d;
     return (p - p.cwiseMax(box_min).cwiseMin(box_max)).squaredNorm();
