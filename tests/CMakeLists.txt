@@ -86,6 +86,10 @@ poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)
 poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 3"
                  ${POIPLAN_EXE} --plugin-path ${TEST_BAD_PLUGIN_DIR} plugins)
 
+# The libraries depend only downward and no framework file includes itself round a cycle.
+add_test(NAME source.layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(source.layering PROPERTIES PASS_REGULAR_EXPRESSION "PASS")
+
 # An outside project builds a plugin with find_package(poiplan) against an installed copy.
 add_test(NAME install.out_of_tree_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run.sh ${PROJECT_BINARY_DIR}
