@@ -29,6 +29,8 @@ contract_test(optimizer_empty "optimizer 'test_pass' broke its contract: it retu
               --set optimizer.params.fault=empty ${UNTIMED_PLANNER})
 contract_test(optimizer_moved_ends "optimizer 'test_pass' broke its contract: it moved fixed control point 0 from"
               --set optimizer.params.fault=moved_ends ${UNTIMED_PLANNER})
+contract_test(optimizer_stretched_knots "optimizer 'test_pass' broke its contract: it changed the knot interval from [0-9.]+ s to [0-9.]+ s"
+              --set optimizer.params.fault=stretched_knots ${UNTIMED_PLANNER})
 contract_test(optimizer_nan "optimizer 'test_pass' broke its contract: control point [0-9]+ is not finite"
               --set optimizer.params.fault=nan ${UNTIMED_PLANNER})
 contract_test(optimizer_throws_non_standard "optimizer 'test_pass' broke its contract: threw an exception of a type that is not std::exception"

@@ -40,10 +40,10 @@ const Box3 kWorkspace(Vec3(-0.85, -2.85, 0.15), Vec3(10.85, 2.85, 2.85));
 /// with a penalty, whose equilibrium excursion is below a millimetre at the default weights.
 constexpr double kWorkspaceTol = 0.01;
 /// Polls of an expired deadline an optimizer may make before it returns: each nested loop
-/// polls once on its way out, and NLopt's L-BFGS calls its objective about ten more times
-/// after a forced stop (nlopt_lbfgs and ego_rebound poll in it). An optimizer that works on
-/// polls once per iteration, and the bundled ones allow 200 iterations.
-constexpr int kPollsAfterExpiry = 25;
+/// polls once on its way out (NLopt's L-BFGS evaluates a few more times after a forced stop,
+/// but lbfgs_common polls no more once stopped). An optimizer that works on polls once per
+/// iteration, and the bundled ones allow 200 iterations.
+constexpr int kPollsAfterExpiry = 5;
 /// The request's obstacle weight scale where a strong push is wanted (as after safety retries).
 constexpr double kStrongPush = 10.0;
 

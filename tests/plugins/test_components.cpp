@@ -152,6 +152,7 @@ class PassThroughOptimizer final : public Optimizer {
     if (fault_ == "nan" && q.size() > 6) q[q.size() / 2] = Vec3::Constant(NAN);
     if (fault_ == "moved_ends" || fault_ == "nan")
       r.trajectory = BSplineTrajectory(q, initial.knotInterval());
+    if (fault_ == "stretched_knots") r.trajectory = BSplineTrajectory(q, 2.0 * initial.knotInterval());
     r.status = OptimizeStatus::kConverged;
     r.stop_reason = "pass-through";
     return r;
@@ -190,5 +191,6 @@ POIPLAN_PLUGINS(
         "test_pass", "0.0.1", "pass-through test optimizer",
         poiplan::ParamSchema()
             .addDouble("d_opt", 1.0, 0.0, 10.0, "m", "clearance target")
-            .addString("fault", "none", {"none", "empty", "moved_ends", "nan", "throw_int", "late"},
+            .addString("fault", "none", {"none", "empty", "moved_ends", "nan", "throw_int", "late",
+                        "stretched_knots"},
                        "breaks the Optimizer contract on purpose")))

@@ -91,6 +91,11 @@ std::string checkOptimizeResult(const OptimizeResult& result, const BSplineTraje
   if (!(std::isfinite(dt) && dt > 0.0)) return "its knot interval " + fmt(dt) + " s is not > 0";
   for (std::size_t i = 0; i < q.size(); ++i)
     if (!q[i].allFinite()) return "control point " + std::to_string(i) + " is not finite";
+  // The fixed control points keep the boundary velocity and acceleration only on the same knots.
+  const double dt0 = input.knotInterval();
+  if (std::abs(dt - dt0) > kKnotIntervalRelTol * dt0)
+    return "it changed the knot interval from " + fmt(dt0) + " s to " + fmt(dt) +
+           " s (the fixed control points keep the boundary states only on the input's knots)";
   if (q0.size() >= 6) {
     for (std::size_t k = 0; k < 3; ++k) {
       const std::size_t head = k, tail = q.size() - 1 - k, tail0 = q0.size() - 1 - k;

@@ -22,6 +22,8 @@ inline constexpr double kEndVelocityTol = 1e-2;      ///< [m/s]
 inline constexpr double kEndAccelerationTol = 5e-2;  ///< [m/s^2]
 /// How far an optimizer may move the three fixed control points at each end [m].
 inline constexpr double kFixedControlPointTol = 1e-6;
+/// How much an optimizer may change the knot interval, relative to the input's.
+inline constexpr double kKnotIntervalRelTol = 1e-9;
 /// A plugin may return this much after its deadline's end before it counts as late: the larger
 /// of kLateGraceMs and the budget it had.
 inline constexpr double kLateGraceMs = 100.0;
@@ -32,8 +34,8 @@ inline constexpr double kLateGraceMs = 100.0;
 std::string checkSearchResult(const SearchResult& result, const State& start, const State& goal);
 
 /// The broken rule of an optimizer result for `input`, or "": at least as many control points
-/// as a cubic B-spline with fixed ends needs (6), all finite, a finite positive knot interval,
-/// and the first and last three control points where `input` had them.
+/// as a cubic B-spline with fixed ends needs (6), all finite, a finite positive knot interval
+/// equal to the input's, and the first and last three control points where `input` had them.
 std::string checkOptimizeResult(const OptimizeResult& result, const BSplineTrajectory& input);
 
 /// How far from unit length a gradient the map marks exact (DistanceSource kLongTerm, kShortTerm)
