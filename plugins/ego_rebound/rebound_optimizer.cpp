@@ -117,12 +117,14 @@ ObstacleTerm pairTerm(const std::vector<std::vector<ReboundPair>>& pairs, double
 }
 
 ParamSchema ReboundOptimizer::schema() {
+  const ReboundConfig d;  // the defaults, declared once
   ParamSchema s;
   addCommonParams(s)
-      .addInt("max_rebounds", 5, 0, 100, "",
+      .addInt("max_rebounds", d.max_rebounds, 0, 100, "",
               "extra optimisations when the result uncovers new colliding control points")
-      .addDouble("astar_margin", 2.0, 0.1, 50.0, "m", "growth of the detour search box")
-      .addInt("astar_max_expansions", 20000, 100, 10000000, "", "budget of one detour search");
+      .addDouble("astar_margin", d.astar.margin, 0.1, 50.0, "m", "growth of the detour search box")
+      .addInt("astar_max_expansions", static_cast<std::int64_t>(d.astar.max_expansions), 100,
+              10000000, "", "budget of one detour search");
   return s;
 }
 

@@ -312,10 +312,11 @@ class SplineNlp final : public Ipopt::TNLP {
 }  // namespace
 
 ParamSchema IpoptOptimizer::schema() {
+  const IpoptConfig d;  // the defaults, declared once
   ParamSchema s;
   addCommonParams(s)
-      .addDouble("tol", 1e-3, 1e-12, 1.0, "", "Ipopt's convergence tolerance (scaled NLP error)")
-      .addDouble("acceptable_tol", 1e-2, 1e-12, 1e6, "",
+      .addDouble("tol", d.tol, 1e-12, 1.0, "", "Ipopt's convergence tolerance (scaled NLP error)")
+      .addDouble("acceptable_tol", d.acceptable_tol, 1e-12, 1e6, "",
                  "Ipopt stops early at this tolerance after 15 acceptable iterations");
   return s;
 }

@@ -19,7 +19,7 @@ namespace poiplan::optim {
 
 struct IpoptConfig {
   ObjectiveWeights weights;
-  int max_iterations = 200;
+  int max_iterations = kDefaultMaxIterations;
   double tol = 1e-3;           ///< Ipopt's `tol` (scaled NLP error)
   double acceptable_tol = 1e-2;
 };

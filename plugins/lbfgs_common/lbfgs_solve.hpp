@@ -11,7 +11,7 @@ namespace poiplan::optim {
 
 struct LbfgsConfig {
   ObjectiveWeights weights;
-  int max_iterations = 200;   ///< NLopt counts evaluations (maxeval); L-BFGS needs ~1.1 per step
+  int max_iterations = kDefaultMaxIterations;  ///< NLopt counts evaluations (maxeval); L-BFGS needs ~1.1 per step
   double ftol_rel = 1e-5;     ///< relative change of F that counts as converged
   double xtol_rel = 1e-6;     ///< relative change of x that counts as converged
   int memory = 8;             ///< L-BFGS history length (NLopt's vector storage)

@@ -7,6 +7,9 @@
 
 namespace poiplan::optim {
 
+/// Every optimizer's default max_iterations (LbfgsConfig, IpoptConfig and the schema).
+inline constexpr int kDefaultMaxIterations = 200;
+
 /// Adds d_opt, lambda_s, lambda_o, lambda_f, lambda_b and max_iterations to `schema`.
 ParamSchema& addCommonParams(ParamSchema& schema);
 /// Reads them back.

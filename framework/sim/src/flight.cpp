@@ -160,9 +160,9 @@ const ParamSchema& flySchema() {
         .addBool("lidar_shift_pattern", l.shift_pattern,
                  "LiDAR: shift the ray grid by a fraction of its spacing every frame "
                  "(fills the gaps like a non-repetitive scan)")
-        .addDouble("noise_stddev", 0.0, 0.0, 10.0, "m",
+        .addDouble("noise_stddev", c.noise.stddev, 0.0, 10.0, "m",
                    "range noise: constant part of the standard deviation")
-        .addDouble("noise_quadratic", 0.0, 0.0, 10.0, "1/m",
+        .addDouble("noise_quadratic", c.noise.quadratic, 0.0, 10.0, "1/m",
                    "range noise: part growing with range^2 (stereo depth; D455 about 0.005)")
         .addDouble("horizon", d.horizon, 0.1, 1000.0, "m",
                    "planning horizon: distance to the local goal")
