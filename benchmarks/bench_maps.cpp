@@ -18,6 +18,7 @@
 #include "distance_band.hpp"
 #include "esdf_map.hpp"
 #include "heuristic_map.hpp"
+#include "occupancy_grid.hpp"
 #include "poi_set.hpp"
 #include "point_map.hpp"
 #include "poiplan/sim/scene.hpp"
@@ -145,6 +146,64 @@ const std::vector<SensorFrame>& lidarFlight() {
   }();
   return frames;
 }
+
+/// The raycaster alone (map_common::OccupancyGrid, no distance layer) over a flight, with a
+/// stop rule (OccupancyConfig::stop_after_traversed: 0 walks every ray to the sensor). The
+/// counters: rays, voxel steps and misses per frame, and `lost`, the share of the voxels the
+/// full walk leaves free after the flight that this rule does not (the price of stopping).
+void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& frames) {
+  map_common::OccupancyConfig config;
+  config.resolution = kRes;
+  config.max_range = 20.0;
+  double rays_per_frame = 0;
+  const auto fly = [&](int stop_after, double* steps, double* misses) {
+    map_common::OccupancyConfig c = config;
+    c.stop_after_traversed = stop_after;
+    auto grid = std::make_unique<map_common::OccupancyGrid>(c);
+    grid->reset(forest().bounds);
+    map_common::OccupancyChanges changes;
+    for (const auto& f : frames) {
+      grid->insertFrame(f, &changes);
+      *steps += double(grid->lastFrame().steps) / double(frames.size());
+      *misses += double(grid->lastFrame().misses) / double(frames.size());
+      rays_per_frame = double(grid->lastFrame().rays);
+    }
+    return grid;
+  };
+  const int stop_after = int(state.range(0));
+  double ref_steps = 0, ref_misses = 0, steps = 0, misses = 0;
+  const auto reference = fly(0, &ref_steps, &ref_misses);
+  const auto candidate = fly(stop_after, &steps, &misses);
+  std::size_t free_ref = 0, lost = 0;
+  for (std::uint32_t i = 0; i < reference->grid().size(); ++i) {
+    if (reference->occupancyAt(i) != Occupancy::kFree) continue;
+    ++free_ref;
+    if (candidate->occupancyAt(i) != Occupancy::kFree) ++lost;
+  }
+  map_common::OccupancyConfig c = config;
+  c.stop_after_traversed = stop_after;
+  map_common::OccupancyGrid grid(c);
+  map_common::OccupancyChanges changes;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k % frames.size() == 0) {
+      state.PauseTiming();
+      grid.reset(forest().bounds);
+      state.ResumeTiming();
+    }
+    changes.clear();
+    grid.insertFrame(frames[k++ % frames.size()], &changes);
+  }
+  state.counters["rays"] = rays_per_frame;
+  state.counters["steps"] = steps;
+  state.counters["misses"] = misses;
+  state.counters["lost_pct"] = 100.0 * double(lost) / double(std::max<std::size_t>(1, free_ref));
+  state.SetLabel(stop_after == 0 ? "full walk" : "stop after " + std::to_string(stop_after));
+}
+void BM_RaycastDepthFrame(benchmark::State& state) { raycastFlight(state, depthFlight()); }
+void BM_RaycastLidarScan(benchmark::State& state) { raycastFlight(state, lidarFlight()); }
+BENCHMARK(BM_RaycastDepthFrame)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RaycastLidarScan)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 /// The heuristic map chooses how to update its band (kHeuristic); the two others force one way.
 enum Kind { kHeuristic, kEsdf, kPoint, kHeuristicWavefront, kHeuristicRebuild };

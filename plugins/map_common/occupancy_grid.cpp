@@ -105,41 +105,70 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   const double range = std::min(frame.max_range, config_.max_range);
   if (!origin.allFinite() || !(range > 0.0)) return;
 
-  // Hits first, so that no ray of this frame clears a voxel another ray ends in.
-  for (const Vec3& p : frame.points_W) {
-    if (!p.allFinite() || (p - origin).squaredNorm() > range * range) continue;
-    const std::uint32_t i = grid_.indexOf(p);
-    if (i == kNoVoxel || (cells_[i].flags & kFrameHit)) continue;
-    markFrame(i, kFrameHit);
-    update(i, hit_, changes);
-  }
-  const auto miss = [&](std::uint32_t i) {
-    if (cells_[i].flags & (kFrameHit | kFrameMiss)) return;
-    markFrame(i, kFrameMiss);
-    update(i, miss_, changes);
-  };
+  // One pass over the points: the hits, and the end of one ray per end voxel (the points of
+  // a depth image crowd into the same far voxels). Every hit is applied before any ray is
+  // walked, so that no ray of this frame clears a voxel another ray ends in.
+  FrameStats stats;
+  const double range2 = range * range;
+  ray_ends_.clear();
+  outside_ends_.clear();
   for (const Vec3& p : frame.points_W) {
     if (!p.allFinite()) continue;
     const Vec3 ray = p - origin;
-    const double length = ray.norm();
-    if (!(length > 0.0)) continue;
-    const bool hit = length <= range;
-    const Vec3 end = hit ? p : Vec3(origin + ray * (range / length));
-    // Rays into an end voxel already cast are dropped before any clipping work.
-    const std::uint32_t end_voxel = grid_.indexOf(end);
-    if (end_voxel != kNoVoxel && (cells_[end_voxel].flags & kFrameRay)) continue;
+    const double length2 = ray.squaredNorm();
+    if (!(length2 > 0.0)) continue;
+    const bool hit = length2 <= range2;
+    const Vec3 end = hit ? p : Vec3(origin + ray * (range / std::sqrt(length2)));
+    const std::uint32_t i = grid_.indexOf(end);
+    if (i == kNoVoxel) {
+      outside_ends_.push_back(end);  // from beyond the grid: one per entry voxel, found below
+      continue;
+    }
+    const std::uint8_t f = cells_[i].flags;
+    if (hit && !(f & kFrameHit)) {
+      markFrame(i, kFrameHit);
+      update(i, hit_, changes);
+    }
+    if (f & kFrameRay) continue;
+    markFrame(i, kFrameRay);
+    ray_ends_.push_back(end);
+  }
+  // A run of voxels that earlier rays of this frame traversed (kFrameMiss) ends the walk: the
+  // ray has joined their path to the same sensor (OccupancyConfig::stop_after_traversed).
+  // Another ray's end voxel (kFrameHit) keeps its hit and the walk goes through it.
+  const int stop_after = config_.stop_after_traversed;
+  int run = 0;
+  const auto miss = [&](std::uint32_t i) {
+    ++stats.steps;
+    const std::uint8_t f = cells_[i].flags;
+    if (f & kFrameMiss) return stop_after <= 0 || ++run < stop_after;
+    run = 0;
+    if (f & kFrameHit) return true;
+    markFrame(i, kFrameMiss);
+    update(i, miss_, changes);
+    ++stats.misses;
+    return true;
+  };
+  const auto cast = [&](const Vec3& end, bool from_outside) {
     ClippedSegment s;
-    if (!clipSegment(grid_, end, origin, &s)) continue;
-    // One ray per end voxel; for rays from outside the grid, per voxel where they enter it.
-    const std::uint32_t e = grid_.index(s.first);
-    if (cells_[e].flags & kFrameRay) continue;
-    markFrame(e, kFrameRay);
+    if (!clipSegment(grid_, end, origin, &s)) return;
+    if (from_outside) {
+      // A ray from beyond the grid: one per voxel where it enters.
+      const std::uint32_t e = grid_.index(s.first);
+      if (cells_[e].flags & kFrameRay) return;
+      markFrame(e, kFrameRay);
+    }
+    ++stats.rays;
+    run = 0;
     // Walked from the end to the sensor; the end voxel of a hit is skipped by the visitor
     // (kFrameHit), the sensor's own voxel is free space.
     walkSegment(grid_, s, /*include_last=*/true, miss);
-  }
+  };
+  for (const Vec3& end : ray_ends_) cast(end, false);
+  for (const Vec3& end : outside_ends_) cast(end, true);
   for (const std::uint32_t i : frame_touched_) cells_[i].flags &= std::uint8_t(~kFrameAny);
   frame_touched_.clear();
+  last_frame_ = stats;
 }
 
 }  // namespace poiplan::map_common

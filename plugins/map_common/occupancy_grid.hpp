@@ -12,10 +12,11 @@
 // another ray of the same frame. One ray is cast per distinct end voxel (the
 // first point that lands in it; for a ray from beyond the grid, the voxel where
 // it enters): points of a depth image crowd into the same far voxels, and their
-// rays differ by less than a voxel there. Every ray is walked all the way to
-// the sensor: Fast-Planner's shortcut (stop at the first voxel another ray of
-// the frame has cleared) leaves most of a wall standing behind a dense fan of
-// parallel rays (see docs/maps.md), so it is not offered.
+// rays differ by less than a voxel there. A ray walked from its end toward the
+// sensor stops after OccupancyConfig::stop_after_traversed voxels in a row that
+// earlier rays of the frame traversed (it has merged into their path). Stopping at
+// the first such voxel (Fast-Planner's shortcut) leaves most of a wall standing
+// behind a dense fan of parallel rays (docs/maps.md has the measurements).
 //
 // Every insert reports the voxels whose occupied state flipped
 // (OccupancyChanges): that is all the distance layers need to update.
@@ -42,6 +43,13 @@ struct OccupancyConfig {
   double clamp_max = 0.97;  ///< upper clamp: four misses clear a long-occupied voxel
   double p_occupied = 0.8;  ///< occupied above this: two hits from unknown
   double max_range = 10.0;  ///< [m] cap on a frame's own max_range
+  /// A ray, walked from its end toward the sensor, stops after this many voxels in a row that
+  /// earlier rays of the same frame have traversed: it has joined their path, which goes on to
+  /// the same sensor. 0: every ray is walked to the sensor (the reference). 1 is the shortcut
+  /// of Fast-Planner's and EGO-Planner's grid maps, which leaves walls standing behind a dense
+  /// fan of nearly parallel rays (they touch an earlier ray's path and part again); a longer
+  /// run asks that the ray has really merged (docs/maps.md, "Raycasting", measured).
+  int stop_after_traversed = 8;
 
   /// @throw ConfigError naming the values that do not fit together and how to fix them.
   void validate() const;
@@ -85,6 +93,11 @@ class OccupancyGrid {
   /// Log-odds of a voxel (0 while unknown).
   double logOdds(std::uint32_t index) const { return cells_[index].log_odds / kLogOddsScale; }
   std::size_t occupiedCount() const { return occupied_count_; }
+  /// What the last insertFrame did: rays cast, voxel steps walked, voxels given a miss.
+  struct FrameStats {
+    std::size_t rays = 0, steps = 0, misses = 0;
+  };
+  const FrameStats& lastFrame() const { return last_frame_; }
   std::size_t memoryBytes() const;
 
  private:
@@ -114,6 +127,9 @@ class OccupancyGrid {
   VoxelVector<Cell> cells_;
   std::size_t occupied_count_ = 0;
   std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
+  FrameStats last_frame_;
+  PointList ray_ends_;      ///< the frame's rays, one per end voxel (kept for the allocation)
+  PointList outside_ends_;  ///< the frame's rays that end beyond the grid
 };
 
 }  // namespace poiplan::map_common

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <type_traits>
 
 #include "voxel_grid.hpp"
 
@@ -70,7 +71,8 @@ inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& t
 
 /// Visits the voxels of a clipped segment with visit(index), from first to last. The last
 /// voxel is visited only when `include_last` or when the grid cut the segment short (then
-/// it is a border voxel the ray passes through). Returns the number of voxels visited.
+/// it is a border voxel the ray passes through). A visitor that returns bool ends the walk by
+/// returning false (after that voxel). Returns the number of voxels visited.
 template <class Visit>
 int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last, Visit&& visit) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -99,8 +101,13 @@ int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_las
   const int total = rx + ry + rz;
   // An axis whose steps are used up gets t = inf, so it is never chosen again. The
   // choice of axis is data dependent and mispredicts as a branch: select without one.
+  constexpr bool kCanStop = std::is_same_v<decltype(visit(std::uint32_t{})), bool>;
   for (int i = 0; i < total; ++i) {
-    visit(std::uint32_t(idx));
+    if constexpr (kCanStop) {
+      if (!visit(std::uint32_t(idx))) return i + 1;
+    } else {
+      visit(std::uint32_t(idx));
+    }
     const bool x = tx <= ty && tx <= tz;
     const bool y = !x && ty <= tz;
     const bool z = !x && !y;
