@@ -17,7 +17,8 @@ awk -F, 'NR == 2 && $1 != "0.000000" { print "FAIL: first row t = " $1; exit 1 }
          NR > 1 { prev = $1; if ($9 != "") plans++; if ($10 != "") frames++ }
          END { if (plans < 2 || frames < 10) { print "FAIL: " plans " replans, " frames " frames logged"; exit 1 } }' "$out/flight.csv"
 for key in '"success": true' '"flight_time"' '"path_length"' '"min_clearance"' '"replans"' \
-           '"planning_ms"' '"map_update_ms"' '"mean"' '"max"' '"collisions": 0' '"config"' '"fly"'; do
+           '"planning_ms"' '"map_update_ms"' '"mean"' '"max"' '"p90"' '"collisions": 0' '"config"' '"fly"' \
+           '"replan_stages"' '"search"' '"optimize"' '"poi"' '"safety"' '"local_goal"' '"cpu_ms"' '"wall_ms"'; do
   grep -q "$key" "$out/summary.json" || { echo "FAIL: summary.json has no $key"; exit 1; }
 done
 "$poiplan" check "$out/config.yaml" >/dev/null 2>&1 || { echo "FAIL: config.yaml does not load again"; exit 1; }

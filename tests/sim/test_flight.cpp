@@ -321,3 +321,13 @@ TEST(FlightOptions, FromTheFlySection) {
   EXPECT_THROW(FlightOptions::fromParams(p), ConfigError);
 }
 
+TEST(TimingStats, MedianAndNearestRankPercentile) {
+  const TimingStats s = timingStats({5, 1, 4, 2, 3, 10, 9, 8, 7, 6});
+  EXPECT_EQ(s.count, 10u);
+  EXPECT_DOUBLE_EQ(s.mean, 5.5);
+  EXPECT_DOUBLE_EQ(s.median, 5.5);
+  EXPECT_DOUBLE_EQ(s.p90, 9.0);  // 9 of the 10 values are at most 9
+  EXPECT_DOUBLE_EQ(s.max, 10.0);
+  EXPECT_DOUBLE_EQ(timingStats({3}).p90, 3.0);
+  EXPECT_EQ(timingStats({}).count, 0u);
+}

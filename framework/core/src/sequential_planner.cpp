@@ -1,5 +1,7 @@
 #include "poiplan/sequential_planner.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -109,6 +111,27 @@ SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& op
       poi_radius_(options_.resolvedPoiRadius()) {}
 
 namespace {
+/// Wall clock and the calling thread's CPU time since construction or reset().
+class StageClock {
+ public:
+  StageClock() { reset(); }
+  void reset() {
+    wall_.reset();
+    cpu0_ = threadCpuMs();
+  }
+  double elapsedMs() const { return wall_.elapsedMs(); }
+  double elapsedCpuMs() const { return threadCpuMs() - cpu0_; }
+  static double threadCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+  }
+
+ private:
+  Stopwatch wall_;
+  double cpu0_ = 0.0;
+};
+
 /// What an exception of any type says, for a message that names the plugin.
 std::string describeCurrentException() {
   try {
@@ -284,7 +307,11 @@ double maxDisplacement(const BSplineTrajectory& a, const BSplineTrajectory& b) {
 
 PlanResult SequentialPlanner::plan(const State& start, const State& goal, const Deadline& host) {
   PlanResult result;
-  const Stopwatch total;
+  const StageClock total;
+  const auto finishTiming = [&] {
+    result.timing.total_ms = total.elapsedMs();
+    result.timing.total_cpu_ms = total.elapsedCpuMs();
+  };
   const Deadline deadline = host.tighten(options_.time_budget_ms);
   // Every map call the host makes: an exception or an answer that breaks the map's contract
   // (plugin_contracts.hpp) ends the plan with kPluginContract, naming the map.
@@ -299,7 +326,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     if (broken.empty()) return false;
     result.status = PlanStatus::kPluginContract;
     result.message = "map '" + names_.map + "' broke its contract: " + broken;
-    result.timing.total_ms = total.elapsedMs();
+    finishTiming();
     return true;
   };
   if (mapBroke([&] {
@@ -326,19 +353,22 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       result.search.trajectory = PolyTrajectory();  // not to be drawn or judged
       result.status = PlanStatus::kPluginContract;
       result.message = "searcher '" + names_.searcher + "' broke its contract: " + broken;
-      result.timing.search_ms = result.timing.total_ms = total.elapsedMs();
+      finishTiming();
+      result.timing.search_ms = result.timing.total_ms;
+      result.timing.search_cpu_ms = result.timing.total_cpu_ms;
       return result;
     }
   }
   result.timing.search_ms = result.search.time_ms > 0.0 ? result.search.time_ms : total.elapsedMs();
+  result.timing.search_cpu_ms = total.elapsedCpuMs();
   if (!result.search.ok()) {
     result.status = PlanStatus::kSearchFailed;
     result.message = std::string("search failed (") + toString(result.search.status) + ")" +
                      (result.search.message.empty() ? "" : ": " + result.search.message);
-    result.timing.total_ms = total.elapsedMs();
+    finishTiming();
     return result;
   }
-  Stopwatch sw;
+  StageClock sw;
   UniqueVoxels offered(map_);
   offered.add(result.search.pois, &result.pois);
   if (mapBroke([&] {
@@ -368,6 +398,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       }))
     return result;
   result.timing.poi_ms += sw.elapsedMs();
+  result.timing.poi_cpu_ms += sw.elapsedCpuMs();
 
   // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
   sw.reset();
@@ -382,6 +413,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   BSplineTrajectory current = fitBSpline(st, knot);
   result.initial = std::make_shared<BSplineTrajectory>(current);
   result.timing.fit_ms = sw.elapsedMs();
+  result.timing.fit_cpu_ms = sw.elapsedCpuMs();
 
   // 3. Refinement loop: optimise until the result exposes no new POI, or until an
   //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
@@ -397,11 +429,12 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     sw.reset();
     std::optional<OptimizeResult> checked = optimizeChecked(current, request(1.0, 1.0), &result);
     if (!checked) {
-      result.timing.total_ms = total.elapsedMs();
+      finishTiming();
       return result;
     }
     OptimizeResult& opt = *checked;
     rec.optimize_ms = sw.elapsedMs();
+    result.timing.optimize_cpu_ms += sw.elapsedCpuMs();
     rec.status = opt.status;
     rec.iterations = opt.iterations;
     rec.cost = opt.final_cost;
@@ -427,6 +460,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       return result;
     }
     rec.poi_ms = sw.elapsedMs();
+    result.timing.poi_cpu_ms += sw.elapsedCpuMs();
     result.pois_from_optimization += rec.new_pois;
     result.timing.optimize_ms += rec.optimize_ms;
     result.timing.poi_ms += rec.poi_ms;
@@ -447,6 +481,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   };
   if (!checkedSafety(current, &result.safety)) return result;
   result.timing.safety_ms += sw.elapsedMs();
+  result.timing.safety_cpu_ms += sw.elapsedCpuMs();
   double obstacle_scale = 1.0;
   // The retries honour the plan's deadline too.
   for (int retry = 0;
@@ -478,15 +513,17 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       sw.reset();
       auto retried = optimizeChecked(current, request(obstacle_scale, feasibility_scale), &result);
       if (!retried) {
-        result.timing.total_ms = total.elapsedMs();
+        finishTiming();
         return result;
       }
       current = retried->trajectory;
       result.timing.optimize_ms += sw.elapsedMs();
+      result.timing.optimize_cpu_ms += sw.elapsedCpuMs();
     }
     sw.reset();
     if (!checkedSafety(current, &result.safety)) return result;
     result.timing.safety_ms += sw.elapsedMs();
+    result.timing.safety_cpu_ms += sw.elapsedCpuMs();
   }
   if (result.safety.collision_free && !result.safety.dynamics_ok && atRest(start) && atRest(goal)) {
     current = stretchTime(current, result.safety, vehicle_);
@@ -516,7 +553,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
       result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
     }
   }
-  result.timing.total_ms = total.elapsedMs();
+  finishTiming();
   return result;
 }
 

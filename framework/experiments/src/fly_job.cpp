@@ -43,7 +43,39 @@ nlohmann::json finiteOrNull(double v) {
 using param_json::toJson;
 
 nlohmann::json toJson(const TimingStats& s) {
-  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
+  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p90", s.p90},
+          {"max", s.max}};
+}
+
+/// Every replan attempt's stages (failed attempts included), wall and CPU time (docs/flight.md).
+nlohmann::json replanStagesJson(const std::vector<sim::ReplanRecord>& log) {
+  struct Stage {
+    const char* name;
+    double PlanTiming::*wall;
+    double PlanTiming::*cpu;
+  };
+  const Stage stages[] = {{"search", &PlanTiming::search_ms, &PlanTiming::search_cpu_ms},
+                          {"fit", &PlanTiming::fit_ms, &PlanTiming::fit_cpu_ms},
+                          {"optimize", &PlanTiming::optimize_ms, &PlanTiming::optimize_cpu_ms},
+                          {"poi", &PlanTiming::poi_ms, &PlanTiming::poi_cpu_ms},
+                          {"safety", &PlanTiming::safety_ms, &PlanTiming::safety_cpu_ms},
+                          {"plan_total", &PlanTiming::total_ms, &PlanTiming::total_cpu_ms}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const Stage& st : stages) {
+    std::vector<double> wall, cpu;
+    for (const auto& rec : log) {
+      wall.push_back(rec.timing.*st.wall);
+      cpu.push_back(rec.timing.*st.cpu);
+    }
+    j[st.name] = {{"wall_ms", toJson(timingStats(wall))}, {"cpu_ms", toJson(timingStats(cpu))}};
+  }
+  std::vector<double> wall, cpu;
+  for (const auto& rec : log) {
+    wall.push_back(rec.local_goal_ms);
+    cpu.push_back(rec.local_goal_cpu_ms);
+  }
+  j["local_goal"] = {{"wall_ms", toJson(timingStats(wall))}, {"cpu_ms", toJson(timingStats(cpu))}};
+  return j;
 }
 
 nlohmann::json toJson(const Vec3& p) {
@@ -182,6 +214,7 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   }
   j["replan_log"] = log;
   j["planning_ms"] = toJson(timingStats(plan_ms));
+  j["replan_stages"] = replanStagesJson(r.replan_log);
   j["map_update_ms"] = toJson(timingStats(map_ms));
   j["planning_cpu_ms"] = toJson(timingStats(plan_cpu_ms));
   j["map_update_cpu_ms"] = toJson(timingStats(map_cpu_ms));

@@ -287,6 +287,8 @@ TimingStats timingStats(std::vector<double> v) {
   s.mean = sum / static_cast<double>(v.size());
   const std::size_t n = v.size();
   s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  // The nearest-rank 90th percentile: the smallest value at least 90 % of them do not exceed.
+  s.p90 = v[std::min(n - 1, static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(n))) - 1)];
   s.max = v.back();
   return s;
 }
@@ -533,15 +535,20 @@ void FlightSimulator::replan(ReplanReason reason, FlightSample* sample) {
   rec.start = reference_;
   const double clearance =
       std::max(options_.local_goal_clearance, vehicle_.radius + map_.resolution());
+  const Stopwatch goal_watch;
+  const double goal_cpu0 = threadCpuMs();
   rec.local_goal = localGoal(map_, reference_.p, goal_, options_.horizon, clearance,
                              options_.local_goal_search, &rec.local_goal_moved);
   rec.to_goal = (rec.local_goal - goal_).norm() < 1e-9;
+  rec.local_goal_ms = goal_watch.elapsedMs();
+  rec.local_goal_cpu_ms = threadCpuMs() - goal_cpu0;
   const Stopwatch watch;
   const double cpu0 = threadCpuMs();
   const PlanResult plan = planner_.plan(withinLimits(reference_, vehicle_), State{rec.local_goal});
   rec.plan_ms = watch.elapsedMs();
   rec.plan_cpu_ms = threadCpuMs() - cpu0;
   rec.pois = plan.pois.size();
+  rec.timing = plan.timing;
   rec.success = plan.ok() && plan.trajectory;
   rec.used_search_fallback = rec.success && plan.used_search_fallback;
   sample->plan_ms = rec.plan_ms;

@@ -111,6 +111,8 @@ struct LoopRecord {
   double poi_ms = 0.0;  ///< collecting closest obstacles and rebuilding the POI map
 };
 
+/// Where a plan's time went, by stage: wall clock, and the planning thread's CPU time (which
+/// a busy machine does not inflate).
 struct PlanTiming {
   double search_ms = 0.0;
   double fit_ms = 0.0;
@@ -118,6 +120,8 @@ struct PlanTiming {
   double poi_ms = 0.0;
   double safety_ms = 0.0;
   double total_ms = 0.0;
+  double search_cpu_ms = 0.0, fit_cpu_ms = 0.0, optimize_cpu_ms = 0.0, poi_cpu_ms = 0.0,
+         safety_cpu_ms = 0.0, total_cpu_ms = 0.0;
 };
 
 struct PlanResult {

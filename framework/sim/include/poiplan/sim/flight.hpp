@@ -120,6 +120,8 @@ struct ReplanRecord {
   bool used_search_fallback = false;  ///< the planner returned its search trajectory
   double plan_ms = 0.0;               ///< wall clock of SequentialPlanner::plan
   double plan_cpu_ms = 0.0;           ///< its thread CPU time (robust to a shared machine)
+  PlanTiming timing;                  ///< the plan's stages (wall and CPU)
+  double local_goal_ms = 0.0, local_goal_cpu_ms = 0.0;  ///< choosing the local goal
   std::size_t pois = 0;               ///< POIs the plan offered to the map
 };
 
@@ -181,7 +183,7 @@ struct FlightResult {
 /// Summary statistics of a list of timings.
 struct TimingStats {
   std::size_t count = 0;
-  double mean = 0.0, median = 0.0, max = 0.0;
+  double mean = 0.0, median = 0.0, p90 = 0.0, max = 0.0;
 };
 TimingStats timingStats(std::vector<double> values_ms);
 
