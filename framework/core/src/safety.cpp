@@ -109,6 +109,11 @@ SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Veh
   SafetyReport report;
   const double dt = std::min(0.01, 0.25 * map.resolution() / std::max(vehicle.max_vel, 0.1));
   const auto samples = trajectory.sampleEvery(dt);
+  std::optional<Box3> workspace;
+  if (options.workspace) {
+    const Vec3 tol = Vec3::Constant(SafetyOptions::kWorkspaceTolerance);
+    workspace = Box3(options.workspace->min() - tol, options.workspace->max() + tol);
+  }
   report.samples = samples.size();
   const auto collide = [&](const TrajectorySample& s, const std::string& why) {
     if (!report.collision_free) return;
@@ -128,6 +133,9 @@ SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Veh
     const Occupancy occ = map.occupancy(s.p);
     if (occ == Occupancy::kOutOfBounds) {
       collide(s, "the trajectory leaves the map");
+    } else if (workspace && !workspace->contains(s.p)) {
+      collide(s, "the trajectory leaves the workspace (the map's bounds shrunk by the body, "
+                 "z within planner.z_min..z_max)");
     } else if (map.isInflatedOccupied(s.p)) {
       collide(s, "the trajectory enters the inflated occupancy");
     } else if (options.check_body && vehicle.radius > 0.0 && i + 1 < samples.size() &&

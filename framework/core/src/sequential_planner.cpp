@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "poiplan/bspline_fit.hpp"
@@ -111,6 +112,54 @@ SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& op
       poi_radius_(options_.resolvedPoiRadius()) {}
 
 namespace {
+/// The map as the searcher sees it when the planner keeps a workspace (planner.workspace_bounds):
+/// everything outside the box is out of bounds and blocked, and the bounds are the box grown to
+/// the inner map's voxel faces, so that a searcher's own grid stays aligned with the map's.
+/// Every searcher honours its map's bounds, so each one, a third party's too, keeps the
+/// workspace without knowing of it.
+class WorkspaceMap final : public Map {
+ public:
+  WorkspaceMap(const Map& inner, const Box3& box) : inner_(inner), box_(box) {
+    const Box3 b = inner.bounds();
+    const double h = 0.5 * inner.resolution();
+    const Vec3 lo = inner.voxelCenter(box.min().cwiseMax(b.min())) - Vec3::Constant(h);
+    const Vec3 hi = inner.voxelCenter(box.max().cwiseMin(b.max())) + Vec3::Constant(h);
+    bounds_ = Box3(lo.cwiseMax(b.min()), hi.cwiseMin(b.max()));
+  }
+  void reset(const Box3&) override { blocked(); }
+  void insertFrame(const SensorFrame&) override { blocked(); }
+  void insertObstacles(const PointList&) override { blocked(); }
+  Occupancy occupancy(const Vec3& p) const override {
+    return box_.contains(p) ? inner_.occupancy(p) : Occupancy::kOutOfBounds;
+  }
+  bool isInflatedOccupied(const Vec3& p) const override {
+    return !box_.contains(p) || inner_.isInflatedOccupied(p);
+  }
+  DistanceResult distance(const Vec3& p) const override { return inner_.distance(p); }
+  DistanceResult longTermDistance(const Vec3& p) const override {
+    return inner_.longTermDistance(p);
+  }
+  std::optional<Vec3> closestObstacle(const Vec3& p) const override {
+    return inner_.closestObstacle(p);
+  }
+  std::optional<Vec3> closestObstacleWithin(const Vec3& p, double r) const override {
+    return inner_.closestObstacleWithin(p, r);
+  }
+  bool keepsPois() const override { return inner_.keepsPois(); }
+  double resolution() const override { return inner_.resolution(); }
+  Box3 bounds() const override { return bounds_; }
+  Vec3 voxelCenter(const Vec3& p) const override { return inner_.voxelCenter(p); }
+  double bandWidth() const override { return inner_.bandWidth(); }
+  MapStats stats() const override { return inner_.stats(); }
+
+ private:
+  [[noreturn]] static void blocked() {
+    throw std::logic_error("a searcher may not change the map it searches");
+  }
+  const Map& inner_;
+  Box3 box_, bounds_;
+};
+
 /// Wall clock and the calling thread's CPU time since construction or reset().
 class StageClock {
  public:
@@ -329,6 +378,17 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     finishTiming();
     return true;
   };
+  // The box every trajectory of this plan stays in: the search's (WorkspaceMap), the
+  // optimizer's control points, and the safety check's samples. It is widened to hold the
+  // start and the goal, which the caller chose (a flight's reference may stray a little).
+  std::optional<Box3> workspace;
+  SafetyOptions safety = options_.safety;
+  if (options_.workspace_bounds) {
+    workspace = workspaceBox(map_.bounds(), vehicle_, options_);
+    workspace->extend(start.p);
+    workspace->extend(goal.p);
+    safety.workspace = workspace;
+  }
   if (mapBroke([&] {
         std::string broken = contracts::checkDistance(map_.distance(start.p), start.p);
         return broken.empty() ? contracts::checkDistance(map_.distance(goal.p), goal.p) : broken;
@@ -342,7 +402,12 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     std::string broken;
     try {
       const contracts::PluginCallScope scope("searcher '" + names_.searcher + "' in search()");
-      result.search = searcher_.search(map_, start, goal, deadline);
+      if (workspace) {
+        const WorkspaceMap view(map_, *workspace);
+        result.search = searcher_.search(view, start, goal, deadline);
+      } else {
+        result.search = searcher_.search(map_, start, goal, deadline);
+      }
     } catch (...) {
       broken = "threw " + describeCurrentException();
     }
@@ -418,8 +483,6 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // 3. Refinement loop: optimise until the result exposes no new POI, or until an
   //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
   //    are detected or the trajectory converges").
-  std::optional<Box3> workspace;
-  if (options_.workspace_bounds) workspace = workspaceBox(map_.bounds(), vehicle_, options_);
   const auto request = [&](double obstacle_scale, double feasibility_scale) {
     return OptimizeRequest{deadline, obstacle_scale, feasibility_scale, workspace};
   };
@@ -475,7 +538,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   sw.reset();
   const auto checkedSafety = [&](const Trajectory& t, SafetyReport* out) {
     return !mapBroke([&] {
-      *out = checkSafety(t, map_, vehicle_, options_.safety);
+      *out = checkSafety(t, map_, vehicle_, safety);
       return std::string();
     });
   };

@@ -184,6 +184,8 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["collision_time"] = r.collision_time;
   j["final_goal_distance"] = r.final_goal_distance;
   j["max_speed"] = r.max_speed;
+  j["samples_outside_workspace"] = r.samples_outside_workspace;
+  j["samples"] = r.samples.size();
   j["replans"] = r.replans;
   j["failed_replans"] = r.failed_replans;
   j["brakes"] = r.brakes;

@@ -302,6 +302,7 @@ FlightSimulator::FlightSimulator(Map& map, Searcher& searcher, Optimizer& optimi
       vehicle_(vehicle),
       options_(std::move(options)),
       safety_(planner.safety),
+      planner_options_(planner),
       planner_(map, searcher, optimizer, vehicle, std::move(planner), std::move(names)) {}
 
 FlightSimulator::~FlightSimulator() = default;
@@ -467,6 +468,9 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   result_.sensor = sensor_->description();
   result_.clearance_reference = world_->clearanceReference();
   result_.min_clearance = kInf;
+  workspace_.reset();
+  if (planner_options_.workspace_bounds)
+    workspace_ = SequentialPlanner::workspaceBox(world_->scene.bounds, vehicle_, planner_options_);
   goal_ = goal;
   t_ = 0.0;
   step_index_ = 0;
@@ -618,6 +622,7 @@ void FlightSimulator::step() {
   if (colliding && !in_collision_) ++result_.collisions;
   if (colliding) result_.collision_time += dt;
   in_collision_ = colliding;
+  if (workspace_ && !workspace_->contains(p_)) ++result_.samples_outside_workspace;
 
   const bool at_goal = (p_ - goal_).norm() <= options_.goal_tolerance;
   if (!at_goal && t_ + kTimeEpsilon >= next_frame_t_) {

@@ -3,6 +3,7 @@
 // trajectory is checked against the long-term map before it is returned.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "poiplan/map.hpp"
@@ -17,6 +18,10 @@ struct SafetyOptions {
   /// Relative slack on the dynamic limits (numerical noise of sampling); the
   /// same as the metrics' (metrics.hpp) so that "safe" and "dynamics_ok" agree.
   double limit_tolerance = 1e-3;
+  /// When set, a sample farther than kWorkspaceTolerance outside this box is unsafe (the
+  /// planner's workspace: the map's bounds shrunk by the body, z within z_min..z_max).
+  std::optional<Box3> workspace;
+  static constexpr double kWorkspaceTolerance = 1e-3;  ///< [m]
 };
 
 struct SafetyReport {

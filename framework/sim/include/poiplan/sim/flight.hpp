@@ -161,6 +161,9 @@ struct FlightResult {
   double min_clearance = 0.0;   ///< [m] true, over every step
   double max_speed = 0.0;       ///< [m/s] of the vehicle
   std::size_t collisions = 0;   ///< entries into collision (true clearance < vehicle radius)
+  /// Control steps with the vehicle outside the planner's workspace (the map's bounds shrunk by
+  /// the body, z within planner.z_min..z_max); 0 without planner.workspace_bounds.
+  std::size_t samples_outside_workspace = 0;
   double collision_time = 0.0;  ///< [s] spent in collision
   double final_goal_distance = 0.0;
   std::size_t replans = 0;  ///< successful plans, the initial one included
@@ -247,6 +250,8 @@ class FlightSimulator {
   Vehicle vehicle_;
   FlightOptions options_;
   SafetyOptions safety_;  ///< the planner's, for checking the trajectory ahead
+  PlannerOptions planner_options_;
+  std::optional<Box3> workspace_;  ///< the planner's, over the world's bounds (when it keeps one)
   SequentialPlanner planner_;
   std::unique_ptr<SimulatedSensor> sensor_;
   std::shared_ptr<const FlightWorld> world_;
