@@ -16,6 +16,15 @@ poiplan_cli_test(fly_lidar_reaches_goal 0 "reached the goal"
 # A goal inside a closed box (a point-cloud scene: voxel raycasting): never reached.
 poiplan_cli_test(fly_unreachable_goal_exits_1 1 "flight failed: time limit of 4 s reached"
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/unreachable ${UNTIMED})
+# The same goal with a long time limit: the flight notices it makes no progress and ends as
+# stalled (exit 1) instead of hovering until the limit (issue 17, fault 3).
+poiplan_cli_test(fly_no_progress_stalls_exits_1 1 "flight failed: stalled: for 3 s the vehicle came no nearer the goal"
+  ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/stalled --set fly.time_limit=600
+  --set fly.stall_time=3 ${UNTIMED})
+add_test(NAME cli.fly_stalled_summary
+         COMMAND bash -c "grep -q '\"status\": \"stalled\"' ${FLY_OUT}/stalled/summary.json && echo PASS")
+set_tests_properties(cli.fly_stalled_summary PROPERTIES DEPENDS cli.fly_no_progress_stalls_exits_1
+                     PASS_REGULAR_EXPRESSION "PASS")
 poiplan_cli_test(fly_start_in_obstacle_exits_2 2 "query.start = \\[5.5, 0, 1.5\\] is inside or touching an obstacle"
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --set query.start=[5.5,0,1.5] --set query.goal=[0,0,1.5]
   --out ${FLY_OUT}/inside)

@@ -183,7 +183,12 @@ const ParamSchema& flySchema() {
         .addBool("keep_pois", d.keep_pois,
                  "keep POIs from one replan to the next (default: clear them before each)")
         .addDouble("local_goal_search", d.local_goal_search, 0.0, 100.0, "m",
-                   "farthest a blocked local goal is moved to free space");
+                   "farthest a blocked local goal is moved to free space")
+        .addDouble("stall_time", d.stall_time, 0.0, 100000.0, "s",
+                   "the flight ends as 'stalled' when for this long the vehicle has not come "
+                   "stall_progress nearer the goal than ever before; 0: never")
+        .addDouble("stall_progress", d.stall_progress, 0.001, 100.0, "m",
+                   "what counts as progress toward the goal for stall_time");
   }();
   return schema;
 }
@@ -218,6 +223,8 @@ FlightOptions FlightOptions::fromParams(const ParamSet& p) {
   o.lag_time_constant = p.getDouble("lag_time_constant");
   o.keep_pois = p.getBool("keep_pois");
   o.local_goal_search = p.getDouble("local_goal_search");
+  o.stall_time = p.getDouble("stall_time");
+  o.stall_progress = p.getDouble("stall_progress");
   if (o.step * o.sensor_rate_hz > 1.0 + 1e-9)
     throw ConfigError(
         fmt::format("fly.step = {:g} s is longer than a sensor period (fly.rate = "
@@ -273,6 +280,8 @@ const char* toString(FlightStatus status) {
       return "reached_goal";
     case FlightStatus::kTimeLimit:
       return "time_limit";
+    case FlightStatus::kStalled:
+      return "stalled";
   }
   return "?";
 }
@@ -482,6 +491,8 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   const Vec3 heading = goal - start;
   yaw_ = std::atan2(heading.y(), heading.x());
   in_collision_ = false;
+  best_goal_distance_ = (start - goal).norm();
+  last_progress_t_ = 0.0;
   trajectory_.reset();
   trajectory_t0_ = 0.0;
   trajectory_to_goal_ = false;
@@ -622,6 +633,11 @@ void FlightSimulator::step() {
   if (colliding && !in_collision_) ++result_.collisions;
   if (colliding) result_.collision_time += dt;
   in_collision_ = colliding;
+  const double to_goal = (p_ - goal_).norm();
+  if (to_goal <= best_goal_distance_ - options_.stall_progress) {
+    best_goal_distance_ = to_goal;
+    last_progress_t_ = t_;
+  }
   if (workspace_ && !workspace_->contains(p_)) ++result_.samples_outside_workspace;
 
   const bool at_goal = (p_ - goal_).norm() <= options_.goal_tolerance;
@@ -662,6 +678,14 @@ void FlightSimulator::step() {
       why += "; last replan failed: " + result_.replan_log.back().message;
     if (result_.collisions > 0) why += fmt::format("; collided {} time(s)", result_.collisions);
     finish(FlightStatus::kTimeLimit, why);
+  } else if (options_.stall_time > 0.0 && t_ - last_progress_t_ >= options_.stall_time) {
+    std::string why = fmt::format(
+        "stalled: for {:g} s the vehicle came no nearer the goal than {:.2f} m (fly.stall_time, "
+        "fly.stall_progress = {:g} m), {:.2f} m from it now",
+        options_.stall_time, best_goal_distance_, options_.stall_progress, (p_ - goal_).norm());
+    if (!result_.replan_log.empty() && !result_.replan_log.back().success)
+      why += "; last replan failed: " + result_.replan_log.back().message;
+    finish(FlightStatus::kStalled, why);
   }
 }
 

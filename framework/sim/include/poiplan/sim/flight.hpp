@@ -73,6 +73,10 @@ struct FlightOptions {
   double lag_time_constant = 0.1;  ///< [s]
   bool keep_pois = false;
   double local_goal_search = 2.0;  ///< [m] farthest a blocked local goal is moved
+  /// [s] The flight ends as kStalled when for this long the vehicle has come no nearer the goal
+  /// than stall_progress closer than it ever was (hovering, a goal it cannot reach). 0: never.
+  double stall_time = 20.0;
+  double stall_progress = 0.5;  ///< [m]
   /// Clearance [m] a local goal needs in the map; the fly command sets it from the
   /// searcher's d_sear and the vehicle's radius (0: one voxel).
   double local_goal_clearance = 0.0;
@@ -149,7 +153,7 @@ struct FlightSample {
   std::string event;  ///< "frame", "replan:timer", "replan_failed:...", "brake", ...
 };
 
-enum class FlightStatus { kFlying, kReachedGoal, kTimeLimit };
+enum class FlightStatus { kFlying, kReachedGoal, kTimeLimit, kStalled };
 const char* toString(FlightStatus status);
 
 struct FlightResult {
@@ -265,6 +269,8 @@ class FlightSimulator {
   Vec3 p_{Vec3::Zero()}, v_{Vec3::Zero()};
   double yaw_ = 0.0;
   bool in_collision_ = false;
+  double best_goal_distance_ = 0.0;  ///< the nearest the vehicle has come to the goal [m]
+  double last_progress_t_ = 0.0;     ///< when it last came stall_progress nearer than before
   std::shared_ptr<const Trajectory> trajectory_;
   double trajectory_t0_ = 0.0;
   bool trajectory_to_goal_ = false;
