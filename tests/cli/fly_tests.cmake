@@ -18,7 +18,7 @@ poiplan_cli_test(fly_unreachable_goal_exits_1 1 "flight failed: time limit of 4 
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/unreachable ${UNTIMED})
 # The same goal with a long time limit: the flight notices it makes no progress and ends as
 # stalled (exit 1) instead of hovering until the limit (issue 17, fault 3).
-poiplan_cli_test(fly_no_progress_stalls_exits_1 1 "flight failed: stalled: for 3 s the vehicle came no nearer the goal"
+poiplan_cli_test(fly_no_progress_stalls_exits_1 1 "flight failed: stalled: in 3 s the vehicle came less than 0.5 m nearer the goal"
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/stalled --set fly.time_limit=600
   --set fly.stall_time=3 ${UNTIMED})
 add_test(NAME cli.fly_stalled_summary

@@ -680,9 +680,9 @@ void FlightSimulator::step() {
     finish(FlightStatus::kTimeLimit, why);
   } else if (options_.stall_time > 0.0 && t_ - last_progress_t_ >= options_.stall_time) {
     std::string why = fmt::format(
-        "stalled: for {:g} s the vehicle came no nearer the goal than {:.2f} m (fly.stall_time, "
-        "fly.stall_progress = {:g} m), {:.2f} m from it now",
-        options_.stall_time, best_goal_distance_, options_.stall_progress, (p_ - goal_).norm());
+        "stalled: in {:g} s the vehicle came less than {:g} m nearer the goal ({:.2f} m from it "
+        "then, {:.2f} m now; fly.stall_time, fly.stall_progress)",
+        options_.stall_time, options_.stall_progress, best_goal_distance_, (p_ - goal_).norm());
     if (!result_.replan_log.empty() && !result_.replan_log.back().success)
       why += "; last replan failed: " + result_.replan_log.back().message;
     finish(FlightStatus::kStalled, why);

@@ -269,8 +269,8 @@ class FlightSimulator {
   Vec3 p_{Vec3::Zero()}, v_{Vec3::Zero()};
   double yaw_ = 0.0;
   bool in_collision_ = false;
-  double best_goal_distance_ = 0.0;  ///< the nearest the vehicle has come to the goal [m]
-  double last_progress_t_ = 0.0;     ///< when it last came stall_progress nearer than before
+  double best_goal_distance_ = 0.0;  ///< distance to the goal at the last progress [m]
+  double last_progress_t_ = 0.0;     ///< when it last came stall_progress nearer the goal
   std::shared_ptr<const Trajectory> trajectory_;
   double trajectory_t0_ = 0.0;
   bool trajectory_to_goal_ = false;
