@@ -443,12 +443,22 @@ void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
     return;
   }
   // Brake: along the path when that stop is safe, else straight, else whichever stays
-  // safe the longest.
+  // safe the longest. The path was planned inside the workspace, so its stop stays there; a
+  // straight stop is only taken when it does too.
   std::shared_ptr<const Trajectory> straight =
       std::make_shared<PolyTrajectory>(brakingTrajectory(reference_, vehicle_));
+  const auto insideWorkspace = [&](const Trajectory& traj) {
+    if (!workspace_) return true;
+    const Vec3 tol = Vec3::Constant(SafetyOptions::kWorkspaceTolerance);
+    const Box3 box(workspace_->min() - tol, workspace_->max() + tol);
+    for (const auto& x : traj.sampleEvery(kPathSampleStep))
+      if (!box.contains(x.p)) return false;
+    return true;
+  };
   const double along_unsafe = firstUnsafeTime(*along, 0.0);
   std::shared_ptr<const Trajectory> brake = along;
-  if (std::isfinite(along_unsafe) && firstUnsafeTime(*straight, 0.0) > along_unsafe)
+  if (std::isfinite(along_unsafe) && firstUnsafeTime(*straight, 0.0) > along_unsafe &&
+      insideWorkspace(*straight))
     brake = straight;
   trajectory_ = brake;
   trajectory_t0_ = t_;
