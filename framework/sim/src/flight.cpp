@@ -442,9 +442,9 @@ void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
     sample->event += ";unsafe_ahead";
     return;
   }
-  // Brake: along the path when that stop is safe, else straight, else whichever stays
-  // safe the longest. The path was planned inside the workspace, so its stop stays there; a
-  // straight stop is only taken when it does too.
+  // Brake: along the path, unless that stop is unsafe and a straight one is safe. The path
+  // was planned inside the workspace, so its stop stays there; a straight stop is only taken
+  // when it does too.
   std::shared_ptr<const Trajectory> straight =
       std::make_shared<PolyTrajectory>(brakingTrajectory(reference_, vehicle_));
   const auto insideWorkspace = [&](const Trajectory& traj) {
@@ -455,9 +455,12 @@ void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
       if (!box.contains(x.p)) return false;
     return true;
   };
+  // A straight stop is taken only when it is safe to its end: one that only meets the danger
+  // later may just be slower (a long stop from a state it cannot brake hard from), and it
+  // leaves the path that was planned and checked.
   const double along_unsafe = firstUnsafeTime(*along, 0.0);
   std::shared_ptr<const Trajectory> brake = along;
-  if (std::isfinite(along_unsafe) && firstUnsafeTime(*straight, 0.0) > along_unsafe &&
+  if (std::isfinite(along_unsafe) && !std::isfinite(firstUnsafeTime(*straight, 0.0)) &&
       insideWorkspace(*straight))
     brake = straight;
   trajectory_ = brake;

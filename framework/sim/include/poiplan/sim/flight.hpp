@@ -75,7 +75,7 @@ struct FlightOptions {
   double local_goal_search = 2.0;  ///< [m] farthest a blocked local goal is moved
   /// [s] The flight ends as kStalled when for this long the vehicle has come no nearer the goal
   /// than stall_progress closer than it ever was (hovering, a goal it cannot reach). 0: never.
-  double stall_time = 20.0;
+  double stall_time = 40.0;
   double stall_progress = 0.5;  ///< [m]
   /// Clearance [m] a local goal needs in the map; the fly command sets it from the
   /// searcher's d_sear and the vehicle's radius (0: one voxel).
