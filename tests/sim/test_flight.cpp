@@ -331,3 +331,84 @@ TEST(TimingStats, MedianAndNearestRankPercentile) {
   EXPECT_DOUBLE_EQ(timingStats({3}).p90, 3.0);
   EXPECT_EQ(timingStats({}).count, 0u);
 }
+
+// ------------------------------------------------------------------ escape ---
+// Issue 17, fault 4: a vehicle closer than d_sear to an obstacle (the searchers refuse that
+// start) always escapes, within the limits and never nearer the obstacle, and every searcher
+// can plan from where it ends.
+
+namespace {
+
+enum class Obstacle { kWall, kPole, kPolePair };
+
+/// Voxel centres (0.1 m map from the origin) of the obstacle, and a start `delta` from it:
+/// a wall x = 0.05; a pole along z at (0.05, 1.05); a pole with a second one behind the
+/// start, so that straight away from the first leads into the second.
+PointList obstacleAndStart(Obstacle kind, double delta, Vec3* start) {
+  PointList pts;
+  const double z0 = 1.05;
+  if (kind == Obstacle::kWall) {
+    for (double y = 0.05; y < 2.1; y += 0.1)
+      for (double z = 0.05; z < 2.1; z += 0.1) pts.emplace_back(0.05, y, z);
+  } else {
+    for (double z = 0.05; z < 2.1; z += 0.1) pts.emplace_back(0.05, 1.05, z);
+    if (kind == Obstacle::kPolePair)
+      for (double z = 0.05; z < 2.1; z += 0.1) pts.emplace_back(0.05 + delta + 0.25, 1.05, z);
+  }
+  *start = Vec3(0.05 + delta, 1.05, z0);
+  return pts;
+}
+
+}  // namespace
+
+TEST(Escape, FromCloserThanDsearToAWallAPoleAndBetweenTwoPoles) {
+  Stack stack;
+  const double clearance = 0.2 + 0.1;  // d_sear plus a voxel, as `poiplan fly` sets it
+  for (const Obstacle kind : {Obstacle::kWall, Obstacle::kPole, Obstacle::kPolePair}) {
+    for (const double delta : {0.05, 0.1, 0.19}) {
+      SCOPED_TRACE(::testing::Message() << "obstacle " << int(kind) << ", delta " << delta);
+      Vec3 start;
+      const PointList pts = obstacleAndStart(kind, delta, &start);
+      stack.map->reset(Box3(Vec3(-2, -1, 0), Vec3(3, 3, 2.1)));
+      stack.map->insertObstacles(pts);
+      const DistanceResult d0 = stack.map->longTermDistance(start);
+      ASSERT_TRUE(d0.valid);
+      ASSERT_NEAR(d0.distance, delta, 1e-9);
+      // The searcher refuses it.
+      const SearchResult refused = stack.searcher->search(*stack.map, State{start},
+                                                         State{start + Vec3(1.5, 0, 0)},
+                                                         Deadline());
+      EXPECT_EQ(refused.status, SearchStatus::kStartInfeasible);
+      const auto escape =
+          FlightSimulator::escapeTrajectory(*stack.map, State{start}, stack.vehicle, clearance);
+      ASSERT_TRUE(escape) << "no escape";
+      double nearest = 1e9, vmax = 0, amax = 0;
+      for (const auto& x : escape->sampleEvery(0.005)) {
+        const DistanceResult e = stack.map->longTermDistance(x.p);
+        if (e.valid) nearest = std::min(nearest, e.distance);
+        vmax = std::max(vmax, x.v.norm());
+        amax = std::max(amax, x.a.norm());
+      }
+      EXPECT_GE(nearest, delta - 2e-3);  // never nearer than it started
+      EXPECT_LE(vmax, stack.vehicle.max_vel * 1.001);
+      EXPECT_LE(amax, stack.vehicle.max_acc * 1.002);
+      const auto end = escape->sample(escape->duration());
+      EXPECT_LT(end.v.norm(), 1e-9);
+      const DistanceResult e = stack.map->longTermDistance(end.p);
+      EXPECT_TRUE(!e.valid || e.distance >= clearance - 1e-9) << e.distance;
+      // Every searcher plans from there.
+      for (const char* name : {"hybrid_astar", "astar", "jps"}) {
+        ParamSet p = ParamSet::defaults(stack.registry->find(PluginKind::kSearcher, name)
+                                            .descriptor.schema, name);
+        p.set("d_sear", 0.2);
+        p.set("time_budget_ms", 0.0);
+        PluginContext ctx;
+        ctx.vehicle = stack.vehicle;
+        auto searcher = stack.registry->makeSearcher(name, p, ctx);
+        const Vec3 goal = end.p + (end.p - start).normalized() * 1.0;
+        const SearchResult r = searcher->search(*stack.map, State{end.p}, State{goal}, Deadline());
+        EXPECT_NE(r.status, SearchStatus::kStartInfeasible) << name << ": " << r.message;
+      }
+    }
+  }
+}

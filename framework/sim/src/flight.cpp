@@ -392,28 +392,52 @@ std::optional<PolyTrajectory> FlightSimulator::escapeTrajectory(const Map& map, 
                                                                 const Vehicle& vehicle,
                                                                 double clearance) {
   const DistanceResult d = map.longTermDistance(s.p);
-  if (!d.valid || !(d.gradient.norm() > 0.5)) return std::nullopt;
-  const Vec3 away = d.gradient.normalized();
-  const Vec3 target = s.p + away * (clearance - d.distance + map.resolution());
+  if (!d.valid) return std::nullopt;
   const auto clear = [&](const Vec3& p) {
     if (!map.bounds().contains(p) || map.isInflatedOccupied(p)) return false;
     const DistanceResult e = map.longTermDistance(p);
     return !(e.valid && e.distance < clearance);
   };
-  if (!clear(target)) return std::nullopt;
-  // The shortest minimum-jerk move to rest there within the limits.
-  const double length = (target - s.p).norm();
-  for (double T = std::max(0.3, 2.0 * std::sqrt(length / vehicle.max_acc)); T < 30.0; T *= 1.1) {
-    const PolySegment seg = PolySegment::minimumJerk(s, State{target}, T);
-    bool ok = true;
-    for (int k = 0; k <= 50 && ok; ++k) {
-      const TrajectorySample x = seg.sample(T * k / 50.0);
-      ok = x.v.norm() <= vehicle.max_vel && x.a.norm() <= vehicle.max_acc * (1.0 + kLimitSlack);
-      // Never closer to an obstacle than where it starts.
-      const DistanceResult e = map.longTermDistance(x.p);
-      ok = ok && (!e.valid || e.distance >= d.distance - 1e-3);
+  // The shortest minimum-jerk move to rest at `target` within the limits that never comes
+  // closer to an obstacle than the start is.
+  const auto moveTo = [&](const Vec3& target) -> std::optional<PolyTrajectory> {
+    const double length = (target - s.p).norm();
+    for (double T = std::max(0.3, 2.0 * std::sqrt(length / vehicle.max_acc)); T < 30.0; T *= 1.1) {
+      const PolySegment seg = PolySegment::minimumJerk(s, State{target}, T);
+      bool ok = true;
+      for (int k = 0; k <= 50 && ok; ++k) {
+        const TrajectorySample x = seg.sample(T * k / 50.0);
+        ok = x.v.norm() <= vehicle.max_vel && x.a.norm() <= vehicle.max_acc * (1.0 + kLimitSlack);
+        const DistanceResult e = map.longTermDistance(x.p);
+        ok = ok && (!e.valid || e.distance >= d.distance - 1e-3);
+      }
+      if (ok) return PolyTrajectory({seg});
     }
-    if (ok) return PolyTrajectory({seg});
+    return std::nullopt;
+  };
+  // Directions to try, best first: straight away from the nearest obstacle (the distance
+  // gradient), then that direction turned about the vertical by 30, 60 and 90 degrees either
+  // way, then up and down. Between two obstacles the gradient can point at the other one;
+  // a turned direction then finds the gap. Each goes far enough to reach `clearance` in free
+  // space, and the first whose end is clear and whose move keeps the start's distance wins.
+  Vec3 away = d.gradient.norm() > 0.5 ? Vec3(d.gradient.normalized()) : Vec3::UnitX();
+  std::vector<Vec3> directions{away};
+  const Vec3 flat(away.x(), away.y(), 0.0);
+  const Vec3 base = flat.norm() > 1e-6 ? Vec3(flat.normalized()) : Vec3::UnitX();
+  for (int deg : {30, -30, 60, -60, 90, -90, 120, -120, 180}) {
+    const double a = deg * kPi / 180.0;
+    directions.emplace_back(std::cos(a) * base.x() - std::sin(a) * base.y(),
+                            std::sin(a) * base.x() + std::cos(a) * base.y(), 0.0);
+  }
+  directions.push_back(Vec3::UnitZ());
+  directions.push_back(-Vec3::UnitZ());
+  const double step = clearance - d.distance + map.resolution();
+  for (const Vec3& dir : directions) {
+    for (const double length : {step, step + clearance}) {
+      const Vec3 target = s.p + dir * length;
+      if (!clear(target)) continue;
+      if (auto move = moveTo(target)) return move;
+    }
   }
   return std::nullopt;
 }

@@ -233,9 +233,10 @@ class FlightSimulator {
   /// A stop from `s` within the limits: a minimum-jerk quintic to rest, the shortest
   /// duration (by steps of 10 %) whose sampled speed and acceleration keep the limits.
   static PolyTrajectory brakingTrajectory(const State& s, const Vehicle& vehicle);
-  /// A short move from `s` (slow) to rest where the map has `clearance`, straight along
-  /// the long-term distance gradient, never closer to an obstacle than at its start;
-  /// nothing when the map gives no gradient there or that point is not clear.
+  /// A short move from `s` (slow) to rest where the map has `clearance`: straight along the
+  /// long-term distance gradient, or when that end is not clear (between two obstacles) that
+  /// direction turned about the vertical, or up or down; within the limits and never closer
+  /// to an obstacle than at its start. Nothing when no direction works.
   static std::optional<PolyTrajectory> escapeTrajectory(const Map& map, const State& s,
                                                         const Vehicle& vehicle, double clearance);
 
