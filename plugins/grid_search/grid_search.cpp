@@ -69,8 +69,21 @@ GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehic
     : algorithm_(algorithm),
       config_(std::move(config)),
       owner_(std::string("searcher '") + toString(algorithm) + "'"),
-      limits_(search::checkedLimits(vehicle, std::string("searcher '") + toString(algorithm) + "'")) {
+      limits_(search::checkedLimits(vehicle, std::string("searcher '") + toString(algorithm) + "'")),
+      body_radius_(vehicle.radius) {
   config_.validate(owner_);
+}
+
+double GridSearch::clearance(const Map& map) const {
+  // The safety check sweeps the body sphere against the occupied voxels as boxes; a centre
+  // this far from every voxel centre keeps the sphere off every box (half a voxel diagonal),
+  // so a grid path and its time parameterisation pass the body check by construction. Grid
+  // paths hug their clearance, unlike hybrid A*'s, which the optimizer then moves away.
+  constexpr double kSlack = 0.005;  // [m] sampling of the body check between samples
+  const double body = body_radius_ > 0.0
+                          ? body_radius_ + 0.5 * std::sqrt(3.0) * map.resolution() + kSlack
+                          : 0.0;
+  return std::max(config_.common.d_sear, body);
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
@@ -129,7 +142,7 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
                                         const Deadline& host_deadline) {
   const Stopwatch watch;
   const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
-  const search::ClearanceChecker checker(map, config_.common.d_sear);
+  const search::ClearanceChecker checker(map, clearance(map));
   search::PoiRecorder recorder(map);
   auto done = [&](SearchResult r) {
     r.pois = recorder.take();
@@ -281,7 +294,7 @@ SearchResult GridSearch::search(const Map& map, const State& start, const State&
   const Stopwatch watch;
   SearchResult r = searchGridPath(map, start, goal, host_deadline);
   if (!r.ok()) return r;
-  const search::ClearanceChecker checker(map, config_.common.d_sear);
+  const search::ClearanceChecker checker(map, clearance(map));
   // The grid path's own edges are straight moves through free cells: trusted (see
   // parameterizePath); shortcuts replacing them were checked at half-voxel samples.
   std::vector<bool> grid_edge;

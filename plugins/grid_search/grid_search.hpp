@@ -66,6 +66,9 @@ class GridSearch {
   GridSearchConfig config_;
   std::string owner_;
   search::DynamicLimits limits_;
+  double body_radius_ = 0.0;  ///< the vehicle's
+  /// The clearance a cell keeps: d_sear, and at least what keeps the body off every voxel.
+  double clearance(const Map& map) const;
   SearchGrid grid_;
   CellTable table_;
   std::vector<Node> nodes_;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "grid_search.hpp"
+#include "poiplan/safety.hpp"
 #include "reference_map.hpp"
 
 namespace poiplan::grid_search {
@@ -74,8 +75,9 @@ TEST(GridSearch, AStarAndJpsFindShortestGridPathsOnRandomGrids) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   GridSearchConfig config = untimed();
   config.common.d_sear = 0.0;
-  GridSearch astar(Algorithm::kAStar, config, Vehicle{});
-  GridSearch jps(Algorithm::kJps, config, Vehicle{});
+  const Vehicle point{3.0, 2.0, 0.0};  // no body: the plain grid that Dijkstra searches
+  GridSearch astar(Algorithm::kAStar, config, point);
+  GridSearch jps(Algorithm::kJps, config, point);
   int solved = 0, unsolved = 0;
   std::size_t expanded_astar = 0, expanded_jps = 0;
   for (int trial = 0; trial < 120; ++trial) {
@@ -189,6 +191,42 @@ TEST_P(GridSearchScenes, StatusesForBadEndpointsAndUnreachableGoals) {
 
 INSTANTIATE_TEST_SUITE_P(Both, GridSearchScenes, ::testing::Values(Algorithm::kAStar, Algorithm::kJps),
                          [](const ::testing::TestParamInfo<Algorithm>& p) { return std::string(toString(p.param)); });
+
+// Issue 17, fault 3: a grid path hugs its clearance, so with d_sear alone (0.2 m, less than
+// the body radius plus half a voxel diagonal) its trajectory touched the occupied voxels in
+// the safety check's body sweep. The searcher keeps the body's clearance itself.
+TEST(GridSearch, TrajectoriesPassTheBodyCheckAmongPillars) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(1.0, 7.0), uy(-1.5, 1.5);
+  GridSearchConfig config = untimed();
+  config.common.d_sear = 0.2;
+  const Vehicle vehicle{2.0, 2.0, 0.15};
+  int checked = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    ReferenceMap map({0.1, 0.5, 0.0});
+    map.reset(Box3(Vec3(-0.5, -2.5, 0), Vec3(8.5, 2.5, 2.0)));
+    PointList pts;
+    for (int k = 0; k < 10; ++k) {
+      const double cx = ux(rng), cy = uy(rng);
+      for (double x = cx - 0.2; x <= cx + 0.2; x += 0.1)
+        for (double y = cy - 0.2; y <= cy + 0.2; y += 0.1)
+          for (double z = 0.05; z < 2.0; z += 0.1)
+            pts.push_back(map.voxelCenter(Vec3(x, y, z)));
+    }
+    map.insertObstacles(pts);
+    for (const Algorithm a : {Algorithm::kAStar, Algorithm::kJps}) {
+      GridSearch search(a, config, vehicle);
+      const SearchResult r = search.search(map, rest(Vec3(0.05, 0.05, 1.05)),
+                                           rest(Vec3(8.05, 0.05, 1.05)), Deadline());
+      if (!r.ok()) continue;
+      ++checked;
+      const SafetyReport safety = checkSafety(r.trajectory, map, vehicle);
+      EXPECT_TRUE(safety.collision_free) << toString(a) << " trial " << trial << ": "
+                                         << safety.reason;
+    }
+  }
+  EXPECT_GE(checked, 16);
+}
 
 }  // namespace
 }  // namespace poiplan::grid_search
