@@ -57,3 +57,37 @@ TEST(QueryPairs, OptionsFromTheQuerySection) {
   EXPECT_EQ(q.seed, 5u);
   EXPECT_TRUE(sceneOptions(config.section("scene"), config.section("query")).keep_out.empty());
 }
+
+// Issue 17, fault 2: a point-cloud scene gets explicit bounds (a floor and a ceiling).
+TEST(Scene, AFileSceneTakesExplicitBounds) {
+  auto registry = test::testRegistry();
+  const std::string cloud = std::string(POIPLAN_TEST_DATA_DIR) + "/enclosed_goal.pcd";
+  const std::string yaml = "scene: {file: " + cloud + "}\n"
+                           "map: {plugin: test_map}\nsearcher: {plugin: test_line}\n"
+                           "optimizer: {plugin: test_pass}\n";
+  const auto automatic = poiplan::experiments::parseConfiguration(yaml, "inline.yaml", {}, *registry);
+  const Scene a = makeScene(automatic.section("scene"), automatic.section("query"));
+  const auto config = poiplan::experiments::parseConfiguration(
+      yaml, "inline.yaml", {"scene.bounds_min=[-3, -4, 0.2]", "scene.bounds_max=[9, 4, 2.5]"},
+      *registry);
+  const Scene s = makeScene(config.section("scene"), config.section("query"));
+  EXPECT_TRUE(s.bounds.isApprox(Box3(Vec3(-3, -4, 0.2), Vec3(9, 4, 2.5)))) << s.bounds.min().transpose();
+  EXPECT_FALSE(a.bounds.isApprox(s.bounds));
+  EXPECT_EQ(s.points.size(), a.points.size());
+  // Written again, the file scene keeps its bounds; a generated one has no such keys.
+  EXPECT_NE(config.toYaml().find("bounds_max"), std::string::npos);
+  const auto generated = poiplan::experiments::parseConfiguration(
+      "map: {plugin: test_map}\nsearcher: {plugin: test_line}\noptimizer: {plugin: test_pass}\n",
+      "inline.yaml", {}, *registry);
+  EXPECT_EQ(generated.toYaml().find("bounds_max"), std::string::npos);
+  try {
+    poiplan::experiments::parseConfiguration(
+        yaml, "inline.yaml", {"scene.bounds_min=[0, 0, 3]", "scene.bounds_max=[9, 4, 2.5]"},
+        *registry);
+    FAIL() << "an empty box must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.bounds_max: = [9, 4, 2.5] is not above"),
+              std::string::npos)
+        << e.what();
+  }
+}

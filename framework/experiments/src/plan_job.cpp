@@ -34,7 +34,8 @@ PreparedScene prepareScene(const Configuration& config, const PluginRegistry& re
                            const std::string& scene_file) {
   Scene scene = !scene_file.empty()
                     ? loadSceneFile(scene_file, config.section("scene").getDouble("resolution"),
-                                    config.section("scene").getDouble("margin"))
+                                    config.section("scene").getDouble("margin"),
+                                    sceneFileBounds(config.section("scene")))
                     : makeScene(config.section("scene"), config.section("query"));
   auto truth = std::make_shared<GroundTruth>(scene.points);
   return prepareScene(config, registry, std::move(scene), std::move(truth));

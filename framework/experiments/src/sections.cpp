@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "poiplan/error.hpp"
+
 #include "poiplan/sim/flight.hpp"
 #include "poiplan/sim/scene.hpp"
 
@@ -19,6 +21,11 @@ void finishScene(ParamSet& scene, const ConfigSource& source) {
   if (source.given("scene.file") && source.given("scene.generator") && !file.empty() &&
       source.fromOverride("scene.file") == source.fromOverride("scene.generator"))
     source.fail("scene.file", "both 'scene.file' and 'scene.generator' are given; keep one of them");
+  try {
+    (void)sim::sceneFileBounds(scene);
+  } catch (const ConfigError& e) {
+    source.fail("scene.bounds_max", e.what());
+  }
   if (!file.empty() && fs::path(file).is_relative() && !source.fromOverride("scene.file")) {
     std::error_code ec;
     if (fs::exists(source.sourceName(), ec))
@@ -32,7 +39,7 @@ void finishScene(ParamSet& scene, const ConfigSource& source) {
 /// again, and the other kind's keys are ignored anyway.
 std::vector<std::string> sceneKeysNotUsed(const ParamSet& scene) {
   if (!scene.getString("file").empty()) return {"generator", "density", "size", "seed"};
-  return {"file", "margin"};
+  return {"file", "margin", "bounds_min", "bounds_max"};
 }
 
 }  // namespace

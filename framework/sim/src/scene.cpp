@@ -603,13 +603,15 @@ Scene generateScene(const SceneOptions& o) {
   return scene;
 }
 
-Scene loadSceneFile(const std::string& path, double resolution, double margin) {
+Scene loadSceneFile(const std::string& path, double resolution, double margin,
+                    const std::optional<Box3>& bounds) {
   Scene scene;
   scene.points = loadPointCloud(path);
   scene.resolution = resolution;
   Box3 box;
   for (const auto& p : scene.points) box.extend(p);
-  scene.bounds = Box3(box.min() - Vec3::Constant(margin), box.max() + Vec3::Constant(margin));
+  scene.bounds = bounds ? *bounds
+                        : Box3(box.min() - Vec3::Constant(margin), box.max() + Vec3::Constant(margin));
   scene.description = fmt::format("{} ({} points)", path, scene.points.size());
   return scene;
 }
@@ -635,7 +637,12 @@ const ParamSchema& sceneSchema() {
         .addDouble("resolution", d.resolution, 0.01, 2.0, "m",
                    "spacing of the generated point cloud")
         .addDouble("margin", 1.0, 0.0, 100.0, "m",
-                   "map bounds = the cloud's bounding box grown by this, for file scenes");
+                   "map bounds = the cloud's bounding box grown by this, for file scenes")
+        .addVec3("bounds_min", Vec3::Zero(), std::nullopt, std::nullopt, "m",
+                 "file scenes: the map's lower corner (a floor at its z), with bounds_max; "
+                 "both [0, 0, 0]: the cloud's box grown by margin")
+        .addVec3("bounds_max", Vec3::Zero(), std::nullopt, std::nullopt, "m",
+                 "file scenes: the map's upper corner (a ceiling at its z), with bounds_min");
   }();
   return schema;
 }
@@ -670,10 +677,23 @@ SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query) {
   return o;
 }
 
+std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
+  const Vec3 lo = scene.getVec3("bounds_min"), hi = scene.getVec3("bounds_max");
+  if (lo.isZero(0.0) && hi.isZero(0.0)) return std::nullopt;
+  for (int k = 0; k < 3; ++k)
+    if (!(hi[k] > lo[k]))
+      throw ConfigError(fmt::format("= {} is not above scene.bounds_min = {} in {}; give the "
+                                    "map's upper corner, or [0, 0, 0] for both",
+                                    formatValue(ParamValue(hi)), formatValue(ParamValue(lo)),
+                                    "xyz"[k]));
+  return Box3(lo, hi);
+}
+
 Scene makeScene(const ParamSet& scene, const ParamSet& query) {
   const std::string& file = scene.getString("file");
   if (!file.empty())
-    return loadSceneFile(file, scene.getDouble("resolution"), scene.getDouble("margin"));
+    return loadSceneFile(file, scene.getDouble("resolution"), scene.getDouble("margin"),
+                         sceneFileBounds(scene));
   return generateScene(sceneOptions(scene, query));
 }
 

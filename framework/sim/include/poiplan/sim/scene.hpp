@@ -150,9 +150,15 @@ struct Scene {
 /// non-positive size or resolution, a lattice too large to sample).
 Scene generateScene(const SceneOptions& options);
 
-/// Loads a point-cloud file as a scene: bounds = the points' bounding box grown by `margin`.
-/// @throw FileError (see pointcloud_io.hpp), also when no finite point remains.
-Scene loadSceneFile(const std::string& path, double resolution, double margin);
+/// Loads a point-cloud file as a scene: bounds = `bounds` when given, else the points'
+/// bounding box grown by `margin` (points outside the bounds stay in the scene; the map
+/// ignores them). @throw FileError (see pointcloud_io.hpp), also when no finite point remains.
+Scene loadSceneFile(const std::string& path, double resolution, double margin,
+                    const std::optional<Box3>& bounds = std::nullopt);
+/// The explicit bounds of a file scene (scene.bounds_min, scene.bounds_max), or nothing when
+/// both are [0, 0, 0] (the default: the cloud's box grown by scene.margin).
+/// @throw ConfigError "= ... " naming the axis where bounds_max is not above bounds_min.
+std::optional<Box3> sceneFileBounds(const ParamSet& scene);
 
 /// The configuration's `scene` section (registered by the experiments library); its defaults
 /// are SceneOptions'.
