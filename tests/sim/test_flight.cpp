@@ -397,11 +397,15 @@ TEST(Escape, FromCloserThanDsearToAWallAPoleAndBetweenTwoPoles) {
       const DistanceResult e = stack.map->longTermDistance(end.p);
       EXPECT_TRUE(!e.valid || e.distance >= clearance - 1e-9) << e.distance;
       // Every searcher plans from there.
-      for (const char* name : {"hybrid_astar", "astar", "jps"}) {
+      for (const char* name : {"hybrid_astar", "astar", "jps", "ompl"}) {
+        bool built = false;
+        for (const auto& info : stack.registry->plugins()) built |= info.descriptor.name == name;
+        if (!built) continue;
         ParamSet p = ParamSet::defaults(stack.registry->find(PluginKind::kSearcher, name)
                                             .descriptor.schema, name);
         p.set("d_sear", 0.2);
         p.set("time_budget_ms", 0.0);
+        if (std::string(name) == "ompl") p.set("max_iterations", std::int64_t{2000});
         PluginContext ctx;
         ctx.vehicle = stack.vehicle;
         auto searcher = stack.registry->makeSearcher(name, p, ctx);
