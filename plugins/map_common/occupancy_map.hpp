@@ -46,6 +46,8 @@ class OccupancyMap : public Map {
   OccupancyChanges changes_;
   int inflation_sq_ = 0;
   double last_update_ms_ = 0.0;
+  double last_occupancy_ms_ = 0.0, last_distance_ms_ = 0.0;  ///< the two parts of it
+  std::size_t last_changed_voxels_ = 0;
 };
 
 }  // namespace poiplan::map_common

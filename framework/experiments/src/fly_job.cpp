@@ -217,6 +217,22 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["replan_log"] = log;
   j["planning_ms"] = toJson(timingStats(plan_ms));
   j["replan_stages"] = replanStagesJson(r.replan_log);
+  {
+    // The map update per frame split as the map reports it: raycasting and the distance
+    // layer's upkeep, and how many voxels changed (the upkeep should follow them).
+    std::vector<double> occupancy, distance, changed, per_change;
+    for (const auto& f : r.frames) {
+      occupancy.push_back(f.occupancy_ms);
+      distance.push_back(f.distance_ms);
+      changed.push_back(static_cast<double>(f.changed_voxels));
+      if (f.changed_voxels > 0)
+        per_change.push_back(1e3 * f.distance_ms / static_cast<double>(f.changed_voxels));
+    }
+    j["map_update_stages"] = {{"occupancy_ms", toJson(timingStats(occupancy))},
+                              {"distance_ms", toJson(timingStats(distance))},
+                              {"changed_voxels", toJson(timingStats(changed))},
+                              {"distance_us_per_changed_voxel", toJson(timingStats(per_change))}};
+  }
   j["map_update_ms"] = toJson(timingStats(map_ms));
   j["planning_cpu_ms"] = toJson(timingStats(plan_cpu_ms));
   j["map_update_cpu_ms"] = toJson(timingStats(map_cpu_ms));

@@ -568,6 +568,10 @@ void FlightSimulator::takeFrame(FlightSample* sample) {
   f.update_ms = watch.elapsedMs();
   f.update_cpu_ms = threadCpuMs() - cpu0;
   f.cast_ms = scan.cast_ms;
+  const MapStats stats = map_.stats();
+  f.occupancy_ms = stats.last_occupancy_ms;
+  f.distance_ms = stats.last_distance_ms;
+  f.changed_voxels = stats.last_changed_voxels;
   f.rays = scan.ranges.size();
   f.hits = scan.hits;
   f.trajectory_unsafe = !restIsSafe();

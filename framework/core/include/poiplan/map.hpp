@@ -54,6 +54,12 @@ struct MapStats {
   std::size_t pois = 0;
   std::size_t memory_bytes = 0;
   double last_update_ms = 0.0;
+  /// The parts of last_update_ms (0 where a map does not split them): the occupancy update
+  /// (raycasting a frame, or setting the points of a known scene) and the distance layer's
+  /// upkeep (band, ESDF or points, and the brick index) for what changed.
+  double last_occupancy_ms = 0.0;
+  double last_distance_ms = 0.0;
+  std::size_t last_changed_voxels = 0;  ///< voxels whose occupied state flipped in that update
 };
 
 class Map : public Component {

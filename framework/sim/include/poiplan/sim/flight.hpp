@@ -135,6 +135,10 @@ struct FrameRecord {
   double update_ms = 0.0;      ///< wall clock of Map::insertFrame
   double update_cpu_ms = 0.0;  ///< its thread CPU time
   double cast_ms = 0.0;        ///< wall clock of the simulated raycasting
+  /// The map's own split of the update (MapStats): occupancy (raycasting) and distance layer
+  /// [ms, wall], and the voxels whose occupied state flipped.
+  double occupancy_ms = 0.0, distance_ms = 0.0;
+  std::size_t changed_voxels = 0;
   std::size_t rays = 0, hits = 0;
   bool trajectory_unsafe = false;  ///< the rest of the trajectory entered inflated occupancy
 };
