@@ -374,6 +374,23 @@ TEST_P(MapContract, ADenseFanOfRaysClearsAWallThatHasGone) {
   for (const Vec3& w : wall) EXPECT_EQ(m->occupancy(w), Occupancy::kFree) << w.transpose();
 }
 
+TEST_P(MapContract, StatsSplitTheUpdateAndCountTheChangedVoxels) {
+  // A map may leave the split at 0 (MapStats); the bundled maps fill it in.
+  if (!contract::bundledRun()) GTEST_SKIP() << "the split is optional for a third party's map";
+  const auto m = make();
+  PointList pts;
+  for (int i = 0; i < 12; ++i) pts.push_back(centreOf(Vec3i(5 + i, 7, 4)));
+  pts.push_back(pts.front());  // the same voxel twice changes it once
+  m->insertObstacles(pts);
+  MapStats s = m->stats();
+  EXPECT_EQ(s.last_changed_voxels, 12u);
+  EXPECT_GE(s.last_occupancy_ms, 0.0);
+  EXPECT_GE(s.last_distance_ms, 0.0);
+  EXPECT_LE(s.last_occupancy_ms + s.last_distance_ms, s.last_update_ms + 1e-6);
+  m->insertObstacles(pts);  // nothing new
+  EXPECT_EQ(m->stats().last_changed_voxels, 0u);
+}
+
 TEST_P(MapContract, RepeatedMissesClearAnObstacle) {
   const auto m = make();
   const Vec3 obstacle(1.55, 1.25, 0.75);
