@@ -19,8 +19,6 @@
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
 
-#include <time.h>
-
 #include <algorithm>
 #include <memory>
 #include <numeric>
@@ -29,6 +27,7 @@
 #include "grid_search.hpp"
 #include "heuristic_map.hpp"
 #include "hybrid_astar.hpp"
+#include "poiplan/cpu_clock.hpp"
 #include "poiplan/sim/ground_truth.hpp"
 #include "poiplan/sim/scene.hpp"
 #ifdef POIPLAN_BENCH_WITH_OMPL
@@ -84,12 +83,6 @@ const Table1& denseLong() {
 }
 
 State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
-
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
 
 double quantile(std::vector<double> v, double f) {
   std::sort(v.begin(), v.end());

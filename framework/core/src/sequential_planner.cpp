@@ -1,7 +1,5 @@
 #include "poiplan/sequential_planner.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +10,7 @@
 #include <unordered_set>
 
 #include "poiplan/bspline_fit.hpp"
+#include "poiplan/cpu_clock.hpp"
 #include "poiplan/deadline.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_contracts.hpp"
@@ -170,11 +169,6 @@ class StageClock {
   }
   double elapsedMs() const { return wall_.elapsedMs(); }
   double elapsedCpuMs() const { return threadCpuMs() - cpu0_; }
-  static double threadCpuMs() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-  }
 
  private:
   Stopwatch wall_;

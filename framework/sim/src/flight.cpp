@@ -1,13 +1,13 @@
 #include "poiplan/sim/flight.hpp"
 
 #include <spdlog/fmt/fmt.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 
+#include "poiplan/cpu_clock.hpp"
 #include "poiplan/deadline.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/safety.hpp"
@@ -27,14 +27,6 @@ constexpr double kLimitSlack = 1e-3;  // relative, as the safety check's toleran
 constexpr int kBrakingSteps = 200;
 constexpr double kStopMargin = 0.2;   // [s] of trajectory time kept between a stop and danger
 constexpr double kEscapeSpeed = 0.3;  // [m/s] below this a refused start escapes
-
-/// CPU time of the calling thread [ms]: unlike the wall clock, it does not count the
-/// time other processes hold the core (the shared benchmark machine).
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
 
 /// The part of a trajectory from t0 on, as a trajectory of its own (a view).
 class TrajectoryTail final : public Trajectory {
