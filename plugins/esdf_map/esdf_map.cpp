@@ -98,7 +98,7 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
   for (int z = in_lo.z(); z <= in_hi.z(); ++z)
     for (int y = in_lo.y(); y <= in_hi.y(); ++y) {
       std::uint32_t i = g.index(in_lo.x(), y, z);
-      for (int x = in_lo.x(); x <= in_hi.x(); ++x, ++i)
+      for (int x = in_lo.x(); x <= in_hi.x(); ++x, i = g.next(i))
         box_[k++] = occupancyGrid().isOccupied(i) ? 0.0f : kInf;
     }
   squaredDistanceTransform3d(box_, size, scratch_);
@@ -110,10 +110,35 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
       const float* src =
           box_.data() + ((std::size_t(z - in_lo.z()) * size.y() + (y - in_lo.y())) * size.x() +
                          (lo.x() - in_lo.x()));
-      for (int x = lo.x(); x <= hi.x(); ++x, ++i, ++src)
+      for (int x = lo.x(); x <= hi.x(); ++x, i = g.next(i), ++src)
         distance_[i] = std::min(std::sqrt(*src) * r, cap);
     }
   last_recomputed_ = box_.size();
+}
+
+void EsdfMap::shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) {
+  const float cap = config_.truncated() ? float(config_.d_map) : kInf;
+  before.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
+    before.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) { distance_[i] = cap; });
+  });
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
+  const Vec3i last = g.dims() - Vec3i::Ones();
+  if (!config_.truncated()) {
+    recompute(Vec3i::Zero(), last, Vec3i::Zero(), last);
+    return;
+  }
+  // The entering voxels hold no obstacle: their field comes from the obstacles that stayed
+  // within d_map of them. One slab per axis the window moved along.
+  const int r = int(std::ceil(config_.d_map / g.resolution())) + 1;
+  for (int a = 0; a < 3; ++a) {
+    if (shift[a] == 0) continue;
+    Vec3i lo = Vec3i::Zero(), hi = last;
+    if (shift[a] > 0)
+      lo[a] = std::max(0, last[a] + 1 - shift[a]);
+    else
+      hi[a] = std::min(last[a], -shift[a] - 1);
+    recompute(lo, hi, Vec3i((lo.array() - r).max(0)), Vec3i((hi.array() + r).min(last.array())));
+  }
 }
 
 bool EsdfMap::isInflatedOccupied(const Vec3& p_W) const {
@@ -186,7 +211,7 @@ std::optional<Vec3> EsdfMap::closestObstacle(const Vec3& p_W) const {
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y) {
       std::uint32_t j = g.index(lo.x(), y, z);
-      for (int x = lo.x(); x <= hi.x(); ++x, ++j) {
+      for (int x = lo.x(); x <= hi.x(); ++x, j = g.next(j)) {
         if (!occupancyGrid().isOccupied(j)) continue;
         const double sq = (u - Vec3(x + 0.5, y + 0.5, z + 0.5)).squaredNorm();
         if (sq < best) {

@@ -74,6 +74,7 @@ class EsdfMap final : public map_common::OccupancyMap {
 
  private:
   void applyChanges(const map_common::OccupancyChanges& changes) override;
+  void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
   /// Recomputes the field over voxels [lo, hi] (inclusive), reading obstacles in [in_lo, in_hi].
   void recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, const Vec3i& in_hi);
 

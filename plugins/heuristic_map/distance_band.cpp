@@ -56,7 +56,8 @@ std::size_t DistanceBand::memoryBytes() const {
   std::size_t bytes = cells_.capacity() * sizeof(Cell) + obstacle_bits_.capacity() * 8;
   for (const auto& b : buckets_) bytes += b.capacity() * sizeof(Entry);
   bytes += (sq_x_.capacity() + sq_y_.capacity()) * sizeof(std::int16_t) + dx_x_.capacity() +
-           dx_y_.capacity() + dy_y_.capacity() + live_x_.capacity() + live_y_.capacity();
+           dx_y_.capacity() + dy_y_.capacity() + live_x_.capacity() + live_y_.capacity() +
+           seam_row_.capacity() * sizeof(Cell);
   return bytes;
 }
 
@@ -146,6 +147,30 @@ std::size_t DistanceBand::update() {
   return processed;
 }
 
+void DistanceBand::shift(const VoxelGrid& moved, const Vec3i& shift) {
+  // What left is no obstacle any more (removed before): clear the offsets it kept.
+  grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
+    grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
+      cells_[i] = Cell{};
+      obstacle_bits_[i / 64] &= ~(std::uint64_t(1) << (i % 64));
+    });
+  });
+  grid_ = moved;
+  // What entered holds no obstacle: its distances come from the obstacles that stayed, within
+  // the radius of it, which rebuild() reads. One slab per axis the window moved along.
+  const Vec3i& n = grid_.dims();
+  for (int a = 0; a < 3; ++a) {
+    if (shift[a] == 0) continue;
+    Vec3i lo = Vec3i::Zero(), hi = n - Vec3i::Ones();
+    if (shift[a] > 0)
+      lo[a] = std::max(0, n[a] - shift[a]);
+    else
+      hi[a] = std::min(n[a] - 1, -shift[a] - 1);
+    rebuild(lo, hi);
+  }
+  trimScratch();
+}
+
 void DistanceBand::trimScratch() {
   // A 16th of a byte per voxel: the 7 bytes per voxel of the map stay the map's footprint.
   const std::size_t budget = cells_.size() / 16;
@@ -155,7 +180,8 @@ void DistanceBand::trimScratch() {
     for (auto& b : buckets_) map_common::releaseStorage(b);
   const std::size_t scratch = (sq_x_.capacity() + sq_y_.capacity()) * sizeof(std::int16_t) +
                               dx_x_.capacity() + dx_y_.capacity() + dy_y_.capacity() +
-                              live_x_.capacity() + live_y_.capacity();
+                              live_x_.capacity() + live_y_.capacity() +
+                              seam_row_.capacity() * sizeof(Cell);
   if (scratch > budget) {
     map_common::releaseStorage(sq_x_);
     map_common::releaseStorage(sq_y_);
@@ -164,6 +190,7 @@ void DistanceBand::trimScratch() {
     map_common::releaseStorage(dy_y_);
     map_common::releaseStorage(live_x_);
     map_common::releaseStorage(live_y_);
+    map_common::releaseStorage(seam_row_);
   }
 }
 
@@ -182,7 +209,7 @@ void DistanceBand::lower(const Entry& e, std::uint32_t s) {
     const int ox = c.dx - d.dx, oy = c.dy - d.dy, oz = c.dz - d.dz;
     const int sq = ox * ox + oy * oy + oz * oz;
     if (sq > band_sq_) continue;
-    Cell& m = cells_[std::size_t(std::ptrdiff_t(s) + d.dx + d.dy * sy + d.dz * sz)];
+    Cell& m = cells_[grid_.step(s, d.dx + d.dy * sy + d.dz * sz)];
     if ((m.flags & kRaise) || (m.known() && m.sqDistance() <= sq)) continue;
     m.dx = std::int8_t(ox);
     m.dy = std::int8_t(oy);
@@ -200,7 +227,7 @@ void DistanceBand::raise(const Entry& e, std::uint32_t s) {
   const std::ptrdiff_t sy = grid_.strideY(), sz = grid_.strideZ();
   for (const Neighbour& d : kNeighbours) {
     if (!interior && !grid_.contains(e.x + d.dx, e.y + d.dy, e.z + d.dz)) continue;
-    const std::uint32_t mi = std::uint32_t(std::ptrdiff_t(s) + d.dx + d.dy * sy + d.dz * sz);
+    const std::uint32_t mi = grid_.step(s, d.dx + d.dy * sy + d.dz * sz);
     Cell& m = cells_[mi];
     if (!m.known() || (m.flags & kRaise)) continue;
     const Entry me{std::uint16_t(e.x + d.dx), std::uint16_t(e.y + d.dy), std::uint16_t(e.z + d.dz)};
@@ -294,22 +321,32 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         std::fill(live + (x0 - lo.x()) / kChunk, live + (x1 - lo.x()) / kChunk + 1,
                   std::uint8_t(1));
     };
-    const std::size_t row = grid_.index(0, y, z);
-    const std::size_t first = row + std::size_t(in_lo.x()), end = row + std::size_t(in_hi.x()) + 1;
     int start = -1, previous = -2;  // the open run of obstacles, and its last voxel
-    for (std::size_t w = first / 64; w * 64 < end; ++w) {
-      std::uint64_t word = obstacle_bits_[w];
-      if (w * 64 < first) word &= ~std::uint64_t(0) << (first - w * 64);
-      if ((w + 1) * 64 > end) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - end);
-      while (word != 0) {
-        const int x = int(w * 64 + std::size_t(__builtin_ctzll(word)) - row);
-        word &= word - 1;
-        if (x != previous + 1) {
-          if (start >= 0) run(start, previous);
-          start = x;
+    // Bits [a, b) of the row, the first being voxel x_a. A moved window's row may cross the
+    // seam where the index wraps: then it is two spans.
+    const auto scan = [&](std::size_t a, std::size_t b, int x_a) {
+      for (std::size_t w = a / 64; w * 64 < b; ++w) {
+        std::uint64_t word = obstacle_bits_[w];
+        if (w * 64 < a) word &= ~std::uint64_t(0) << (a - w * 64);
+        if ((w + 1) * 64 > b) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - b);
+        while (word != 0) {
+          const int x = x_a + int(w * 64 + std::size_t(__builtin_ctzll(word)) - a);
+          word &= word - 1;
+          if (x != previous + 1) {
+            if (start >= 0) run(start, previous);
+            start = x;
+          }
+          previous = x;
         }
-        previous = x;
       }
+    };
+    const std::size_t first = grid_.index(in_lo.x(), y, z), n = grid_.size();
+    const std::size_t count = std::size_t(in_hi.x() - in_lo.x() + 1);
+    if (first + count <= n) {
+      scan(first, first + count, in_lo.x());
+    } else {
+      scan(first, n, in_lo.x());
+      scan(0, first + count - n, in_lo.x() + int(n - first));
     }
     if (start >= 0) run(start, previous);
   };
@@ -383,7 +420,18 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
                  nullptr, bdz + x0, std::int8_t(d));
         });
       }
-      Cell* out = cells_.data() + std::ptrdiff_t(grid_.index(lo.x(), y, z));
+      // A row that crosses a moved window's seam is worked on in seam_row_ and copied back.
+      const std::size_t first = grid_.index(lo.x(), y, z), n = grid_.size();
+      const bool seam = first + std::size_t(bx) > n;
+      const std::size_t head = seam ? n - first : std::size_t(bx);
+      Cell* out = cells_.data() + first;
+      if (seam) {
+        seam_row_.resize(std::size_t(bx));
+        std::copy(cells_.begin() + std::ptrdiff_t(first), cells_.end(), seam_row_.begin());
+        std::copy(cells_.begin(), cells_.begin() + std::ptrdiff_t(std::size_t(bx) - head),
+                  seam_row_.begin() + std::ptrdiff_t(head));
+        out = seam_row_.data();
+      }
       for (int c = 0; c < chunks; ++c) {
         const int x0 = c * kChunk, x1 = std::min(x0 + kChunk, bx);
         const std::size_t bytes = std::size_t(x1 - x0) * sizeof(Cell);
@@ -409,6 +457,11 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
           cell.flags = best[x] == 0 ? std::uint8_t(kObstacle) : std::uint8_t(0);
           out[x] = cell;
         }
+      }
+      if (seam) {
+        std::copy(seam_row_.begin(), seam_row_.begin() + std::ptrdiff_t(head),
+                  cells_.begin() + std::ptrdiff_t(first));
+        std::copy(seam_row_.begin() + std::ptrdiff_t(head), seam_row_.end(), cells_.begin());
       }
     }
   }

@@ -65,6 +65,10 @@ class DistanceBand {
   void removeObstacle(std::uint32_t index);
   /// Applies the queued changes; returns the voxels processed (popped, or recomputed).
   std::size_t update();
+  /// Follows a rolling window to `moved` (the grid shifted by `shift` voxels). The obstacles
+  /// that left must have been removed and update() run before; the voxels that left are
+  /// cleared, and the entering ones are computed (rebuilt) from the obstacles that stayed.
+  void shift(const VoxelGrid& moved, const Vec3i& shift);
 
   enum class Method { kAuto, kWavefront, kRebuild };
   /// Cost of a voxel the wavefronts process over a voxel the rebuild recomputes, measured
@@ -99,9 +103,9 @@ class DistanceBand {
   void lower(const Entry& e, std::uint32_t index);
   void raise(const Entry& e, std::uint32_t index);
   bool closestIsObstacle(std::uint32_t index, const Cell& c) const {
-    const std::ptrdiff_t o =
-        std::ptrdiff_t(index) + c.dx + c.dy * grid_.strideY() + c.dz * grid_.strideZ();
-    return (cells_[std::size_t(o)].flags & kObstacle) != 0;
+    const std::uint32_t o =
+        grid_.step(index, c.dx + c.dy * grid_.strideY() + c.dz * grid_.strideZ());
+    return (cells_[o].flags & kObstacle) != 0;
   }
 
   VoxelGrid grid_;
@@ -122,6 +126,7 @@ class DistanceBand {
   map_common::VoxelVector<std::int16_t> sq_x_, sq_y_;
   map_common::VoxelVector<std::int8_t> dx_x_, dx_y_, dy_y_;
   std::vector<std::uint8_t> live_x_, live_y_;  ///< per chunk of 32 voxels: anything within r
+  std::vector<Cell> seam_row_;  ///< rebuild(): a row of a moved window that crosses the seam
 };
 
 }  // namespace poiplan::heuristic_map

@@ -77,6 +77,21 @@ void HeuristicMap::applyChanges(const map_common::OccupancyChanges& changes) {
   band_.update();
 }
 
+void HeuristicMap::shiftLayers(const map_common::VoxelGrid&, const Vec3i& shift) {
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
+  band_.shift(g, shift);
+  // POIs are voxels of the window: those that left go, the others keep their voxel (its
+  // index stays), and the scan's anchor follows the window.
+  const PointList kept = pois_.points();
+  pois_.reset(g.origin());
+  std::size_t added = 0;
+  for (const Vec3& p : kept) {
+    const std::uint32_t i = g.indexOf(p);
+    if (i != map_common::kNoVoxel && pois_.insert(i, p)) ++added;
+  }
+  if (added > 0) pois_.commit();
+}
+
 bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
   const std::uint32_t i = occupancyGrid().grid().indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
@@ -101,13 +116,13 @@ std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W
   const int x0 = corner(ux, n.x()), y0 = corner(uy, n.y()), z0 = corner(uz, n.z());
   const int sx = n.x() > 1 ? 1 : 0, sy = n.y() > 1 ? 1 : 0, sz = n.z() > 1 ? 1 : 0;
   const std::ptrdiff_t step[3] = {sx, sy * g.strideY(), sz * g.strideZ()};
-  const DistanceBand::Cell* base = &band_.cell(g.index(x0, y0, z0));
+  const std::uint32_t base = g.index(x0, y0, z0);
   // Branch-free: whether a corner is in the band is data dependent and mispredicts.
   double best = std::numeric_limits<double>::infinity();
   double bx = 0.0, by = 0.0, bz = 0.0;
   for (int k = 0; k < 8; ++k) {
     const int kx = k & 1, ky = (k >> 1) & 1, kz = k >> 2;
-    const DistanceBand::Cell c = base[kx * step[0] + ky * step[1] + kz * step[2]];
+    const DistanceBand::Cell c = band_.cell(g.step(base, kx * step[0] + ky * step[1] + kz * step[2]));
     // Obstacle centre in voxel units: its coordinates + 0.5.
     const double cx = x0 + kx * sx + c.dx + 0.5, cy = y0 + ky * sy + c.dy + 0.5,
                  cz = z0 + kz * sz + c.dz + 0.5;

@@ -86,6 +86,7 @@ class HeuristicMap final : public map_common::OccupancyMap {
   /// d_L(p) and its c_oc where d_L(p) <= d_map.
   std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
   void applyChanges(const map_common::OccupancyChanges& changes) override;
+  void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
 
   HeuristicMapConfig config_;
   DistanceBand band_;

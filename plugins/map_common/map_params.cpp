@@ -24,7 +24,19 @@ ParamSchema& addOccupancyParams(ParamSchema& schema) {
                  "a voxel is occupied above this probability (two hits from unknown)")
       .addDouble("max_range", d.max_range, 0.1, 1000.0, "m",
                  "rays are cut at the smaller of this and the frame's max_range; the cut end "
-                 "is free space");
+                 "is free space")
+      .addBool("rolling", d.rolling,
+               "keep only a window of voxels centred on the sensor, moved as it flies (memory "
+               "independent of the world's size and the flight's length); every insertFrame "
+               "re-centres it")
+      .addDouble("window_xy", d.window_xy, 0.0, 10000.0, "m",
+                 "rolling: the window's x and y extent, rounded up to whole bricks of 8 voxels")
+      .addDouble("window_z", d.window_z, 0.0, 10000.0, "m",
+                 "rolling: the window's z extent; 0 keeps the whole height of the map's box")
+      .addDouble("window_recentre", d.window_recentre, 0.0, 1e6, "m",
+                 "rolling: the window re-centres on the sensor once the sensor is this far "
+                 "from its centre along an axis; keep window_xy >= 2 (max_range + "
+                 "window_recentre) so that every ray ends inside it");
 }
 
 OccupancyConfig occupancyConfig(const ParamSet& params) {
@@ -36,6 +48,10 @@ OccupancyConfig occupancyConfig(const ParamSet& params) {
   c.clamp_max = params.getDouble("clamp_max");
   c.p_occupied = params.getDouble("p_occupied");
   c.max_range = params.getDouble("max_range");
+  c.rolling = params.getBool("rolling");
+  c.window_xy = params.getDouble("window_xy");
+  c.window_z = params.getDouble("window_z");
+  c.window_recentre = params.getDouble("window_recentre");
   c.validate();
   return c;
 }

@@ -34,6 +34,15 @@ void OccupancyConfig::validate() const {
       << (p_occupied >= clamp_max ? "occupied" : "free") << "; ";
   if (!(max_range > 0.0)) s << "max_range = " << max_range << " m must be positive; ";
   if (!(resolution > 0.0)) s << "resolution = " << resolution << " m must be positive; ";
+  if (rolling && resolution > 0.0) {
+    const double brick = 8 * resolution;
+    if (!(window_xy >= 2 * brick))
+      s << "window_xy = " << window_xy << " m is under two bricks of 8 voxels (" << 2 * brick
+        << " m at resolution " << resolution << " m): a rolling window needs at least that; ";
+    if (!(window_z == 0.0 || window_z >= 2 * brick))
+      s << "window_z = " << window_z << " m is under two bricks of 8 voxels (" << 2 * brick
+        << " m): give at least that, or 0 for the map's whole height; ";
+  }
   const std::string text = s.str();
   if (!text.empty()) throw ConfigError(text.substr(0, text.size() - 2));
 }
@@ -97,6 +106,19 @@ void OccupancyGrid::insertObstacles(const PointList& points_W, OccupancyChanges*
     const std::uint32_t i = grid_.indexOf(p);
     if (i != kNoVoxel) setState(i, max_, changes);
   }
+}
+
+void OccupancyGrid::clearLeaving(const Vec3i& shift, OccupancyChanges* changes) {
+  grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
+    grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
+      Cell& c = cells_[i];
+      if (c.flags & kOccupied) {
+        --occupied_count_;
+        changes->freed.push_back(i);
+      }
+      c = Cell{};
+    });
+  });
 }
 
 void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* changes) {

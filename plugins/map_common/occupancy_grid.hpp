@@ -50,6 +50,14 @@ struct OccupancyConfig {
   /// fan of nearly parallel rays (they touch an earlier ray's path and part again); a longer
   /// run asks that the ray has really merged (docs/maps.md, "Raycasting", measured).
   int stop_after_traversed = 8;
+  /// A rolling map keeps a window of voxels centred on the sensor instead of the whole box
+  /// given at reset (OccupancyMap: "Rolling window").
+  bool rolling = false;
+  double window_xy = 24.0;  ///< [m] the window's x and y extent when rolling
+  double window_z = 0.0;    ///< [m] its z extent when rolling; 0: the whole box's height
+  /// [m] the window re-centres on the sensor once the sensor is this far from its centre
+  /// along an axis (at least one brick of 8 voxels is moved)
+  double window_recentre = 2.0;
 
   /// @throw ConfigError naming the values that do not fit together and how to fix them.
   void validate() const;
@@ -84,6 +92,12 @@ class OccupancyGrid {
   /// Sets the voxels containing `points_W` to the upper clamp (a known scene); points
   /// outside the grid or not finite are skipped.
   void insertObstacles(const PointList& points_W, OccupancyChanges* changes);
+  /// First half of moving the window by `shift` voxels: every voxel that leaves becomes
+  /// unknown, and those that were occupied are appended to changes->freed. The grid itself
+  /// is unchanged, so that the distance layers can apply the freed voxels first.
+  void clearLeaving(const Vec3i& shift, OccupancyChanges* changes);
+  /// Second half: the window moves (VoxelGrid::shifted); staying voxels keep their state.
+  void moveWindow(const Vec3i& shift) { grid_ = grid_.shifted(shift); }
 
   const VoxelGrid& grid() const { return grid_; }
   const OccupancyConfig& config() const { return config_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace poiplan::map_common {
 
@@ -11,7 +12,21 @@ void OccupiedBricks::reset(const VoxelGrid& grid) {
   brick_dims_ = Vec3i((d.x() + kEdge - 1) / kEdge, (d.y() + kEdge - 1) / kEdge,
                       (d.z() + kEdge - 1) / kEdge);
   bricks_.assign(static_cast<std::size_t>(brick_dims_.prod()), Brick{});
+  ring_ = 0;
   occupied_ = 0;
+}
+
+void OccupiedBricks::shift(const VoxelGrid& moved, const Vec3i& shift) {
+  for (int a = 0; a < 3; ++a)
+    if (shift[a] % kEdge != 0 || (shift[a] != 0 && grid_.dims()[a] % kEdge != 0))
+      throw std::logic_error("OccupiedBricks::shift: the window moves by whole bricks only");
+  grid_ = moved;
+  const auto n = static_cast<std::int64_t>(bricks_.size());
+  if (n == 0) return;
+  const Vec3i b = shift / kEdge;
+  const std::int64_t linear =
+      b.x() + std::int64_t(brick_dims_.x()) * (b.y() + std::int64_t(brick_dims_.y()) * b.z());
+  ring_ = static_cast<std::size_t>(((static_cast<std::int64_t>(ring_) + linear) % n + n) % n);
 }
 
 void OccupiedBricks::locate(std::uint32_t voxel, std::size_t* brick, int* layer,
@@ -87,9 +102,8 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
     for (int by = lo[1]; by <= hi[1]; ++by) {
       const double gyz = gz + axisGap2(1, by);
       if (gyz >= best2) continue;
-      const std::size_t row = brickIndex(0, by, bz);
       for (int bx = lo[0]; bx <= hi[0]; ++bx) {
-        if (bricks_[row + static_cast<std::size_t>(bx)].count == 0) continue;
+        if (bricks_[brickIndex(bx, by, bz)].count == 0) continue;
         const double g = gyz + axisGap2(0, bx);
         if (g < best2) candidates.push_back({g, bx, by, bz});
       }

@@ -32,6 +32,11 @@ class OccupiedBricks {
   void clear(std::uint32_t voxel);
   /// Applies the flips of one insert.
   void apply(const OccupancyChanges& changes);
+  /// Follows the grid's window to `moved` (= grid.shifted(shift)), `shift` a multiple of
+  /// kEdge on every axis and every voxel that leaves already cleared: bricks are indexed on a
+  /// ring as the voxels are (voxel_grid.hpp), so a brick that stays keeps its storage and a
+  /// brick that leaves is empty and serves one that enters.
+  void shift(const VoxelGrid& moved, const Vec3i& shift);
 
   /// The occupied voxel whose centre is closest to p among those at most `radius` [m] from
   /// it, with that distance; nothing when there is none (or p is not finite).
@@ -51,10 +56,13 @@ class OccupiedBricks {
   };
   /// Linear index of brick (bx, by, bz), x fastest as the voxels'.
   std::size_t brickIndex(int bx, int by, int bz) const {
-    return static_cast<std::size_t>(bx) +
-           static_cast<std::size_t>(brick_dims_.x()) *
-               (static_cast<std::size_t>(by) +
-                static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(bz));
+    const std::size_t i =
+        static_cast<std::size_t>(bx) +
+        static_cast<std::size_t>(brick_dims_.x()) *
+            (static_cast<std::size_t>(by) +
+             static_cast<std::size_t>(brick_dims_.y()) * static_cast<std::size_t>(bz)) +
+        ring_;
+    return i >= bricks_.size() ? i - bricks_.size() : i;
   }
   /// Brick index and bit of a voxel.
   void locate(std::uint32_t voxel, std::size_t* brick, int* layer, int* bit) const;
@@ -62,6 +70,7 @@ class OccupiedBricks {
   VoxelGrid grid_;
   Vec3i brick_dims_{Vec3i::Zero()};
   std::vector<Brick> bricks_;
+  std::size_t ring_ = 0;  ///< index of brick (0, 0, 0), as VoxelGrid's ring
   std::size_t occupied_ = 0;
 };
 

@@ -69,12 +69,12 @@ inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& t
   return true;
 }
 
-/// Visits the voxels of a clipped segment with visit(index), from first to last. The last
-/// voxel is visited only when `include_last` or when the grid cut the segment short (then
-/// it is a border voxel the ray passes through). A visitor that returns bool ends the walk by
-/// returning false (after that voxel). Returns the number of voxels visited.
-template <class Visit>
-int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last, Visit&& visit) {
+namespace detail {
+/// walkSegment's loop; kWraps: the grid's indices wrap (a moved window), so each step is taken
+/// modulo the voxel count (VoxelGrid::step()). A fixed grid keeps the plain loop.
+template <bool kWraps, class Visit>
+int walkSegmentImpl(const VoxelGrid& grid, const ClippedSegment& s, bool include_last,
+                    Visit&& visit) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Vec3 d = s.b - s.a;
   const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};
@@ -98,6 +98,7 @@ int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_las
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   int rx = remaining[0], ry = remaining[1], rz = remaining[2];
   std::ptrdiff_t idx = std::ptrdiff_t(grid.index(s.first));
+  const std::ptrdiff_t n = std::ptrdiff_t(grid.size());
   const int total = rx + ry + rz;
   // An axis whose steps are used up gets t = inf, so it is never chosen again. The
   // choice of axis is data dependent and mispredicts as a branch: select without one.
@@ -112,6 +113,10 @@ int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_las
     const bool y = !x && ty <= tz;
     const bool z = !x && !y;
     idx += (x ? step[0] : 0) + (y ? step[1] : 0) + (z ? step[2] : 0);
+    if constexpr (kWraps) {
+      idx += idx < 0 ? n : 0;
+      idx -= idx >= n ? n : 0;
+    }
     rx -= x;
     ry -= y;
     rz -= z;
@@ -124,6 +129,17 @@ int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_las
     return total + 1;
   }
   return total;
+}
+}  // namespace detail
+
+/// Visits the voxels of a clipped segment with visit(index), from first to last. The last
+/// voxel is visited only when `include_last` or when the grid cut the segment short (then
+/// it is a border voxel the ray passes through). A visitor that returns bool ends the walk by
+/// returning false (after that voxel). Returns the number of voxels visited.
+template <class Visit>
+int walkSegment(const VoxelGrid& grid, const ClippedSegment& s, bool include_last, Visit&& visit) {
+  return grid.wraps() ? detail::walkSegmentImpl<true>(grid, s, include_last, visit)
+                      : detail::walkSegmentImpl<false>(grid, s, include_last, visit);
 }
 
 /// clipSegment() and walkSegment() in one: the voxels along from_W -> to_W in the grid.

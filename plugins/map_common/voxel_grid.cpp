@@ -39,7 +39,7 @@ VoxelGrid::VoxelGrid(const Box3& bounds_W, double resolution) {
     }
     dims_[a] = int(n);
   }
-  origin_ = bounds_W.min();
+  origin_ = anchor_ = bounds_W.min();
   resolution_ = resolution;
   inv_resolution_ = 1.0 / resolution;
   size_ = std::size_t(dims_.x()) * dims_.y() * dims_.z();
@@ -58,8 +58,23 @@ Vec3i VoxelGrid::coordOf(const Vec3& p_W) const {
 
 Vec3i VoxelGrid::coord(std::uint32_t index) const {
   const std::uint32_t nx = std::uint32_t(dims_.x()), ny = std::uint32_t(dims_.y());
-  const std::uint32_t xy = index % (nx * ny);
-  return Vec3i(int(xy % nx), int(xy / nx), int(index / (nx * ny)));
+  const std::uint32_t linear =
+      index >= ring_ ? std::uint32_t(index - ring_) : std::uint32_t(index + size_ - ring_);
+  const std::uint32_t xy = linear % (nx * ny);
+  return Vec3i(int(xy % nx), int(xy / nx), int(linear / (nx * ny)));
+}
+
+VoxelGrid VoxelGrid::shifted(const Vec3i& shift) const {
+  VoxelGrid g = *this;
+  if (size_ == 0) return g;
+  g.offset_ = offset_ + shift;
+  // From the anchor, so that many moves do not accumulate rounding.
+  g.origin_ = anchor_ + g.offset_.cast<double>() * resolution_;
+  const auto n = std::int64_t(size_);
+  const std::int64_t linear =
+      shift.x() + std::int64_t(dims_.x()) * (shift.y() + std::int64_t(dims_.y()) * shift.z());
+  g.ring_ = std::size_t(((std::int64_t(ring_) + linear) % n + n) % n);
+  return g;
 }
 
 }  // namespace poiplan::map_common

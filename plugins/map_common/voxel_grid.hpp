@@ -5,9 +5,23 @@
 // runs x fastest, then y, then z. Indices are 32-bit: the voxel count is capped at
 // kMaxVoxels so that every index, and kNoVoxel, fits.
 //
+// A grid can be a window that moves over a fixed lattice (a rolling map): shifted()
+// moves the origin by whole voxels, and the index is the linear position plus a ring
+// offset, modulo the voxel count N. The index is then a linear function of the voxel's
+// coordinates on the fixed lattice, modulo N, so that
+//   - a voxel that stays in the window keeps its index (and its storage): moving costs
+//     clearing what leaves, not copying the grid;
+//   - two voxels of one window never share an index (their linear positions differ by
+//     less than N);
+//   - a step to a neighbour is the same stride as in a fixed grid, taken modulo N
+//     (step()); a row of x is contiguous in storage except across the one seam where the
+//     index wraps from N - 1 to 0 (next()).
+// A grid that never moved has ring offset 0 and is exactly the fixed grid.
+//
 // Thread safety: immutable after construction.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -61,7 +75,9 @@ class VoxelGrid {
     return index(int(ux), int(uy), int(uz));
   }
   std::uint32_t index(int x, int y, int z) const {
-    return std::uint32_t(x + dims_.x() * (std::ptrdiff_t(y) + std::ptrdiff_t(dims_.y()) * z));
+    const std::size_t i =
+        std::size_t(x + dims_.x() * (std::ptrdiff_t(y) + std::ptrdiff_t(dims_.y()) * z)) + ring_;
+    return std::uint32_t(i >= size_ ? i - size_ : i);
   }
   std::uint32_t index(const Vec3i& c) const { return index(c.x(), c.y(), c.z()); }
   Vec3i coord(std::uint32_t index) const;
@@ -70,12 +86,66 @@ class VoxelGrid {
   }
   Vec3 centre(std::uint32_t index) const { return centre(coord(index)); }
 
+  /// The index `delta` linear positions from `index` (a neighbour: delta = dx + dy * strideY()
+  /// + dz * strideZ()), modulo the voxel count. |delta| must be below size().
+  std::uint32_t step(std::uint32_t index, std::ptrdiff_t delta) const {
+    std::ptrdiff_t i = std::ptrdiff_t(index) + delta;
+    const std::ptrdiff_t n = std::ptrdiff_t(size_);
+    i += i < 0 ? n : 0;
+    i -= i >= n ? n : 0;
+    return std::uint32_t(i);
+  }
+  /// The index of voxel (x + 1, y, z) given that of (x, y, z).
+  std::uint32_t next(std::uint32_t index) const {
+    return index + 1 == size_ ? 0u : index + 1;
+  }
+  /// Whether indices can wrap (the window has moved): then index arithmetic must use
+  /// step() and next(); otherwise plain strides stay in range.
+  bool wraps() const { return ring_ != 0; }
+  /// Ring offset: the index of voxel (0, 0, 0).
+  std::size_t ring() const { return ring_; }
+  /// Voxels the window has moved since construction.
+  const Vec3i& offset() const { return offset_; }
+
+  /// The same lattice and dims with the window moved by `shift` voxels: the origin moves by
+  /// shift * resolution and every voxel in both windows keeps its index.
+  VoxelGrid shifted(const Vec3i& shift) const;
+  /// Calls f(y, z, x0, x1) for each run x0..x1 (inclusive) of row (y, z) of this grid whose
+  /// voxels lie outside the same window moved by `offset` voxels, i.e. c + offset falls outside
+  /// [0, dims) on some axis. With offset = -shift on the old grid: the voxels that leave; with
+  /// offset = +shift on the new grid: the voxels that enter.
+  template <class F>
+  void forEachRowOutside(const Vec3i& offset, F&& f) const {
+    const auto in = [&](int c, int a) { return c + offset[a] >= 0 && c + offset[a] < dims_[a]; };
+    const int nx = dims_.x();
+    // The x range that stays inside along x: [keep_lo, keep_hi].
+    const int keep_lo = std::max(0, -offset.x()), keep_hi = std::min(nx - 1, nx - 1 - offset.x());
+    for (int z = 0; z < dims_.z(); ++z)
+      for (int y = 0; y < dims_.y(); ++y) {
+        if (!in(y, 1) || !in(z, 2) || keep_lo > keep_hi) {
+          f(y, z, 0, nx - 1);
+          continue;
+        }
+        if (keep_lo > 0) f(y, z, 0, keep_lo - 1);
+        if (keep_hi < nx - 1) f(y, z, keep_hi + 1, nx - 1);
+      }
+  }
+  /// Calls f(index) for every voxel of row (y, z) from x0 to x1, across the seam.
+  template <class F>
+  void forEachInRow(int y, int z, int x0, int x1, F&& f) const {
+    std::uint32_t i = index(x0, y, z);
+    for (int x = x0; x <= x1; ++x, i = next(i)) f(i);
+  }
+
  private:
   Vec3 origin_{Vec3::Zero()};
   Vec3i dims_{Vec3i::Zero()};
   double resolution_ = 1.0;
   double inv_resolution_ = 1.0;
   std::size_t size_ = 0;
+  std::size_t ring_ = 0;  ///< index of voxel (0, 0, 0), in [0, size_)
+  Vec3 anchor_{Vec3::Zero()};    ///< the origin before any shift: the lattice
+  Vec3i offset_{Vec3i::Zero()};  ///< shifts so far [voxels]: origin = anchor + offset * r
 };
 
 }  // namespace poiplan::map_common

@@ -62,6 +62,11 @@ void PointMap::applyChanges(const map_common::OccupancyChanges& changes) {
   tree_.build(std::move(centres));
 }
 
+void PointMap::shiftLayers(const map_common::VoxelGrid&, const Vec3i&) {
+  // The voxels that left were freed (and left the tree); the others keep their index, and
+  // the tree holds world points: nothing to do.
+}
+
 std::optional<Vec3> PointMap::nearest(const Vec3& p_W) const {
   if (occupancyGrid().grid().indexOf(p_W) == map_common::kNoVoxel) return std::nullopt;
   std::uint32_t i = 0;

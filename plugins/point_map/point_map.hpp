@@ -50,6 +50,7 @@ class PointMap final : public map_common::OccupancyMap {
 
  private:
   void applyChanges(const map_common::OccupancyChanges& changes) override;
+  void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
   /// The nearest occupied voxel centre to p within the grid.
   std::optional<Vec3> nearest(const Vec3& p_W) const;
 

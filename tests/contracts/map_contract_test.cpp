@@ -5,6 +5,11 @@
 // the plugin declares them. Expectations that hold for the bundled maps' shared occupancy
 // model only (its parameter checks, the number of misses that clear a voxel) run for them.
 //
+// The bundled maps run the suite twice: as they are, and as rolling maps ("<name>+rolling")
+// whose window is the suite's box but sits on a larger box's lattice, moved by one brick,
+// so that every index wraps around its ring (voxel_grid.hpp) and never moves again.
+// RollingWindow, at the end, moves windows and compares them with maps built afresh.
+//
 // References are brute force over the occupied voxel centres (the paper's d_O,
 // Eq. 4). "Inside the band" means d_O(p) <= bandWidth() - resolution, where the
 // heuristic and ESDF maps promise distances within half a voxel outside occupied
@@ -76,26 +81,40 @@ PointList centresOf(const std::set<std::tuple<int, int, int>>& voxels) {
   return pts;
 }
 
+constexpr const char* kRollingSuffix = "+rolling";
+
 class MapContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (contract::hasPlugin(registry(), PluginKind::kMap, GetParam())) return;
-    if (contract::bundledRun()) GTEST_SKIP() << "map plugin '" << GetParam() << "' is not built";
-    FAIL() << contract::whyMissing(registry(), PluginKind::kMap, GetParam());
+    if (contract::hasPlugin(registry(), PluginKind::kMap, plugin())) return;
+    if (contract::bundledRun()) GTEST_SKIP() << "map plugin '" << plugin() << "' is not built";
+    FAIL() << contract::whyMissing(registry(), PluginKind::kMap, plugin());
   }
+  /// The plugin's name (the parameter without its variant).
+  std::string plugin() const { return GetParam().substr(0, GetParam().find('+')); }
+  /// The rolling variant: a window of kBounds on the lattice of a box one brick longer in x.
+  bool rollingVariant() const { return GetParam().find(kRollingSuffix) != std::string::npos; }
   ParamSet params() const {
-    const PluginInfo& info = registry().find(PluginKind::kMap, GetParam());
+    const PluginInfo& info = registry().find(PluginKind::kMap, plugin());
     const ParamSchema& schema = info.descriptor.schema;
-    ParamSet p = ParamSet::defaults(schema, "map '" + GetParam() + "'");
+    ParamSet p = ParamSet::defaults(schema, "map '" + plugin() + "'");
     contract::setIfDeclared(schema, &p, "resolution", kRes);
     contract::setIfDeclared(schema, &p, "d_map", 0.5);
+    if (rollingVariant()) {
+      p.set("rolling", true);
+      p.set("window_xy", 3.2);          // 32 voxels: x rolls, y (24 voxels) keeps the box
+      p.set("window_recentre", 1000.0);  // and it never moves during the suite
+    }
     contract::applyOverrides(schema, &p);
     return p;
   }
-  PluginPtr<Map> make(const ParamSet& p) const { return registry().makeMap(GetParam(), p, {}); }
+  PluginPtr<Map> make(const ParamSet& p) const { return registry().makeMap(plugin(), p, {}); }
   PluginPtr<Map> make() const {
     auto m = make(params());
-    m->reset(kBounds);
+    // The rolling window starts centred on the larger box: offset by one brick, on kBounds.
+    m->reset(rollingVariant() ? Box3(kBounds.min() - Vec3(0.8, 0, 0), kBounds.max()) : kBounds);
+    if (!m->bounds().isApprox(kBounds))
+      throw std::runtime_error("the rolling window is not the suite's box");
     // Every scene of the suite is laid out on this grid.
     if (std::abs(m->resolution() - kRes) > 1e-12)
       throw std::runtime_error("the map's resolution is " + std::to_string(m->resolution()) +
@@ -196,7 +215,7 @@ TEST_P(MapContract, ClosestObstacleIsWhereTheDistanceIsMeasured) {
   Truth truth{centresOf(randomVoxels(rng, 10, 30))};
   m->insertObstacles(truth.centres);
   std::uniform_real_distribution<double> ux(0.05, 3.15), uy(0.05, 2.35), uz(0.05, 1.55);
-  const double tol = GetParam() == "esdf_map" ? 0.5 * kRes : 1e-9;
+  const double tol = plugin() == "esdf_map" ? 0.5 * kRes : 1e-9;
   int known = 0;
   for (int q = 0; q < 2000; ++q) {
     const Vec3 p(ux(rng), uy(rng), uz(rng));
@@ -479,7 +498,7 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
       ADD_FAILURE() << key << " = " << value << " was accepted";
     } catch (const ConfigError& e) {
       const std::string m = e.what();
-      EXPECT_NE(m.find(GetParam()), std::string::npos) << m;
+      EXPECT_NE(m.find(plugin()), std::string::npos) << m;
       EXPECT_NE(m.find(expect), std::string::npos) << m;
     }
   };
@@ -488,7 +507,7 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
     refused("p_hit", 0.4, "p_hit = 0.4");
     refused("p_occupied", 0.98, "p_occupied = 0.98");
     refused("clamp_max", 0.75, "clamp_max = 0.75");
-    if (registry().find(PluginKind::kMap, GetParam()).descriptor.schema.find("blend_width"))
+    if (registry().find(PluginKind::kMap, plugin()).descriptor.schema.find("blend_width"))
       refused("blend_width", 0.7, "blend_width = 0.7 m exceeds d_map = 0.5 m");
   }
 
@@ -499,6 +518,12 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
   }
+  if (rollingVariant()) {
+    // A rolling map holds its window only, whatever the box.
+    m->reset(Box3(Vec3(0, 0, 0), Vec3(2000, 2000, 100)));
+    EXPECT_EQ(m->stats().voxels, 32u * 32u * 1000u);
+    return;
+  }
   try {
     m->reset(Box3(Vec3(0, 0, 0), Vec3(2000, 2000, 100)));
     ADD_FAILURE() << "a grid of 4e10 voxels was accepted";
@@ -507,12 +532,215 @@ TEST_P(MapContract, BadParametersAreRefusedWithAClearMessage) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledMaps, MapContract,
-                         ::testing::ValuesIn(contract::pluginsToTest(
-                             {"heuristic_map", "esdf_map", "point_map"})),
-                         [](const ::testing::TestParamInfo<std::string>& plugin) {
-                           return plugin.param;
+std::vector<std::string> mapsToTest() {
+  std::vector<std::string> maps = contract::pluginsToTest({"heuristic_map", "esdf_map", "point_map"});
+  if (contract::bundledRun()) {
+    const std::size_t n = maps.size();
+    for (std::size_t i = 0; i < n; ++i) maps.push_back(maps[i] + kRollingSuffix);
+  }
+  return maps;
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledMaps, MapContract, ::testing::ValuesIn(mapsToTest()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           const std::size_t plus = name.find('+');
+                           if (plus != std::string::npos) name.replace(plus, 1, "_");
+                           return name;
                          });
+
+
+// A rolling window that moves (recentre on each frame's sensor) against a map built afresh
+// over the window's box at each stop: the same occupancy where the window remembers, and
+// the same distances, closest obstacles, inflation and POI distances everywhere in it.
+// A reference map over the whole world gets the same calls; window voxels that never left
+// the window must match it exactly. Bundled maps only (the rolling parameters are theirs).
+class RollingWindow : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!contract::hasPlugin(registry(), PluginKind::kMap, GetParam()))
+      GTEST_SKIP() << "map plugin '" << GetParam() << "' is not built";
+  }
+  ParamSet params(bool rolling) const {
+    const ParamSchema& schema = registry().find(PluginKind::kMap, GetParam()).descriptor.schema;
+    ParamSet p = ParamSet::defaults(schema, "map '" + GetParam() + "'");
+    p.set("resolution", kRes);
+    if (schema.find("d_map")) p.set("d_map", 0.5);
+    p.set("rolling", rolling);
+    p.set("window_xy", 3.2);
+    p.set("window_recentre", 0.8);
+    return p;
+  }
+  PluginPtr<Map> make(bool rolling) const {
+    return registry().makeMap(GetParam(), params(rolling), {});
+  }
+};
+
+TEST_P(RollingWindow, MovedWindowsMatchMapsBuiltAfreshAtTheirPosition) {
+  const Box3 world(Vec3(0, 0, 0), Vec3(9.6, 8.0, 1.6));  // 96 x 80 x 16 voxels
+  const Vec3i n_world(96, 80, 16);
+  std::mt19937 rng(31);
+  PointList obstacles;
+  {
+    std::uniform_int_distribution<int> ux(0, 95), uy(0, 79), uz(0, 15), ext(0, 3);
+    std::set<std::tuple<int, int, int>> s;
+    for (int b = 0; b < 160; ++b) {
+      const Vec3i lo(ux(rng), uy(rng), uz(rng)), e(ext(rng), ext(rng), ext(rng));
+      for (int z = lo.z(); z <= std::min(lo.z() + e.z(), 15); ++z)
+        for (int y = lo.y(); y <= std::min(lo.y() + e.y(), 79); ++y)
+          for (int x = lo.x(); x <= std::min(lo.x() + e.x(), 95); ++x) s.insert({x, y, z});
+    }
+    for (int k = 0; k < 400; ++k) s.insert({ux(rng), uy(rng), uz(rng)});
+    obstacles = centresOf(s);
+  }
+  const auto rolling = make(true);
+  const auto whole = make(false);
+  rolling->reset(world);
+  whole->reset(world);
+  ASSERT_EQ(rolling->stats().voxels, 32u * 32u * 16u);
+  const auto voxelOf = [&](const Vec3& p) {
+    return Vec3i(int(std::floor(p.x() / kRes)), int(std::floor(p.y() / kRes)),
+                 int(std::floor(p.z() / kRes)));
+  };
+  const auto flat = [&](const Vec3i& c) {
+    return std::size_t(c.x()) + std::size_t(n_world.x()) * (std::size_t(c.y()) +
+                                                            std::size_t(n_world.y()) * c.z());
+  };
+  // Voxels that were in the window and left it: the window forgot what it saw of them.
+  std::vector<char> inside(std::size_t(n_world.prod()), 0), left(inside.size(), 0),
+      entered(inside.size(), 0);
+  const auto track = [&](const Box3& b) {
+    for (int z = 0; z < n_world.z(); ++z)
+      for (int y = 0; y < n_world.y(); ++y)
+        for (int x = 0; x < n_world.x(); ++x) {
+          const std::size_t i = flat(Vec3i(x, y, z));
+          const bool now = b.contains(centreOf(Vec3i(x, y, z)));
+          if (inside[i] && !now) left[i] = 1;
+          entered[i] = now && !inside[i];
+          inside[i] = now;
+        }
+  };
+  PointList pois;
+  // Small steps, a diagonal, a jump of more than a window, and back over old ground.
+  const std::vector<Vec3> stops = {{1.6, 1.6, 0.8}, {2.5, 1.6, 0.8}, {3.4, 2.5, 0.8},
+                                   {4.4, 3.6, 0.8}, {8.0, 6.4, 0.8}, {7.0, 6.0, 0.8},
+                                   {4.0, 4.0, 0.8}, {1.0, 7.0, 0.8}, {2.2, 2.2, 0.8}};
+  // A map built afresh over the window from what the window holds occupied, compared
+  // right after the move (what stayed, and what the entering voxels see of it) and after
+  // the inserts.
+  const auto compare = [&](const std::string& where, bool just_moved) {
+    const Box3 b = rolling->bounds();
+    const auto fresh = make(false);
+    fresh->reset(b);
+    PointList occupied;
+    int remembered = 0;
+    for (int z = 0; z < n_world.z(); ++z)
+      for (int y = 0; y < n_world.y(); ++y)
+        for (int x = 0; x < n_world.x(); ++x) {
+          const Vec3 c = centreOf(Vec3i(x, y, z));
+          if (!b.contains(c)) continue;
+          const Occupancy o = rolling->occupancy(c);
+          if (o == Occupancy::kOccupied) occupied.push_back(c);
+          const std::size_t i = flat(Vec3i(x, y, z));
+          if (left[i]) continue;
+          if (entered[i] && just_moved) {
+            // Just entered: nothing known yet (the whole map has had the obstacles for long).
+            ASSERT_EQ(o, Occupancy::kUnknown) << where << " at " << c.transpose();
+            continue;
+          }
+          ++remembered;
+          ASSERT_EQ(o, whole->occupancy(c)) << where << " at " << c.transpose();
+        }
+    if (!just_moved) EXPECT_GT(remembered, 1000) << where;
+    fresh->insertObstacles(occupied);
+    fresh->addPois(pois);
+    EXPECT_EQ(rolling->stats().pois, fresh->stats().pois) << where;
+    EXPECT_EQ(rolling->stats().occupied_voxels, occupied.size()) << where;
+    std::uniform_real_distribution<double> pr(0.0, 2.0);
+    for (int z = 0; z < n_world.z(); ++z)
+      for (int y = 0; y < n_world.y(); ++y)
+        for (int x = 0; x < n_world.x(); ++x) {
+          const Vec3 c = centreOf(Vec3i(x, y, z));
+          if (!b.contains(c)) continue;
+          // The centre and a point off it, so that interpolating fields are compared too.
+          for (const Vec3& p : {c, Vec3(c + Vec3(0.031, -0.027, 0.043))}) {
+            const auto c0 = rolling->closestObstacle(p), c1 = fresh->closestObstacle(p);
+            ASSERT_EQ(bool(c0), bool(c1)) << where << " at " << p.transpose();
+            if (c0) ASSERT_NEAR((*c0 - p).norm(), (*c1 - p).norm(), 1e-9) << where;
+            const DistanceResult d0 = rolling->distance(p), d1 = fresh->distance(p);
+            ASSERT_EQ(d0.valid, d1.valid) << where << " at " << p.transpose();
+            ASSERT_EQ(d0.source, d1.source) << where << " at " << p.transpose();
+            if (d0.valid) {
+              ASSERT_NEAR(d0.distance, d1.distance, 1e-9) << where << " at " << p.transpose();
+              // Two obstacles equally far: the gradient may point from either; on an
+              // obstacle's centre it is zero or a unit vector by a rounding of its centre.
+              const bool tie = c0 && c1 && (*c0 - *c1).norm() > 1e-9;
+              if (!tie && d0.distance > 1e-6)
+                ASSERT_LE((d0.gradient - d1.gradient).norm(), 1e-9) << where << " " << p.transpose();
+            }
+            ASSERT_EQ(rolling->isInflatedOccupied(p), fresh->isInflatedOccupied(p)) << where;
+            const double r = pr(rng);
+            const auto w0 = rolling->closestObstacleWithin(p, r),
+                       w1 = fresh->closestObstacleWithin(p, r);
+            ASSERT_EQ(bool(w0), bool(w1)) << where << " at " << p.transpose() << " r " << r;
+            if (w0) ASSERT_NEAR((*w0 - p).norm(), (*w1 - p).norm(), 1e-9) << where;
+          }
+        }
+  };
+  std::size_t moves_seen = 0;
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    const Vec3& at = stops[k];
+    const std::string stop = "stop " + std::to_string(k);
+    SensorFrame frame;
+    frame.T_W_S.translation() = at;
+    frame.max_range = 10.0;
+    // An empty frame moves the window; then the known obstacles, then a frame whose rays
+    // stay inside the window (half of them cut short by a 1 m range: misses only).
+    rolling->insertFrame(frame);
+    whole->insertFrame(frame);
+    const Box3 b = rolling->bounds();
+    ASSERT_TRUE(b.contains(at)) << stop;
+    ASSERT_LE(((b.min() + b.max()) / 2 - at).head<2>().cwiseAbs().maxCoeff(), 0.8 + 1e-9)
+        << stop << ": the window did not follow";
+    track(b);
+    // POIs that left the window are forgotten with it, even when it comes back.
+    pois.erase(std::remove_if(pois.begin(), pois.end(), [&](const Vec3& p) { return !b.contains(p); }),
+               pois.end());
+    compare(stop + ", moved", true);
+    if (HasFatalFailure()) return;
+    rolling->insertObstacles(obstacles);
+    whole->insertObstacles(obstacles);
+    std::uniform_real_distribution<double> ux(b.min().x() + 0.01, b.max().x() - 0.01),
+        uy(b.min().y() + 0.01, b.max().y() - 0.01), uz(0.01, 1.59);
+    for (int r = 0; r < 400; ++r) frame.points_W.push_back(Vec3(ux(rng), uy(rng), uz(rng)));
+    for (int pass = 0; pass < 2; ++pass) {
+      frame.max_range = pass == 0 ? 10.0 : 1.0;
+      rolling->insertFrame(frame);
+      whole->insertFrame(frame);
+    }
+    for (int q = 0; q < 20; ++q) pois.push_back(Vec3(ux(rng), uy(rng), uz(rng)));
+    rolling->addPois(pois);
+    ASSERT_TRUE(rolling->bounds().isApprox(b)) << stop << ": a frame at the centre moved it";
+    compare(stop + ", inserted", false);
+    if (HasFatalFailure()) return;
+
+    moves_seen = rolling->stats().window_moves;
+  }
+  EXPECT_GE(moves_seen, 7u);
+  // The window's memory does not grow with the ground covered.
+  EXPECT_EQ(rolling->stats().voxels, 32u * 32u * 16u);
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledMaps, RollingWindow,
+                         ::testing::ValuesIn(contract::bundledRun()
+                                                 ? std::vector<std::string>{"heuristic_map",
+                                                                            "esdf_map",
+                                                                            "point_map"}
+                                                 : std::vector<std::string>{}),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(RollingWindow);
 
 }  // namespace
 }  // namespace poiplan

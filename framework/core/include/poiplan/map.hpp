@@ -60,6 +60,10 @@ struct MapStats {
   double last_occupancy_ms = 0.0;
   double last_distance_ms = 0.0;
   std::size_t last_changed_voxels = 0;  ///< voxels whose occupied state flipped in that update
+  /// A rolling map's window: the part of last_update_ms spent moving it (clearing what left,
+  /// updating the distance layer for it; 0 when it did not move), and moves since reset.
+  double last_move_ms = 0.0;
+  std::size_t window_moves = 0;
 };
 
 class Map : public Component {
