@@ -22,6 +22,7 @@
 #include "fly_command.hpp"
 #include "poiplan/assembly.hpp"
 #include "poiplan/config.hpp"
+#include "poiplan/experiments/plugin_listing.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_contracts.hpp"
@@ -47,52 +48,14 @@ poiplan::PluginRegistry makeRegistry(const GlobalOptions& g) {
   return registry;
 }
 
-std::string pad(const std::string& s, std::size_t width) {
-  return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
-}
-
 int listPlugins(const GlobalOptions& g) {
-  const auto registry = makeRegistry(g);
-  std::cout << "plugin folders searched, in order:\n";
-  for (const auto& d : registry.searchDirs()) std::cout << "  " << d.path << "  (" << d.origin << ")\n";
-  std::cout << "\n" << pad("KIND", 10) << pad("NAME", 18) << pad("VERSION", 9) << "LIBRARY\n";
-  auto plugins = registry.plugins();
-  std::stable_sort(plugins.begin(), plugins.end(), [](const auto& a, const auto& b) {
-    return a.descriptor.kind < b.descriptor.kind;
-  });
-  for (const auto& p : plugins) {
-    std::cout << pad(poiplan::toString(p.descriptor.kind), 10) << pad(p.descriptor.name, 18)
-              << pad(p.descriptor.version, 9) << p.library_path << "\n";
-  }
-  if (plugins.empty()) std::cout << "(no plugins found; add a folder with --plugin-path)\n";
-  for (const auto& r : registry.rejected()) std::cout << "refused: " << r.reason << "\n";
+  std::cout << poiplan::experiments::pluginListText(makeRegistry(g));
   return kExitOk;
 }
 
 int describePlugin(const GlobalOptions& g, const std::string& name) {
-  const auto registry = makeRegistry(g);
-  std::vector<std::string> names;
-  for (const auto& p : registry.plugins()) {
-    names.push_back(p.descriptor.name);
-    if (p.descriptor.name != name) continue;
-    const auto& d = p.descriptor;
-    std::cout << d.name << " (" << poiplan::toString(d.kind) << " plugin, version " << d.version
-              << ")\n  " << d.summary << "\n  library: " << p.library_path << "\n\n";
-    std::cout << pad("PARAMETER", 18) << pad("TYPE", 8) << pad("DEFAULT", 16) << pad("UNIT", 7)
-              << pad("RANGE", 22) << "MEANING\n";
-    for (const auto& s : d.schema.specs()) {
-      std::cout << pad(s.name, 18) << pad(poiplan::toString(s.type), 8)
-                << pad(poiplan::formatValue(s.default_value), 16) << pad(s.unit, 7)
-                << pad(s.rangeText(), 22) << s.description << "\n";
-    }
-    if (d.schema.specs().empty()) std::cout << "(no parameters)\n";
-    std::cout << "\nset one with: --set " << poiplan::toString(d.kind) << ".params.NAME=VALUE\n";
-    return kExitOk;
-  }
-  std::string msg = "no plugin named '" + name + "'";
-  if (auto guess = poiplan::didYouMean(name, names)) msg += "; did you mean '" + *guess + "'?";
-  msg += "; `poiplan plugins` lists the plugins found";
-  throw poiplan::PluginError(msg);
+  std::cout << poiplan::experiments::pluginDescriptionText(makeRegistry(g), name);
+  return kExitOk;
 }
 
 /// Loads, validates and builds every component a configuration names; runs nothing.

@@ -159,8 +159,10 @@ std::string configurationJson(const Configuration& config) {
   return j.dump(2);
 }
 
-std::string planReportJson(const Configuration& config, const PlanRun& run) {
-  const PlanResult& r = run.result;
+namespace {
+
+/// The planner's part of report.json: what PlanResult holds.
+nlohmann::json resultJson(const PlanResult& r) {
   nlohmann::json j;
   j["status"] = toString(r.status);
   j["message"] = r.message;
@@ -173,15 +175,12 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
   for (const auto& l : r.loops) beyond += l.new_pois_beyond;
   j["pois_beyond_band"] = beyond;
   j["pois_from_search_beyond_band"] = r.pois_from_search_beyond;
-  j["timing_ms"] = {{"map", run.prepared.map_ms},
-                    {"search", r.timing.search_ms},
+  j["timing_ms"] = {{"search", r.timing.search_ms},
                     {"fit", r.timing.fit_ms},
                     {"optimize", r.timing.optimize_ms},
                     {"poi", r.timing.poi_ms},
                     {"safety", r.timing.safety_ms},
                     {"total", r.timing.total_ms}};
-  j["metrics"] = run.metrics ? toJson(*run.metrics) : nlohmann::json(nullptr);
-  j["search_metrics"] = run.search_metrics ? toJson(*run.search_metrics) : nlohmann::json(nullptr);
   j["search"] = {{"status", toString(r.search.status)},
                  {"message", r.search.message},
                  {"expanded_nodes", r.search.expanded_nodes},
@@ -211,6 +210,18 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
                  {"retries", r.safety_retries},
                  {"time_rescaled", r.time_rescaled},
                  {"used_search_fallback", r.used_search_fallback}};
+  return j;
+}
+
+}  // namespace
+
+std::string planResultJson(const PlanResult& result) { return resultJson(result).dump(2) + "\n"; }
+
+std::string planReportJson(const Configuration& config, const PlanRun& run) {
+  nlohmann::json j = resultJson(run.result);
+  j["timing_ms"]["map"] = run.prepared.map_ms;
+  j["metrics"] = run.metrics ? toJson(*run.metrics) : nlohmann::json(nullptr);
+  j["search_metrics"] = run.search_metrics ? toJson(*run.search_metrics) : nlohmann::json(nullptr);
   j["query"] = {{"start", {run.start.p.x(), run.start.p.y(), run.start.p.z()}},
                 {"goal", {run.goal.p.x(), run.goal.p.y(), run.goal.p.z()}}};
   const MapStats ms = run.prepared.map->stats();

@@ -81,7 +81,11 @@ PlanRun runPlan(const Configuration& config, const PluginRegistry& registry, Sce
 PlanRun runPlan(const Configuration& config, const PluginRegistry& registry,
                 PreparedScene prepared, const PlanInputs& inputs);
 
-/// report.json's content (DESIGN.md "The command line").
+/// The planner's part of report.json, for any PlanResult (a map of one's own, no ground
+/// truth): status, message, loops, POIs, timing_ms (without "map"), search, loop_details, safety.
+std::string planResultJson(const PlanResult& result);
+/// report.json's content (DESIGN.md "The command line"): planResultJson's keys, the map's time,
+/// metrics against ground truth, query, map, scene, plugins and the resolved configuration.
 std::string planReportJson(const Configuration& config, const PlanRun& run);
 /// The resolved configuration as JSON (the same values as Configuration::toYaml()).
 std::string configurationJson(const Configuration& config);
