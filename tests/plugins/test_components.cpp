@@ -120,6 +120,13 @@ class StraightLineSearcher final : public Searcher {
     if (fault_ == "throw_std") throw std::runtime_error("test_line failed on purpose");
     if (fault_ == "throw_int") throw 42;
     if (fault_ == "late") overrun(deadline);
+    if (fault_ == "wait") {  // until the host's deadline or stop condition ends the search
+      while (!deadline.unlimited() && !deadline.expired())
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      r.status = SearchStatus::kBudgetExceeded;
+      r.message = "test_line waited for the deadline";
+      return r;
+    }
     if (fault_ == "segfault") std::raise(SIGSEGV);
     const State from = fault_ == "wrong_start" ? State{start.p + Vec3(0.7, 0, 0)} : start;
     const double T = std::max(0.1, 2.0 * (goal.p - from.p).norm() / vehicle_.max_vel);
@@ -185,8 +192,9 @@ POIPLAN_PLUGINS(
             .addDouble("d_sear", 0.2, 0.0, 5.0, "m", "clearance")
             .addString("fault", "none",
                        {"none", "wrong_start", "empty", "nan", "throw_std", "throw_int", "late",
-                        "segfault"},
-                       "breaks the Searcher contract on purpose")),
+                        "segfault", "wait"},
+                       "breaks the Searcher contract on purpose (wait: keeps to it, but "
+                       "returns only when the deadline expires)")),
     poiplan::makeOptimizerPlugin<PassThroughOptimizer>(
         "test_pass", "0.0.1", "pass-through test optimizer",
         poiplan::ParamSchema()
