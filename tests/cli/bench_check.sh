@@ -13,20 +13,11 @@ rm -rf "$out"; mkdir -p "$out"
 "$exe" "$@" --shard 2/2 --quiet --out "$out/s2"
 "$exe" bench --merge "$out/s2" "$out/s1" --out "$out/merged"
 
-# trials.csv without the columns that are times (*_ms): they vary from run to run. Commas
-# inside quoted fields (the scene description) are protected first.
-strip() {
-  awk 'function protect(s,   out, q, i, c) {
-         out = ""; q = 0
-         for (i = 1; i <= length(s); ++i) { c = substr(s, i, 1); if (c == "\"") q = !q; out = out ((q && c == ",") ? ";" : c) }
-         return out }
-       { $0 = protect($0); n = split($0, f, ",") }
-       NR == 1 { for (i = 1; i <= n; ++i) keep[i] = (f[i] !~ /_ms$/) }
-       { line = ""; for (i = 1; i <= n; ++i) if (keep[i]) line = line f[i] ","; print line }' "$1"
-}
+# shellcheck source=bench_strip.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_strip.sh"
 fail=0
 for other in j2 merged; do
-  if ! diff <(strip "$out/j1/trials.csv") <(strip "$out/$other/trials.csv") >"$out/$other.diff"; then
+  if ! diff <(bench_strip "$out/j1/trials.csv") <(bench_strip "$out/$other/trials.csv") >"$out/$other.diff"; then
     echo "FAIL: $other/trials.csv differs from j1/trials.csv:"; head -20 "$out/$other.diff"; fail=1
   fi
 done

@@ -16,6 +16,13 @@ add_test(NAME cli.bench_jobs_and_shards_agree
                  ${TP} bench ${CLI_DATA}/good.yaml ${CLI_DATA}/good.yaml@optimizer.params.d_opt=1.5
                  ${BENCH_SMALL} --trials 4)
 set_tests_properties(cli.bench_jobs_and_shards_agree PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS")
+# The scale-out of docs/performance.md: shards run by GNU parallel, merged (SKIP without parallel).
+add_test(NAME cli.bench_shards_with_gnu_parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_parallel.sh ${POIPLAN_EXE} ${BENCH_OUT}/parallel
+                 ${TP} bench ${CLI_DATA}/good.yaml ${CLI_DATA}/good.yaml@optimizer.params.d_opt=1.5
+                 ${BENCH_SMALL} --trials 5)
+set_tests_properties(cli.bench_shards_with_gnu_parallel PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+                     PASS_REGULAR_EXPRESSION "PASS")
 # Every trial fails (the start is outside the map): recorded, reported, exit status 0.
 poiplan_cli_test(bench_failed_trials_are_results 0 "0 succeeded, 3 did not"
                  ${POIPLAN_EXE} ${TP} bench ${CLI_DATA}/good.yaml ${BENCH_SMALL} --set query.random_pairs=0
