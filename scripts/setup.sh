@@ -10,6 +10,7 @@ POIPLAN_PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libyaml-cpp-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libcairo2-dev libgtest-dev libbenchmark-dev ccache
+  pybind11-dev python3-dev python3-numpy python3-pytest parallel
 )
 
 poiplan_install_packages() {
