@@ -27,8 +27,8 @@ if(Python3_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
-  message(STATUS "poiplan: Python module not built: needs pybind11 and Python 3's headers "
-                 "(Debian: apt-get install pybind11-dev python3-dev)")
+  message(STATUS "poiplan: Python module not built: needs pybind11 and the headers of Python 3 "
+                 "(POIPLAN_PYTHON=${POIPLAN_PYTHON}; Debian: apt-get install pybind11-dev python3-dev)")
   set(POIPLAN_PYTHON_MODULE OFF CACHE INTERNAL "")
   poiplan_python_tests_skipped("pybind11 or Python 3's headers were not found at configure time")
   return()
