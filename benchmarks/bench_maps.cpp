@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -20,6 +21,7 @@
 #include "heuristic_map.hpp"
 #include "occupancy_grid.hpp"
 #include "poi_set.hpp"
+#include "occupancy_map.hpp"
 #include "point_map.hpp"
 #include "poiplan/sim/scene.hpp"
 
@@ -239,6 +241,90 @@ std::unique_ptr<Map> makeMap(int kind, double d_map) {
   }
   return std::make_unique<point_map::PointMap>(point_map::PointMapConfig{});
 }
+
+/// A rolling map's window moving along a mapped forest strip (the long flight's scene,
+/// configs/fly/forest_strip_200m.yaml: 210 x 20 x 5 m, medium density): a 16 m window, moved
+/// along x by `bricks` bricks of 8 voxels at a time; after each move (untimed) the known
+/// obstacles of the voxels that entered are inserted, so that every move has a full band to
+/// forget and to recompute. Arguments: map kind, bricks per move. The counter ms_per_m is the
+/// issue's figure (target 0.5 ms per metre at 0.1 m).
+void BM_RollingWindowMove(benchmark::State& state) {
+  static const Scene strip = [] {
+    SceneOptions o;
+    o.generator = "forest";
+    o.density = Density::kMedium;
+    o.size = Vec3(210, 20, 5);
+    o.seed = 11;
+    o.resolution = kRes;
+    return generateScene(o);
+  }();
+  const int kind = int(state.range(0));
+  const int bricks = int(state.range(1));
+  std::unique_ptr<map_common::OccupancyMap> map;
+  if (kind == kEsdf) {
+    esdf_map::EsdfMapConfig c;
+    c.d_map = 0.5;
+    c.occupancy.rolling = true;
+    c.occupancy.window_xy = 16.0;
+    map = std::make_unique<esdf_map::EsdfMap>(c);
+  } else if (kind == kPoint) {
+    point_map::PointMapConfig c;
+    c.occupancy.rolling = true;
+    c.occupancy.window_xy = 16.0;
+    map = std::make_unique<point_map::PointMap>(c);
+  } else {
+    heuristic_map::HeuristicMapConfig c;
+    c.occupancy.rolling = true;
+    c.occupancy.window_xy = 16.0;
+    map = std::make_unique<heuristic_map::HeuristicMap>(c);
+  }
+  // The strip's points by voxel column along x.
+  const int columns = int(std::lround(210.0 / kRes));
+  std::vector<PointList> by_x(std::size_t(columns) + 1);
+  for (const Vec3& p : strip.points) {
+    const int x = std::clamp(int((p.x() - strip.bounds.min().x()) / kRes), 0, columns);
+    by_x[std::size_t(x)].push_back(p);
+  }
+  const auto insertColumns = [&](int x0, int x1) {
+    PointList pts;
+    for (int x = std::max(x0, 0); x <= std::min(x1, columns); ++x)
+      pts.insert(pts.end(), by_x[std::size_t(x)].begin(), by_x[std::size_t(x)].end());
+    map->insertObstacles(pts);
+  };
+  const auto start = [&] {
+    map->reset(strip.bounds);
+    map->recentre(Vec3(strip.bounds.min().x() + 8.0, 0.0, 2.5));  // to the strip's start
+    map->moveWindow(Vec3i(-map->occupancyGrid().grid().offset().x(), 0, 0));
+    insertColumns(0, 160);
+  };
+  start();
+  double metres = 0.0, move_ms = 0.0;
+  const int step = bricks * 8;
+  for (auto _ : state) {
+    const int at = map->occupancyGrid().grid().offset().x();
+    if (at + step + 160 > columns) {
+      state.PauseTiming();
+      start();
+      state.ResumeTiming();
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    map->moveWindow(Vec3i(step, 0, 0));
+    move_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                   .count();
+    state.PauseTiming();
+    insertColumns(at + 160, at + step + 160);
+    metres += step * kRes;
+    state.ResumeTiming();
+  }
+  state.counters["voxels"] = double(map->stats().voxels);
+  state.counters["metres"] = metres;
+  state.counters["ms_per_m"] = metres > 0.0 ? move_ms / metres : 0.0;
+  state.SetLabel(kindName(kind));
+}
+BENCHMARK(BM_RollingWindowMove)
+    ->ArgsProduct({{kHeuristic, kEsdf, kPoint}, {1, 2, 4}})
+    ->Unit(benchmark::kMillisecond);
 
 /// Arguments: map kind, d_map in cm.
 void BM_MapForestInsert(benchmark::State& state) {

@@ -127,17 +127,29 @@ void EsdfMap::shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shif
     recompute(Vec3i::Zero(), last, Vec3i::Zero(), last);
     return;
   }
-  // The entering voxels hold no obstacle: their field comes from the obstacles that stayed
-  // within d_map of them. One slab per axis the window moved along.
+  // Only voxels within d_map of a face that moved can have changed: inside the face the
+  // window left (their obstacle may have gone) and the entering ones inside the face it
+  // entered by (they see the obstacles that stayed). One pair of layers per axis.
   const int r = int(std::ceil(config_.d_map / g.resolution())) + 1;
-  for (int a = 0; a < 3; ++a) {
-    if (shift[a] == 0) continue;
-    Vec3i lo = Vec3i::Zero(), hi = last;
-    if (shift[a] > 0)
-      lo[a] = std::max(0, last[a] + 1 - shift[a]);
-    else
-      hi[a] = std::min(last[a], -shift[a] - 1);
+  const auto layer = [&](Vec3i lo, Vec3i hi) {
     recompute(lo, hi, Vec3i((lo.array() - r).max(0)), Vec3i((hi.array() + r).min(last.array())));
+  };
+  for (int a = 0; a < 3; ++a) {
+    const int s = shift[a], n = last[a] + 1;
+    if (s == 0 || std::abs(s) >= n) continue;  // a jump beyond the window keeps nothing
+    Vec3i lo = Vec3i::Zero(), hi = last;
+    if (s > 0) {
+      hi[a] = std::min(r - 1, n - 1);
+      layer(lo, hi);
+      lo[a] = n - s;
+      hi[a] = std::min(n - s + r - 1, n - 1);
+    } else {
+      lo[a] = std::max(n - r, 0);
+      layer(lo, hi);
+      lo[a] = std::max(-s - r, 0);
+      hi[a] = -s - 1;
+    }
+    layer(lo, hi);
   }
 }
 

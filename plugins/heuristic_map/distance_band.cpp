@@ -148,7 +148,7 @@ std::size_t DistanceBand::update() {
 }
 
 void DistanceBand::shift(const VoxelGrid& moved, const Vec3i& shift) {
-  // What left is no obstacle any more (removed before): clear the offsets it kept.
+  // What left is forgotten: its cells and obstacle bits.
   grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
     grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
       cells_[i] = Cell{};
@@ -156,16 +156,28 @@ void DistanceBand::shift(const VoxelGrid& moved, const Vec3i& shift) {
     });
   });
   grid_ = moved;
-  // What entered holds no obstacle: its distances come from the obstacles that stayed, within
-  // the radius of it, which rebuild() reads. One slab per axis the window moved along.
+  // Only voxels within the radius of a face that moved can have changed: those inside the
+  // face the window left (their obstacle may have left) and the entering voxels inside the
+  // face it entered by (they see the obstacles that stayed; the others see none). rebuild()
+  // recomputes each such layer exactly from the obstacles within the radius of it.
   const Vec3i& n = grid_.dims();
+  const int r = std::max(radius_, 1);
   for (int a = 0; a < 3; ++a) {
-    if (shift[a] == 0) continue;
+    const int s = shift[a];
+    if (s == 0 || std::abs(s) >= n[a]) continue;  // a jump beyond the window keeps nothing
     Vec3i lo = Vec3i::Zero(), hi = n - Vec3i::Ones();
-    if (shift[a] > 0)
-      lo[a] = std::max(0, n[a] - shift[a]);
-    else
-      hi[a] = std::min(n[a] - 1, -shift[a] - 1);
+    // The face left behind, then the face entered by, in the moved window's coordinates.
+    if (s > 0) {
+      hi[a] = std::min(r - 1, n[a] - 1);
+      rebuild(lo, hi);
+      lo[a] = n[a] - s;
+      hi[a] = std::min(n[a] - s + r - 1, n[a] - 1);
+    } else {
+      lo[a] = std::max(n[a] - r, 0);
+      rebuild(lo, hi);
+      lo[a] = std::max(-s - r, 0);
+      hi[a] = -s - 1;
+    }
     rebuild(lo, hi);
   }
   trimScratch();

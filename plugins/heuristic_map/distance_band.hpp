@@ -65,9 +65,9 @@ class DistanceBand {
   void removeObstacle(std::uint32_t index);
   /// Applies the queued changes; returns the voxels processed (popped, or recomputed).
   std::size_t update();
-  /// Follows a rolling window to `moved` (the grid shifted by `shift` voxels). The obstacles
-  /// that left must have been removed and update() run before; the voxels that left are
-  /// cleared, and the entering ones are computed (rebuilt) from the obstacles that stayed.
+  /// Follows a rolling window to `moved` (the grid shifted by `shift` voxels), with no change
+  /// pending: the voxels that left are forgotten, and the layers within the radius of the two
+  /// faces that moved are rebuilt (the rest of the band cannot have changed).
   void shift(const VoxelGrid& moved, const Vec3i& shift);
 
   enum class Method { kAuto, kWavefront, kRebuild };

@@ -108,17 +108,17 @@ void OccupancyGrid::insertObstacles(const PointList& points_W, OccupancyChanges*
   }
 }
 
-void OccupancyGrid::clearLeaving(const Vec3i& shift, OccupancyChanges* changes) {
+std::size_t OccupancyGrid::clearLeaving(const Vec3i& shift) {
+  std::size_t occupied = 0;
   grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
     grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
       Cell& c = cells_[i];
-      if (c.flags & kOccupied) {
-        --occupied_count_;
-        changes->freed.push_back(i);
-      }
+      occupied += (c.flags & kOccupied) != 0;
       c = Cell{};
     });
   });
+  occupied_count_ -= occupied;
+  return occupied;
 }
 
 void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* changes) {

@@ -93,9 +93,9 @@ class OccupancyGrid {
   /// outside the grid or not finite are skipped.
   void insertObstacles(const PointList& points_W, OccupancyChanges* changes);
   /// First half of moving the window by `shift` voxels: every voxel that leaves becomes
-  /// unknown, and those that were occupied are appended to changes->freed. The grid itself
-  /// is unchanged, so that the distance layers can apply the freed voxels first.
-  void clearLeaving(const Vec3i& shift, OccupancyChanges* changes);
+  /// unknown. The grid itself is unchanged (the layers clear their own storage of the same
+  /// voxels). Returns how many of them were occupied.
+  std::size_t clearLeaving(const Vec3i& shift);
   /// Second half: the window moves (VoxelGrid::shifted); staying voxels keep their state.
   void moveWindow(const Vec3i& shift) { grid_ = grid_.shifted(shift); }
 

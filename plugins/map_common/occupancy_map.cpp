@@ -81,10 +81,9 @@ void OccupancyMap::moveWindow(const Vec3i& shift) {
   }
   if (shift == Vec3i::Zero()) return;
   const auto t0 = std::chrono::steady_clock::now();
-  // The occupied voxels that leave are freed, and the distance layer updates for them while
-  // the grids are still where they were.
-  occupancy_.clearLeaving(shift, &changes_);
-  commitChanges();
+  // What leaves is forgotten, and the layers recompute only the voxels within their reach of
+  // the two faces that moved (shiftLayers), not the obstacles that left one by one.
+  occupancy_.clearLeaving(shift);
   occupancy_.moveWindow(shift);
   bricks_.shift(occupancy_.grid(), shift);
   shiftLayers(before, shift);

@@ -6,11 +6,11 @@
 // window_xy x window_xy x window_z metres (whole bricks of 8 voxels on the axes it rolls
 // along; an axis where the box is no larger keeps the box) on the box's voxel lattice, and
 // every insertFrame() first re-centres it on the sensor when the sensor is window_recentre
-// or more off centre along an axis (by whole bricks, as near the centre as they allow). A move (moveWindow) is the insert of a change: the occupied voxels that leave
-// are freed and the distance layer updates for them as for a removed obstacle (under the old
-// window), then every voxel that leaves is cleared, the grids move on their rings (no copy,
-// voxel_grid.hpp), and the distance layer fills in what the entering voxels see of the
-// obstacles that stayed (shiftLayers). The window stays within the box, except that it may
+// or more off centre along an axis (by whole bricks, as near the centre as they allow).
+// A move (moveWindow) clears every voxel that leaves, moves the grids on their rings (no
+// copy, voxel_grid.hpp), and has the distance layer recompute what can have changed: the
+// voxels within its reach of the face the window left (their obstacles may have gone) and of
+// the face it entered by (they see the obstacles that stayed) (shiftLayers). The window stays within the box, except that it may
 // reach up to 7 voxels beyond the box's upper faces so that it moves by whole bricks.
 // Memory is the window's, whatever the box and the flight.
 //
@@ -51,10 +51,10 @@ class OccupancyMap : public Map {
  protected:
   /// Hands the voxels that flipped in one insert to the distance layer.
   virtual void applyChanges(const OccupancyChanges& changes) = 0;
-  /// The window has moved by `shift` voxels from `before` to occupancyGrid().grid(): the
-  /// voxels that left were freed through applyChanges() (under `before`) and are unknown
-  /// now; the layer clears its own storage of them, follows the grid, and fills in the
-  /// entering voxels' distances from the obstacles that stayed.
+  /// The window has moved by `shift` voxels from `before` to occupancyGrid().grid(), and the
+  /// voxels that left are unknown now: the layer clears its own storage of them (under
+  /// `before`), follows the grid, and recomputes the voxels within its reach of the face
+  /// the window left and of the face it entered by.
   virtual void shiftLayers(const VoxelGrid& before, const Vec3i& shift) = 0;
   /// Allocates the grid (the window when rolling); the derived reset() calls it first.
   /// @throw ConfigError.

@@ -24,6 +24,16 @@ void OccupiedBricks::shift(const VoxelGrid& moved, const Vec3i& shift) {
   const auto n = static_cast<std::int64_t>(bricks_.size());
   if (n == 0) return;
   const Vec3i b = shift / kEdge;
+  // Empty the bricks that leave (brick coordinates minus b outside the brick grid).
+  for (int bz = 0; bz < brick_dims_.z(); ++bz)
+    for (int by = 0; by < brick_dims_.y(); ++by)
+      for (int bx = 0; bx < brick_dims_.x(); ++bx) {
+        const Vec3i c = Vec3i(bx, by, bz) - b;
+        if ((c.array() >= 0).all() && (c.array() < brick_dims_.array()).all()) continue;
+        Brick& brick = bricks_[brickIndex(bx, by, bz)];
+        occupied_ -= brick.count;
+        brick = Brick{};
+      }
   const std::int64_t linear =
       b.x() + std::int64_t(brick_dims_.x()) * (b.y() + std::int64_t(brick_dims_.y()) * b.z());
   ring_ = static_cast<std::size_t>(((static_cast<std::int64_t>(ring_) + linear) % n + n) % n);

@@ -33,9 +33,9 @@ class OccupiedBricks {
   /// Applies the flips of one insert.
   void apply(const OccupancyChanges& changes);
   /// Follows the grid's window to `moved` (= grid.shifted(shift)), `shift` a multiple of
-  /// kEdge on every axis and every voxel that leaves already cleared: bricks are indexed on a
-  /// ring as the voxels are (voxel_grid.hpp), so a brick that stays keeps its storage and a
-  /// brick that leaves is empty and serves one that enters.
+  /// kEdge on every axis: bricks are indexed on a ring as the voxels are (voxel_grid.hpp),
+  /// so a brick that stays keeps its storage, and a brick that leaves is emptied and serves
+  /// one that enters.
   void shift(const VoxelGrid& moved, const Vec3i& shift);
 
   /// The occupied voxel whose centre is closest to p among those at most `radius` [m] from

@@ -63,8 +63,22 @@ void PointMap::applyChanges(const map_common::OccupancyChanges& changes) {
 }
 
 void PointMap::shiftLayers(const map_common::VoxelGrid&, const Vec3i&) {
-  // The voxels that left were freed (and left the tree); the others keep their index, and
-  // the tree holds world points: nothing to do.
+  // The voxels that stay keep their index; those that left go (found by their centres, in
+  // the tree's order: their indices now name entering voxels).
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
+  const PointList& centres = tree_.points();
+  std::vector<std::uint32_t> kept;
+  PointList kept_centres;
+  kept.reserve(occupied_.size());
+  kept_centres.reserve(occupied_.size());
+  for (std::size_t k = 0; k < occupied_.size(); ++k) {
+    if (g.indexOf(centres[k]) != occupied_[k]) continue;
+    kept.push_back(occupied_[k]);
+    kept_centres.push_back(centres[k]);
+  }
+  if (kept.size() == occupied_.size()) return;
+  occupied_ = std::move(kept);
+  tree_.build(std::move(kept_centres));
 }
 
 std::optional<Vec3> PointMap::nearest(const Vec3& p_W) const {

@@ -13,6 +13,10 @@ poiplan_cli_test(fly_writes_all_outputs 0 "flight outputs OK"
 poiplan_cli_test(fly_lidar_reaches_goal 0 "reached the goal"
   ${POIPLAN_EXE} fly ${PROJECT_SOURCE_DIR}/configs/fly/trees_lidar.yaml --out ${FLY_OUT}/lidar
   --set fly.lidar_rays_horizontal=180 --set fly.lidar_rays_vertical=16 ${UNTIMED})
+# The long flight in its short form: 60 m of the 200 m strip with the rolling map (issue 14).
+poiplan_cli_test(fly_rolling_strip_short 0 "rolling flight OK"
+  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_rolling.sh ${POIPLAN_EXE}
+  ${PROJECT_SOURCE_DIR}/configs/fly/forest_strip_200m.yaml ${FLY_OUT}/strip ${UNTIMED})
 # A goal inside a closed box (a point-cloud scene: voxel raycasting): never reached.
 poiplan_cli_test(fly_unreachable_goal_exits_1 1 "flight failed: time limit of 4 s reached"
   ${POIPLAN_EXE} fly ${CLI_DATA}/fly_file.yaml --out ${FLY_OUT}/unreachable ${UNTIMED})

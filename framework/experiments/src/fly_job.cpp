@@ -220,10 +220,12 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   {
     // The map update per frame split as the map reports it: raycasting and the distance
     // layer's upkeep, and how many voxels changed (the upkeep should follow them).
-    std::vector<double> occupancy, distance, changed, per_change;
+    std::vector<double> occupancy, distance, changed, per_change, moves, memory;
     for (const auto& f : r.frames) {
       occupancy.push_back(f.occupancy_ms);
       distance.push_back(f.distance_ms);
+      if (f.move_ms > 0.0) moves.push_back(f.move_ms);
+      memory.push_back(static_cast<double>(f.memory_bytes) / (1024.0 * 1024.0));
       changed.push_back(static_cast<double>(f.changed_voxels));
       if (f.changed_voxels > 0)
         per_change.push_back(1e3 * f.distance_ms / static_cast<double>(f.changed_voxels));
@@ -231,7 +233,11 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
     j["map_update_stages"] = {{"occupancy_ms", toJson(timingStats(occupancy))},
                               {"distance_ms", toJson(timingStats(distance))},
                               {"changed_voxels", toJson(timingStats(changed))},
-                              {"distance_us_per_changed_voxel", toJson(timingStats(per_change))}};
+                              {"distance_us_per_changed_voxel", toJson(timingStats(per_change))},
+                              // A rolling map's window moves (frames that moved it) and the
+                              // map's memory over the flight (flat for a rolling map).
+                              {"window_move_ms", toJson(timingStats(moves))},
+                              {"memory_mb", toJson(timingStats(memory))}};
   }
   j["map_update_ms"] = toJson(timingStats(map_ms));
   j["planning_cpu_ms"] = toJson(timingStats(plan_cpu_ms));
@@ -246,7 +252,10 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   const MapStats ms = run.map->stats();
   j["map"] = {{"voxels", ms.voxels},
               {"occupied_voxels", ms.occupied_voxels},
-              {"memory_bytes", ms.memory_bytes}};
+              {"memory_bytes", ms.memory_bytes},
+              {"window_moves", ms.window_moves},
+              {"bounds_min", toJson(Vec3(run.map->bounds().min()))},
+              {"bounds_max", toJson(Vec3(run.map->bounds().max()))}};
   j["plugins"] = {{"map", config.map().plugin},
                   {"searcher", config.searcher().plugin},
                   {"optimizer", config.optimizer().plugin}};
@@ -267,7 +276,9 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
   const std::string verdict =
       r.success() ? "reached the goal"
                   : std::string(toString(r.status)) + (r.collisions ? ", collided" : "");
-  TopView view(map.bounds(), fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict,
+  // The scene's box: a rolling map holds only the window around the vehicle's last position.
+  const Box3 world = run.world->scene.bounds;
+  TopView view(world, fmt::format("{} | {} | {:.1f} s, {:.1f} m", scene, verdict,
                                          r.flight_time, r.path_length));
   // The long-term map, as in Fig. 11: its distance band, free space seen beyond the band
   // at the top of the scale, and grey ("no value") where the sensor never looked.
@@ -277,7 +288,8 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
       [&map, band](const Vec3& p) -> std::optional<double> {
         const DistanceResult d = map.longTermDistance(p);
         if (d.valid) return std::min(d.distance, band);
-        if (map.occupancy(p) == Occupancy::kUnknown) return std::nullopt;
+        const Occupancy o = map.occupancy(p);
+        if (o == Occupancy::kUnknown || o == Occupancy::kOutOfBounds) return std::nullopt;
         return band;
       },
       z, 0.0, band, map.resolution(), fmt::format("distance [m] at z = {:g} m", z),
@@ -288,7 +300,7 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
   for (const auto& s : r.samples) path.push_back(s.p);
   view.drawPath(path, Rgb{0.10, 0.75, 0.25}, "flown path", 2.5);
   // Replan points as small crosses of a fixed size on screen, over the path.
-  const Box3 b = map.bounds();
+  const Box3& b = world;
   const double arm = 5.0 * std::max(b.sizes().x(), b.sizes().y()) / 800.0;
   std::size_t ok = 0, failed = 0;
   for (const auto& rec : r.replan_log) (rec.success ? ok : failed) += 1;

@@ -564,6 +564,8 @@ void FlightSimulator::takeFrame(FlightSample* sample) {
   f.occupancy_ms = stats.last_occupancy_ms;
   f.distance_ms = stats.last_distance_ms;
   f.changed_voxels = stats.last_changed_voxels;
+  f.move_ms = stats.last_move_ms;
+  f.memory_bytes = stats.memory_bytes;
   f.rays = scan.ranges.size();
   f.hits = scan.hits;
   f.trajectory_unsafe = !restIsSafe();

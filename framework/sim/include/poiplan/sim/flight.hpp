@@ -139,6 +139,10 @@ struct FrameRecord {
   /// [ms, wall], and the voxels whose occupied state flipped.
   double occupancy_ms = 0.0, distance_ms = 0.0;
   std::size_t changed_voxels = 0;
+  /// A rolling map: the part of the update spent moving its window [ms, wall] (0 when it
+  /// stayed), and the map's memory after the frame.
+  double move_ms = 0.0;
+  std::size_t memory_bytes = 0;
   std::size_t rays = 0, hits = 0;
   bool trajectory_unsafe = false;  ///< the rest of the trajectory entered inflated occupancy
 };
