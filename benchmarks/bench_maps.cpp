@@ -32,16 +32,19 @@ using namespace poiplan::sim;
 
 constexpr double kRes = 0.1;
 
+/// A medium-density forest of `size` at 0.1 m.
+Scene mediumForest(const Vec3& size, std::uint64_t seed) {
+  SceneOptions o;
+  o.generator = "forest";
+  o.density = Density::kMedium;
+  o.size = size;
+  o.seed = seed;
+  o.resolution = kRes;
+  return generateScene(o);
+}
+
 const Scene& forest() {
-  static const Scene scene = [] {
-    SceneOptions o;
-    o.generator = "forest";
-    o.density = Density::kMedium;
-    o.size = Vec3(40, 40, 5);
-    o.seed = 7;
-    o.resolution = kRes;
-    return generateScene(o);
-  }();
+  static const Scene scene = mediumForest(Vec3(40, 40, 5), 7);
   return scene;
 }
 
@@ -249,15 +252,7 @@ std::unique_ptr<Map> makeMap(int kind, double d_map) {
 /// forget and to recompute. Arguments: map kind, bricks per move. The counter ms_per_m is the
 /// issue's figure (target 0.5 ms per metre at 0.1 m).
 void BM_RollingWindowMove(benchmark::State& state) {
-  static const Scene strip = [] {
-    SceneOptions o;
-    o.generator = "forest";
-    o.density = Density::kMedium;
-    o.size = Vec3(210, 20, 5);
-    o.seed = 11;
-    o.resolution = kRes;
-    return generateScene(o);
-  }();
+  static const Scene strip = mediumForest(Vec3(210, 20, 5), 11);
   const int kind = int(state.range(0));
   const int bricks = int(state.range(1));
   std::unique_ptr<map_common::OccupancyMap> map;
