@@ -246,31 +246,33 @@ std::unique_ptr<Map> makeMap(int kind, double d_map) {
 }
 
 /// A rolling map's window moving along a mapped forest strip (the long flight's scene,
-/// configs/fly/forest_strip_200m.yaml: 210 x 20 x 5 m, medium density): a 16 m window, moved
-/// along x by `bricks` bricks of 8 voxels at a time; after each move (untimed) the known
-/// obstacles of the voxels that entered are inserted, so that every move has a full band to
-/// forget and to recompute. Arguments: map kind, bricks per move. The counter ms_per_m is the
-/// issue's figure (target 0.5 ms per metre at 0.1 m).
+/// configs/fly/forest_strip_200m.yaml: 210 x 20 x 5 m, medium density): a window of
+/// `window` metres, moved along x by `bricks` bricks of 8 voxels at a time; after each move
+/// (untimed) the known obstacles of the voxels that entered are inserted, so that every move
+/// has a full band to forget and to recompute. Arguments: map kind, bricks per move, window
+/// [m]. The counter ms_per_m is the figure (target 0.5 ms per metre at 0.1 m).
 void BM_RollingWindowMove(benchmark::State& state) {
   static const Scene strip = mediumForest(Vec3(210, 20, 5), 11);
   const int kind = int(state.range(0));
   const int bricks = int(state.range(1));
+  const double window = double(state.range(2));
+  const int columns_in_window = int(std::lround(window / kRes));
   std::unique_ptr<map_common::OccupancyMap> map;
   if (kind == kEsdf) {
     esdf_map::EsdfMapConfig c;
     c.d_map = 0.5;
     c.occupancy.rolling = true;
-    c.occupancy.window_xy = 16.0;
+    c.occupancy.window_xy = window;
     map = std::make_unique<esdf_map::EsdfMap>(c);
   } else if (kind == kPoint) {
     point_map::PointMapConfig c;
     c.occupancy.rolling = true;
-    c.occupancy.window_xy = 16.0;
+    c.occupancy.window_xy = window;
     map = std::make_unique<point_map::PointMap>(c);
   } else {
     heuristic_map::HeuristicMapConfig c;
     c.occupancy.rolling = true;
-    c.occupancy.window_xy = 16.0;
+    c.occupancy.window_xy = window;
     map = std::make_unique<heuristic_map::HeuristicMap>(c);
   }
   // The strip's points by voxel column along x.
@@ -290,14 +292,14 @@ void BM_RollingWindowMove(benchmark::State& state) {
     map->reset(strip.bounds);
     map->recentre(Vec3(strip.bounds.min().x() + 8.0, 0.0, 2.5));  // to the strip's start
     map->moveWindow(Vec3i(-map->occupancyGrid().grid().offset().x(), 0, 0));
-    insertColumns(0, 160);
+    insertColumns(0, columns_in_window);
   };
   start();
   double metres = 0.0, move_ms = 0.0;
   const int step = bricks * 8;
   for (auto _ : state) {
     const int at = map->occupancyGrid().grid().offset().x();
-    if (at + step + 160 > columns) {
+    if (at + step + columns_in_window > columns) {
       state.PauseTiming();
       start();
       state.ResumeTiming();
@@ -308,7 +310,7 @@ void BM_RollingWindowMove(benchmark::State& state) {
     move_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                    .count();
     state.PauseTiming();
-    insertColumns(at + 160, at + step + 160);
+    insertColumns(at + columns_in_window, at + step + columns_in_window);
     metres += step * kRes;
     state.ResumeTiming();
   }
@@ -318,7 +320,8 @@ void BM_RollingWindowMove(benchmark::State& state) {
   state.SetLabel(kindName(kind));
 }
 BENCHMARK(BM_RollingWindowMove)
-    ->ArgsProduct({{kHeuristic, kEsdf, kPoint}, {1, 2, 4}})
+    ->ArgsProduct({{kHeuristic, kEsdf, kPoint}, {1, 2, 4}, {16}})
+    ->ArgsProduct({{kHeuristic}, {9}, {24}})
     ->Unit(benchmark::kMillisecond);
 
 /// Arguments: map kind, d_map in cm.

@@ -119,7 +119,10 @@ void EsdfMap::recompute(const Vec3i& lo, const Vec3i& hi, const Vec3i& in_lo, co
 void EsdfMap::shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) {
   const float cap = config_.truncated() ? float(config_.d_map) : kInf;
   before.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
-    before.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) { distance_[i] = cap; });
+    before.forEachSpanInRow(y, z, x0, x1, [&](std::size_t first, std::size_t count) {
+      std::fill(distance_.begin() + std::ptrdiff_t(first),
+                distance_.begin() + std::ptrdiff_t(first + count), cap);
+    });
   });
   const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3i last = g.dims() - Vec3i::Ones();

@@ -150,9 +150,16 @@ std::size_t DistanceBand::update() {
 void DistanceBand::shift(const VoxelGrid& moved, const Vec3i& shift) {
   // What left is forgotten: its cells and obstacle bits.
   grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
-    grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
-      cells_[i] = Cell{};
-      obstacle_bits_[i / 64] &= ~(std::uint64_t(1) << (i % 64));
+    grid_.forEachSpanInRow(y, z, x0, x1, [&](std::size_t first, std::size_t count) {
+      std::fill(cells_.begin() + std::ptrdiff_t(first),
+                cells_.begin() + std::ptrdiff_t(first + count), Cell{});
+      // Bits [first, first + count): whole words at once where they are whole.
+      for (std::size_t i = first, end = first + count; i < end;) {
+        const std::size_t w = i / 64, b = i % 64, n = std::min<std::size_t>(64 - b, end - i);
+        const std::uint64_t mask = n == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << n) - 1) << b;
+        obstacle_bits_[w] &= ~mask;
+        i += n;
+      }
     });
   });
   grid_ = moved;

@@ -111,10 +111,10 @@ void OccupancyGrid::insertObstacles(const PointList& points_W, OccupancyChanges*
 std::size_t OccupancyGrid::clearLeaving(const Vec3i& shift) {
   std::size_t occupied = 0;
   grid_.forEachRowOutside(-shift, [&](int y, int z, int x0, int x1) {
-    grid_.forEachInRow(y, z, x0, x1, [&](std::uint32_t i) {
-      Cell& c = cells_[i];
-      occupied += (c.flags & kOccupied) != 0;
-      c = Cell{};
+    grid_.forEachSpanInRow(y, z, x0, x1, [&](std::size_t first, std::size_t count) {
+      Cell* c = cells_.data() + first;
+      for (std::size_t k = 0; k < count; ++k) occupied += (c[k].flags & kOccupied) != 0;
+      std::fill(c, c + count, Cell{});
     });
   });
   occupied_count_ -= occupied;

@@ -130,11 +130,18 @@ class VoxelGrid {
         if (keep_hi < nx - 1) f(y, z, keep_hi + 1, nx - 1);
       }
   }
-  /// Calls f(index) for every voxel of row (y, z) from x0 to x1, across the seam.
+  /// Calls f(first, count) for the one or two runs of consecutive indices that hold voxels x0
+  /// to x1 of row (y, z) (two when the row crosses the seam).
   template <class F>
-  void forEachInRow(int y, int z, int x0, int x1, F&& f) const {
-    std::uint32_t i = index(x0, y, z);
-    for (int x = x0; x <= x1; ++x, i = next(i)) f(i);
+  void forEachSpanInRow(int y, int z, int x0, int x1, F&& f) const {
+    if (x1 < x0) return;
+    const std::size_t first = index(x0, y, z), count = std::size_t(x1 - x0 + 1);
+    if (first + count <= size_) {
+      f(first, count);
+    } else {
+      f(first, size_ - first);
+      f(std::size_t(0), first + count - size_);
+    }
   }
 
  private:
