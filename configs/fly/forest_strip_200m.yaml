@@ -1,5 +1,5 @@
 # A 200 m flight along a strip of the paper's medium-density forest (210 m x 20 m x 5 m:
-# 420 cylinders and 315 rings at the density of §4.1), with a rolling map: the heuristic
+# 210 cylinders and 158 rings at the density of §4.1), with a rolling map: the heuristic
 # map keeps a 16 m x 16 m window of voxels centred on the vehicle (5 m camera + 2 m before
 # it re-centres, with a metre to spare), so that its memory is the window's whatever the
 # flight's length (docs/flight.md "Long flights").
