@@ -17,103 +17,9 @@ namespace poiplan::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kYawSpeed = 0.1;         // [m/s] below this the heading is held
-constexpr double kTimeEpsilon = 1e-9;     // [s] for comparing simulated times
-constexpr double kPathSampleStep = 0.05;  // [s] sampling of the remaining path's length
-constexpr int kLocalGoalDirections = 16;
-constexpr double kLimitSlack = 1e-3;  // relative, as the safety check's tolerance
-constexpr int kBrakingSteps = 200;
-constexpr double kStopMargin = 0.2;   // [s] of trajectory time kept between a stop and danger
-constexpr double kEscapeSpeed = 0.3;  // [m/s] below this a refused start escapes
-
-/// The part of a trajectory from t0 on, as a trajectory of its own (a view).
-class TrajectoryTail final : public Trajectory {
- public:
-  TrajectoryTail(const Trajectory& base, double t0)
-      : base_(base), t0_(std::clamp(t0, 0.0, base.duration())) {}
-  double duration() const override { return base_.duration() - t0_; }
-  TrajectorySample sample(double t) const override {
-    TrajectorySample s = base_.sample(t0_ + std::clamp(t, 0.0, duration()));
-    s.t = t;
-    return s;
-  }
-
- private:
-  const Trajectory& base_;
-  double t0_;
-};
-
-/// A trajectory slowed to a stop along its own path from t0 on: its time runs at the rate
-/// sigma(t) = 1 - 3u^2 + 2u^3, u = t / T, which keeps position, velocity and acceleration
-/// continuous at the start and comes to rest at T, after T / 2 of the original's time.
-class RetimedStop final : public Trajectory {
- public:
-  RetimedStop(std::shared_ptr<const Trajectory> base, double t0, double T)
-      : base_(std::move(base)), t0_(t0), T_(T) {}
-  double duration() const override { return T_; }
-  TrajectorySample sample(double t) const override {
-    t = std::clamp(t, 0.0, T_);
-    const double u = t / T_;
-    const double sigma = 1.0 - 3.0 * u * u + 2.0 * u * u * u;
-    const double dsigma = (-6.0 * u + 6.0 * u * u) / T_;
-    const double ddsigma = (-6.0 + 12.0 * u) / (T_ * T_);
-    const double tau = T_ * (u - u * u * u + 0.5 * u * u * u * u);  // integral of sigma
-    const TrajectorySample b = base_->sample(t0_ + tau);
-    TrajectorySample s;
-    s.t = t;
-    s.p = b.p;
-    s.v = b.v * sigma;
-    s.a = b.a * (sigma * sigma) + b.v * dsigma;
-    s.j = b.j * (sigma * sigma * sigma) + b.a * (3.0 * sigma * dsigma) + b.v * ddsigma;
-    return s;
-  }
-  /// Original time at which the stop is reached, from t0.
-  double stopOffset() const { return 0.5 * T_; }
-
- private:
-  std::shared_ptr<const Trajectory> base_;
-  double t0_, T_;
-};
-
-/// The quickest RetimedStop of `base` from t0 (by steps of 10 %) whose sampled
-/// acceleration keeps the limit (speed only falls).
-std::shared_ptr<RetimedStop> stopAlong(const std::shared_ptr<const Trajectory>& base, double t0,
-                                       const Vehicle& vehicle) {
-  const TrajectorySample s0 = base->sample(t0);
-  const double a_cap = std::max(vehicle.max_acc, s0.a.norm()) * (1.0 + kLimitSlack);
-  double T = std::max(0.2, 2.0 * s0.v.norm() / vehicle.max_acc);
-  std::shared_ptr<RetimedStop> stop;
-  for (int i = 0; i < kBrakingSteps; ++i, T *= 1.1) {
-    stop = std::make_shared<RetimedStop>(base, t0, T);
-    bool ok = true;
-    for (int k = 0; k <= 100 && ok; ++k) ok = stop->sample(T * k / 100.0).a.norm() <= a_cap;
-    if (ok) break;
-  }
-  return stop;
-}
-
-double pathLength(const Trajectory& traj) {
-  double length = 0.0;
-  Vec3 prev = traj.sample(0.0).p;
-  const double T = traj.duration();
-  for (double t = kPathSampleStep; t < T + kPathSampleStep; t += kPathSampleStep) {
-    const Vec3 p = traj.sample(std::min(t, T)).p;
-    length += (p - prev).norm();
-    prev = p;
-  }
-  return length;
-}
-
-/// Scales v and a onto the limits when they exceed them (by the sampling slack of a
-/// validated trajectory at most), so that the searcher accepts the start state.
-State withinLimits(State s, const Vehicle& vehicle) {
-  const double speed = s.v.norm(), acc = s.a.norm();
-  if (speed > vehicle.max_vel) s.v *= vehicle.max_vel / speed;
-  if (acc > vehicle.max_acc) s.a *= vehicle.max_acc / acc;
-  return s;
-}
+constexpr double kYawSpeed = 0.1;      // [m/s] below this the heading is held
+constexpr double kTimeEpsilon = 1e-9;  // [s] for comparing simulated times
 
 }  // namespace
 
@@ -236,6 +142,18 @@ SimulatedSensor FlightOptions::makeSensor() const {
                                       : SimulatedSensor::depthCamera(camera, seed);
 }
 
+RecedingHorizonOptions FlightOptions::recedingHorizon() const {
+  RecedingHorizonOptions o;
+  o.horizon = horizon;
+  o.replan_interval = replan_interval;
+  o.replan_distance = replan_distance;
+  o.keep_pois = keep_pois;
+  o.local_goal_search = local_goal_search;
+  o.local_goal_clearance = local_goal_clearance;
+  o.frame_period = 1.0 / sensor_rate_hz;
+  return o;
+}
+
 // ------------------------------------------------------------------- world ---
 
 FlightWorld::FlightWorld(Scene s) : scene(std::move(s)), truth(scene.points), raycast(scene) {}
@@ -249,20 +167,6 @@ const char* FlightWorld::clearanceReference() const {
 }
 
 // ------------------------------------------------------------------ names ---
-
-const char* toString(ReplanReason reason) {
-  switch (reason) {
-    case ReplanReason::kInitial:
-      return "initial";
-    case ReplanReason::kTimer:
-      return "timer";
-    case ReplanReason::kHorizonEnd:
-      return "horizon_end";
-    case ReplanReason::kCollisionAhead:
-      return "collision_ahead";
-  }
-  return "?";
-}
 
 const char* toString(FlightStatus status) {
   switch (status) {
@@ -302,190 +206,27 @@ FlightSimulator::FlightSimulator(Map& map, Searcher& searcher, Optimizer& optimi
     : map_(map),
       vehicle_(vehicle),
       options_(std::move(options)),
-      safety_(planner.safety),
-      planner_options_(planner),
-      planner_(map, searcher, optimizer, vehicle, std::move(planner), std::move(names)) {}
+      loop_(map, searcher, optimizer, vehicle, std::move(planner), options_.recedingHorizon(),
+            std::move(names)) {}
 
 FlightSimulator::~FlightSimulator() = default;
 
-Vec3 FlightSimulator::localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
-                                double clearance, double search_radius, bool* moved) {
-  if (moved) *moved = false;
-  const Vec3 to_goal = goal - p;
-  const double distance = to_goal.norm();
-  const Vec3 nominal = distance <= horizon ? goal : Vec3(p + to_goal * (horizon / distance));
-  const Box3 bounds = map.bounds();
-  const auto free = [&](const Vec3& c) {
-    if (!bounds.contains(c) || map.isInflatedOccupied(c)) return false;
-    const DistanceResult d = map.longTermDistance(c);
-    return !(d.valid && d.distance < clearance);
-  };
-  if (free(nominal)) return nominal;
-  if (moved) *moved = true;
-  const double r0 = map.resolution();
-  for (double r = r0; r <= search_radius + 1e-9; r += r0) {
-    double best = kInf;
-    Vec3 best_c = nominal;
-    const auto consider = [&](const Vec3& c) {
-      const double d = (c - goal).norm();
-      if (d < best && free(c)) {
-        best = d;
-        best_c = c;
-      }
-    };
-    for (int k = 0; k < kLocalGoalDirections; ++k) {
-      const double a = 2.0 * kPi * k / kLocalGoalDirections;
-      consider(nominal + r * Vec3(std::cos(a), std::sin(a), 0.0));
-    }
-    consider(nominal + r * Vec3::UnitZ());
-    consider(nominal - r * Vec3::UnitZ());
-    if (std::isfinite(best)) return best_c;
+void FlightSimulator::record(const ReplanRecord& rec, FlightSample* sample) {
+  sample->plan_ms = rec.plan_ms;
+  sample->plan_cpu_ms = rec.plan_cpu_ms;
+  sample->event = rec.event;
+  if (rec.success) {
+    result_.max_position_jump =
+        std::max(result_.max_position_jump, (rec.planned_start.p - rec.start.p).norm());
+    result_.max_velocity_jump =
+        std::max(result_.max_velocity_jump, (rec.planned_start.v - rec.start.v).norm());
+    ++result_.replans;
+  } else {
+    ++result_.failed_replans;
   }
-  // Nothing free around it: the first free point on the way back to the vehicle.
-  const double back = (nominal - p).norm();
-  for (double s = r0; s < back; s += r0) {
-    const Vec3 c = nominal + (p - nominal) * (s / back);
-    if (free(c)) return c;
-  }
-  if (moved) *moved = false;
-  return nominal;
-}
-
-PolyTrajectory FlightSimulator::brakingTrajectory(const State& s, const Vehicle& vehicle) {
-  const double speed = s.v.norm();
-  double T = std::max(0.1, speed / vehicle.max_acc);
-  const double v_cap = std::max(vehicle.max_vel, speed) * (1.0 + kLimitSlack);
-  const double a_cap = std::max(vehicle.max_acc, s.a.norm()) * (1.0 + kLimitSlack);
-  PolySegment seg;
-  for (int i = 0; i < kBrakingSteps; ++i, T *= 1.1) {
-    State stop;
-    // Where a smooth stop from (v, a) comes to rest; any point works, this one keeps the
-    // profile monotone for a start at constant velocity.
-    stop.p = s.p + s.v * (0.5 * T) + s.a * (T * T / 12.0);
-    seg = PolySegment::minimumJerk(s, stop, T);
-    bool ok = true;
-    for (int k = 0; k <= 50 && ok; ++k) {
-      const TrajectorySample x = seg.sample(T * k / 50.0);
-      ok = x.v.norm() <= v_cap && x.a.norm() <= a_cap;
-    }
-    if (ok) break;
-  }
-  return PolyTrajectory({seg});
-}
-
-double FlightSimulator::firstUnsafeTime(const Trajectory& traj, double t0) const {
-  const TrajectoryTail rest(traj, t0);
-  if (rest.duration() < 1e-6) return map_.isInflatedOccupied(rest.sample(0.0).p) ? 0.0 : kInf;
-  const SafetyReport report = checkSafety(rest, map_, vehicle_, safety_);
-  return report.collision_free ? kInf : std::max(0.0, report.first_unsafe_t);
-}
-
-std::optional<PolyTrajectory> FlightSimulator::escapeTrajectory(const Map& map, const State& s,
-                                                                const Vehicle& vehicle,
-                                                                double clearance) {
-  const DistanceResult d = map.longTermDistance(s.p);
-  if (!d.valid) return std::nullopt;
-  const auto clear = [&](const Vec3& p) {
-    if (!map.bounds().contains(p) || map.isInflatedOccupied(p)) return false;
-    const DistanceResult e = map.longTermDistance(p);
-    return !(e.valid && e.distance < clearance);
-  };
-  // The shortest minimum-jerk move to rest at `target` within the limits that never comes
-  // closer to an obstacle than the start is.
-  const auto moveTo = [&](const Vec3& target) -> std::optional<PolyTrajectory> {
-    const double length = (target - s.p).norm();
-    for (double T = std::max(0.3, 2.0 * std::sqrt(length / vehicle.max_acc)); T < 30.0; T *= 1.1) {
-      const PolySegment seg = PolySegment::minimumJerk(s, State{target}, T);
-      bool ok = true;
-      for (int k = 0; k <= 50 && ok; ++k) {
-        const TrajectorySample x = seg.sample(T * k / 50.0);
-        ok = x.v.norm() <= vehicle.max_vel && x.a.norm() <= vehicle.max_acc * (1.0 + kLimitSlack);
-        const DistanceResult e = map.longTermDistance(x.p);
-        ok = ok && (!e.valid || e.distance >= d.distance - 1e-3);
-      }
-      if (ok) return PolyTrajectory({seg});
-    }
-    return std::nullopt;
-  };
-  // Directions to try, best first: straight away from the nearest obstacle (the distance
-  // gradient), then that direction turned about the vertical by 30, 60 and 90 degrees either
-  // way, then up and down. Between two obstacles the gradient can point at the other one;
-  // a turned direction then finds the gap. Each goes far enough to reach `clearance` in free
-  // space, and the first whose end is clear and whose move keeps the start's distance wins.
-  Vec3 away = d.gradient.norm() > 0.5 ? Vec3(d.gradient.normalized()) : Vec3::UnitX();
-  std::vector<Vec3> directions{away};
-  const Vec3 flat(away.x(), away.y(), 0.0);
-  const Vec3 base = flat.norm() > 1e-6 ? Vec3(flat.normalized()) : Vec3::UnitX();
-  for (int deg : {30, -30, 60, -60, 90, -90, 120, -120, 180}) {
-    const double a = deg * kPi / 180.0;
-    directions.emplace_back(std::cos(a) * base.x() - std::sin(a) * base.y(),
-                            std::sin(a) * base.x() + std::cos(a) * base.y(), 0.0);
-  }
-  directions.push_back(Vec3::UnitZ());
-  directions.push_back(-Vec3::UnitZ());
-  const double step = clearance - d.distance + map.resolution();
-  for (const Vec3& dir : directions) {
-    for (const double length : {step, step + clearance}) {
-      const Vec3 target = s.p + dir * length;
-      if (!clear(target)) continue;
-      if (auto move = moveTo(target)) return move;
-    }
-  }
-  return std::nullopt;
-}
-
-bool FlightSimulator::restIsSafe() const {
-  return !trajectory_ || !std::isfinite(firstUnsafeTime(*trajectory_, t_ - trajectory_t0_));
-}
-
-void FlightSimulator::keepOrBrake(ReplanRecord* rec, FlightSample* sample) {
-  const double t_rel = t_ - trajectory_t0_;
-  const double unsafe_at = firstUnsafeTime(*trajectory_, t_rel);
-  if (!std::isfinite(unsafe_at)) return;  // still safe: keep flying it
-  if (trajectory_is_stop_) {
-    // Already braking: a new stop from here would be the same stop, and nesting stops
-    // along stops would make every sample of the trajectory dearer.
-    sample->event += ";braking";
-    return;
-  }
-  // A stop along the trajectory's own path reaches rest after stopOffset() of its time.
-  const auto along = stopAlong(trajectory_, t_rel, vehicle_);
-  const double period = 1.0 / options_.sensor_rate_hz;
-  // Started one frame later, the stop would still end before the danger: keep flying
-  // and try again then, with one more frame in the map.
-  const auto later = stopAlong(trajectory_, t_rel + period, vehicle_);
-  if (period + later->stopOffset() + kStopMargin < unsafe_at) {
-    sample->event += ";unsafe_ahead";
-    return;
-  }
-  // Brake: along the path, unless that stop is unsafe and a straight one is safe. The path
-  // was planned inside the workspace, so its stop stays there; a straight stop is only taken
-  // when it does too.
-  std::shared_ptr<const Trajectory> straight =
-      std::make_shared<PolyTrajectory>(brakingTrajectory(reference_, vehicle_));
-  const auto insideWorkspace = [&](const Trajectory& traj) {
-    if (!workspace_) return true;
-    const Vec3 tol = Vec3::Constant(SafetyOptions::kWorkspaceTolerance);
-    const Box3 box(workspace_->min() - tol, workspace_->max() + tol);
-    for (const auto& x : traj.sampleEvery(kPathSampleStep))
-      if (!box.contains(x.p)) return false;
-    return true;
-  };
-  // A straight stop is taken only when it is safe to its end: one that only meets the danger
-  // later may just be slower (a long stop from a state it cannot brake hard from), and it
-  // leaves the path that was planned and checked.
-  const double along_unsafe = firstUnsafeTime(*along, 0.0);
-  std::shared_ptr<const Trajectory> brake = along;
-  if (std::isfinite(along_unsafe) && !std::isfinite(firstUnsafeTime(*straight, 0.0)) &&
-      insideWorkspace(*straight))
-    brake = straight;
-  trajectory_ = brake;
-  trajectory_t0_ = t_;
-  trajectory_to_goal_ = false;
-  trajectory_is_stop_ = true;
-  rec->braked = true;
-  ++result_.brakes;
-  sample->event += brake == along ? ";brake_along_path" : ";brake_straight";
+  if (rec.braked) ++result_.brakes;
+  if (rec.escaped) ++result_.escapes;
+  result_.replan_log.push_back(rec);
 }
 
 void FlightSimulator::finish(FlightStatus status, const std::string& reason) {
@@ -506,14 +247,11 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   result_.sensor = sensor_->description();
   result_.clearance_reference = world_->clearanceReference();
   result_.min_clearance = kInf;
-  workspace_.reset();
-  if (planner_options_.workspace_bounds)
-    workspace_ = SequentialPlanner::workspaceBox(world_->scene.bounds, vehicle_, planner_options_);
+  loop_.begin(world_->scene.bounds, goal);
   goal_ = goal;
   t_ = 0.0;
   step_index_ = 0;
   next_frame_t_ = 0.0;
-  last_attempt_t_ = -kInf;
   reference_ = State{start};
   p_ = start;
   v_ = Vec3::Zero();
@@ -522,10 +260,6 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   in_collision_ = false;
   best_goal_distance_ = (start - goal).norm();
   last_progress_t_ = 0.0;
-  trajectory_.reset();
-  trajectory_t0_ = 0.0;
-  trajectory_to_goal_ = false;
-  trajectory_is_stop_ = false;
 
   FlightSample sample;
   sample.t = 0.0;
@@ -538,7 +272,7 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
     ++result_.collisions;
   }
   takeFrame(&sample);
-  replan(ReplanReason::kInitial, &sample);
+  record(loop_.replan(t_, ReplanReason::kInitial, reference_), &sample);
   sample.yaw = yaw_;
   sample.replans = result_.replans;
   result_.samples.push_back(sample);
@@ -568,73 +302,12 @@ void FlightSimulator::takeFrame(FlightSample* sample) {
   f.memory_bytes = stats.memory_bytes;
   f.rays = scan.ranges.size();
   f.hits = scan.hits;
-  f.trajectory_unsafe = !restIsSafe();
+  f.trajectory_unsafe = !loop_.restIsSafe(t_);
   result_.frames.push_back(f);
   sample->map_ms = f.update_ms;
   sample->map_cpu_ms = f.update_cpu_ms;
   sample->event = "frame";
   next_frame_t_ += 1.0 / options_.sensor_rate_hz;
-}
-
-void FlightSimulator::replan(ReplanReason reason, FlightSample* sample) {
-  last_attempt_t_ = t_;
-  if (!options_.keep_pois) map_.clearPois();
-  ReplanRecord rec;
-  rec.t = t_;
-  rec.reason = reason;
-  rec.start = reference_;
-  const double clearance =
-      std::max(options_.local_goal_clearance, vehicle_.radius + map_.resolution());
-  const Stopwatch goal_watch;
-  const double goal_cpu0 = threadCpuMs();
-  rec.local_goal = localGoal(map_, reference_.p, goal_, options_.horizon, clearance,
-                             options_.local_goal_search, &rec.local_goal_moved);
-  rec.to_goal = (rec.local_goal - goal_).norm() < 1e-9;
-  rec.local_goal_ms = goal_watch.elapsedMs();
-  rec.local_goal_cpu_ms = threadCpuMs() - goal_cpu0;
-  const Stopwatch watch;
-  const double cpu0 = threadCpuMs();
-  const PlanResult plan = planner_.plan(withinLimits(reference_, vehicle_), State{rec.local_goal});
-  rec.plan_ms = watch.elapsedMs();
-  rec.plan_cpu_ms = threadCpuMs() - cpu0;
-  rec.pois = plan.pois.size();
-  rec.timing = plan.timing;
-  rec.success = plan.ok() && plan.trajectory;
-  rec.used_search_fallback = rec.success && plan.used_search_fallback;
-  sample->plan_ms = rec.plan_ms;
-  sample->plan_cpu_ms = rec.plan_cpu_ms;
-  sample->event = std::string(rec.success ? "replan:" : "replan_failed:") + toString(reason);
-  if (rec.success) {
-    trajectory_ = plan.trajectory;
-    trajectory_t0_ = t_;
-    trajectory_to_goal_ = rec.to_goal;
-    trajectory_is_stop_ = false;
-    rec.planned_start = trajectory_->sample(0.0).state();
-    result_.max_position_jump =
-        std::max(result_.max_position_jump, (rec.planned_start.p - rec.start.p).norm());
-    result_.max_velocity_jump =
-        std::max(result_.max_velocity_jump, (rec.planned_start.v - rec.start.v).norm());
-    ++result_.replans;
-  } else {
-    rec.message = plan.message;
-    ++result_.failed_replans;
-    if (plan.search.status == SearchStatus::kStartInfeasible &&
-        reference_.v.norm() < kEscapeSpeed) {
-      // Too close to an obstacle for the searcher to start: step away from it first.
-      if (auto escape = escapeTrajectory(map_, reference_, vehicle_, clearance)) {
-        trajectory_ = std::make_shared<PolyTrajectory>(std::move(*escape));
-        trajectory_t0_ = t_;
-        trajectory_to_goal_ = false;
-        trajectory_is_stop_ = false;
-        rec.escaped = true;
-        ++result_.escapes;
-        sample->event += ";escape";
-      }
-    } else if (trajectory_) {
-      keepOrBrake(&rec, sample);
-    }
-  }
-  result_.replan_log.push_back(rec);
 }
 
 void FlightSimulator::step() {
@@ -644,7 +317,7 @@ void FlightSimulator::step() {
   const double dt = options_.step;
 
   // Reference and vehicle.
-  if (trajectory_) reference_ = trajectory_->sample(t_ - trajectory_t0_).state();
+  if (const std::optional<State> r = loop_.reference(t_)) reference_ = *r;
   const Vec3 p_prev = p_;
   if (options_.tracking == TrackingMode::kLag) {
     p_ += (reference_.p - p_) * (1.0 - std::exp(-dt / options_.lag_time_constant));
@@ -673,27 +346,15 @@ void FlightSimulator::step() {
     best_goal_distance_ = to_goal;
     last_progress_t_ = t_;
   }
-  if (workspace_ && !workspace_->contains(p_)) ++result_.samples_outside_workspace;
+  if (loop_.workspace() && !loop_.workspace()->contains(p_)) ++result_.samples_outside_workspace;
 
   const bool at_goal = (p_ - goal_).norm() <= options_.goal_tolerance;
   if (!at_goal && t_ + kTimeEpsilon >= next_frame_t_) {
     // Replanning happens at frames, after the map update, as an onboard planner would.
     takeFrame(&sample);
-    const bool unsafe = result_.frames.back().trajectory_unsafe;
-    double left = 0.0;
-    if (trajectory_) left = pathLength(TrajectoryTail(*trajectory_, t_ - trajectory_t0_));
-    // After a failed attempt only the timer retries (or new danger): a failing search
-    // tends to fail again until the map changes, and each one costs its whole budget.
-    const bool timer_due = t_ - last_attempt_t_ + kTimeEpsilon >= options_.replan_interval;
-    const bool last_failed = !result_.replan_log.empty() && !result_.replan_log.back().success;
-    if (unsafe) {
-      replan(ReplanReason::kCollisionAhead, &sample);
-    } else if (!trajectory_to_goal_ && left < options_.replan_distance &&
-               (!last_failed || timer_due)) {
-      replan(ReplanReason::kHorizonEnd, &sample);
-    } else if (!trajectory_to_goal_ && timer_due) {
-      replan(ReplanReason::kTimer, &sample);
-    }
+    const bool safe = !result_.frames.back().trajectory_unsafe;
+    if (const std::optional<ReplanReason> reason = loop_.replanDue(t_, safe))
+      record(loop_.replan(t_, *reason, reference_), &sample);
   }
   sample.yaw = yaw_;
   sample.replans = result_.replans;

@@ -22,6 +22,10 @@
 //        safe longer), within the limits.
 //   stop:  within goal_tolerance of the goal, or at time_limit.
 //
+// The decisions (when to replan, the local goal, the checks of the trajectory ahead, brake and
+// escape) are RecedingHorizon's (receding_horizon.hpp), which the ROS node drives too; this
+// class adds the simulated vehicle, sensor, clock and log.
+//
 // Simulated time is independent of the wall clock: planning and map updates are
 // timed but take no simulated time (the loop is deterministic for a given seed
 // unless a planning budget runs out).
@@ -44,6 +48,7 @@
 #include "poiplan/map.hpp"
 #include "poiplan/optimizer.hpp"
 #include "poiplan/params.hpp"
+#include "poiplan/sim/receding_horizon.hpp"
 #include "poiplan/sim/scene.hpp"
 #include "poiplan/searcher.hpp"
 #include "poiplan/sim/sensors.hpp"
@@ -85,6 +90,8 @@ struct FlightOptions {
   static FlightOptions fromParams(const ParamSet& params);
   /// The sensor these options describe. @throw ConfigError (see SimulatedSensor).
   SimulatedSensor makeSensor() const;
+  /// The replanning settings among these (frame_period from sensor_rate_hz).
+  RecedingHorizonOptions recedingHorizon() const;
 };
 
 /// What the vehicle flies in: the scene, its ground truth and what the sensor sees.
@@ -104,30 +111,6 @@ struct FlightWorld {
 /// The configuration's `fly` section (registered by the experiments library); its defaults
 /// are FlightOptions', DepthCameraConfig's and LidarConfig's.
 const ParamSchema& flySchema();
-
-enum class ReplanReason { kInitial, kTimer, kHorizonEnd, kCollisionAhead };
-const char* toString(ReplanReason reason);
-
-/// One replanning attempt.
-struct ReplanRecord {
-  double t = 0.0;  ///< [s] simulated time
-  ReplanReason reason = ReplanReason::kInitial;
-  bool success = false;
-  std::string message;  ///< the planner's, when it failed
-  State start;          ///< the reference state the plan started from
-  State planned_start;  ///< the new trajectory at its t = 0 (when success)
-  Vec3 local_goal{Vec3::Zero()};
-  bool local_goal_moved = false;      ///< the nominal local goal was blocked
-  bool to_goal = false;               ///< the local goal was the goal itself
-  bool braked = false;                ///< failed, the current trajectory was unsafe: braking
-  bool escaped = false;               ///< failed on a refused start: stepping away from an obstacle
-  bool used_search_fallback = false;  ///< the planner returned its search trajectory
-  double plan_ms = 0.0;               ///< wall clock of SequentialPlanner::plan
-  double plan_cpu_ms = 0.0;           ///< its thread CPU time (robust to a shared machine)
-  PlanTiming timing;                  ///< the plan's stages (wall and CPU)
-  double local_goal_ms = 0.0, local_goal_cpu_ms = 0.0;  ///< choosing the local goal
-  std::size_t pois = 0;               ///< POIs the plan offered to the map
-};
 
 /// One sensor frame.
 struct FrameRecord {
@@ -225,47 +208,34 @@ class FlightSimulator {
   const State& reference() const { return reference_; }
   const Vec3& position() const { return p_; }
   /// The trajectory being flown and the simulated time it started at.
-  const Trajectory* trajectory() const { return trajectory_.get(); }
-  double trajectoryStart() const { return trajectory_t0_; }
+  const Trajectory* trajectory() const { return loop_.trajectory().get(); }
+  double trajectoryStart() const { return loop_.trajectoryStart(); }
   const FlightResult& result() const { return result_; }
   const Map& map() const { return map_; }
 
-  /// The local goal from `p` (see docs/flight.md "Local goal"): the goal when it is within
-  /// the horizon, else the point `horizon` along the straight line to it; when that point
-  /// is out of the map, in inflated occupancy or closer than `clearance` to an obstacle in
-  /// the map, the free candidate nearest to the goal on the smallest ring (16 directions
-  /// horizontally, plus up and down) of radius k voxels around it, up to
-  /// `search_radius`; the nominal point when none is free. Sets *moved when it moved it.
+  /// RecedingHorizon's (kept here for callers of the simulator).
   static Vec3 localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
-                        double clearance, double search_radius, bool* moved = nullptr);
-  /// A stop from `s` within the limits: a minimum-jerk quintic to rest, the shortest
-  /// duration (by steps of 10 %) whose sampled speed and acceleration keep the limits.
-  static PolyTrajectory brakingTrajectory(const State& s, const Vehicle& vehicle);
-  /// A short move from `s` (slow) to rest where the map has `clearance`: straight along the
-  /// long-term distance gradient, or when that end is not clear (between two obstacles) that
-  /// direction turned about the vertical, or up or down; within the limits and never closer
-  /// to an obstacle than at its start. Nothing when no direction works.
+                        double clearance, double search_radius, bool* moved = nullptr) {
+    return RecedingHorizon::localGoal(map, p, goal, horizon, clearance, search_radius, moved);
+  }
+  static PolyTrajectory brakingTrajectory(const State& s, const Vehicle& vehicle) {
+    return RecedingHorizon::brakingTrajectory(s, vehicle);
+  }
   static std::optional<PolyTrajectory> escapeTrajectory(const Map& map, const State& s,
-                                                        const Vehicle& vehicle, double clearance);
+                                                        const Vehicle& vehicle, double clearance) {
+    return RecedingHorizon::escapeTrajectory(map, s, vehicle, clearance);
+  }
 
  private:
   void takeFrame(FlightSample* sample);
-  /// Time from t0 on `traj` of its first sample in inflated occupancy; infinity when none.
-  double firstUnsafeTime(const Trajectory& traj, double t0) const;
-  bool restIsSafe() const;
-  /// After a failed replan: keep the current trajectory while a stop along it can still
-  /// wait a frame, else brake along its path (or straight, when that stays safe longer).
-  void keepOrBrake(ReplanRecord* rec, FlightSample* sample);
-  void replan(ReplanReason reason, FlightSample* sample);
+  /// Records an attempt of the loop in the result and the sample.
+  void record(const ReplanRecord& rec, FlightSample* sample);
   void finish(FlightStatus status, const std::string& reason);
 
   Map& map_;
   Vehicle vehicle_;
   FlightOptions options_;
-  SafetyOptions safety_;  ///< the planner's, for checking the trajectory ahead
-  PlannerOptions planner_options_;
-  std::optional<Box3> workspace_;  ///< the planner's, over the world's bounds (when it keeps one)
-  SequentialPlanner planner_;
+  RecedingHorizon loop_;
   std::unique_ptr<SimulatedSensor> sensor_;
   std::shared_ptr<const FlightWorld> world_;
   FlightResult result_;
@@ -273,17 +243,12 @@ class FlightSimulator {
   double t_ = 0.0;
   std::size_t step_index_ = 0;
   double next_frame_t_ = 0.0;
-  double last_attempt_t_ = 0.0;
   State reference_;
   Vec3 p_{Vec3::Zero()}, v_{Vec3::Zero()};
   double yaw_ = 0.0;
   bool in_collision_ = false;
   double best_goal_distance_ = 0.0;  ///< distance to the goal at the last progress [m]
   double last_progress_t_ = 0.0;     ///< when it last came stall_progress nearer the goal
-  std::shared_ptr<const Trajectory> trajectory_;
-  double trajectory_t0_ = 0.0;
-  bool trajectory_to_goal_ = false;
-  bool trajectory_is_stop_ = false;  ///< the current trajectory is a brake
 };
 
 }  // namespace poiplan::sim
