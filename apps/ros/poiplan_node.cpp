@@ -1,0 +1,655 @@
+// poiplan_node: a ROS 1 node around the receding-horizon loop of `poiplan fly` (docs/ros.md).
+//
+// It maps from a depth camera (sensor_msgs/Image 16UC1 or 32FC1 with its CameraInfo) or a
+// point cloud (sensor_msgs/PointCloud2), follows the vehicle's odometry (nav_msgs/Odometry),
+// plans to a goal (geometry_msgs/PoseStamped, RViz's 2D Nav Goal) with the configuration's
+// map, searcher and optimizer, and replans after every frame by the rules of sim::RecedingHorizon
+// (the code `poiplan fly` runs). It publishes the trajectory (trajectory_msgs/
+// MultiDOFJointTrajectory), a setpoint stream for a tracking controller (one-point
+// MultiDOFJointTrajectory: position, velocity, acceleration, as RotorS' command/trajectory),
+// nav_msgs/Path, RViz markers and a diagnostic_msgs/DiagnosticArray status.
+//
+// The configuration is a poiplan YAML file (the CLI's schema and errors); ROS parameters name
+// it (~config) and its --set overrides (~overrides), plus topics, frames and rates.
+//
+// Time: the loop's clock is ROS time in seconds since the node started (use_sim_time works).
+// Threads: one spinner thread runs every callback; tf2's listener has its own.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/image_encodings.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2_ros/transform_listener.h>
+#include <trajectory_msgs/MultiDOFJointTrajectory.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "poiplan/assembly.hpp"
+#include "poiplan/config.hpp"
+#include "poiplan/deadline.hpp"
+#include "poiplan/depth_image.hpp"
+#include "poiplan/error.hpp"
+#include "poiplan/experiments/sections.hpp"
+#include "poiplan/plugin_registry.hpp"
+#include "poiplan/sim/flight.hpp"
+#include "poiplan/sim/receding_horizon.hpp"
+#include "poiplan/sim/scene.hpp"
+
+namespace {
+
+using poiplan::State;
+using poiplan::Vec3;
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 2;
+
+/// R_C_S: the sensor frame S of map.hpp (x forward, y left, z up) in a camera's optical frame C
+/// (z forward, x right, y down; REP 103).
+Eigen::Matrix3d opticalFromSensor() {
+  Eigen::Matrix3d R;
+  R << 0, -1, 0,  //
+      0, 0, -1,   //
+      1, 0, 0;
+  return R;
+}
+
+Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Vec3(t.translation.x, t.translation.y, t.translation.z);
+  T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return T;
+}
+
+Eigen::Isometry3d toIsometry(const geometry_msgs::Pose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  T.linear() = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
+                                  p.orientation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return T;
+}
+
+geometry_msgs::Vector3 toVector3(const Vec3& v) {
+  geometry_msgs::Vector3 m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+
+geometry_msgs::Point toPoint(const Vec3& v) {
+  geometry_msgs::Point m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.w = std::cos(0.5 * yaw);
+  q.z = std::sin(0.5 * yaw);
+  return q;
+}
+
+/// `~name` as a list of strings: a list (a launch file's rosparam), or one string of items
+/// separated by ';' (the command line's _name:=a;b, which roscpp reads as a string).
+std::vector<std::string> stringList(const ros::NodeHandle& nh, const std::string& name) {
+  std::vector<std::string> list;
+  if (nh.getParam(name, list)) return list;
+  std::string text;
+  if (!nh.getParam(name, text)) return list;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(';', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    if (item.find_first_not_of(" \t") != std::string::npos) list.push_back(item);
+    begin = end + 1;
+  }
+  return list;
+}
+
+/// Settings that are ROS's, not poiplan's: topics, frames, rates.
+struct NodeOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugin_path;
+  std::string frame_id = "world";
+  std::string depth_topic = "camera/depth/image_rect_raw";
+  std::string camera_info_topic = "camera/depth/camera_info";
+  std::string cloud_topic = "cloud";
+  std::string odom_topic = "odom";
+  std::string goal_topic = "/move_base_simple/goal";
+  bool use_tf = true;
+  double tf_timeout = 0.05;  ///< [s] wait for a sensor's transform at its stamp
+  /// The sensor's offset from the odometry's body frame, when no TF is available; the sensor's
+  /// S frame (x forward, y left, z up) is then the body's axes.
+  std::vector<double> sensor_offset{0.0, 0.0, 0.0};
+  double setpoint_rate = 50.0;  ///< [Hz]
+  double status_rate = 2.0;     ///< [Hz]
+  double marker_rate = 1.0;     ///< [Hz], only while someone listens
+  double marker_range = 4.0;    ///< [m] half-width of the occupied-voxel box around the vehicle
+  double trajectory_dt = 0.05;  ///< [s] between points of the published trajectory
+
+  static NodeOptions fromParams(const ros::NodeHandle& p) {
+    NodeOptions o;
+    p.getParam("config", o.config_path);
+    o.overrides = stringList(p, "overrides");
+    o.plugin_path = stringList(p, "plugin_path");
+    p.param("frame_id", o.frame_id, o.frame_id);
+    p.param("depth_topic", o.depth_topic, o.depth_topic);
+    p.param("camera_info_topic", o.camera_info_topic, o.camera_info_topic);
+    p.param("cloud_topic", o.cloud_topic, o.cloud_topic);
+    p.param("odom_topic", o.odom_topic, o.odom_topic);
+    p.param("goal_topic", o.goal_topic, o.goal_topic);
+    p.param("use_tf", o.use_tf, o.use_tf);
+    p.param("tf_timeout", o.tf_timeout, o.tf_timeout);
+    p.param("sensor_offset", o.sensor_offset, o.sensor_offset);
+    p.param("setpoint_rate", o.setpoint_rate, o.setpoint_rate);
+    p.param("status_rate", o.status_rate, o.status_rate);
+    p.param("marker_rate", o.marker_rate, o.marker_rate);
+    p.param("marker_range", o.marker_range, o.marker_range);
+    p.param("trajectory_dt", o.trajectory_dt, o.trajectory_dt);
+    if (o.config_path.empty())
+      throw poiplan::ConfigError(
+          "~config: no configuration given; set the node's private parameter 'config' to a "
+          "poiplan YAML file (_config:=configs/ros/pillars_depth.yaml, or <param name=\"config\"> "
+          "in a launch file)");
+    if (o.sensor_offset.size() != 3)
+      throw poiplan::ConfigError("~sensor_offset: needs 3 numbers [x, y, z] in metres, got " +
+                                 std::to_string(o.sensor_offset.size()));
+    for (const auto& [name, value] : {std::pair{"setpoint_rate", o.setpoint_rate},
+                                      std::pair{"status_rate", o.status_rate},
+                                      std::pair{"marker_rate", o.marker_rate},
+                                      std::pair{"trajectory_dt", o.trajectory_dt}})
+      if (!(value > 0.0))
+        throw poiplan::ConfigError(std::string("~") + name + " = " + std::to_string(value) +
+                                   " must be positive");
+    return o;
+  }
+};
+
+/// The node: components, the shared receding-horizon loop, ROS in and out.
+class PlannerNode {
+ public:
+  PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeOptions options,
+              const poiplan::Configuration& config, const poiplan::PluginRegistry& registry)
+      : nh_(nh),
+        pnh_(pnh),
+        options_(std::move(options)),
+        vehicle_(config.vehicle()),
+        fly_(poiplan::sim::FlightOptions::fromParams(config.section("fly"))),
+        components_(poiplan::buildComponents(config, registry)),
+        bounds_(poiplan::sim::makeScene(config.section("scene"), config.section("query")).bounds),
+        loop_(makeLoop(config)),
+        t_base_(ros::Time::now()) {
+    components_.map->reset(bounds_);
+    loop_->begin(bounds_, bounds_.center());
+    if (options_.use_tf) {
+      tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+    }
+    trajectory_pub_ = pnh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("trajectory", 1, true);
+    setpoint_pub_ = pnh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("setpoint", 10);
+    path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
+    marker_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    status_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticArray>("status", 10);
+    depth_sub_ = nh_.subscribe(options_.depth_topic, 2, &PlannerNode::onDepth, this);
+    info_sub_ = nh_.subscribe(options_.camera_info_topic, 2, &PlannerNode::onCameraInfo, this);
+    cloud_sub_ = nh_.subscribe(options_.cloud_topic, 2, &PlannerNode::onCloud, this);
+    odom_sub_ = nh_.subscribe(options_.odom_topic, 10, &PlannerNode::onOdometry, this);
+    goal_sub_ = nh_.subscribe(options_.goal_topic, 2, &PlannerNode::onGoal, this);
+    setpoint_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.setpoint_rate),
+                                      &PlannerNode::onSetpointTimer, this);
+    status_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.status_rate),
+                                    [this](const ros::TimerEvent&) { publishStatus(); });
+    marker_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.marker_rate),
+                                    [this](const ros::TimerEvent&) { publishMarkers(); });
+    ROS_INFO("poiplan_node: %s, %s, %s; map over [%.1f %.1f %.1f]..[%.1f %.1f %.1f] in '%s'; "
+             "depth '%s', cloud '%s', odometry '%s', goal '%s'",
+             config.map().plugin.c_str(), config.searcher().plugin.c_str(),
+             config.optimizer().plugin.c_str(), bounds_.min().x(), bounds_.min().y(),
+             bounds_.min().z(), bounds_.max().x(), bounds_.max().y(), bounds_.max().z(),
+             options_.frame_id.c_str(), nh_.resolveName(options_.depth_topic).c_str(),
+             nh_.resolveName(options_.cloud_topic).c_str(),
+             nh_.resolveName(options_.odom_topic).c_str(),
+             nh_.resolveName(options_.goal_topic).c_str());
+  }
+
+ private:
+  std::unique_ptr<poiplan::sim::RecedingHorizon> makeLoop(const poiplan::Configuration& config) {
+    poiplan::sim::RecedingHorizonOptions o = fly_.recedingHorizon();
+    // As `poiplan fly`: a local goal keeps the searcher's d_sear plus a voxel.
+    const poiplan::ParamSet& sp = config.searcher().params;
+    if (sp.has("d_sear")) o.local_goal_clearance = sp.getDouble("d_sear") + components_.map->resolution();
+    return std::make_unique<poiplan::sim::RecedingHorizon>(
+        *components_.map, *components_.searcher, *components_.optimizer, vehicle_,
+        config.plannerOptions(), o, components_.names);
+  }
+
+  double now() const { return (ros::Time::now() - t_base_).toSec(); }
+
+  /// T_W_X of a message's frame at its stamp: TF when it has it, else nothing.
+  std::optional<Eigen::Isometry3d> lookup(const std::string& frame, const ros::Time& stamp) {
+    if (!tf_buffer_ || frame.empty()) return std::nullopt;
+    if (frame == options_.frame_id) return Eigen::Isometry3d::Identity();
+    std::string why;
+    if (!tf_buffer_->canTransform(options_.frame_id, frame, stamp, ros::Duration(options_.tf_timeout), &why)) {
+      ROS_WARN_THROTTLE(5.0, "poiplan_node: no transform %s <- %s at the frame's stamp (%s); "
+                        "using odometry and ~sensor_offset", options_.frame_id.c_str(), frame.c_str(),
+                        why.c_str());
+      return std::nullopt;
+    }
+    return toIsometry(tf_buffer_->lookupTransform(options_.frame_id, frame, stamp).transform);
+  }
+
+  /// The sensor frame S from odometry and ~sensor_offset (S along the body's axes).
+  std::optional<Eigen::Isometry3d> fallbackSensorPose() const {
+    if (!T_W_B_) return std::nullopt;
+    Eigen::Isometry3d T = *T_W_B_;
+    T.translate(Vec3(options_.sensor_offset[0], options_.sensor_offset[1], options_.sensor_offset[2]));
+    return T;
+  }
+
+  void onCameraInfo(const sensor_msgs::CameraInfo& info) {
+    camera_ = poiplan::PinholeCamera{info.K[0], info.K[4], info.K[2], info.K[5]};
+  }
+
+  void onOdometry(const nav_msgs::Odometry& odom) {
+    T_W_B_ = toIsometry(odom.pose.pose);
+    // The twist is in the child frame (the body).
+    v_W_ = T_W_B_->linear() * Vec3(odom.twist.twist.linear.x, odom.twist.twist.linear.y,
+                                   odom.twist.twist.linear.z);
+    if (!odom.header.frame_id.empty() && odom.header.frame_id != options_.frame_id)
+      ROS_WARN_THROTTLE(10.0, "poiplan_node: odometry is in '%s', the node plans in '%s' "
+                        "(~frame_id); publish odometry in that frame or set ~frame_id",
+                        odom.header.frame_id.c_str(), options_.frame_id.c_str());
+    if (goal_active_ && (T_W_B_->translation() - loop_->goal()).norm() <= fly_.goal_tolerance) {
+      goal_active_ = false;
+      status_ = "reached_goal";
+      ROS_INFO("poiplan_node: reached the goal");
+    }
+    if (pending_goal_) startGoal(*pending_goal_, pending_goal_received_);
+  }
+
+  void onDepth(const sensor_msgs::ImageConstPtr& image) {
+    namespace enc = sensor_msgs::image_encodings;
+    if (!camera_) {
+      ROS_WARN_THROTTLE(5.0, "poiplan_node: depth image without camera info yet (waiting on '%s')",
+                        nh_.resolveName(options_.camera_info_topic).c_str());
+      return;
+    }
+    const bool mm = image->encoding == enc::TYPE_16UC1 || image->encoding == enc::MONO16;
+    if (!mm && image->encoding != enc::TYPE_32FC1) {
+      ROS_ERROR_THROTTLE(5.0, "poiplan_node: depth image '%s' has encoding '%s'; poiplan reads "
+                         "16UC1 (millimetres) and 32FC1 (metres)", nh_.resolveName(options_.depth_topic).c_str(),
+                         image->encoding.c_str());
+      return;
+    }
+    if (image->is_bigendian) {
+      ROS_ERROR_THROTTLE(5.0, "poiplan_node: big-endian depth images are not supported");
+      return;
+    }
+    const std::size_t w = image->width, h = image->height;
+    const std::size_t bytes = mm ? 2 : 4;
+    if (image->step < w * bytes || image->data.size() < image->step * h) {
+      ROS_ERROR_THROTTLE(5.0, "poiplan_node: depth image of %zu x %zu with step %u holds %zu bytes",
+                         w, h, image->step, image->data.size());
+      return;
+    }
+    Eigen::Isometry3d T_W_S;
+    if (auto T_W_C = lookup(image->header.frame_id, image->header.stamp)) {
+      T_W_S = *T_W_C;
+      T_W_S.linear() = T_W_C->linear() * opticalFromSensor();
+    } else if (auto T = fallbackSensorPose()) {
+      T_W_S = *T;
+    } else {
+      ROS_WARN_THROTTLE(5.0, "poiplan_node: no sensor pose (no TF and no odometry yet)");
+      return;
+    }
+    depth_m_.resize(w * h);
+    for (std::size_t v = 0; v < h; ++v) {
+      const std::uint8_t* row = image->data.data() + v * image->step;
+      for (std::size_t u = 0; u < w; ++u) {
+        if (mm) {
+          std::uint16_t d;
+          std::memcpy(&d, row + 2 * u, 2);
+          depth_m_[v * w + u] = d == 0 ? 0.0f : 0.001f * static_cast<float>(d);
+        } else {
+          std::memcpy(&depth_m_[v * w + u], row + 4 * u, 4);
+        }
+      }
+    }
+    last_frame_stamp_ = image->header.stamp;
+    insertFrame(poiplan::depthImageFrame(T_W_S, depth_m_.data(), static_cast<int>(w),
+                                         static_cast<int>(h), w, *camera_, fly_.camera.max_range));
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
+    Eigen::Isometry3d T_W_C, T_W_S;
+    if (auto T = lookup(cloud->header.frame_id, cloud->header.stamp)) {
+      T_W_C = *T;
+      // A cloud in the world frame came from the sensor at the odometry's pose.
+      T_W_S = cloud->header.frame_id == options_.frame_id && fallbackSensorPose() ? *fallbackSensorPose() : *T;
+    } else if (auto S = fallbackSensorPose()) {
+      T_W_S = *S;
+      T_W_C = cloud->header.frame_id == options_.frame_id ? Eigen::Isometry3d::Identity() : *S;
+    } else {
+      ROS_WARN_THROTTLE(5.0, "poiplan_node: no sensor pose (no TF and no odometry yet)");
+      return;
+    }
+    poiplan::SensorFrame frame;
+    frame.T_W_S = T_W_S;
+    frame.max_range = fly_.lidar.max_range;
+    frame.points_W.reserve(static_cast<std::size_t>(cloud->width) * cloud->height);
+    try {
+      sensor_msgs::PointCloud2ConstIterator<float> x(*cloud, "x"), y(*cloud, "y"), z(*cloud, "z");
+      for (; x != x.end(); ++x, ++y, ++z)
+        if (std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*z))
+          frame.points_W.push_back(T_W_C * Vec3(*x, *y, *z));
+    } catch (const std::runtime_error& e) {
+      ROS_ERROR_THROTTLE(5.0, "poiplan_node: point cloud '%s': %s (needs float32 fields x, y, z)",
+                         nh_.resolveName(options_.cloud_topic).c_str(), e.what());
+      return;
+    }
+    last_frame_stamp_ = cloud->header.stamp;
+    insertFrame(frame);
+  }
+
+  /// The state a replan starts from: the reference of the trajectory being flown, or the
+  /// vehicle's odometry before the first plan.
+  std::optional<State> reference(double t) const {
+    if (auto r = loop_->reference(t)) return r;
+    if (!T_W_B_) return std::nullopt;
+    return State{T_W_B_->translation(), v_W_, Vec3::Zero()};
+  }
+
+  void insertFrame(const poiplan::SensorFrame& frame) {
+    const poiplan::Stopwatch watch;
+    components_.map->insertFrame(frame);
+    last_map_ms_ = watch.elapsedMs();
+    ++frames_;
+    if (!goal_active_) return;
+    const double t = now();
+    const std::optional<State> ref = reference(t);
+    if (!ref) return;
+    bool safe = true;
+    if (auto rec = loop_->onFrame(t, *ref, &safe)) finishAttempt(*rec);
+  }
+
+  void onGoal(const geometry_msgs::PoseStamped& goal) {
+    const ros::WallTime received = ros::WallTime::now();
+    Vec3 g(goal.pose.position.x, goal.pose.position.y, goal.pose.position.z);
+    if (!goal.header.frame_id.empty() && goal.header.frame_id != options_.frame_id) {
+      if (auto T = lookup(goal.header.frame_id, ros::Time(0))) {
+        g = *T * g;
+      } else {
+        ROS_ERROR("poiplan_node: goal in '%s' and no transform to '%s'; goal ignored",
+                  goal.header.frame_id.c_str(), options_.frame_id.c_str());
+        return;
+      }
+    }
+    pending_goal_ = g;
+    pending_goal_received_ = received;
+    if (T_W_B_) startGoal(g, received);
+    else ROS_INFO("poiplan_node: goal received; waiting for odometry on '%s'",
+                  nh_.resolveName(options_.odom_topic).c_str());
+  }
+
+  void startGoal(Vec3 g, ros::WallTime received) {
+    pending_goal_.reset();
+    // RViz's 2D Nav Goal lies on the ground: fly there at the vehicle's height.
+    if (std::abs(g.z()) < 1e-3) g.z() = T_W_B_->translation().z();
+    if (!bounds_.contains(g)) {
+      status_ = "goal_outside_map";
+      ROS_ERROR("poiplan_node: goal (%.2f, %.2f, %.2f) is outside the map's box [%.1f %.1f %.1f].."
+                "[%.1f %.1f %.1f] (the configuration's scene section); goal ignored",
+                g.x(), g.y(), g.z(), bounds_.min().x(), bounds_.min().y(), bounds_.min().z(),
+                bounds_.max().x(), bounds_.max().y(), bounds_.max().z());
+      return;
+    }
+    loop_->setGoal(g);
+    goal_active_ = true;
+    status_ = "planning";
+    goal_received_ = received;
+    awaiting_first_trajectory_ = true;
+    const double t = now();
+    finishAttempt(loop_->replan(t, poiplan::sim::ReplanReason::kNewGoal, *reference(t)));
+  }
+
+  void finishAttempt(const poiplan::sim::ReplanRecord& rec) {
+    last_attempt_ = rec;
+    ++attempts_;
+    if (rec.success) ++replans_;
+    status_ = rec.success ? "flying" : "replan_failed";
+    if (!rec.success)
+      ROS_WARN_THROTTLE(1.0, "poiplan_node: %s: %s", rec.event.c_str(), rec.message.c_str());
+    // A brake or an escape replaces the trajectory too: publish whatever is flown now.
+    if (loop_->trajectory() && loop_->trajectory() != published_) publishTrajectory();
+  }
+
+  void publishTrajectory() {
+    published_ = loop_->trajectory();
+    const ros::Time t0 = t_base_ + ros::Duration(loop_->trajectoryStart());
+    trajectory_msgs::MultiDOFJointTrajectory msg;
+    msg.header.stamp = t0;
+    msg.header.frame_id = options_.frame_id;
+    msg.joint_names.push_back("base_link");
+    nav_msgs::Path path;
+    path.header = msg.header;
+    for (const poiplan::TrajectorySample& s : published_->sampleEvery(options_.trajectory_dt)) {
+      trajectory_msgs::MultiDOFJointTrajectoryPoint point;
+      point.time_from_start = ros::Duration(s.t);
+      geometry_msgs::Transform tf;
+      tf.translation = toVector3(s.p);
+      tf.rotation = yawQuaternion(yawOf(s.v));
+      point.transforms.push_back(tf);
+      geometry_msgs::Twist v;
+      v.linear = toVector3(s.v);
+      point.velocities.push_back(v);
+      geometry_msgs::Twist a;
+      a.linear = toVector3(s.a);
+      point.accelerations.push_back(a);
+      msg.points.push_back(point);
+      geometry_msgs::PoseStamped pose;
+      pose.header.frame_id = options_.frame_id;
+      pose.header.stamp = t0 + ros::Duration(s.t);
+      pose.pose.position = toPoint(s.p);
+      pose.pose.orientation = tf.rotation;
+      path.poses.push_back(pose);
+    }
+    trajectory_pub_.publish(msg);
+    path_pub_.publish(path);
+    if (awaiting_first_trajectory_) {
+      goal_to_trajectory_ms_ = (ros::WallTime::now() - goal_received_).toSec() * 1e3;
+      awaiting_first_trajectory_ = false;
+    }
+    publishStatus();
+  }
+
+  double yawOf(const Vec3& v) {
+    if (v.head<2>().norm() > 0.1) yaw_ = std::atan2(v.y(), v.x());
+    return yaw_;
+  }
+
+  void onSetpointTimer(const ros::TimerEvent&) {
+    const auto ref = loop_->reference(now());
+    if (!ref) return;
+    trajectory_msgs::MultiDOFJointTrajectory msg;
+    msg.header.stamp = ros::Time::now();
+    msg.header.frame_id = options_.frame_id;
+    msg.joint_names.push_back("base_link");
+    trajectory_msgs::MultiDOFJointTrajectoryPoint point;
+    geometry_msgs::Transform tf;
+    tf.translation = toVector3(ref->p);
+    tf.rotation = yawQuaternion(setpoint_yaw_ = ref->v.head<2>().norm() > 0.1
+                                                    ? std::atan2(ref->v.y(), ref->v.x())
+                                                    : setpoint_yaw_);
+    point.transforms.push_back(tf);
+    geometry_msgs::Twist v, a;
+    v.linear = toVector3(ref->v);
+    a.linear = toVector3(ref->a);
+    point.velocities.push_back(v);
+    point.accelerations.push_back(a);
+    msg.points.push_back(point);
+    setpoint_pub_.publish(msg);
+  }
+
+  static diagnostic_msgs::KeyValue keyValue(const std::string& key, const std::string& value) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = key;
+    kv.value = value;
+    return kv;
+  }
+  static std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", x);
+    return buf;
+  }
+
+  void publishStatus() {
+    diagnostic_msgs::DiagnosticArray array;
+    array.header.stamp = ros::Time::now();
+    diagnostic_msgs::DiagnosticStatus s;
+    s.name = "poiplan_node: planner";
+    s.hardware_id = ros::this_node::getName();
+    s.level = status_ == "replan_failed" || status_ == "goal_outside_map"
+                  ? diagnostic_msgs::DiagnosticStatus::WARN
+                  : diagnostic_msgs::DiagnosticStatus::OK;
+    s.message = status_;
+    s.values.push_back(keyValue("status", status_));
+    s.values.push_back(keyValue("frames", std::to_string(frames_)));
+    s.values.push_back(keyValue("last_frame_stamp_ns", std::to_string(last_frame_stamp_.toNSec())));
+    s.values.push_back(keyValue("map_update_ms", number(last_map_ms_)));
+    s.values.push_back(keyValue("attempts", std::to_string(attempts_)));
+    s.values.push_back(keyValue("replans", std::to_string(replans_)));
+    s.values.push_back(keyValue("goal_to_trajectory_ms", number(goal_to_trajectory_ms_)));
+    if (last_attempt_) {
+      const auto& r = *last_attempt_;
+      s.values.push_back(keyValue("event", r.event));
+      s.values.push_back(keyValue("message", r.message));
+      s.values.push_back(keyValue("plan_ms", number(r.plan_ms)));
+      s.values.push_back(keyValue("plan_cpu_ms", number(r.plan_cpu_ms)));
+      s.values.push_back(keyValue("search_ms", number(r.timing.search_ms)));
+      s.values.push_back(keyValue("optimize_ms", number(r.timing.optimize_ms)));
+      s.values.push_back(keyValue("local_goal", number(r.local_goal.x()) + "," +
+                                                    number(r.local_goal.y()) + "," +
+                                                    number(r.local_goal.z())));
+      s.values.push_back(keyValue("search_fallback", r.used_search_fallback ? "true" : "false"));
+      s.values.push_back(keyValue("pois", std::to_string(r.pois)));
+    }
+    array.status.push_back(s);
+    status_pub_.publish(array);
+  }
+
+  void publishMarkers() {
+    if (marker_pub_.getNumSubscribers() == 0) return;
+    visualization_msgs::MarkerArray array;
+    const auto marker = [&](int id, const char* ns, int type, double scale, float r, float g, float b) {
+      visualization_msgs::Marker m;
+      m.header.frame_id = options_.frame_id;
+      m.header.stamp = ros::Time::now();
+      m.ns = ns;
+      m.id = id;
+      m.type = type;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1.0;
+      m.scale.x = m.scale.y = m.scale.z = scale;
+      m.color.r = r;
+      m.color.g = g;
+      m.color.b = b;
+      m.color.a = 0.8f;
+      return m;
+    };
+    const auto& plan = loop_->lastPlan();
+    auto pois = marker(0, "pois", visualization_msgs::Marker::SPHERE_LIST, 0.15, 1.0f, 0.5f, 0.0f);
+    auto search = marker(1, "search_path", visualization_msgs::Marker::LINE_STRIP, 0.03, 0.2f, 0.4f, 1.0f);
+    if (plan) {
+      for (const Vec3& p : plan->pois) pois.points.push_back(toPoint(p));
+      for (const auto& s : plan->search.trajectory.sampleEvery(0.05)) search.points.push_back(toPoint(s.p));
+    }
+    auto occupied = marker(2, "occupied", visualization_msgs::Marker::CUBE_LIST,
+                           components_.map->resolution(), 0.3f, 0.3f, 0.3f);
+    if (T_W_B_) {
+      // The occupied voxels of a box around the vehicle (the map has no voxel iterator).
+      const double res = components_.map->resolution();
+      const Vec3 c = T_W_B_->translation();
+      const Vec3 half(options_.marker_range, options_.marker_range, std::min(options_.marker_range, 1.5));
+      for (double x = c.x() - half.x(); x <= c.x() + half.x(); x += res)
+        for (double y = c.y() - half.y(); y <= c.y() + half.y(); y += res)
+          for (double z = c.z() - half.z(); z <= c.z() + half.z(); z += res) {
+            const Vec3 p(x, y, z);
+            if (bounds_.contains(p) && components_.map->occupancy(p) == poiplan::Occupancy::kOccupied)
+              occupied.points.push_back(toPoint(components_.map->voxelCenter(p)));
+          }
+    }
+    array.markers = {pois, search, occupied};
+    marker_pub_.publish(array);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  NodeOptions options_;
+  poiplan::Vehicle vehicle_;
+  poiplan::sim::FlightOptions fly_;
+  poiplan::Components components_;
+  poiplan::Box3 bounds_;
+  std::unique_ptr<poiplan::sim::RecedingHorizon> loop_;
+  ros::Time t_base_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher trajectory_pub_, setpoint_pub_, path_pub_, marker_pub_, status_pub_;
+  ros::Subscriber depth_sub_, info_sub_, cloud_sub_, odom_sub_, goal_sub_;
+  ros::Timer setpoint_timer_, status_timer_, marker_timer_;
+  std::optional<poiplan::PinholeCamera> camera_;
+  std::optional<Eigen::Isometry3d> T_W_B_;
+  Vec3 v_W_{Vec3::Zero()};
+  std::vector<float> depth_m_;
+  ros::Time last_frame_stamp_;
+  std::optional<Vec3> pending_goal_;
+  ros::WallTime pending_goal_received_, goal_received_;
+  bool goal_active_ = false, awaiting_first_trajectory_ = false;
+  std::shared_ptr<const poiplan::Trajectory> published_;
+  std::optional<poiplan::sim::ReplanRecord> last_attempt_;
+  std::string status_ = "waiting_for_goal";
+  std::size_t frames_ = 0, attempts_ = 0, replans_ = 0;
+  double last_map_ms_ = 0.0, goal_to_trajectory_ms_ = -1.0;
+  double yaw_ = 0.0, setpoint_yaw_ = 0.0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "poiplan_node");
+  ros::NodeHandle nh, pnh("~");
+  std::unique_ptr<PlannerNode> node;
+  try {
+    NodeOptions options = NodeOptions::fromParams(pnh);
+    const poiplan::PluginRegistry registry(poiplan::defaultSearchDirs(options.plugin_path));
+    // The CLI's loader: the same sections, checks and one-line messages as `poiplan check`.
+    const poiplan::Configuration config =
+        poiplan::experiments::loadConfiguration(options.config_path, options.overrides, registry);
+    node = std::make_unique<PlannerNode>(nh, pnh, std::move(options), config, registry);
+  } catch (const poiplan::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  ros::spin();
+  return kExitOk;
+}

@@ -1,0 +1,358 @@
+// The other end of poiplan_node in the ROS integration test (tests/ros/run.sh).
+//
+//   ros_test_driver CONFIG [--set K=V]...
+//
+// It loads the node's configuration, builds its scene with a pillar at the origin (between
+// query.start and query.goal), and plays a vehicle: depth frames (32FC1 and CameraInfo, the
+// camera's optical frame on TF) rendered by the flight simulator's camera, and odometry. The
+// vehicle follows the node's setpoints exactly. Then:
+//   1. after the node has mapped a few frames, it sends the goal behind the pillar and waits
+//      for a trajectory; the trajectory must be collision-free against the scene's ground truth
+//      (the pillar blocks the straight line, which it checks first);
+//   2. it adds a second pillar on that trajectory ahead of the vehicle and waits for a new
+//      trajectory, which must be collision-free against the changed scene.
+// It prints the measured latencies (goal to first trajectory, new obstacle to republish);
+// they are measurements, never verdicts. Every wait has a generous timeout.
+// Exit status 0: both checks passed; 1: a check failed (the message says which).
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <trajectory_msgs/MultiDOFJointTrajectory.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "poiplan/error.hpp"
+#include "poiplan/experiments/sections.hpp"
+#include "poiplan/plugin_registry.hpp"
+#include "poiplan/sim/flight.hpp"
+#include "poiplan/sim/scene.hpp"
+#include "poiplan/sim/sensors.hpp"
+
+namespace {
+
+using poiplan::Vec3;
+using poiplan::sim::FlightWorld;
+
+constexpr double kTimeoutS = 60.0;  // any wait; generous for a loaded or sanitized machine
+const char* kCameraFrame = "poiplan_test_camera_optical";
+
+struct Received {
+  std::vector<trajectory_msgs::MultiDOFJointTrajectory> trajectories;
+  std::vector<ros::WallTime> trajectory_wall;
+  std::optional<Vec3> setpoint;
+  double setpoint_yaw = 0.0;
+  std::map<std::string, std::string> status;
+};
+
+int fail(const std::string& why) {
+  std::fprintf(stderr, "FAIL: %s\n", why.c_str());
+  return 1;
+}
+
+/// The smallest true clearance along the trajectory from time t_from on (linear between its
+/// points, 1 cm steps), and where.
+double minClearance(const trajectory_msgs::MultiDOFJointTrajectory& traj, const FlightWorld& world,
+                    double t_from, Vec3* where) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < traj.points.size(); ++i) {
+    if (traj.points[i + 1].time_from_start.toSec() < t_from) continue;
+    const auto& a = traj.points[i].transforms[0].translation;
+    const auto& b = traj.points[i + 1].transforms[0].translation;
+    const Vec3 pa(a.x, a.y, a.z), pb(b.x, b.y, b.z);
+    const int n = std::max(1, static_cast<int>(std::ceil((pb - pa).norm() / 0.01)));
+    for (int k = 0; k <= n; ++k) {
+      const Vec3 p = pa + (pb - pa) * (static_cast<double>(k) / n);
+      const double c = world.clearance(p);
+      if (c < best) {
+        best = c;
+        *where = p;
+      }
+    }
+  }
+  return best;
+}
+
+Vec3 pointAt(const trajectory_msgs::MultiDOFJointTrajectory& traj, std::size_t i) {
+  const auto& t = traj.points[i].transforms[0].translation;
+  return Vec3(t.x, t.y, t.z);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "poiplan_test_driver");
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s CONFIG [--set K=V]...\n", argv[0]);
+    return 2;
+  }
+  std::vector<std::string> overrides;
+  for (int i = 2; i + 1 < argc; i += 2)
+    if (std::string(argv[i]) == "--set") overrides.push_back(argv[i + 1]);
+
+  poiplan::sim::Scene scene;
+  poiplan::sim::FlightOptions fly;
+  poiplan::Vehicle vehicle;
+  Vec3 start, goal;
+  try {
+    const poiplan::PluginRegistry registry(poiplan::defaultSearchDirs({}));
+    const auto config = poiplan::experiments::loadConfiguration(argv[1], overrides, registry);
+    fly = poiplan::sim::FlightOptions::fromParams(config.section("fly"));
+    vehicle = config.vehicle();
+    scene = poiplan::sim::makeScene(config.section("scene"), config.section("query"));
+    start = config.section("query").getVec3("start");
+    goal = config.section("query").getVec3("goal");
+  } catch (const poiplan::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  poiplan::sim::Cylinder pillar;
+  pillar.axis = 0.5 * (start + goal);
+  pillar.radius = 0.5;
+  pillar.z_min = scene.bounds.min().z();
+  pillar.z_max = scene.bounds.max().z();
+  scene.cylinders.push_back(pillar);
+  auto world = std::make_shared<const FlightWorld>(scene);
+  // The premise: the straight line from start to goal hits the pillar.
+  {
+    double c = INFINITY;
+    for (int k = 0; k <= 1000; ++k) c = std::min(c, world->clearance(start + (goal - start) * (k / 1000.0)));
+    if (c >= vehicle.radius) return fail("the test's scene does not block the straight line");
+  }
+  poiplan::sim::SimulatedSensor camera = fly.makeSensor();
+  if (camera.kind() != poiplan::sim::SensorKind::kDepthCamera)
+    return fail("the test needs fly.sensor: depth");
+  const int W = fly.camera.width, H = fly.camera.height;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  // The simulated camera's rays pass through pixel centres (sensors.cpp): these intrinsics.
+  const double fx = W / (2.0 * std::tan(0.5 * fly.camera.fov_horizontal_deg * kDegToRad));
+  const double fy = H / (2.0 * std::tan(0.5 * fly.camera.fov_vertical_deg * kDegToRad));
+  const double cx = 0.5 * W - 0.5, cy = 0.5 * H - 0.5;
+
+  ros::NodeHandle nh;
+  Received rx;
+  auto image_pub = nh.advertise<sensor_msgs::Image>("camera/depth/image_rect_raw", 2);
+  auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera/depth/camera_info", 2, true);
+  auto odom_pub = nh.advertise<nav_msgs::Odometry>("odom", 10);
+  auto goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
+  tf2_ros::TransformBroadcaster tf;
+  auto traj_sub = nh.subscribe<trajectory_msgs::MultiDOFJointTrajectory>(
+      "/poiplan_node/trajectory", 10, [&](const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& m) {
+        rx.trajectories.push_back(*m);
+        rx.trajectory_wall.push_back(ros::WallTime::now());
+      });
+  auto setpoint_sub = nh.subscribe<trajectory_msgs::MultiDOFJointTrajectory>(
+      "/poiplan_node/setpoint", 10, [&](const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& m) {
+        if (m->points.empty() || m->points[0].transforms.empty()) return;
+        const auto& t = m->points[0].transforms[0];
+        rx.setpoint = Vec3(t.translation.x, t.translation.y, t.translation.z);
+        rx.setpoint_yaw = 2.0 * std::atan2(t.rotation.z, t.rotation.w);
+      });
+  auto status_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/poiplan_node/status", 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
+        for (const auto& s : m->status)
+          for (const auto& kv : s.values) rx.status[kv.key] = kv.value;
+      });
+
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = kCameraFrame;
+  info.width = W;
+  info.height = H;
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = {fx, 0, cx, 0, fy, cy, 0, 0, 1};
+  info.P = {fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0};
+  info_pub.publish(info);
+
+  const poiplan::PointList dirs_S = camera.directionsS(0);  // fixed for a camera
+  Vec3 p = start;
+  double yaw = std::atan2(goal.y() - start.y(), goal.x() - start.x());
+  std::size_t frames = 0;
+  ros::Time last_frame_stamp;
+  // One frame at the vehicle's pose: TF, odometry, camera info and the depth image, one stamp.
+  const auto publishFrame = [&] {
+    if (rx.setpoint) {
+      if ((*rx.setpoint - p).norm() > 1e-3) yaw = rx.setpoint_yaw;
+      p = *rx.setpoint;  // perfect tracking
+    }
+    const ros::Time stamp = ros::Time::now();
+    const Eigen::Isometry3d T_W_S = poiplan::sim::sensorPose(p, yaw);
+    Eigen::Matrix3d R_C_S;  // S (x forward, y left, z up) in the optical frame C
+    R_C_S << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    const Eigen::Quaterniond q(Eigen::Matrix3d(T_W_S.linear() * R_C_S.transpose()));
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = "world";
+    t.child_frame_id = kCameraFrame;
+    t.transform.translation.x = p.x();
+    t.transform.translation.y = p.y();
+    t.transform.translation.z = p.z();
+    t.transform.rotation.w = q.w();
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
+    tf.sendTransform(t);
+    nav_msgs::Odometry odom;
+    odom.header.stamp = stamp;
+    odom.header.frame_id = "world";
+    odom.child_frame_id = "base_link";
+    odom.pose.pose.position.x = p.x();
+    odom.pose.pose.position.y = p.y();
+    odom.pose.pose.position.z = p.z();
+    odom.pose.pose.orientation.w = std::cos(0.5 * yaw);
+    odom.pose.pose.orientation.z = std::sin(0.5 * yaw);
+    odom_pub.publish(odom);
+    const poiplan::sim::SensorScan scan = camera.capture(world->raycast, T_W_S);
+    sensor_msgs::Image image;
+    image.header.stamp = stamp;
+    image.header.frame_id = kCameraFrame;
+    image.width = W;
+    image.height = H;
+    image.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+    image.step = W * 4;
+    image.data.resize(static_cast<std::size_t>(image.step) * H);
+    for (int i = 0; i < W * H; ++i) {
+      // z-depth along the optical axis (x of S); no return: 0, as cameras publish.
+      const float d = std::isfinite(scan.ranges[i])
+                          ? static_cast<float>(scan.ranges[i] * dirs_S[i].x())
+                          : 0.0f;
+      std::memcpy(image.data.data() + 4 * i, &d, 4);
+    }
+    info.header.stamp = stamp;
+    info_pub.publish(info);
+    image_pub.publish(image);
+    last_frame_stamp = stamp;
+    ++frames;
+  };
+  ros::WallRate rate(fly.sensor_rate_hz);
+  const auto waitFor = [&](const char* what, const std::function<bool()>& done) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kTimeoutS);
+    while (ros::ok() && !done()) {
+      if (ros::WallTime::now() > deadline) {
+        std::fprintf(stderr, "FAIL: no %s within %.0f s\n", what, kTimeoutS);
+        return false;
+      }
+      publishFrame();
+      ros::spinOnce();
+      rate.sleep();
+    }
+    return ros::ok();
+  };
+
+  // 1. Map a few frames, then the goal behind the pillar.
+  if (!waitFor("status with 3 mapped frames from the node", [&] {
+        return rx.status.count("frames") && std::stoul(rx.status["frames"]) >= 3;
+      }))
+    return 1;
+  geometry_msgs::PoseStamped g;
+  g.header.stamp = ros::Time::now();
+  g.header.frame_id = "world";
+  g.pose.position.x = goal.x();
+  g.pose.position.y = goal.y();
+  g.pose.position.z = goal.z();
+  g.pose.orientation.w = 1.0;
+  const ros::WallTime goal_sent = ros::WallTime::now();
+  goal_pub.publish(g);
+  if (!waitFor("trajectory after the goal", [&] { return !rx.trajectories.empty(); })) return 1;
+  const auto first = rx.trajectories.front();
+  const double driver_goal_ms = (rx.trajectory_wall.front() - goal_sent).toSec() * 1e3;
+  if (first.points.size() < 2) return fail("the first trajectory has fewer than 2 points");
+  Vec3 where;
+  const double c1 = minClearance(first, *world, 0.0, &where);
+  std::printf("first trajectory: %zu points over %.2f s from (%.2f, %.2f, %.2f) to (%.2f, %.2f, "
+              "%.2f); min true clearance %.3f m at (%.2f, %.2f, %.2f)\n",
+              first.points.size(), first.points.back().time_from_start.toSec(), pointAt(first, 0).x(),
+              pointAt(first, 0).y(), pointAt(first, 0).z(), pointAt(first, first.points.size() - 1).x(),
+              pointAt(first, first.points.size() - 1).y(), pointAt(first, first.points.size() - 1).z(),
+              c1, where.x(), where.y(), where.z());
+  if (!(c1 >= vehicle.radius))
+    return fail("the first trajectory collides with the scene: clearance " + std::to_string(c1) +
+                " m < vehicle radius");
+  if ((pointAt(first, 0) - start).norm() > 0.05) return fail("the first trajectory does not start at the vehicle");
+  // It gets past the pillar toward the goal (the local goal is at most fly.horizon ahead).
+  if (pointAt(first, first.points.size() - 1).x() <= pillar.axis.x() + pillar.radius)
+    return fail("the first trajectory does not get past the pillar");
+  // Wait for the status to carry the node's own timing of this plan.
+  if (!waitFor("status with the goal's timing", [&] {
+        return rx.status.count("goal_to_trajectory_ms") && std::stod(rx.status["goal_to_trajectory_ms"]) >= 0.0;
+      }))
+    return 1;
+  const std::string node_goal_ms = rx.status["goal_to_trajectory_ms"];
+  const std::string node_plan_ms = rx.status["plan_ms"];
+
+  // 2. A second pillar on the current trajectory ~2.5 m ahead of the vehicle along its path.
+  const auto& current = rx.trajectories.back();
+  const double t_now = (ros::Time::now() - current.header.stamp).toSec();
+  std::optional<Vec3> ahead;
+  double along = 0.0;
+  for (std::size_t i = 1; i < current.points.size() && !ahead; ++i) {
+    if (current.points[i].time_from_start.toSec() < t_now) continue;
+    along += (pointAt(current, i) - pointAt(current, i - 1)).norm();
+    if (along >= 2.5 && (pointAt(current, i) - p).norm() >= 2.0) ahead = pointAt(current, i);
+  }
+  if (!ahead) return fail("the trajectory has no point 2.5 m ahead of the vehicle for the new obstacle");
+  poiplan::sim::Cylinder second = pillar;
+  second.axis = *ahead;
+  second.radius = 0.3;
+  poiplan::sim::Scene changed = scene;
+  changed.cylinders.push_back(second);
+  // No frame in flight when the obstacle appears: wait (without frames, so without replans)
+  // until the node reports the last frame sent as mapped. A trajectory stamped later was
+  // then planned on frames that show the obstacle.
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kTimeoutS);
+    const std::string last = std::to_string(last_frame_stamp.toNSec());
+    while (ros::ok() && rx.status["last_frame_stamp_ns"] != last) {
+      if (ros::WallTime::now() > deadline) return fail("the node did not report the last frame mapped");
+      ros::spinOnce();
+      ros::WallDuration(0.01).sleep();
+    }
+  }
+  world = std::make_shared<const FlightWorld>(changed);
+  const std::size_t frames_before = frames;
+  const ros::Time obstacle_stamp = ros::Time::now();
+  const ros::WallTime obstacle_shown = ros::WallTime::now();
+  std::size_t index = 0;
+  const auto replannedSince = [&] {
+    for (std::size_t i = 0; i < rx.trajectories.size(); ++i)
+      if (rx.trajectories[i].header.stamp > obstacle_stamp) {
+        index = i;
+        return true;
+      }
+    return false;
+  };
+  if (!waitFor("new trajectory after the new obstacle", replannedSince)) return 1;
+  const std::size_t trajectories_before = index;
+  const auto& replanned = rx.trajectories[trajectories_before];
+  const double obstacle_ms = (rx.trajectory_wall[trajectories_before] - obstacle_shown).toSec() * 1e3;
+  const std::size_t frames_until = frames - frames_before;
+  ros::spinOnce();
+  const double c2 = minClearance(replanned, *world, 0.0, &where);
+  std::printf("new obstacle at (%.2f, %.2f): republished after %zu frame(s), %.1f ms (frame period "
+              "%.1f ms), event '%s'; min true clearance %.3f m at (%.2f, %.2f, %.2f)\n",
+              second.axis.x(), second.axis.y(), frames_until, obstacle_ms, 1e3 / fly.sensor_rate_hz,
+              rx.status["event"].c_str(), c2, where.x(), where.y(), where.z());
+  if (!(c2 >= vehicle.radius))
+    return fail("the trajectory after the new obstacle collides with it: clearance " +
+                std::to_string(c2) + " m < vehicle radius");
+  std::printf("measured: goal to first trajectory %s ms (node: goal received to trajectory "
+              "published; plan %s ms), %.1f ms (driver: goal sent to trajectory received); new "
+              "obstacle to republish %.1f ms (driver: first frame showing it sent to trajectory "
+              "received)\n",
+              node_goal_ms.c_str(), node_plan_ms.c_str(), driver_goal_ms, obstacle_ms);
+  std::printf("PASS\n");
+  return 0;
+}

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The ROS integration test (docs/ros.md, "The test"):
+#   run.sh NODE DRIVER CONFIG POIPLAN
+# starts a private ROS master on a free port, then
+#   1. a bad configuration (an override with a misspelled key, and a file naming a missing
+#      plugin): the node must exit with status 2 and the one-line error `poiplan check` prints;
+#   2. poiplan_node on CONFIG and ros_test_driver, which plays a vehicle with a depth camera in
+#      CONFIG's scene plus a pillar, sends a goal behind it, and checks the published
+#      trajectories against the scene's ground truth (ros_test_driver.cpp).
+# The master and the node are stopped on every exit. Exit 77 (SKIP) without rosmaster.
+set -u
+node=$1 driver=$2 config=$3 poiplan=$4
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+command -v rosmaster >/dev/null || { echo "SKIP: rosmaster not found (Debian: apt-get install python3-rosmaster)"; exit 77; }
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  local pid
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOME=$work/ros_home
+unset ROS_HOSTNAME ROS_NAMESPACE
+rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
+pids+=($!)
+up=0
+for _ in $(seq 1 300); do
+  if python3 -c 'import os, xmlrpc.client; xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]).getPid("/run.sh")' 2>/dev/null; then up=1; break; fi
+  sleep 0.1
+done
+[ $up = 1 ] || { echo "FAIL: the ROS master on port $port did not answer in 30 s"; cat "$work/master.log"; exit 1; }
+echo "master at $ROS_MASTER_URI"
+status=0
+
+# 1. Bad configurations: status 2 and the CLI's line.
+expect_cli_error() {  # NAME NODE_ARGS... -- CLI_ARGS...
+  local name=$1; shift
+  local node_args=() cli_args=()
+  while [ "$1" != "--" ]; do node_args+=("$1"); shift; done; shift
+  cli_args=("$@")
+  local want got code
+  want=$("$poiplan" check "${cli_args[@]}" 2>&1 >/dev/null | grep '^error: ')
+  "$node" __name:="bad_$name" "${node_args[@]}" >"$work/$name.out" 2>"$work/$name.err"
+  code=$?
+  got=$(grep '^error: ' "$work/$name.err")
+  if [ "$code" != 2 ] || [ -z "$want" ] || [ "$got" != "$want" ] || [ "$(grep -c '^error: ' "$work/$name.err")" != 1 ]; then
+    echo "FAIL ($name): node exit $code (want 2)"; echo "  node: $got"; echo "  cli:  $want"; status=1
+  else
+    echo "ok ($name): exit 2, $got"
+  fi
+}
+expect_cli_error misspelled_override _config:="$config" _overrides:="map.params.d_mapp=0.3" \
+  -- "$config" --set map.params.d_mapp=0.3
+expect_cli_error missing_plugin _config:="$here/../cli/misspelled.yaml" -- "$here/../cli/misspelled.yaml"
+expect_cli_error missing_file _config:="$work/no_such.yaml" -- "$work/no_such.yaml"
+
+# 2. A goal behind a pillar, then a new obstacle.
+"$node" _config:="$config" >"$work/node.log" 2>&1 &
+node_pid=$!
+pids+=($node_pid)
+timeout 240 "$driver" "$config"
+code=$?
+if [ $code != 0 ]; then echo "FAIL: ros_test_driver exited $code"; status=1; fi
+if ! kill -0 "$node_pid" 2>/dev/null; then echo "FAIL: poiplan_node is not running any more"; status=1; fi
+if [ $status != 0 ]; then echo "--- node log"; cat "$work/node.log"; fi
+exit $status
