@@ -11,6 +11,9 @@ POIPLAN_PACKAGES=(
   libfcl-dev libyaml-cpp-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libcairo2-dev libgtest-dev libbenchmark-dev ccache
   pybind11-dev python3-dev python3-numpy python3-pytest parallel
+  libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libtrajectory-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev
+  python3-rosmaster python3-roslaunch
 )
 
 poiplan_install_packages() {

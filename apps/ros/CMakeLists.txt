@@ -43,4 +43,21 @@ target_include_directories(poiplan_node SYSTEM PRIVATE ${POIPLAN_ROS_INCLUDE_DIR
 target_link_libraries(poiplan_node PRIVATE poiplan_experiments poiplan_sim poiplan_warnings
                       PkgConfig::POIPLAN_ROS)
 install(TARGETS poiplan_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES poiplan.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/poiplan/ros)
+
+# A ROS package "poiplan" for roslaunch and rosrun, found through ROS_PACKAGE_PATH: in the build
+# tree build/ros/poiplan, installed <prefix>/share/poiplan/ros/poiplan. It holds package.xml,
+# the launch file, the bundled configuration and a link to the node (roslaunch looks for a
+# node's executable inside its package's folder).
+set(POIPLAN_ROS_PACKAGE_DIR ${PROJECT_BINARY_DIR}/ros/poiplan CACHE INTERNAL "")
+configure_file(package.xml.in ${POIPLAN_ROS_PACKAGE_DIR}/package.xml @ONLY)
+configure_file(poiplan.launch ${POIPLAN_ROS_PACKAGE_DIR}/poiplan.launch COPYONLY)
+configure_file(${PROJECT_SOURCE_DIR}/configs/ros/depth_camera.yaml
+               ${POIPLAN_ROS_PACKAGE_DIR}/configs/depth_camera.yaml COPYONLY)
+add_custom_command(TARGET poiplan_node POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:poiplan_node>
+                           ${POIPLAN_ROS_PACKAGE_DIR}/poiplan_node)
+set(_ros_share ${CMAKE_INSTALL_DATADIR}/poiplan/ros/poiplan)
+install(FILES ${POIPLAN_ROS_PACKAGE_DIR}/package.xml poiplan.launch DESTINATION ${_ros_share})
+install(FILES ${PROJECT_SOURCE_DIR}/configs/ros/depth_camera.yaml DESTINATION ${_ros_share}/configs)
+install(CODE "file(CREATE_LINK \${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/poiplan_node
+                  \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${_ros_share}/poiplan_node SYMBOLIC)")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The ROS integration test (docs/ros.md, "The test"):
-#   run.sh NODE DRIVER CONFIG POIPLAN
+#   run.sh NODE DRIVER CONFIG POIPLAN ROS_PACKAGE_DIR
+# checks that roslaunch finds the node through the launch file (when roslaunch is installed),
 # starts a private ROS master on a free port, then
 #   1. a bad configuration (an override with a misspelled key, and a file naming a missing
 #      plugin): the node must exit with status 2 and the one-line error `poiplan check` prints;
@@ -9,7 +10,7 @@
 #      trajectories against the scene's ground truth (ros_test_driver.cpp).
 # The master and the node are stopped on every exit. Exit 77 (SKIP) without rosmaster.
 set -u
-node=$1 driver=$2 config=$3 poiplan=$4
+node=$1 driver=$2 config=$3 poiplan=$4 package_dir=$5
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 command -v rosmaster >/dev/null || { echo "SKIP: rosmaster not found (Debian: apt-get install python3-rosmaster)"; exit 77; }
 work=$(mktemp -d)
@@ -36,6 +37,18 @@ done
 [ $up = 1 ] || { echo "FAIL: the ROS master on port $port did not answer in 30 s"; cat "$work/master.log"; exit 1; }
 echo "master at $ROS_MASTER_URI"
 status=0
+
+# 0. The launch file starts this node (roslaunch --args prints its command line; no master).
+if command -v roslaunch >/dev/null; then
+  line=$(ROS_PACKAGE_PATH=$(dirname "$package_dir") roslaunch --args poiplan_node poiplan poiplan.launch 2>&1)
+  if [[ "$line" == *"$package_dir/poiplan_node "*"__name:=poiplan_node"* ]]; then
+    echo "ok (launch file): $line"
+  else
+    echo "FAIL (launch file): roslaunch --args poiplan_node poiplan poiplan.launch printed: $line"; status=1
+  fi
+else
+  echo "launch file not checked: roslaunch not installed (Debian: python3-roslaunch)"
+fi
 
 # 1. Bad configurations: status 2 and the CLI's line.
 expect_cli_error() {  # NAME NODE_ARGS... -- CLI_ARGS...
