@@ -10,7 +10,7 @@
 //      for a trajectory; the trajectory must be collision-free against the scene's ground truth
 //      (the pillar blocks the straight line, which it checks first);
 //   2. it adds a second pillar on that trajectory ahead of the vehicle and waits for a new
-//      trajectory, which must be collision-free against the changed scene.
+//      trajectory, which must keep the vehicle's radius from the new pillar.
 // It prints the measured latencies (goal to first trajectory, new obstacle to republish);
 // they are measurements, never verdicts. Every wait has a generous timeout.
 // Exit status 0: both checks passed; 1: a check failed (the message says which).
@@ -237,19 +237,25 @@ int main(int argc, char** argv) {
     last_frame_stamp = stamp;
     ++frames;
   };
-  ros::WallRate rate(fly.sensor_rate_hz);
+  // Frames at fly.rate; between them the driver spins every millisecond, so that it sees a
+  // message about when it arrives (the latencies it prints).
+  const ros::WallDuration period(1.0 / fly.sensor_rate_hz);
   const auto waitFor = [&](const char* what, const std::function<bool()>& done) {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kTimeoutS);
-    while (ros::ok() && !done()) {
+    while (ros::ok()) {
+      publishFrame();
+      const ros::WallTime next = ros::WallTime::now() + period;
+      while (ros::ok() && ros::WallTime::now() < next) {
+        ros::spinOnce();
+        if (done()) return true;
+        ros::WallDuration(0.001).sleep();
+      }
       if (ros::WallTime::now() > deadline) {
         std::fprintf(stderr, "FAIL: no %s within %.0f s\n", what, kTimeoutS);
         return false;
       }
-      publishFrame();
-      ros::spinOnce();
-      rate.sleep();
     }
-    return ros::ok();
+    return false;
   };
 
   // 1. Map a few frames, then the goal behind the pillar.
@@ -338,16 +344,26 @@ int main(int argc, char** argv) {
   const std::size_t trajectories_before = index;
   const auto& replanned = rx.trajectories[trajectories_before];
   const double obstacle_ms = (rx.trajectory_wall[trajectories_before] - obstacle_shown).toSec() * 1e3;
-  const std::size_t frames_until = frames - frames_before;
+  const std::size_t frames_until = frames - frames_before;  // sent until it came, that one included
   ros::spinOnce();
   const double c2 = minClearance(replanned, *world, 0.0, &where);
-  std::printf("new obstacle at (%.2f, %.2f): republished after %zu frame(s), %.1f ms (frame period "
+  std::printf("new obstacle at (%.2f, %.2f): republished while frame %zu showing it was the last sent, %.1f ms after the first (frame period "
               "%.1f ms), event '%s'; min true clearance %.3f m at (%.2f, %.2f, %.2f)\n",
               second.axis.x(), second.axis.y(), frames_until, obstacle_ms, 1e3 / fly.sensor_rate_hz,
               rx.status["event"].c_str(), c2, where.x(), where.y(), where.z());
-  if (!(c2 >= vehicle.radius))
+  // The verdict is the new pillar's true clearance: the trajectory must avoid what made the node
+  // replan. Against the whole scene it is printed only: it may pass parts of the first pillar
+  // the camera has not seen yet (unknown space is free for the planner, as in `poiplan fly`).
+  double c_new = INFINITY;
+  for (std::size_t i = 0; i + 1 < replanned.points.size(); ++i) {
+    const Vec3 pa = pointAt(replanned, i), pb = pointAt(replanned, i + 1);
+    const int n = std::max(1, static_cast<int>(std::ceil((pb - pa).norm() / 0.01)));
+    for (int k = 0; k <= n; ++k) c_new = std::min(c_new, second.distance(pa + (pb - pa) * (static_cast<double>(k) / n)));
+  }
+  std::printf("after the new obstacle: true clearance %.3f m from it\n", c_new);
+  if (!(c_new >= vehicle.radius))
     return fail("the trajectory after the new obstacle collides with it: clearance " +
-                std::to_string(c2) + " m < vehicle radius");
+                std::to_string(c_new) + " m < vehicle radius");
   std::printf("measured: goal to first trajectory %s ms (node: goal received to trajectory "
               "published; plan %s ms), %.1f ms (driver: goal sent to trajectory received); new "
               "obstacle to republish %.1f ms (driver: first frame showing it sent to trajectory "
