@@ -8,7 +8,10 @@ scene: {generator: empty, size: [40, 40, 4]}
 vehicle: {max_vel: 2.0, max_acc: 1.0, radius: 0.15}
 map:
   plugin: heuristic_map
-  params: {resolution: 0.1, d_map: 0.5}
+  # One hit makes a voxel occupied (p_hit 0.7 > p_occupied 0.65) and one miss frees it again:
+  # the node reacts to the first frame that shows a new obstacle (the flight configurations
+  # keep the default 0.8, two hits, which filters single noisy returns; docs/ros.md).
+  params: {resolution: 0.1, d_map: 0.5, p_occupied: 0.65}
 searcher:
   plugin: hybrid_astar
   params: {d_sear: 0.2}
