@@ -58,8 +58,8 @@ bool OccupancyMap::recentre(const Vec3& p_W) {
   Vec3i shift = Vec3i::Zero();
   for (int a = 0; a < 3; ++a) {
     if (max_offset_[a] == 0) continue;
-    // How far p is from the window's centre, in whole bricks toward zero: the window follows
-    // once p is a brick off centre.
+    // How far p is from the window's centre [voxels]; once that is window_recentre or more,
+    // the window moves by the whole bricks of it (toward zero), within the box.
     const double off = (p_W[a] - g.origin()[a]) / g.resolution() - 0.5 * g.dims()[a];
     if (!(std::abs(off) < 1e9) || std::abs(off) * g.resolution() < config.window_recentre)
       continue;
