@@ -1,11 +1,13 @@
 // The other end of poiplan_node in the ROS integration test (tests/ros/run.sh).
 //
-//   ros_test_driver CONFIG [--set K=V]...
+//   ros_test_driver CONFIG [--cloud] [--set K=V]...
 //
 // It loads the node's configuration, builds its scene with a pillar at the origin (between
 // query.start and query.goal), and plays a vehicle: depth frames (32FC1 and CameraInfo, the
 // camera's optical frame on TF) rendered by the flight simulator's camera, and odometry. The
-// vehicle follows the node's setpoints exactly. Then:
+// vehicle follows the node's setpoints exactly. With --cloud the frames are point clouds
+// instead (sensor_msgs/PointCloud2 in the world frame: the camera's returns, as a simulator's
+// world-frame cloud), which the node places at the odometry's pose. Then:
 //   1. after the node has mapped a few frames, it sends the goal behind the pillar and waits
 //      for a trajectory; the trajectory must be collision-free against the scene's ground truth
 //      (the pillar blocks the straight line, which it checks first);
@@ -21,6 +23,8 @@
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <sensor_msgs/image_encodings.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
@@ -96,12 +100,15 @@ Vec3 pointAt(const trajectory_msgs::MultiDOFJointTrajectory& traj, std::size_t i
 int main(int argc, char** argv) {
   ros::init(argc, argv, "poiplan_test_driver");
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG [--set K=V]...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG [--cloud] [--set K=V]...\n", argv[0]);
     return 2;
   }
   std::vector<std::string> overrides;
-  for (int i = 2; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--set") overrides.push_back(argv[i + 1]);
+  bool cloud_frames = false;
+  for (int i = 2; i < argc; ++i) {
+    if (std::string(argv[i]) == "--cloud") cloud_frames = true;
+    if (std::string(argv[i]) == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
+  }
 
   poiplan::sim::Scene scene;
   poiplan::sim::FlightOptions fly;
@@ -145,6 +152,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   Received rx;
   auto image_pub = nh.advertise<sensor_msgs::Image>("camera/depth/image_rect_raw", 2);
+  auto cloud_pub = nh.advertise<sensor_msgs::PointCloud2>("cloud", 2);
   auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera/depth/camera_info", 2, true);
   auto odom_pub = nh.advertise<nav_msgs::Odometry>("odom", 10);
   auto goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
@@ -216,6 +224,30 @@ int main(int argc, char** argv) {
     odom.pose.pose.orientation.z = std::sin(0.5 * yaw);
     odom_pub.publish(odom);
     const poiplan::sim::SensorScan scan = camera.capture(world->raycast, T_W_S);
+    if (cloud_frames) {
+      // The returns in the world frame; pixels without one are left out, as simulators do.
+      sensor_msgs::PointCloud2 cloud;
+      cloud.header.stamp = stamp;
+      cloud.header.frame_id = "world";
+      sensor_msgs::PointCloud2Modifier modifier(cloud);
+      modifier.setPointCloud2FieldsByString(1, "xyz");
+      std::size_t n = 0;
+      for (const double r : scan.ranges) n += std::isfinite(r) ? 1 : 0;
+      modifier.resize(n);
+      sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+      for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+        if (!std::isfinite(scan.ranges[i])) continue;
+        const Vec3 point = T_W_S * (dirs_S[i] * scan.ranges[i]);
+        *x = static_cast<float>(point.x());
+        *y = static_cast<float>(point.y());
+        *z = static_cast<float>(point.z());
+        ++x, ++y, ++z;
+      }
+      cloud_pub.publish(cloud);
+      last_frame_stamp = stamp;
+      ++frames;
+      return;
+    }
     sensor_msgs::Image image;
     image.header.stamp = stamp;
     image.header.frame_id = kCameraFrame;

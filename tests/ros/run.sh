@@ -72,13 +72,21 @@ expect_cli_error misspelled_override _config:="$config" _overrides:="map.params.
 expect_cli_error missing_plugin _config:="$here/../cli/misspelled.yaml" -- "$here/../cli/misspelled.yaml"
 expect_cli_error missing_file _config:="$work/no_such.yaml" -- "$work/no_such.yaml"
 
-# 2. A goal behind a pillar, then a new obstacle.
-"$node" _config:="$config" >"$work/node.log" 2>&1 &
-node_pid=$!
-pids+=($node_pid)
-timeout 240 "$driver" "$config"
-code=$?
-if [ $code != 0 ]; then echo "FAIL: ros_test_driver exited $code"; status=1; fi
-if ! kill -0 "$node_pid" 2>/dev/null; then echo "FAIL: poiplan_node is not running any more"; status=1; fi
-if [ $status != 0 ]; then echo "--- node log"; cat "$work/node.log"; fi
+# 2. A goal behind a pillar, then a new obstacle: with depth images (TF for the camera), then
+#    with world-frame point clouds (placed at the odometry's pose), each with a fresh node.
+fly_once() {  # NAME DRIVER_ARGS...
+  local name=$1; shift
+  "$node" __name:=poiplan_node _config:="$config" >"$work/node_$name.log" 2>&1 &
+  local node_pid=$!
+  pids+=($node_pid)
+  echo "--- $name"
+  timeout 240 "$driver" "$config" "$@"
+  local code=$?
+  if [ $code != 0 ]; then echo "FAIL ($name): ros_test_driver exited $code"; status=1; fi
+  if ! kill -0 "$node_pid" 2>/dev/null; then echo "FAIL ($name): poiplan_node is not running any more"; status=1; fi
+  if [ $status != 0 ]; then echo "--- node log"; cat "$work/node_$name.log"; fi
+  kill "$node_pid" 2>/dev/null; wait "$node_pid" 2>/dev/null
+}
+fly_once depth
+fly_once cloud --cloud
 exit $status
