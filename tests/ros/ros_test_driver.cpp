@@ -1,13 +1,15 @@
 // The other end of poiplan_node in the ROS integration test (tests/ros/run.sh).
 //
-//   ros_test_driver CONFIG [--cloud] [--set K=V]...
+//   ros_test_driver CONFIG [--cloud] [--no-tf] [--set K=V]...
 //
 // It loads the node's configuration, builds its scene with a pillar at the origin (between
 // query.start and query.goal), and plays a vehicle: depth frames (32FC1 and CameraInfo, the
 // camera's optical frame on TF) rendered by the flight simulator's camera, and odometry. The
 // vehicle follows the node's setpoints exactly. With --cloud the frames are point clouds
 // instead (sensor_msgs/PointCloud2 in the world frame: the camera's returns, as a simulator's
-// world-frame cloud), which the node places at the odometry's pose. Then:
+// world-frame cloud), which the node places at the odometry's pose. With --no-tf no transform
+// is broadcast: the node (started with use_tf false) takes the camera's pose from the
+// odometry (the camera sits at the body's origin, looking along its x). Then:
 //   1. after the node has mapped a few frames, it sends the goal behind the pillar and waits
 //      for a trajectory; the trajectory must be collision-free against the scene's ground truth
 //      (the pillar blocks the straight line, which it checks first);
@@ -100,13 +102,14 @@ Vec3 pointAt(const trajectory_msgs::MultiDOFJointTrajectory& traj, std::size_t i
 int main(int argc, char** argv) {
   ros::init(argc, argv, "poiplan_test_driver");
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG [--cloud] [--set K=V]...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG [--cloud] [--no-tf] [--set K=V]...\n", argv[0]);
     return 2;
   }
   std::vector<std::string> overrides;
-  bool cloud_frames = false;
+  bool cloud_frames = false, broadcast_tf = true;
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--cloud") cloud_frames = true;
+    if (std::string(argv[i]) == "--no-tf") broadcast_tf = false;
     if (std::string(argv[i]) == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
   }
 
@@ -212,7 +215,7 @@ int main(int argc, char** argv) {
     t.transform.rotation.x = q.x();
     t.transform.rotation.y = q.y();
     t.transform.rotation.z = q.z();
-    tf.sendTransform(t);
+    if (broadcast_tf) tf.sendTransform(t);
     nav_msgs::Odometry odom;
     odom.header.stamp = stamp;
     odom.header.frame_id = "world";

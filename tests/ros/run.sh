@@ -72,11 +72,14 @@ expect_cli_error misspelled_override _config:="$config" _overrides:="map.params.
 expect_cli_error missing_plugin _config:="$here/../cli/misspelled.yaml" -- "$here/../cli/misspelled.yaml"
 expect_cli_error missing_file _config:="$work/no_such.yaml" -- "$work/no_such.yaml"
 
-# 2. A goal behind a pillar, then a new obstacle: with depth images (TF for the camera), then
-#    with world-frame point clouds (placed at the odometry's pose), each with a fresh node.
-fly_once() {  # NAME DRIVER_ARGS...
+# 2. A goal behind a pillar, then a new obstacle: with depth images (TF for the camera), with
+#    world-frame point clouds (placed at the odometry's pose), and with depth images and no TF
+#    (the camera's pose from the odometry), each with a fresh node.
+fly_once() {  # NAME NODE_ARGS... -- DRIVER_ARGS...
   local name=$1; shift
-  "$node" __name:=poiplan_node _config:="$config" >"$work/node_$name.log" 2>&1 &
+  local node_args=()
+  while [ "$1" != "--" ]; do node_args+=("$1"); shift; done; shift
+  "$node" __name:=poiplan_node _config:="$config" "${node_args[@]}" >"$work/node_$name.log" 2>&1 &
   local node_pid=$!
   pids+=($node_pid)
   echo "--- $name"
@@ -87,6 +90,7 @@ fly_once() {  # NAME DRIVER_ARGS...
   if [ $status != 0 ]; then echo "--- node log"; cat "$work/node_$name.log"; fi
   kill "$node_pid" 2>/dev/null; wait "$node_pid" 2>/dev/null
 }
-fly_once depth
-fly_once cloud --cloud
+fly_once depth --
+fly_once cloud -- --cloud
+fly_once depth_without_tf _use_tf:=false -- --no-tf
 exit $status
