@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "poiplan/assembly.hpp"
@@ -306,8 +307,15 @@ void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
   for (const auto& rec : r.replan_log) (rec.success ? ok : failed) += 1;
   const std::string ok_label = fmt::format("replans ({})", ok);
   const std::string failed_label = fmt::format("failed replans ({})", failed);
+  // On a long flight the crosses would hide the path: a successful replan within two arms of
+  // the last one drawn is left out (failed ones are always drawn; the legend counts all).
+  std::optional<Vec3> last_drawn;
   for (const auto& rec : r.replan_log) {
     const Vec3& c = rec.start.p;
+    if (rec.success) {
+      if (last_drawn && (c - *last_drawn).head<2>().norm() < 4.0 * arm) continue;
+      last_drawn = c;
+    }
     const Rgb colour = rec.success ? Rgb{0.85, 0.10, 0.75} : Rgb{1.0, 0.55, 0.0};
     const std::string& label = rec.success ? ok_label : failed_label;
     view.drawPath({c + Vec3(-arm, -arm, 0), c + Vec3(arm, arm, 0)}, colour, label, 1.5);
