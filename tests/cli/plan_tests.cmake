@@ -17,5 +17,9 @@ poiplan_cli_test(plan_bad_start_exits_2 2 "--start '1,2': expected three finite 
 poiplan_cli_test(plan_goal_outside_map_exits_2 2 "--goal = \\[50, 0, 1.5\\] is outside the map"
   ${POIPLAN_EXE} plan ${PROJECT_SOURCE_DIR}/configs/default.yaml --scene ${PLAN_SCENE}
   --start 0,0,1.5 --goal 50,0,1.5 --out ${PLAN_OUT}/outside)
+# A rolling map holds a window centred on the scene: a start outside it says so and how to fix it.
+poiplan_cli_test(plan_outside_rolling_window_exits_2 2 "query.start = \\[-18, 0, 1.5\\] is outside the map's window, which spans \\[-8, -8, 0\\] to \\[8, 8, 5\\] of the scene's \\[-20, -20, 0\\] to \\[20, 20, 5\\]: a rolling map .* set map.params.rolling: false"
+  ${POIPLAN_EXE} plan ${PROJECT_SOURCE_DIR}/configs/default.yaml --set map.params.rolling=true
+  --set map.params.window_xy=16 --out ${PLAN_OUT}/rolling)
 poiplan_cli_test(plan_missing_scene_file_exits_2 2 "no_such.pcd"
   ${POIPLAN_EXE} plan ${PROJECT_SOURCE_DIR}/configs/default.yaml --scene no_such.pcd --out ${PLAN_OUT}/missing)

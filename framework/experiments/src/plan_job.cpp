@@ -22,7 +22,8 @@ using namespace poiplan::render;
 
 namespace {
 
-std::string formatPoint(const Vec3& p) { return formatValue(ParamValue(p)); }
+// + 0.0 turns a negative zero (a box's floor at -0) into 0 for the message.
+std::string formatPoint(const Vec3& p) { return formatValue(ParamValue(Vec3(p + Vec3::Zero()))); }
 
 using param_json::toJson;
 
@@ -73,6 +74,18 @@ void checkQueryPoint(const Box3& bounds, double clearance, double need, bool blo
 
 void validateQueryPoint(const PreparedScene& prepared, const Vehicle& vehicle, const Vec3& p,
                         const std::string& what) {
+  const Box3 map_box = prepared.map->bounds();
+  if (!map_box.contains(p) && prepared.scene.bounds.contains(p)) {
+    // In the scene but not in the map: a rolling map holds a window, centred on the scene's
+    // box until a sensor frame moves it (a plan inserts the known scene, no frames).
+    throw InputError(what + " = " + formatPoint(p) + " is outside the map's window, which spans " +
+                     formatPoint(map_box.min()) + " to " + formatPoint(map_box.max()) +
+                     " of the scene's " + formatPoint(prepared.scene.bounds.min()) + " to " +
+                     formatPoint(prepared.scene.bounds.max()) +
+                     ": a rolling map (map.params.rolling) keeps only that window, and a plan "
+                     "centres it on the scene; choose points inside it, widen "
+                     "map.params.window_xy, or set map.params.rolling: false");
+  }
   checkQueryPoint(prepared.map->bounds(), prepared.truth->distance(p),
                   vehicle.radius + prepared.map->resolution(), prepared.map->isInflatedOccupied(p),
                   p, what);
