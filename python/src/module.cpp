@@ -112,6 +112,8 @@ py::dict mapStatsDict(const MapStats& s) {
   d["last_occupancy_ms"] = s.last_occupancy_ms;
   d["last_distance_ms"] = s.last_distance_ms;
   d["last_changed_voxels"] = s.last_changed_voxels;
+  d["last_move_ms"] = s.last_move_ms;
+  d["window_moves"] = s.window_moves;
   return d;
 }
 
