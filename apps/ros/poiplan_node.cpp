@@ -43,6 +43,7 @@
 #include "poiplan/deadline.hpp"
 #include "poiplan/depth_image.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/experiments/fly_job.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/sim/flight.hpp"
@@ -195,8 +196,8 @@ class PlannerNode {
         pnh_(pnh),
         options_(std::move(options)),
         vehicle_(config.vehicle()),
-        fly_(poiplan::sim::FlightOptions::fromParams(config.section("fly"))),
         components_(poiplan::buildComponents(config, registry)),
+        fly_(poiplan::experiments::flightOptions(config, components_.map->resolution())),
         bounds_(poiplan::sim::makeScene(config.section("scene"), config.section("query")).bounds),
         loop_(makeLoop(config)),
         t_base_(ros::Time::now()) {
@@ -235,13 +236,9 @@ class PlannerNode {
 
  private:
   std::unique_ptr<poiplan::sim::RecedingHorizon> makeLoop(const poiplan::Configuration& config) {
-    poiplan::sim::RecedingHorizonOptions o = fly_.recedingHorizon();
-    // As `poiplan fly`: a local goal keeps the searcher's d_sear plus a voxel.
-    const poiplan::ParamSet& sp = config.searcher().params;
-    if (sp.has("d_sear")) o.local_goal_clearance = sp.getDouble("d_sear") + components_.map->resolution();
     return std::make_unique<poiplan::sim::RecedingHorizon>(
         *components_.map, *components_.searcher, *components_.optimizer, vehicle_,
-        config.plannerOptions(), o, components_.names);
+        config.plannerOptions(), fly_.recedingHorizon(), components_.names);
   }
 
   double now() const { return (ros::Time::now() - t_base_).toSec(); }
@@ -607,8 +604,8 @@ class PlannerNode {
   ros::NodeHandle nh_, pnh_;
   NodeOptions options_;
   poiplan::Vehicle vehicle_;
-  poiplan::sim::FlightOptions fly_;
   poiplan::Components components_;
+  poiplan::sim::FlightOptions fly_;  ///< after components_: its clearance needs the map
   poiplan::Box3 bounds_;
   std::unique_ptr<poiplan::sim::RecedingHorizon> loop_;
   ros::Time t_base_;

@@ -89,20 +89,24 @@ void appendNumber(std::string& out, double v, int decimals) {
 
 }  // namespace
 
+FlightOptions flightOptions(const Configuration& config, double map_resolution) {
+  FlightOptions options = FlightOptions::fromParams(config.section("fly"));
+  const ParamSet& sp = config.searcher().params;
+  if (sp.has("d_sear")) options.local_goal_clearance = sp.getDouble("d_sear") + map_resolution;
+  return options;
+}
+
 FlightRun runFlight(const Configuration& config, const PluginRegistry& registry) {
   FlightRun run;
   const auto ctx = config.context();
   const Vehicle vehicle = ctx.vehicle;
-  run.options = FlightOptions::fromParams(config.section("fly"));
   // Build every plugin first: a bad parameter fails before any work is done.
   Components components = buildComponents(config, registry);
   run.map = std::move(components.map);
   run.searcher = std::move(components.searcher);
   run.optimizer = std::move(components.optimizer);
   const double resolution = run.map->resolution();
-  // The searcher refuses a goal closer than d_sear (the common name) to an obstacle.
-  const ParamSet& sp = config.searcher().params;
-  if (sp.has("d_sear")) run.options.local_goal_clearance = sp.getDouble("d_sear") + resolution;
+  run.options = flightOptions(config, resolution);
 
   run.world = std::make_shared<FlightWorld>(makeScene(config.section("scene"), config.section("query")));
   const FlightWorld& world = *run.world;
