@@ -14,6 +14,7 @@
 #include "poiplan/deadline.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_contracts.hpp"
+#include "poiplan/retime.hpp"
 
 namespace poiplan {
 
@@ -539,6 +540,32 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   if (!checkedSafety(current, &result.safety)) return result;
   result.timing.safety_ms += sw.elapsedMs();
   result.timing.safety_cpu_ms += sw.elapsedCpuMs();
+  // Limits broken on a collision-free trajectory from a moving start to rest: slow it down
+  // with a warp that keeps the start state (retime.hpp), instead of rejecting it or trading
+  // clearance for feasibility in another optimisation. The path stays the same.
+  std::shared_ptr<const Trajectory> retimed;
+  const auto tryRetime = [&] {
+    if (!result.safety.collision_free || result.safety.dynamics_ok || atRest(start) ||
+        !atRest(goal))
+      return true;
+    sw.reset();
+    auto warped = retimeKeepingStart(std::make_shared<BSplineTrajectory>(current),
+                                     vehicle_.max_vel, vehicle_.max_acc);
+    if (warped) {
+      auto w = std::make_shared<WarpedTrajectory>(std::move(*warped));
+      SafetyReport report;
+      if (!checkedSafety(*w, &report)) return false;
+      if (report.safe()) {
+        result.safety = report;
+        result.time_rescaled = true;
+        retimed = std::move(w);
+      }
+    }
+    result.timing.safety_ms += sw.elapsedMs();
+    result.timing.safety_cpu_ms += sw.elapsedCpuMs();
+    return true;
+  };
+  if (!tryRetime()) return result;
   double obstacle_scale = 1.0;
   // The retries honour the plan's deadline too.
   for (int retry = 0;
@@ -587,10 +614,14 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     result.time_rescaled = true;
     if (!checkedSafety(current, &result.safety)) return result;
   }
+  if (!retimed && !result.safety.safe() && !tryRetime()) return result;
 
   if (result.safety.safe()) {
     result.status = PlanStatus::kSuccess;
-    result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
+    if (retimed)
+      result.trajectory = std::move(retimed);
+    else
+      result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
   } else {
     // 5. Fall back to the search trajectory when it is safe itself.
     const SafetyReport optimized = result.safety;

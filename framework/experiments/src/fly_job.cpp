@@ -189,6 +189,12 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["collision_time"] = r.collision_time;
   j["final_goal_distance"] = r.final_goal_distance;
   j["max_speed"] = r.max_speed;
+  j["max_acc"] = r.max_acc;
+  j["max_reference_speed"] = r.max_reference_speed;
+  j["max_reference_acc"] = r.max_reference_acc;
+  j["max_yaw_rate"] = r.max_yaw_rate;
+  j["ground_strikes"] = r.ground_strikes;
+  j["min_altitude"] = r.min_altitude;
   j["samples_outside_workspace"] = r.samples_outside_workspace;
   j["samples"] = r.samples.size();
   j["replans"] = r.replans;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 
@@ -18,7 +19,6 @@ namespace poiplan::sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kYawSpeed = 0.1;      // [m/s] below this the heading is held
 constexpr double kTimeEpsilon = 1e-9;  // [s] for comparing simulated times
 
 }  // namespace
@@ -74,10 +74,24 @@ const ParamSchema& flySchema() {
         .addDouble("time_limit", d.time_limit, 0.1, 100000.0, "s",
                    "simulated time after which the flight is given up")
         .addDouble("step", d.step, 0.0001, 1.0, "s", "control and log step")
-        .addString("tracking", "perfect", {"perfect", "lag"},
-                   "how the vehicle follows the reference: exactly, or with a first-order lag")
+        .addString("tracking", "perfect", {"perfect", "lag", "quadrotor"},
+                   "how the vehicle follows the reference: exactly, with a first-order lag, or "
+                   "as a quadrotor with its controller (rotor and thrust limits, finite attitude "
+                   "bandwidth, yaw coupled in; docs/flight.md)")
         .addDouble("lag_time_constant", d.lag_time_constant, 0.001, 10.0, "s",
                    "time constant of the first-order lag")
+        .addDouble("quadrotor_thrust_to_weight", d.quadrotor.thrust_to_weight, 1.05, 10.0, "",
+                   "quadrotor: all rotors' full thrust over the weight")
+        .addDouble("quadrotor_motor_time_constant", d.quadrotor.motor_time_constant, 0.001, 1.0,
+                   "s", "quadrotor: lag of a rotor's thrust behind its command")
+        .addDouble("max_yaw_rate", d.yaw.max_rate, 0.0, 100.0, "rad/s",
+                   "heading reference: fastest turn (EGO-Planner's trajectory server: pi); 0: the "
+                   "velocity's heading at once, unfiltered (steps)")
+        .addDouble("max_yaw_acc", d.yaw.max_acc, 0.01, 1000.0, "rad/s^2",
+                   "heading reference: largest change of the turn rate")
+        .addString("start_yaw", "goal", {},
+                   "the vehicle's heading at the start: 'goal' (facing it) or degrees "
+                   "counter-clockwise from +x")
         .addBool("keep_pois", d.keep_pois,
                  "keep POIs from one replan to the next (default: clear them before each)")
         .addDouble("local_goal_search", d.local_goal_search, 0.0, 100.0, "m",
@@ -117,8 +131,25 @@ FlightOptions FlightOptions::fromParams(const ParamSet& p) {
   o.goal_tolerance = p.getDouble("goal_tolerance");
   o.time_limit = p.getDouble("time_limit");
   o.step = p.getDouble("step");
-  o.tracking = p.getString("tracking") == "lag" ? TrackingMode::kLag : TrackingMode::kPerfect;
+  const std::string tracking = p.getString("tracking");
+  o.tracking = tracking == "lag"         ? TrackingMode::kLag
+               : tracking == "quadrotor" ? TrackingMode::kQuadrotor
+                                         : TrackingMode::kPerfect;
   o.lag_time_constant = p.getDouble("lag_time_constant");
+  o.quadrotor.thrust_to_weight = p.getDouble("quadrotor_thrust_to_weight");
+  o.quadrotor.motor_time_constant = p.getDouble("quadrotor_motor_time_constant");
+  o.yaw.max_rate = p.getDouble("max_yaw_rate");
+  o.yaw.max_acc = p.getDouble("max_yaw_acc");
+  if (const std::string yaw = p.getString("start_yaw"); yaw != "goal") {
+    char* end = nullptr;
+    const double deg = std::strtod(yaw.c_str(), &end);
+    if (yaw.empty() || end != yaw.c_str() + yaw.size() || !std::isfinite(deg) ||
+        std::abs(deg) > 360.0)
+      throw ConfigError(fmt::format("fly.start_yaw = '{}' is not allowed: 'goal' (facing the "
+                                    "goal) or degrees in [-360, 360]",
+                                    yaw));
+    o.start_yaw = deg * 3.14159265358979323846 / 180.0;
+  }
   o.keep_pois = p.getBool("keep_pois");
   o.local_goal_search = p.getDouble("local_goal_search");
   o.stall_time = p.getDouble("stall_time");
@@ -256,8 +287,18 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   p_ = start;
   v_ = Vec3::Zero();
   const Vec3 heading = goal - start;
-  yaw_ = std::atan2(heading.y(), heading.x());
+  yaw_ = std::isnan(options_.start_yaw) ? std::atan2(heading.y(), heading.x())
+                                        : options_.start_yaw;
+  yaw_reference_ = YawReference(options_.yaw);
+  yaw_reference_.reset(yaw_);
+  quadrotor_.reset();
+  if (options_.tracking == TrackingMode::kQuadrotor) {
+    quadrotor_.emplace(options_.quadrotor);
+    quadrotor_->reset(start, yaw_);
+  }
+  v_prev_ = v_ref_prev_ = Vec3::Zero();
   in_collision_ = false;
+  below_floor_ = false;
   best_goal_distance_ = (start - goal).norm();
   last_progress_t_ = 0.0;
 
@@ -267,6 +308,7 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   sample.reference = reference_;
   sample.clearance = world_->clearance(p_);
   result_.min_clearance = sample.clearance;
+  result_.min_altitude = p_.z();
   if (sample.clearance < vehicle_.radius) {
     in_collision_ = true;
     ++result_.collisions;
@@ -274,6 +316,7 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   takeFrame(&sample);
   record(loop_.replan(t_, ReplanReason::kInitial, reference_), &sample);
   sample.yaw = yaw_;
+  sample.yaw_reference = yaw_reference_.yaw();
   sample.replans = result_.replans;
   result_.samples.push_back(sample);
   if ((p_ - goal_).norm() <= options_.goal_tolerance)
@@ -285,7 +328,10 @@ void FlightSimulator::setWorld(std::shared_ptr<const FlightWorld> world) {
 }
 
 void FlightSimulator::takeFrame(FlightSample* sample) {
-  const SensorScan scan = sensor_->capture(world_->raycast, sensorPose(p_, yaw_));
+  // The sensor sits at the body's origin along its axes: a quadrotor's tilts with it.
+  Eigen::Isometry3d pose = sensorPose(p_, yaw_);
+  if (quadrotor_) pose.linear() = quadrotor_->attitude();
+  const SensorScan scan = sensor_->capture(world_->raycast, pose);
   const Stopwatch watch;
   const double cpu0 = threadCpuMs();
   map_.insertFrame(scan.frame);
@@ -318,22 +364,46 @@ void FlightSimulator::step() {
 
   // Reference and vehicle.
   if (const std::optional<State> r = loop_.reference(t_)) reference_ = *r;
+  const double yaw_prev = yaw_reference_.yaw();
+  yaw_reference_.update(dt, reference_.v);
+  result_.max_yaw_rate =
+      std::max(result_.max_yaw_rate, std::abs(wrapAngle(yaw_reference_.yaw() - yaw_prev)) / dt);
   const Vec3 p_prev = p_;
-  if (options_.tracking == TrackingMode::kLag) {
-    p_ += (reference_.p - p_) * (1.0 - std::exp(-dt / options_.lag_time_constant));
-    v_ = (p_ - p_prev) / dt;
+  if (quadrotor_) {
+    quadrotor_->step(dt, reference_, yaw_reference_.yaw(), yaw_reference_.rate());
+    p_ = quadrotor_->position();
+    v_ = quadrotor_->velocity();
+    yaw_ = quadrotor_->yaw();
   } else {
-    p_ = reference_.p;
-    v_ = reference_.v;
+    if (options_.tracking == TrackingMode::kLag) {
+      p_ += (reference_.p - p_) * (1.0 - std::exp(-dt / options_.lag_time_constant));
+      v_ = (p_ - p_prev) / dt;
+    } else {
+      p_ = reference_.p;
+      v_ = reference_.v;
+    }
+    yaw_ = yaw_reference_.yaw();
   }
-  if (reference_.v.norm() > kYawSpeed) yaw_ = std::atan2(reference_.v.y(), reference_.v.x());
   result_.path_length += (p_ - p_prev).norm();
   result_.max_speed = std::max(result_.max_speed, v_.norm());
+  // Accelerations from the velocities step to step: what an IMU or the flown odometry shows.
+  const Vec3 a = (v_ - v_prev_) / dt;
+  result_.max_acc = std::max(result_.max_acc, a.norm());
+  result_.max_reference_speed = std::max(result_.max_reference_speed, reference_.v.norm());
+  result_.max_reference_acc =
+      std::max(result_.max_reference_acc, ((reference_.v - v_ref_prev_) / dt).norm());
+  v_prev_ = v_;
+  v_ref_prev_ = reference_.v;
+  result_.min_altitude = std::min(result_.min_altitude, p_.z());
+  const bool below = p_.z() < world_->scene.bounds.min().z() + vehicle_.radius;
+  if (below && !below_floor_) ++result_.ground_strikes;
+  below_floor_ = below;
 
   FlightSample sample;
   sample.t = t_;
   sample.p = p_;
   sample.v = v_;
+  sample.a = a;
   sample.reference = reference_;
   sample.clearance = world_->clearance(p_);
   result_.min_clearance = std::min(result_.min_clearance, sample.clearance);
@@ -357,6 +427,7 @@ void FlightSimulator::step() {
       record(loop_.replan(t_, *reason, reference_), &sample);
   }
   sample.yaw = yaw_;
+  sample.yaw_reference = yaw_reference_.yaw();
   sample.replans = result_.replans;
   result_.samples.push_back(sample);
 

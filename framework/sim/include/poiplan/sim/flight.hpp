@@ -4,8 +4,10 @@
 // frames of a simulated sensor (sensors.hpp) while the vehicle flies:
 //
 //   every step (FlightOptions::step):   advance the reference along the current
-//        trajectory; the vehicle follows it (perfect tracking, or a first-order lag);
-//        judge the true clearance against the ground truth
+//        trajectory and the heading reference (YawReference: rate- and acceleration-limited,
+//        toward the reference velocity); the vehicle follows them (perfect tracking, a
+//        first-order lag, or a quadrotor with its controller, QuadrotorModel, whose sensor
+//        tilts with the body); judge the true clearance against the ground truth
 //   every frame (sensor_rate):          capture from the vehicle's pose, heading along
 //        the reference velocity; Map::insertFrame (timed); check the rest of the
 //        current trajectory against the map (checkSafety)
@@ -39,6 +41,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,13 +55,15 @@
 #include "poiplan/sim/scene.hpp"
 #include "poiplan/searcher.hpp"
 #include "poiplan/sim/sensors.hpp"
+#include "poiplan/sim/vehicle_model.hpp"
 #include "poiplan/sequential_planner.hpp"
 
 namespace poiplan::sim {
 
 enum class TrackingMode {
-  kPerfect,  ///< the vehicle is where the reference is
-  kLag,      ///< first-order lag: dp/dt = (p_ref - p) / lag_time_constant
+  kPerfect,    ///< the vehicle is where the reference is
+  kLag,        ///< first-order lag: dp/dt = (p_ref - p) / lag_time_constant
+  kQuadrotor,  ///< QuadrotorModel: a rigid body with rotors, a thrust limit and its controller
 };
 
 /// Settings of a flight: the configuration's `fly` section (flySchema()).
@@ -76,6 +81,10 @@ struct FlightOptions {
   double step = 0.01;            ///< [s] control and log step
   TrackingMode tracking = TrackingMode::kPerfect;
   double lag_time_constant = 0.1;  ///< [s]
+  QuadrotorParams quadrotor;       ///< with TrackingMode::kQuadrotor
+  YawLimits yaw;                   ///< the heading reference's (max_rate 0: the old step)
+  /// [rad] the vehicle's heading at the start; NaN: toward the goal.
+  double start_yaw = std::numeric_limits<double>::quiet_NaN();
   bool keep_pois = false;
   double local_goal_search = 2.0;  ///< [m] farthest a blocked local goal is moved
   /// [s] The flight ends as kStalled when for this long the vehicle has come no nearer the goal
@@ -135,7 +144,9 @@ struct FlightSample {
   double t = 0.0;
   Vec3 p{Vec3::Zero()}, v{Vec3::Zero()};  ///< the vehicle (actual)
   State reference;
-  double yaw = 0.0;         ///< [rad] sensor heading
+  double yaw = 0.0;         ///< [rad] the vehicle's (and sensor's) heading
+  double yaw_reference = 0.0;  ///< [rad] the heading reference (YawReference)
+  Vec3 a{Vec3::Zero()};     ///< [m/s^2] the vehicle's acceleration (actual)
   double clearance = 0.0;   ///< [m] true, FlightWorld::clearance
   std::size_t replans = 0;  ///< successful replans so far (the initial plan included)
   double plan_ms = -1.0;    ///< planning time of a replan attempt in this step, -1 none
@@ -155,6 +166,13 @@ struct FlightResult {
   double path_length = 0.0;     ///< [m] flown by the vehicle
   double min_clearance = 0.0;   ///< [m] true, over every step
   double max_speed = 0.0;       ///< [m/s] of the vehicle
+  double max_acc = 0.0;         ///< [m/s^2] of the vehicle (from its velocity, step to step)
+  double max_reference_speed = 0.0, max_reference_acc = 0.0;  ///< of the reference flown
+  double max_yaw_rate = 0.0;    ///< [rad/s] of the heading reference, step to step
+  /// Entries below the scene's floor plus the body radius (z < bounds.min.z + radius): the
+  /// ground the generated scenes do not model as an obstacle.
+  std::size_t ground_strikes = 0;
+  double min_altitude = 0.0;    ///< [m] lowest z of the vehicle
   std::size_t collisions = 0;   ///< entries into collision (true clearance < vehicle radius)
   /// Control steps with the vehicle outside the planner's workspace (the map's bounds shrunk by
   /// the body, z within planner.z_min..z_max); 0 without planner.workspace_bounds.
@@ -245,8 +263,11 @@ class FlightSimulator {
   double next_frame_t_ = 0.0;
   State reference_;
   Vec3 p_{Vec3::Zero()}, v_{Vec3::Zero()};
-  double yaw_ = 0.0;
-  bool in_collision_ = false;
+  double yaw_ = 0.0;  ///< the vehicle's heading
+  YawReference yaw_reference_;
+  std::optional<QuadrotorModel> quadrotor_;
+  Vec3 v_prev_{Vec3::Zero()}, v_ref_prev_{Vec3::Zero()};
+  bool in_collision_ = false, below_floor_ = false;
   double best_goal_distance_ = 0.0;  ///< distance to the goal at the last progress [m]
   double last_progress_t_ = 0.0;     ///< when it last came stall_progress nearer the goal
 };
