@@ -14,9 +14,11 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-planner: {max_loops: 8}
+# Stay near the flight height, where the sensor looks (issue 22; docs/flight.md "Altitude").
+planner: {max_loops: 8, preferred_z: 1.5}
 query: {start: [-5, -5, 1.5], goal: [5, 5, 1.5]}
 fly:
+  tracking: quadrotor  # a vehicle that tracks as a real one does (docs/flight.md)
   sensor: depth
   rate: 15
   camera_fov_horizontal: 87

@@ -1,6 +1,7 @@
 #include "spline_objective.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace poiplan::optim {
@@ -19,6 +20,10 @@ ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request) {
   w.lambda_o *= request.obstacle_weight_scale;
   w.lambda_b *= std::max(1.0, request.obstacle_weight_scale);
   w.lambda_f *= request.feasibility_weight_scale;
+  if (std::isfinite(request.preferred_z) && request.height_weight > 0.0) {
+    w.lambda_h = request.height_weight;
+    w.preferred_z = request.preferred_z;
+  }
   return w;
 }
 
@@ -144,6 +149,16 @@ double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms
           g[i][k] += 2.0 * w_.lambda_b * above;
         }
       }
+    }
+  }
+
+  // Altitude preference: free control points only, reported with the smoothness (a shaping
+  // term, not a limit).
+  if (w_.lambda_h > 0.0) {
+    for (std::size_t i = 3; i + 3 < n; ++i) {
+      const double dz = q[i].z() - w_.preferred_z;
+      c.smoothness += w_.lambda_h * dz * dz;
+      g[i].z() += 2.0 * w_.lambda_h * dz;
     }
   }
 

@@ -5,6 +5,7 @@
 //     + lambda_o * sum_i phi(d(q_i)),  phi(d) = (d - d_opt)^2 if d < d_opt  (obstacles)
 //     + lambda_f * sum_i [ max(0, |v_i|^2 - v_max^2)^2 + max(0, |a_i|^2 - a_max^2)^2 ]
 //     + lambda_b * sum_i sum_k [ max(0, lo_k - q_ik)^2 + max(0, q_ik - hi_k)^2 ]  (workspace)
+//     + lambda_h * sum_i (q_iz - z_pref)^2                                  (altitude, optional)
 //
 // with v_i = (q_{i+1} - q_i) / dt and a_i = (q_{i+2} - 2 q_{i+1} + q_i) / dt^2,
 // the control points of the velocity and acceleration splines (by the convex
@@ -40,6 +41,9 @@ struct ObjectiveWeights {
   /// Workspace bound [1/m^2]; stiff, so that an excursion stays at millimetres.
   double lambda_b = 1000.0;
   double d_opt = 1.0;
+  /// The request's altitude preference (OptimizeRequest::preferred_z, height_weight).
+  double lambda_h = 0.0;
+  double preferred_z = 0.0;
 };
 
 /// The obstacle term of one control point: cost phi and its gradient in q.

@@ -45,6 +45,8 @@ struct Stack {
     o.set("d_opt", 1.0);
     optimizer = registry->makeOptimizer("nlopt_lbfgs", o, ctx);
     planner.time_budget_ms = 0.0;
+    // Every flight here is at 1.5 m: stay near it, where the sensor looks (issue 22).
+    planner.preferred_z = 1.5;
   }
   FlightSimulator simulator(const FlightOptions& options) {
     return FlightSimulator(*map, *searcher, *optimizer, vehicle, planner, options);

@@ -66,6 +66,12 @@ const ParamSchema& plannerSchema() {
         .addDouble("z_max", d.z_max, -10000.0, 10000.0, "m",
                    "highest altitude (world z) of the control points; above the map's "
                    "top - vehicle.radius it has no effect")
+        .addString("preferred_z", "none", {},
+                   "altitude (world z, metres) the optimizer is softly pulled toward, e.g. the "
+                   "flight height a drone keeps where its sensor sees; 'none': no preference")
+        .addDouble("height_weight", d.height_weight, 0.0, 1000.0, "1/m^2",
+                   "weight of the pull toward preferred_z (height_weight * sum of squared "
+                   "altitude offsets of the free control points)")
         .addString("poi_radius", d.poi_radius, {},
                    "POI rule: 'band' (the paper's: a trajectory sample contributes its "
                    "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "

@@ -71,6 +71,14 @@ PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   o.workspace_bounds = p.getBool("workspace_bounds");
   o.z_min = p.getDouble("z_min");
   o.z_max = p.getDouble("z_max");
+  if (const std::string z = p.getString("preferred_z"); z != "none") {
+    char* end = nullptr;
+    o.preferred_z = std::strtod(z.c_str(), &end);
+    if (z.empty() || end != z.c_str() + z.size() || !std::isfinite(o.preferred_z))
+      throw ConfigError("planner.preferred_z: = '" + z +
+                        "' is not allowed: 'none' (no preferred altitude) or metres (world z)");
+  }
+  o.height_weight = p.getDouble("height_weight");
   o.safety.check_body = p.getBool("check_body");
   return o;
 }
@@ -479,7 +487,10 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
   //    are detected or the trajectory converges").
   const auto request = [&](double obstacle_scale, double feasibility_scale) {
-    return OptimizeRequest{deadline, obstacle_scale, feasibility_scale, workspace};
+    OptimizeRequest r{deadline, obstacle_scale, feasibility_scale, workspace};
+    r.preferred_z = options_.preferred_z;
+    r.height_weight = options_.height_weight;
+    return r;
   };
   for (int loop = 1; loop <= options_.max_loops; ++loop) {
     LoopRecord rec;

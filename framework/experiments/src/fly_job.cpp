@@ -204,6 +204,9 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   std::size_t fallbacks = 0;
   for (const auto& rec : r.replan_log) fallbacks += rec.used_search_fallback ? 1 : 0;
   j["search_fallbacks"] = fallbacks;
+  std::size_t kept = 0;
+  for (const auto& rec : r.replan_log) kept += rec.kept_current ? 1 : 0;
+  j["kept_current"] = kept;
   j["replan_attempts_by_reason"] = reasons;
   j["continuity"] = {{"max_position_jump", r.max_position_jump},
                      {"max_velocity_jump", r.max_velocity_jump}};
@@ -223,6 +226,7 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
     if (rec.braked) e["braked"] = true;
     if (rec.escaped) e["escaped"] = true;
     if (rec.used_search_fallback) e["used_search_fallback"] = true;
+    if (rec.kept_current) e["kept_current"] = true;
     log.push_back(e);
   }
   j["replan_log"] = log;

@@ -390,6 +390,14 @@ ReplanRecord RecedingHorizon::replan(double t, ReplanReason reason, const State&
   rec.timing = plan.timing;
   rec.success = plan.ok() && plan.trajectory;
   rec.used_search_fallback = rec.success && plan.used_search_fallback;
+  // A search-only trajectory keeps only the searcher's clearance (d_sear): while the optimised
+  // trajectory being flown is still safe, keep flying it and let the next attempt optimise.
+  if (rec.used_search_fallback && trajectory_ && !trajectory_is_stop_ && restIsSafe(t)) {
+    rec.success = false;
+    rec.used_search_fallback = false;
+    rec.kept_current = true;
+    plan.message = "kept the trajectory being flown rather than the search's: " + plan.message;
+  }
   rec.event = std::string(rec.success ? "replan:" : "replan_failed:") + toString(reason);
   if (rec.success) {
     trajectory_ = plan.trajectory;
@@ -411,6 +419,8 @@ ReplanRecord RecedingHorizon::replan(double t, ReplanReason reason, const State&
         rec.escaped = true;
         rec.event += ";escape";
       }
+    } else if (rec.kept_current) {
+      rec.event += ";kept_current";
     } else if (trajectory_) {
       keepOrBrake(t, reference, &rec);
     }

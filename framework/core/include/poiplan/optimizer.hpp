@@ -2,6 +2,7 @@
 // against a map's distance field.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -52,11 +53,18 @@ struct OptimizeResult {
 /// fixed boundary control points, so a start or goal near the edge never makes
 /// the problem infeasible. Unset: no bound. (Appended last, so that a plugin
 /// built against the earlier three fields still reads them where they were.)
+///
+/// `preferred_z` (planner.preferred_z) is the altitude the caller would rather fly at, and
+/// `height_weight` (planner.height_weight, 1/m^2) the weight of the soft cost
+/// height_weight * sum (q_z - preferred_z)^2 over the free control points that pulls the
+/// trajectory toward it; NaN or a weight of 0: no preference. An optimizer may ignore it.
 struct OptimizeRequest {
   Deadline deadline;
   double obstacle_weight_scale = 1.0;
   double feasibility_weight_scale = 1.0;
   std::optional<Box3> workspace = std::nullopt;
+  double preferred_z = std::numeric_limits<double>::quiet_NaN();
+  double height_weight = 0.0;
 };
 
 /// Improves a trajectory. The first three and last three control points are

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,9 @@ struct PlannerOptions {
   bool workspace_bounds = true;
   double z_min = -1000.0;  ///< lowest altitude of the control points [m] (world z)
   double z_max = 1000.0;   ///< highest altitude of the control points [m] (world z)
+  /// Altitude [m] the optimizer is pulled toward (OptimizeRequest::preferred_z); NaN: none.
+  double preferred_z = std::numeric_limits<double>::quiet_NaN();
+  double height_weight = 0.05;  ///< [1/m^2] weight of that pull
   SafetyOptions safety;
   /// POI rule, as `planner.poi_radius` is written. "band": the paper's (§3.2), a trajectory
   /// sample contributes its closest occupied voxel only when the map's band knows it (within

@@ -11,7 +11,9 @@
 //        A trajectory that ends at the goal is only replaced when it becomes unsafe; after
 //        a failed attempt only the timer retries (or new danger).
 //   replan(t, reason, reference)  plans from the reference state to the local goal
-//        (localGoal()) at rest; when that fails it keeps the current trajectory while it is
+//        (localGoal()) at rest; a plan that returns only its search trajectory (the optimised
+//        one failed validation) is not taken while the trajectory being flown is safe (it
+//        keeps the optimiser's clearance); when that fails it keeps the current trajectory while it is
 //        safe, and while it is not safe further ahead than a stop along it needs (one frame
 //        period later); then it brakes along the trajectory's own path (or straight,
 //        brakingTrajectory()); a refused start at low speed escapes (escapeTrajectory()).
@@ -52,7 +54,10 @@ struct ReplanRecord {
   bool to_goal = false;               ///< the local goal was the goal itself
   bool braked = false;                ///< failed, the current trajectory was unsafe: braking
   bool escaped = false;               ///< failed on a refused start: stepping away from an obstacle
-  bool used_search_fallback = false;  ///< the planner returned its search trajectory
+  bool used_search_fallback = false;  ///< the planner returned its search trajectory (flown)
+  /// The planner returned only its search trajectory and the optimised one being flown was
+  /// still safe: kept that (the attempt counts as failed).
+  bool kept_current = false;
   double plan_ms = 0.0;               ///< wall clock of SequentialPlanner::plan
   double plan_cpu_ms = 0.0;           ///< its thread CPU time (robust to a shared machine)
   PlanTiming timing;                  ///< the plan's stages (wall and CPU)
