@@ -9,6 +9,14 @@
 // MultiDOFJointTrajectory: position, velocity, acceleration, as RotorS' command/trajectory),
 // nav_msgs/Path, RViz markers and a diagnostic_msgs/DiagnosticArray status.
 //
+// Yaw (issue 22): the setpoint's heading is a sim::YawReference, rate- and acceleration-limited
+// (fly.max_yaw_rate, fly.max_yaw_acc) toward the reference velocity, reset to the vehicle's
+// heading when a goal starts from rest; its rate goes out as the setpoint's angular velocity.
+// Frames (issue 22): a sensor message is used only when its frame is ~frame_id or TF places it
+// (or, with ~use_tf false, by the explicit odometry fallback); anything else is refused,
+// counted in the status and warned about with the parameter that fixes it. Odometry in another
+// frame goes through TF or is dropped.
+//
 // The configuration is a poiplan YAML file (the CLI's schema and errors); ROS parameters name
 // it (~config) and its --set overrides (~overrides), plus topics, frames and rates.
 //
@@ -24,6 +32,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/image_encodings.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -200,7 +209,8 @@ class PlannerNode {
         fly_(poiplan::experiments::flightOptions(config, components_.map->resolution())),
         bounds_(poiplan::sim::makeScene(config.section("scene"), config.section("query")).bounds),
         loop_(makeLoop(config)),
-        t_base_(ros::Time::now()) {
+        t_base_(ros::Time::now()),
+        yaw_ref_(fly_.yaw) {
     components_.map->reset(bounds_);
     loop_->begin(bounds_, bounds_.center());
     if (options_.use_tf) {
@@ -243,18 +253,90 @@ class PlannerNode {
 
   double now() const { return (ros::Time::now() - t_base_).toSec(); }
 
-  /// T_W_X of a message's frame at its stamp: TF when it has it, else nothing.
-  std::optional<Eigen::Isometry3d> lookup(const std::string& frame, const ros::Time& stamp) {
-    if (!tf_buffer_ || frame.empty()) return std::nullopt;
+  /// T_W_X of `frame` at `stamp` through TF (stamp 0: the latest transform, "now"), waiting at
+  /// most `timeout`; with `latest_fallback` the latest transform when TF does not have the stamp
+  /// yet. Nothing, and *why, when TF cannot place the frame.
+  std::optional<Eigen::Isometry3d> lookup(const std::string& frame, const ros::Time& stamp,
+                                          double timeout, std::string* why,
+                                          bool latest_fallback = false) {
     if (frame == options_.frame_id) return Eigen::Isometry3d::Identity();
-    std::string why;
-    if (!tf_buffer_->canTransform(options_.frame_id, frame, stamp, ros::Duration(options_.tf_timeout), &why)) {
-      ROS_WARN_THROTTLE(5.0, "poiplan_node: no transform %s <- %s at the frame's stamp (%s); "
-                        "using odometry and ~sensor_offset", options_.frame_id.c_str(), frame.c_str(),
-                        why.c_str());
+    if (frame.empty()) {
+      *why = "the message has no header.frame_id";
       return std::nullopt;
     }
-    return toIsometry(tf_buffer_->lookupTransform(options_.frame_id, frame, stamp).transform);
+    if (!tf_buffer_) {
+      *why = "~use_tf is false";
+      return std::nullopt;
+    }
+    // An unknown frame needs no wait (the spinner thread would stall on every message).
+    if (!tf_buffer_->_frameExists(frame)) {
+      *why = "frame '" + frame + "' is not on TF";
+      return std::nullopt;
+    }
+    std::string err;
+    if (tf_buffer_->canTransform(options_.frame_id, frame, stamp, ros::Duration(timeout), &err))
+      return toIsometry(tf_buffer_->lookupTransform(options_.frame_id, frame, stamp).transform);
+    if (latest_fallback && !stamp.isZero() &&
+        tf_buffer_->canTransform(options_.frame_id, frame, ros::Time(0)))
+      return toIsometry(tf_buffer_->lookupTransform(options_.frame_id, frame, ros::Time(0)).transform);
+    *why = "no transform " + options_.frame_id + " <- " + frame +
+           (stamp.isZero() ? std::string(" (latest)") : " at the message's stamp") + ": " + err;
+    return std::nullopt;
+  }
+
+  /// A sensor message that cannot be placed: not inserted, counted, warned about with the fix.
+  void refuse(const char* what, const std::string& topic, const std::string& frame,
+              const std::string& why) {
+    ++refused_frames_;
+    refusing_ = true;
+    const std::string shown = frame.empty() ? std::string("(empty)") : frame;
+    last_refusal_ = std::string(what) + " on '" + topic + "' in frame '" + shown + "' refused: " +
+                    why + ". If '" + shown + "' is the world frame, set ~frame_id:=" + shown +
+                    "; else publish TF " + options_.frame_id + " <- " + shown +
+                    "; or set ~use_tf:=false to place it at the odometry pose plus ~sensor_offset";
+    ROS_WARN_THROTTLE(5.0, "poiplan_node: %s (%zu refused so far)", last_refusal_.c_str(),
+                      refused_frames_);
+  }
+
+  /// Where a sensor message's data is (T_W_C: the frame of its points or the camera's optical
+  /// frame) and the sensor's origin and axes (T_W_S); false when it is refused or the odometry
+  /// it needs has not come yet.
+  ///   frame_id, a cloud:  the points are in the world; the sensor at the odometry + offset.
+  ///   use_tf, TF has it:  that transform (a camera's optical axes turned to S's).
+  ///   use_tf, no TF:      refused (an unknown frame must not be guessed to be the sensor's).
+  ///   use_tf false:       the explicit fallback: the sensor at the odometry + offset, its data
+  ///                       in that sensor frame (a cloud in frame_id stays in the world).
+  bool placeSensor(const std_msgs::Header& header, const char* what, const std::string& topic,
+                   bool optical, Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_W_S) {
+    const std::string& frame = header.frame_id;
+    const bool world = frame == options_.frame_id;
+    if (options_.use_tf && !(world && !optical)) {
+      std::string why;
+      if (world) {
+        refuse(what, topic, frame, "a depth image in the world frame gives no camera pose");
+        return false;
+      }
+      const auto T = lookup(frame, header.stamp, options_.tf_timeout, &why);
+      if (!T) {
+        refuse(what, topic, frame, why);
+        return false;
+      }
+      *T_W_C = *T;
+      *T_W_S = *T;
+      if (optical) T_W_S->linear() = T->linear() * opticalFromSensor();
+      refusing_ = false;
+      return true;
+    }
+    const auto S = fallbackSensorPose();
+    if (!S) {
+      ROS_WARN_THROTTLE(5.0, "poiplan_node: %s on '%s' in '%s' needs the odometry's pose, and no "
+                        "odometry has come yet", what, topic.c_str(), frame.c_str());
+      return false;
+    }
+    *T_W_S = *S;
+    *T_W_C = world && !optical ? Eigen::Isometry3d::Identity() : *S;
+    refusing_ = false;
+    return true;
   }
 
   /// The sensor frame S from odometry and ~sensor_offset (S along the body's axes).
@@ -270,14 +352,29 @@ class PlannerNode {
   }
 
   void onOdometry(const nav_msgs::Odometry& odom) {
-    T_W_B_ = toIsometry(odom.pose.pose);
+    // Odometry in another frame goes through TF (at its stamp, or the latest transform while TF
+    // has not caught up; no wait: odometry comes often and shares the one spinner thread), or is
+    // dropped: a pose in the wrong frame would be flown as if it were right.
+    Eigen::Isometry3d T_W_O = Eigen::Isometry3d::Identity();
+    if (!odom.header.frame_id.empty() && odom.header.frame_id != options_.frame_id) {
+      std::string why;
+      const auto T = lookup(odom.header.frame_id, odom.header.stamp, 0.0, &why, true);
+      if (!T) {
+        ++refused_odometry_;
+        last_refusal_ = "odometry on '" + nh_.resolveName(options_.odom_topic) + "' in frame '" +
+                        odom.header.frame_id + "' dropped: " + why + ". Publish it in '" +
+                        options_.frame_id + "', set ~frame_id:=" + odom.header.frame_id +
+                        ", or publish TF " + options_.frame_id + " <- " + odom.header.frame_id;
+        ROS_WARN_THROTTLE(5.0, "poiplan_node: %s (%zu dropped so far)", last_refusal_.c_str(),
+                          refused_odometry_);
+        return;
+      }
+      T_W_O = *T;
+    }
+    T_W_B_ = T_W_O * toIsometry(odom.pose.pose);
     // The twist is in the child frame (the body).
     v_W_ = T_W_B_->linear() * Vec3(odom.twist.twist.linear.x, odom.twist.twist.linear.y,
                                    odom.twist.twist.linear.z);
-    if (!odom.header.frame_id.empty() && odom.header.frame_id != options_.frame_id)
-      ROS_WARN_THROTTLE(10.0, "poiplan_node: odometry is in '%s', the node plans in '%s' "
-                        "(~frame_id); publish odometry in that frame or set ~frame_id",
-                        odom.header.frame_id.c_str(), options_.frame_id.c_str());
     if (goal_active_ && (T_W_B_->translation() - loop_->goal()).norm() <= fly_.goal_tolerance) {
       goal_active_ = false;
       status_ = "reached_goal";
@@ -311,16 +408,10 @@ class PlannerNode {
                          w, h, image->step, image->data.size());
       return;
     }
-    Eigen::Isometry3d T_W_S;
-    if (auto T_W_C = lookup(image->header.frame_id, image->header.stamp)) {
-      T_W_S = *T_W_C;
-      T_W_S.linear() = T_W_C->linear() * opticalFromSensor();
-    } else if (auto T = fallbackSensorPose()) {
-      T_W_S = *T;
-    } else {
-      ROS_WARN_THROTTLE(5.0, "poiplan_node: no sensor pose (no TF and no odometry yet)");
+    Eigen::Isometry3d T_W_C, T_W_S;
+    if (!placeSensor(image->header, "depth image", nh_.resolveName(options_.depth_topic), true,
+                     &T_W_C, &T_W_S))
       return;
-    }
     depth_m_.resize(w * h);
     for (std::size_t v = 0; v < h; ++v) {
       const std::uint8_t* row = image->data.data() + v * image->step;
@@ -341,17 +432,9 @@ class PlannerNode {
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
     Eigen::Isometry3d T_W_C, T_W_S;
-    if (auto T = lookup(cloud->header.frame_id, cloud->header.stamp)) {
-      T_W_C = *T;
-      // A cloud in the world frame came from the sensor at the odometry's pose.
-      T_W_S = cloud->header.frame_id == options_.frame_id && fallbackSensorPose() ? *fallbackSensorPose() : *T;
-    } else if (auto S = fallbackSensorPose()) {
-      T_W_S = *S;
-      T_W_C = cloud->header.frame_id == options_.frame_id ? Eigen::Isometry3d::Identity() : *S;
-    } else {
-      ROS_WARN_THROTTLE(5.0, "poiplan_node: no sensor pose (no TF and no odometry yet)");
+    if (!placeSensor(cloud->header, "point cloud", nh_.resolveName(options_.cloud_topic), false,
+                     &T_W_C, &T_W_S))
       return;
-    }
     poiplan::SensorFrame frame;
     frame.T_W_S = T_W_S;
     frame.max_range = fly_.lidar.max_range;
@@ -395,11 +478,12 @@ class PlannerNode {
     const ros::WallTime received = ros::WallTime::now();
     Vec3 g(goal.pose.position.x, goal.pose.position.y, goal.pose.position.z);
     if (!goal.header.frame_id.empty() && goal.header.frame_id != options_.frame_id) {
-      if (auto T = lookup(goal.header.frame_id, ros::Time(0))) {
+      std::string why;
+      if (auto T = lookup(goal.header.frame_id, ros::Time(0), options_.tf_timeout, &why)) {
         g = *T * g;
       } else {
-        ROS_ERROR("poiplan_node: goal in '%s' and no transform to '%s'; goal ignored",
-                  goal.header.frame_id.c_str(), options_.frame_id.c_str());
+        ROS_ERROR("poiplan_node: goal in '%s' and no transform to '%s' (%s); goal ignored",
+                  goal.header.frame_id.c_str(), options_.frame_id.c_str(), why.c_str());
         return;
       }
     }
@@ -423,6 +507,12 @@ class PlannerNode {
       return;
     }
     loop_->setGoal(g);
+    if (!loop_->trajectory()) {
+      // From rest: the heading starts where the vehicle faces, not where the filter last was.
+      const Eigen::Matrix3d& R = T_W_B_->linear();
+      yaw_ref_.reset(std::atan2(R(1, 0), R(0, 0)));
+      yaw_time_ = ros::Time::now();
+    }
     goal_active_ = true;
     status_ = "planning";
     goal_received_ = received;
@@ -440,6 +530,7 @@ class PlannerNode {
       ROS_WARN_THROTTLE(1.0, "poiplan_node: %s: %s", rec.event.c_str(), rec.message.c_str());
     // A brake or an escape replaces the trajectory too: publish whatever is flown now.
     if (loop_->trajectory() && loop_->trajectory() != published_) publishTrajectory();
+    publishStatus();  // every attempt, not only at status_rate
   }
 
   void publishTrajectory() {
@@ -451,15 +542,25 @@ class PlannerNode {
     msg.joint_names.push_back("base_link");
     nav_msgs::Path path;
     path.header = msg.header;
+    // The points' yaw: a copy of the setpoints' heading filter run forward from its state, so
+    // that the trajectory's yaw is the one the setpoints will give.
+    poiplan::sim::YawReference yaw = yaw_ref_;
+    double t_yaw = yaw_time_ ? (*yaw_time_ - t_base_).toSec() : loop_->trajectoryStart();
     for (const poiplan::TrajectorySample& s : published_->sampleEvery(options_.trajectory_dt)) {
+      const double t = loop_->trajectoryStart() + s.t;
+      if (t > t_yaw) {
+        yaw.update(t - t_yaw, s.v);
+        t_yaw = t;
+      }
       trajectory_msgs::MultiDOFJointTrajectoryPoint point;
       point.time_from_start = ros::Duration(s.t);
       geometry_msgs::Transform tf;
       tf.translation = toVector3(s.p);
-      tf.rotation = yawQuaternion(yawOf(s.v));
+      tf.rotation = yawQuaternion(yaw.yaw());
       point.transforms.push_back(tf);
       geometry_msgs::Twist v;
       v.linear = toVector3(s.v);
+      v.angular.z = yaw.rate();
       point.velocities.push_back(v);
       geometry_msgs::Twist a;
       a.linear = toVector3(s.a);
@@ -478,30 +579,29 @@ class PlannerNode {
       goal_to_trajectory_ms_ = (ros::WallTime::now() - goal_received_).toSec() * 1e3;
       awaiting_first_trajectory_ = false;
     }
-    publishStatus();
-  }
-
-  double yawOf(const Vec3& v) {
-    if (v.head<2>().norm() > 0.1) yaw_ = std::atan2(v.y(), v.x());
-    return yaw_;
   }
 
   void onSetpointTimer(const ros::TimerEvent&) {
-    const auto ref = loop_->reference(now());
+    // One instant for the reference, the heading filter's step and the stamp: a consumer that
+    // differentiates the yaw over the stamps sees the filter's own rate.
+    const ros::Time stamp = ros::Time::now();
+    const auto ref = loop_->reference((stamp - t_base_).toSec());
     if (!ref) return;
+    const double dt = yaw_time_ ? std::max(0.0, (stamp - *yaw_time_).toSec()) : 0.0;
+    yaw_time_ = stamp;
+    yaw_ref_.update(dt, ref->v);
     trajectory_msgs::MultiDOFJointTrajectory msg;
-    msg.header.stamp = ros::Time::now();
+    msg.header.stamp = stamp;
     msg.header.frame_id = options_.frame_id;
     msg.joint_names.push_back("base_link");
     trajectory_msgs::MultiDOFJointTrajectoryPoint point;
     geometry_msgs::Transform tf;
     tf.translation = toVector3(ref->p);
-    tf.rotation = yawQuaternion(setpoint_yaw_ = ref->v.head<2>().norm() > 0.1
-                                                    ? std::atan2(ref->v.y(), ref->v.x())
-                                                    : setpoint_yaw_);
+    tf.rotation = yawQuaternion(yaw_ref_.yaw());
     point.transforms.push_back(tf);
     geometry_msgs::Twist v, a;
     v.linear = toVector3(ref->v);
+    v.angular.z = yaw_ref_.rate();
     a.linear = toVector3(ref->a);
     point.velocities.push_back(v);
     point.accelerations.push_back(a);
@@ -527,12 +627,15 @@ class PlannerNode {
     diagnostic_msgs::DiagnosticStatus s;
     s.name = "poiplan_node: planner";
     s.hardware_id = ros::this_node::getName();
-    s.level = status_ == "replan_failed" || status_ == "goal_outside_map"
+    s.level = status_ == "replan_failed" || status_ == "goal_outside_map" || refusing_
                   ? diagnostic_msgs::DiagnosticStatus::WARN
                   : diagnostic_msgs::DiagnosticStatus::OK;
-    s.message = status_;
+    s.message = refusing_ ? status_ + "; refusing sensor frames: " + last_refusal_ : status_;
     s.values.push_back(keyValue("status", status_));
     s.values.push_back(keyValue("frames", std::to_string(frames_)));
+    s.values.push_back(keyValue("refused_frames", std::to_string(refused_frames_)));
+    s.values.push_back(keyValue("refused_odometry", std::to_string(refused_odometry_)));
+    s.values.push_back(keyValue("last_refusal", last_refusal_));
     s.values.push_back(keyValue("last_frame_stamp_ns", std::to_string(last_frame_stamp_.toNSec())));
     s.values.push_back(keyValue("map_update_ms", number(last_map_ms_)));
     s.values.push_back(keyValue("attempts", std::to_string(attempts_)));
@@ -627,7 +730,12 @@ class PlannerNode {
   std::string status_ = "waiting_for_goal";
   std::size_t frames_ = 0, attempts_ = 0, replans_ = 0;
   double last_map_ms_ = 0.0, goal_to_trajectory_ms_ = -1.0;
-  double yaw_ = 0.0, setpoint_yaw_ = 0.0;
+  /// The setpoints' heading (fly.max_yaw_rate, fly.max_yaw_acc) and when it was last advanced.
+  poiplan::sim::YawReference yaw_ref_;
+  std::optional<ros::Time> yaw_time_;
+  std::size_t refused_frames_ = 0, refused_odometry_ = 0;
+  bool refusing_ = false;  ///< the last sensor message was refused
+  std::string last_refusal_;
 };
 
 }  // namespace
