@@ -1,23 +1,42 @@
 // The other end of poiplan_node in the ROS integration test (tests/ros/run.sh).
 //
-//   ros_test_driver CONFIG [--cloud] [--no-tf] [--set K=V]...
+//   ros_test_driver CONFIG [--cloud] [--no-tf] [--turn] [--foreign-frame] [--set K=V]...
 //
 // It loads the node's configuration, builds its scene with a pillar at the origin (between
 // query.start and query.goal), and plays a vehicle: depth frames (32FC1 and CameraInfo, the
 // camera's optical frame on TF) rendered by the flight simulator's camera, and odometry. The
-// vehicle follows the node's setpoints exactly. With --cloud the frames are point clouds
+// vehicle is a sim::QuadrotorModel (QuadrotorParams from the configuration's fly.quadrotor_*),
+// stepped with the driver's clock and driven by the last setpoint received: its position,
+// velocity, acceleration, yaw (from the quaternion) and yaw rate (angular.z). The odometry
+// (50 Hz, and with every frame) carries the model's attitude and its twist in the body frame;
+// the camera sits at the body's origin along the body's axes, so it tilts with the body.
+// Throughout, it checks (issue 22):
+//   (a) the setpoint's yaw never turns faster than fly.max_yaw_rate (+ 0.05 rad/s) from one
+//       setpoint to the next (over their stamps), and the first setpoint faces the vehicle's
+//       heading (within 0.1 rad);
+//   (b) the flown altitude stays within 0.3 m of the start's, and the flown path's true
+//       clearance stays at least the vehicle's radius.
+// With --cloud the frames are point clouds
 // instead (sensor_msgs/PointCloud2 in the world frame: the camera's returns, as a simulator's
 // world-frame cloud), which the node places at the odometry's pose. With --no-tf no transform
 // is broadcast: the node (started with use_tf false) takes the camera's pose from the
-// odometry (the camera sits at the body's origin, looking along its x). Then:
+// odometry (the camera sits at the body's origin, looking along its x). Then, unless --turn or
+// --foreign-frame:
 //   1. after the node has mapped a few frames, it sends the goal behind the pillar and waits
 //      for a trajectory; the trajectory must be collision-free against the scene's ground truth
 //      (the pillar blocks the straight line, which it checks first);
 //   2. it adds a second pillar on that trajectory ahead of the vehicle and waits for a new
 //      trajectory, which must keep the vehicle's radius from the new pillar.
-// It prints the measured latencies (goal to first trajectory, new obstacle to republish);
-// they are measurements, never verdicts. Every wait has a generous timeout.
-// Exit status 0: both checks passed; 1: a check failed (the message says which).
+// With --turn the vehicle starts facing 2.15 rad away from the goal (issue 22's step), with the
+// pillar out of the camera's view: the first trajectory (planned on no sight of the pillar) is
+// not judged, the flight is: it flies to the goal (the node's status reached_goal) under checks
+// (a) and (b). With --foreign-frame the clouds and the odometry are in frame 'map', which is not
+// on TF: the node must insert no frame and use no odometry, and say so in its status
+// (refused_frames, refused_odometry, last_refusal naming 'map' and ~frame_id).
+// It prints the measured latencies (goal to first trajectory, new obstacle to republish), the
+// largest yaw rate seen and the altitude range; they are measurements, the verdicts are the
+// checks above. Every wait has a generous timeout.
+// Exit status 0: every check passed; 1: a check failed (the messages say which).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -59,8 +78,14 @@ const char* kCameraFrame = "poiplan_test_camera_optical";
 struct Received {
   std::vector<trajectory_msgs::MultiDOFJointTrajectory> trajectories;
   std::vector<ros::WallTime> trajectory_wall;
-  std::optional<Vec3> setpoint;
-  double setpoint_yaw = 0.0;
+  /// The last setpoint: the model's reference.
+  std::optional<poiplan::State> setpoint;
+  double setpoint_yaw = 0.0, setpoint_yaw_rate = 0.0;
+  ros::Time setpoint_stamp;
+  std::size_t setpoints = 0;
+  /// Check (a): the largest |yaw change| / stamp difference between consecutive setpoints, the
+  /// largest |angular.z|, and the first setpoint's yaw against the vehicle's heading.
+  double max_yaw_rate = 0.0, max_published_yaw_rate = 0.0, first_yaw_error = 0.0;
   std::map<std::string, std::string> status;
 };
 
@@ -97,6 +122,8 @@ Vec3 pointAt(const trajectory_msgs::MultiDOFJointTrajectory& traj, std::size_t i
   return Vec3(t.x, t.y, t.z);
 }
 
+Vec3 fromMsg(const geometry_msgs::Vector3& v) { return Vec3(v.x, v.y, v.z); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,12 +133,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<std::string> overrides;
-  bool cloud_frames = false, broadcast_tf = true;
+  bool cloud_frames = false, broadcast_tf = true, turn = false, foreign_frame = false;
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--cloud") cloud_frames = true;
     if (std::string(argv[i]) == "--no-tf") broadcast_tf = false;
+    if (std::string(argv[i]) == "--turn") turn = true;
+    if (std::string(argv[i]) == "--foreign-frame") foreign_frame = cloud_frames = true;
     if (std::string(argv[i]) == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
   }
+  // The frame of the clouds and the odometry: 'map', on no TF, with --foreign-frame.
+  const std::string data_frame = foreign_frame ? "map" : "world";
 
   poiplan::sim::Scene scene;
   poiplan::sim::FlightOptions fly;
@@ -165,12 +196,32 @@ int main(int argc, char** argv) {
         rx.trajectories.push_back(*m);
         rx.trajectory_wall.push_back(ros::WallTime::now());
       });
+  std::optional<poiplan::sim::QuadrotorModel> model;  // created below, before any spin
   auto setpoint_sub = nh.subscribe<trajectory_msgs::MultiDOFJointTrajectory>(
-      "/poiplan_node/setpoint", 10, [&](const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& m) {
+      "/poiplan_node/setpoint", 100, [&](const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& m) {
         if (m->points.empty() || m->points[0].transforms.empty()) return;
-        const auto& t = m->points[0].transforms[0];
-        rx.setpoint = Vec3(t.translation.x, t.translation.y, t.translation.z);
-        rx.setpoint_yaw = 2.0 * std::atan2(t.rotation.z, t.rotation.w);
+        const auto& pt = m->points[0];
+        const auto& t = pt.transforms[0];
+        const Eigen::Quaterniond q(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z);
+        const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+        const double yaw = std::atan2(R(1, 0), R(0, 0));
+        if (rx.setpoints == 0) {
+          rx.first_yaw_error = std::abs(poiplan::sim::wrapAngle(yaw - model->yaw()));
+        } else if (m->header.stamp > rx.setpoint_stamp) {
+          const double rate = std::abs(poiplan::sim::wrapAngle(yaw - rx.setpoint_yaw)) /
+                              (m->header.stamp - rx.setpoint_stamp).toSec();
+          rx.max_yaw_rate = std::max(rx.max_yaw_rate, rate);
+        }
+        poiplan::State ref;
+        ref.p = fromMsg(t.translation);
+        if (!pt.velocities.empty()) ref.v = fromMsg(pt.velocities[0].linear);
+        if (!pt.accelerations.empty()) ref.a = fromMsg(pt.accelerations[0].linear);
+        rx.setpoint = ref;
+        rx.setpoint_yaw = yaw;
+        rx.setpoint_yaw_rate = pt.velocities.empty() ? 0.0 : pt.velocities[0].angular.z;
+        rx.max_published_yaw_rate = std::max(rx.max_published_yaw_rate, std::abs(rx.setpoint_yaw_rate));
+        rx.setpoint_stamp = m->header.stamp;
+        ++rx.setpoints;
       });
   auto status_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
       "/poiplan_node/status", 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
@@ -189,18 +240,72 @@ int main(int argc, char** argv) {
   info_pub.publish(info);
 
   const poiplan::PointList dirs_S = camera.directionsS(0);  // fixed for a camera
+  const double goal_heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());
+  // --turn: facing away from the goal by issue 22's angle (and the pillar out of view).
+  const double start_yaw = poiplan::sim::wrapAngle(goal_heading - (turn ? 2.15 : 0.0));
+  model.emplace(fly.quadrotor);
+  model->reset(start, start_yaw);
+  ros::Time model_time = ros::Time::now(), last_odom;
+  // Check (b), over every model step.
+  double z_lo = start.z(), z_hi = start.z(), flown_clearance = INFINITY, max_tilt = 0.0;
+  Vec3 flown_where = start;
   Vec3 p = start;
-  double yaw = std::atan2(goal.y() - start.y(), goal.x() - start.x());
   std::size_t frames = 0;
   ros::Time last_frame_stamp;
+  const auto publishOdometry = [&](const ros::Time& stamp) {
+    nav_msgs::Odometry odom;
+    odom.header.stamp = stamp;
+    odom.header.frame_id = data_frame;
+    odom.child_frame_id = "base_link";
+    const Eigen::Matrix3d& R = model->attitude();
+    const Eigen::Quaterniond q(R);
+    odom.pose.pose.position.x = p.x();
+    odom.pose.pose.position.y = p.y();
+    odom.pose.pose.position.z = p.z();
+    odom.pose.pose.orientation.w = q.w();
+    odom.pose.pose.orientation.x = q.x();
+    odom.pose.pose.orientation.y = q.y();
+    odom.pose.pose.orientation.z = q.z();
+    // nav_msgs/Odometry: the twist is in the child frame (the body).
+    const Vec3 v_B = R.transpose() * model->velocity();
+    const Vec3& w_B = model->bodyRates();
+    odom.twist.twist.linear.x = v_B.x();
+    odom.twist.twist.linear.y = v_B.y();
+    odom.twist.twist.linear.z = v_B.z();
+    odom.twist.twist.angular.x = w_B.x();
+    odom.twist.twist.angular.y = w_B.y();
+    odom.twist.twist.angular.z = w_B.z();
+    odom_pub.publish(odom);
+    last_odom = stamp;
+  };
+  // Steps the model to now along the last setpoint (at rest at the start before the first).
+  const auto advance = [&] {
+    const ros::Time now = ros::Time::now();
+    const double dt = (now - model_time).toSec();
+    if (dt <= 0.0) return now;
+    model_time = now;
+    poiplan::State hold;
+    hold.p = start;
+    model->step(dt, rx.setpoint ? *rx.setpoint : hold, rx.setpoint ? rx.setpoint_yaw : start_yaw,
+                rx.setpoint ? rx.setpoint_yaw_rate : 0.0);
+    p = model->position();
+    z_lo = std::min(z_lo, p.z());
+    z_hi = std::max(z_hi, p.z());
+    max_tilt = std::max(max_tilt, model->tilt());
+    if (const double c = world->clearance(p); c < flown_clearance) {
+      flown_clearance = c;
+      flown_where = p;
+    }
+    if ((now - last_odom).toSec() >= 0.02) publishOdometry(now);
+    return now;
+  };
   // One frame at the vehicle's pose: TF, odometry, camera info and the depth image, one stamp.
   const auto publishFrame = [&] {
-    if (rx.setpoint) {
-      if ((*rx.setpoint - p).norm() > 1e-3) yaw = rx.setpoint_yaw;
-      p = *rx.setpoint;  // perfect tracking
-    }
-    const ros::Time stamp = ros::Time::now();
-    const Eigen::Isometry3d T_W_S = poiplan::sim::sensorPose(p, yaw);
+    const ros::Time stamp = advance();
+    // The sensor at the body's origin along its axes (x forward, y left, z up).
+    Eigen::Isometry3d T_W_S = Eigen::Isometry3d::Identity();
+    T_W_S.translation() = p;
+    T_W_S.linear() = model->attitude();
     Eigen::Matrix3d R_C_S;  // S (x forward, y left, z up) in the optical frame C
     R_C_S << 0, -1, 0, 0, 0, -1, 1, 0, 0;
     const Eigen::Quaterniond q(Eigen::Matrix3d(T_W_S.linear() * R_C_S.transpose()));
@@ -216,22 +321,13 @@ int main(int argc, char** argv) {
     t.transform.rotation.y = q.y();
     t.transform.rotation.z = q.z();
     if (broadcast_tf) tf.sendTransform(t);
-    nav_msgs::Odometry odom;
-    odom.header.stamp = stamp;
-    odom.header.frame_id = "world";
-    odom.child_frame_id = "base_link";
-    odom.pose.pose.position.x = p.x();
-    odom.pose.pose.position.y = p.y();
-    odom.pose.pose.position.z = p.z();
-    odom.pose.pose.orientation.w = std::cos(0.5 * yaw);
-    odom.pose.pose.orientation.z = std::sin(0.5 * yaw);
-    odom_pub.publish(odom);
+    publishOdometry(stamp);
     const poiplan::sim::SensorScan scan = camera.capture(world->raycast, T_W_S);
     if (cloud_frames) {
       // The returns in the world frame; pixels without one are left out, as simulators do.
       sensor_msgs::PointCloud2 cloud;
       cloud.header.stamp = stamp;
-      cloud.header.frame_id = "world";
+      cloud.header.frame_id = data_frame;
       sensor_msgs::PointCloud2Modifier modifier(cloud);
       modifier.setPointCloud2FieldsByString(1, "xyz");
       std::size_t n = 0;
@@ -281,6 +377,7 @@ int main(int argc, char** argv) {
       publishFrame();
       const ros::WallTime next = ros::WallTime::now() + period;
       while (ros::ok() && ros::WallTime::now() < next) {
+        advance();
         ros::spinOnce();
         if (done()) return true;
         ros::WallDuration(0.001).sleep();
@@ -292,6 +389,64 @@ int main(int argc, char** argv) {
     }
     return false;
   };
+
+  // Checks (a) and (b), judged at the end of every pass that flew; all failures are printed.
+  const auto flightChecks = [&] {
+    int failures = 0;
+    const double yaw_limit = fly.yaw.max_rate + 0.05;
+    std::printf("flight: %zu setpoints; max setpoint yaw rate %.3f rad/s over their stamps "
+                "(published angular.z up to %.3f, limit fly.max_yaw_rate %.3f); first setpoint's "
+                "yaw %.3f rad from the vehicle's heading; altitude %.3f..%.3f m (start %.3f); "
+                "flown true clearance %.3f m at (%.2f, %.2f, %.2f); max tilt %.3f rad; mixer "
+                "saturated %zu substeps\n",
+                rx.setpoints, rx.max_yaw_rate, rx.max_published_yaw_rate, fly.yaw.max_rate,
+                rx.first_yaw_error, z_lo, z_hi, start.z(), flown_clearance, flown_where.x(),
+                flown_where.y(), flown_where.z(), max_tilt, model->saturatedSubsteps());
+    if (fly.yaw.max_rate > 0.0 && rx.max_yaw_rate > yaw_limit) {
+      std::fprintf(stderr, "FAIL (a): the setpoint's yaw turned at %.3f rad/s between two "
+                   "setpoints, more than fly.max_yaw_rate %.3f + 0.05\n", rx.max_yaw_rate,
+                   fly.yaw.max_rate);
+      ++failures;
+    }
+    if (rx.setpoints > 0 && rx.first_yaw_error > 0.1) {
+      std::fprintf(stderr, "FAIL (a): the first setpoint's yaw is %.3f rad from the vehicle's "
+                   "heading (the heading must start where the vehicle faces)\n", rx.first_yaw_error);
+      ++failures;
+    }
+    if (z_lo < start.z() - 0.3 || z_hi > start.z() + 0.3) {
+      std::fprintf(stderr, "FAIL (b): the flown altitude left start +- 0.3 m: %.3f..%.3f m "
+                   "(start %.3f)\n", z_lo, z_hi, start.z());
+      ++failures;
+    }
+    if (!(flown_clearance >= vehicle.radius)) {
+      std::fprintf(stderr, "FAIL (b): the flown path's true clearance %.3f m at (%.2f, %.2f, "
+                   "%.2f) is below the vehicle's radius %.3f m\n", flown_clearance,
+                   flown_where.x(), flown_where.y(), flown_where.z(), vehicle.radius);
+      ++failures;
+    }
+    return failures;
+  };
+
+  if (foreign_frame) {
+    // Clouds and odometry in 'map', which nothing puts on TF: the node must refuse both.
+    if (!waitFor("status with 5 refused frames and 5 dropped odometry messages", [&] {
+          return rx.status.count("refused_frames") && std::stoul(rx.status["refused_frames"]) >= 5 &&
+                 rx.status.count("refused_odometry") && std::stoul(rx.status["refused_odometry"]) >= 5;
+        }))
+      return 1;
+    const std::string refusal = rx.status["last_refusal"];
+    std::printf("foreign frame: %zu clouds sent; node: frames %s, refused_frames %s, "
+                "refused_odometry %s; last_refusal: %s\n", frames, rx.status["frames"].c_str(),
+                rx.status["refused_frames"].c_str(), rx.status["refused_odometry"].c_str(),
+                refusal.c_str());
+    if (rx.status["frames"] != "0")
+      return fail("the node inserted " + rx.status["frames"] + " clouds in frame 'map' that TF "
+                  "does not know (it must refuse them)");
+    if (refusal.find("'map'") == std::string::npos || refusal.find("~frame_id") == std::string::npos)
+      return fail("the status's last_refusal does not name the frame 'map' and ~frame_id: " + refusal);
+    std::printf("PASS\n");
+    return 0;
+  }
 
   // 1. Map a few frames, then the goal behind the pillar.
   if (!waitFor("status with 3 mapped frames from the node", [&] {
@@ -313,13 +468,14 @@ int main(int argc, char** argv) {
   if (first.points.size() < 2) return fail("the first trajectory has fewer than 2 points");
   Vec3 where;
   const double c1 = minClearance(first, *world, 0.0, &where);
+  // With --turn the first plan had no sight of the pillar (unknown space is free): printed only.
   std::printf("first trajectory: %zu points over %.2f s from (%.2f, %.2f, %.2f) to (%.2f, %.2f, "
               "%.2f); min true clearance %.3f m at (%.2f, %.2f, %.2f)\n",
               first.points.size(), first.points.back().time_from_start.toSec(), pointAt(first, 0).x(),
               pointAt(first, 0).y(), pointAt(first, 0).z(), pointAt(first, first.points.size() - 1).x(),
               pointAt(first, first.points.size() - 1).y(), pointAt(first, first.points.size() - 1).z(),
               c1, where.x(), where.y(), where.z());
-  if (!(c1 >= vehicle.radius))
+  if (!turn && !(c1 >= vehicle.radius))
     return fail("the first trajectory collides with the scene: clearance " + std::to_string(c1) +
                 " m < vehicle radius");
   if ((pointAt(first, 0) - start).norm() > 0.05) return fail("the first trajectory does not start at the vehicle");
@@ -333,6 +489,22 @@ int main(int argc, char** argv) {
     return 1;
   const std::string node_goal_ms = rx.status["goal_to_trajectory_ms"];
   const std::string node_plan_ms = rx.status["plan_ms"];
+
+  if (turn) {
+    // Fly to the goal: the node replans as the camera turns toward the pillar.
+    if (!waitFor("status reached_goal", [&] { return rx.status["status"] == "reached_goal"; }))
+    {
+      flightChecks();
+      return 1;
+    }
+    std::printf("turn: reached the goal (node) with the vehicle at (%.2f, %.2f, %.2f), %zu "
+                "trajectories, %s attempts; measured: goal to first trajectory %s ms (node), "
+                "%.1f ms (driver)\n", p.x(), p.y(), p.z(), rx.trajectories.size(),
+                rx.status["attempts"].c_str(), node_goal_ms.c_str(), driver_goal_ms);
+    if (flightChecks() > 0) return 1;
+    std::printf("PASS\n");
+    return 0;
+  }
 
   // 2. A second pillar on the current trajectory ~2.5 m ahead of the vehicle along its path.
   const auto& current = rx.trajectories.back();
@@ -358,6 +530,7 @@ int main(int argc, char** argv) {
     const std::string last = std::to_string(last_frame_stamp.toNSec());
     while (ros::ok() && rx.status["last_frame_stamp_ns"] != last) {
       if (ros::WallTime::now() > deadline) return fail("the node did not report the last frame mapped");
+      advance();
       ros::spinOnce();
       ros::WallDuration(0.01).sleep();
     }
@@ -404,6 +577,7 @@ int main(int argc, char** argv) {
               "obstacle to republish %.1f ms (driver: first frame showing it sent to trajectory "
               "received)\n",
               node_goal_ms.c_str(), node_plan_ms.c_str(), driver_goal_ms, obstacle_ms);
+  if (flightChecks() > 0) return 1;
   std::printf("PASS\n");
   return 0;
 }

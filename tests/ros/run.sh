@@ -5,9 +5,12 @@
 # starts a private ROS master on a free port, then
 #   1. a bad configuration (an override with a misspelled key, and a file naming a missing
 #      plugin): the node must exit with status 2 and the one-line error `poiplan check` prints;
-#   2. poiplan_node on CONFIG and ros_test_driver, which plays a vehicle with a depth camera in
-#      CONFIG's scene plus a pillar, sends a goal behind it, and checks the published
-#      trajectories against the scene's ground truth (ros_test_driver.cpp).
+#   2. poiplan_node on CONFIG and ros_test_driver, which plays a quadrotor (sim::QuadrotorModel)
+#      with a depth camera in CONFIG's scene plus a pillar, sends a goal behind it, and checks
+#      the published trajectories against the scene's ground truth, the setpoints' yaw rate and
+#      the flown path (ros_test_driver.cpp);
+#   3. a start facing away from the goal (issue 22's yaw step), flown to the goal, and clouds
+#      and odometry in a frame TF does not know, which the node must refuse.
 # The master and the node are stopped on every exit. Exit 77 (SKIP) without rosmaster.
 set -u
 node=$1 driver=$2 config=$3 poiplan=$4 package_dir=$5
@@ -46,8 +49,49 @@ if command -v roslaunch >/dev/null; then
   else
     echo "FAIL (launch file): roslaunch --args poiplan_node poiplan poiplan.launch printed: $line"; status=1
   fi
+  # Its arguments reach the node's parameters: z_min and z_max as ~overrides after the
+  # overrides argument's, the rates as they are.
+  params=$(ROS_PACKAGE_PATH=$(dirname "$package_dir") roslaunch --dump-params poiplan poiplan.launch \
+    overrides:="fly.horizon=7" z_min:=0.4 z_max:=2.6 setpoint_rate:=40 status_rate:=5 2>&1)
+  want_overrides="/poiplan_node/overrides: fly.horizon=7;planner.z_min=0.4;planner.z_max=2.6"
+  if [[ "$params" == *"$want_overrides"* && "$params" == *"/poiplan_node/setpoint_rate: 40"* &&
+        "$params" == *"/poiplan_node/status_rate: 5"* ]]; then
+    echo "ok (launch arguments): z_min, z_max -> ~overrides; setpoint_rate, status_rate"
+  else
+    echo "FAIL (launch arguments): roslaunch --dump-params printed: $params"; status=1
+  fi
+  params=$(ROS_PACKAGE_PATH=$(dirname "$package_dir") roslaunch --dump-params poiplan poiplan.launch 2>&1)
+  if [[ "$params" == *"/poiplan_node/overrides: ''"* ]]; then
+    echo "ok (launch arguments): no z_min, z_max: no overrides"
+  else
+    echo "FAIL (launch arguments): without arguments roslaunch --dump-params printed: $params"; status=1
+  fi
 else
   echo "launch file not checked: roslaunch not installed (Debian: python3-roslaunch)"
+fi
+
+# 0b. The package.xml is a format-2 catkin manifest that catkin_pkg (what catkin and rospack's
+#     tools parse manifests with) accepts without errors or warnings.
+if /usr/bin/python3 -c 'import catkin_pkg' 2>/dev/null; then
+  if out=$(/usr/bin/python3 - "$package_dir/package.xml" 2>&1 <<'PY'
+import sys
+from catkin_pkg.package import parse_package
+warnings = []
+pkg = parse_package(sys.argv[1], warnings=warnings)
+pkg.validate(warnings=warnings)
+assert pkg.package_format == 2, "format %d, want 2" % pkg.package_format
+assert [d.name for d in pkg.buildtool_depends] == ["catkin"], "buildtool_depend: %s" % pkg.buildtool_depends
+assert pkg.exec_depends, "no exec (run) dependencies"
+assert not warnings, "warnings: %s" % warnings
+print("%s %s, format %d, maintainer %s, %d exec depends" % (pkg.name, pkg.version, pkg.package_format, pkg.maintainers[0].email, len(pkg.exec_depends)))
+PY
+  ); then
+    echo "ok (package.xml): $out"
+  else
+    echo "FAIL (package.xml): $package_dir/package.xml: $out"; status=1
+  fi
+else
+  echo "package.xml not checked: catkin_pkg not installed (Debian: python3-catkin-pkg)"
 fi
 
 # 1. Bad configurations: status 2 and the CLI's line.
@@ -79,6 +123,8 @@ fly_once() {  # NAME NODE_ARGS... -- DRIVER_ARGS...
   local name=$1; shift
   local node_args=()
   while [ "$1" != "--" ]; do node_args+=("$1"); shift; done; shift
+  # Private parameters stay on the master after a node exits: none from the last pass.
+  python3 -c 'import os, xmlrpc.client; m = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]); m.hasParam("/run.sh", "/poiplan_node")[2] and m.deleteParam("/run.sh", "/poiplan_node")'
   "$node" __name:=poiplan_node _config:="$config" "${node_args[@]}" >"$work/node_$name.log" 2>&1 &
   local node_pid=$!
   pids+=($node_pid)
@@ -90,7 +136,15 @@ fly_once() {  # NAME NODE_ARGS... -- DRIVER_ARGS...
   if [ $status != 0 ]; then echo "--- node log"; cat "$work/node_$name.log"; fi
   kill "$node_pid" 2>/dev/null; wait "$node_pid" 2>/dev/null
 }
+# The vehicle is a quadrotor model (ros_test_driver.cpp) in every pass, and every pass checks the
+# setpoint's yaw rate, the flown altitude and the flown path's true clearance (issue 22).
 fly_once depth --
 fly_once cloud -- --cloud
 fly_once depth_without_tf _use_tf:=false -- --no-tf
+# 3. Issue 22: the vehicle starts facing 2.15 rad away from the goal and flies to it (the timer
+#    and horizon-end replans on, so that it gets there); then clouds and odometry in frame 'map',
+#    which is not on TF: the node must refuse them and say so in its status.
+fly_once turn _overrides:="fly.replan_interval=0.5;fly.replan_distance=2" \
+  -- --turn --set fly.replan_interval=0.5 --set fly.replan_distance=2
+fly_once foreign_frame -- --foreign-frame
 exit $status
