@@ -50,6 +50,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -286,7 +287,11 @@ int main(int argc, char** argv) {
     model_time = now;
     poiplan::State hold;
     hold.p = start;
-    model->step(dt, rx.setpoint ? *rx.setpoint : hold, rx.setpoint ? rx.setpoint_yaw : start_yaw,
+    // Between setpoints the controller turns on at the last one's yaw rate (at most 0.1 s), as a
+    // controller that runs faster than its setpoints does: the yaw reference is no staircase.
+    const double since = std::clamp((now - rx.setpoint_stamp).toSec(), 0.0, 0.1);
+    model->step(dt, rx.setpoint ? *rx.setpoint : hold,
+                rx.setpoint ? rx.setpoint_yaw + rx.setpoint_yaw_rate * since : start_yaw,
                 rx.setpoint ? rx.setpoint_yaw_rate : 0.0);
     p = model->position();
     z_lo = std::min(z_lo, p.z());
@@ -430,6 +435,8 @@ int main(int argc, char** argv) {
   if (foreign_frame) {
     // Clouds and odometry in 'map', which nothing puts on TF: the node must refuse both.
     if (!waitFor("status with 5 refused frames and 5 dropped odometry messages", [&] {
+          // A frame inserted ends the wait at once: the verdict below fails on it.
+          if (rx.status.count("frames") && rx.status["frames"] != "0") return true;
           return rx.status.count("refused_frames") && std::stoul(rx.status["refused_frames"]) >= 5 &&
                  rx.status.count("refused_odometry") && std::stoul(rx.status["refused_odometry"]) >= 5;
         }))
