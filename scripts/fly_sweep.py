@@ -47,7 +47,8 @@ def main():
                 if code == 2:
                     sys.exit(f"{config} seed {seed}: {err.strip()}")
                 s = json.load(open(os.path.join(out, "summary.json")))
-                r = {"config": config, "seed": seed, **{k: s[k] for k in (
+                # s.get: a summary.json written before issue 22 lacks some of these.
+                r = {"config": config, "seed": seed, **{k: s.get(k, float("nan")) for k in (
                     "success", "status", "min_clearance", "collisions", "ground_strikes",
                     "samples_outside_workspace", "max_speed", "max_acc", "max_yaw_rate",
                     "replans", "failed_replans", "search_fallbacks", "min_altitude",

@@ -256,6 +256,75 @@ TEST(Flight, LagTrackingAndLidarReachTheGoal) {
   EXPECT_LT(lag, stack.vehicle.max_vel * options.lag_time_constant * 1.5);
 }
 
+// Issue 22: replans from a moving start whose optimised trajectory breaks a limit by a margin
+// of a per cent or two were rejected, and the flight flew the search's trajectory (d_sear's
+// clearance only). configs/fly/forest_40m.yaml's flight, 40 m through the paper's medium forest
+// (before issue 22, in this test: 8 of 45 attempts flew the search's trajectory): no attempt may
+// fail on the limits, none may fly the search's trajectory.
+TEST(Flight, NoReplanFailsOnALimitMarginInTheMediumForest) {
+  Stack stack;
+  FlightOptions options = testOptions();
+  options.camera.width = 160;
+  options.camera.height = 120;
+  options.camera.max_range = 5.0;
+  options.camera.noise.quadratic = 0.005;
+  options.time_limit = 120.0;
+  auto sim = stack.simulator(options);
+  SceneOptions o;
+  o.generator = "forest";
+  o.density = Density::kMedium;
+  o.size = Vec3(40, 40, 5);
+  o.seed = 7;
+  const Vec3 start(-14.14, -14.14, 1.5), goal(14.14, 14.14, 1.5);
+  o.keep_out = {start, goal};
+  const auto world = std::make_shared<FlightWorld>(generateScene(o));
+  const FlightResult& r = sim.fly(world, start, goal);
+  ASSERT_TRUE(r.success()) << r.reason;
+  std::size_t on_limits = 0, fallbacks = 0;
+  for (const ReplanRecord& rec : r.replan_log) {
+    if (rec.message.find("dynamic limits exceeded") != std::string::npos) ++on_limits;
+    if (rec.used_search_fallback) ++fallbacks;
+  }
+  EXPECT_EQ(on_limits, 0u) << "of " << r.replan_log.size() << " attempts";
+  EXPECT_EQ(fallbacks, 0u) << "of " << r.replan_log.size() << " attempts";
+  EXPECT_GE(r.replan_log.size(), 10u);
+  // Limits held by the flown reference (perfect tracking: the vehicle is the reference).
+  EXPECT_LE(r.max_speed, stack.vehicle.max_vel * 1.01);
+}
+
+// Issue 22: the heading reference stepped (the velocity's heading at once), and a controller
+// answered with a climb and a fall. The quadrotor model, started facing 2.15 rad away from the
+// goal as in the report, leaves its altitude on the old rule and keeps it on the filtered one,
+// whose yaw never turns faster than its limit.
+TEST(Flight, AQuadrotorLeavesItsAltitudeOnASteppedHeadingAndKeepsItOnTheFilteredOne) {
+  for (const bool stepped : {true, false}) {
+    SCOPED_TRACE(stepped ? "stepped heading" : "filtered heading");
+    Stack stack;
+    FlightOptions options = testOptions();
+    options.tracking = TrackingMode::kQuadrotor;
+    options.start_yaw = 2.15;  // the goal lies along +x
+    if (stepped) options.yaw.max_rate = 0.0;
+    auto sim = stack.simulator(options);
+    const auto world = std::make_shared<FlightWorld>(emptyScene(Vec3(12, 8, 3)));
+    const FlightResult& r = sim.fly(world, Vec3(-5, 0, 1.5), Vec3(5, 0, 1.5));
+    double dz = 0.0, tracking_error = 0.0;
+    for (const FlightSample& s : r.samples) {
+      dz = std::max(dz, std::abs(s.p.z() - 1.5));
+      tracking_error = std::max(tracking_error, (s.p - s.reference.p).norm());
+    }
+    if (stepped) {
+      EXPECT_GT(dz, 0.3);
+      EXPECT_GT(r.max_yaw_rate, 10.0);  // one step of 2.15 rad in 10 ms
+    } else {
+      EXPECT_TRUE(r.success()) << r.reason;
+      EXPECT_LT(dz, 0.1);
+      EXPECT_LT(tracking_error, 0.2);  // tracks its reference
+      EXPECT_LE(r.max_yaw_rate, options.yaw.max_rate * 1.001);
+      EXPECT_EQ(r.samples_outside_workspace, 0u);
+    }
+  }
+}
+
 TEST(Flight, BrakingTrajectoryStopsWithinTheLimits) {
   const Vehicle vehicle{2.0, 1.0, 0.15};
   State s;
