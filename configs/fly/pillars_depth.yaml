@@ -14,8 +14,10 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-# Stay near the flight height, where the sensor looks (issue 22; docs/flight.md "Altitude").
-planner: {max_loops: 8, preferred_z: 1.5}
+# Stay near the flight height, where the sensor looks, and never below 0.5 m: the generated
+# scenes have no ground, and below the camera's view is space no frame has shown (issue 22;
+# docs/flight.md "Altitude").
+planner: {max_loops: 8, preferred_z: 1.5, z_min: 0.5}
 query: {start: [-5, -5, 1.5], goal: [5, 5, 1.5]}
 fly:
   tracking: quadrotor  # a vehicle that tracks as a real one does (docs/flight.md)

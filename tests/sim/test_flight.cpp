@@ -256,29 +256,39 @@ TEST(Flight, LagTrackingAndLidarReachTheGoal) {
   EXPECT_LT(lag, stack.vehicle.max_vel * options.lag_time_constant * 1.5);
 }
 
-// Issue 22: replans from a moving start whose optimised trajectory breaks a limit by a margin
-// of a per cent or two were rejected, and the flight flew the search's trajectory (d_sear's
-// clearance only). configs/fly/forest_40m.yaml's flight, 40 m through the paper's medium forest
-// (before issue 22, in this test: 8 of 45 attempts flew the search's trajectory): no attempt may
-// fail on the limits, none may fly the search's trajectory.
-TEST(Flight, NoReplanFailsOnALimitMarginInTheMediumForest) {
-  Stack stack;
+/// configs/fly/forest_40m.yaml's flight: 40 m diagonally through the paper's medium forest with
+/// its camera (perfect tracking).
+const FlightResult& flyForest40(FlightSimulator* sim, std::uint64_t seed) {
+  SceneOptions o;
+  o.generator = "forest";
+  o.density = Density::kMedium;
+  o.size = Vec3(40, 40, 5);
+  o.seed = seed;
+  const Vec3 start(-14.14, -14.14, 1.5), goal(14.14, 14.14, 1.5);
+  o.keep_out = {start, goal};
+  const auto world = std::make_shared<FlightWorld>(generateScene(o));
+  return sim->fly(world, start, goal);
+}
+
+FlightOptions forest40Options() {
   FlightOptions options = testOptions();
   options.camera.width = 160;
   options.camera.height = 120;
   options.camera.max_range = 5.0;
   options.camera.noise.quadratic = 0.005;
   options.time_limit = 120.0;
-  auto sim = stack.simulator(options);
-  SceneOptions o;
-  o.generator = "forest";
-  o.density = Density::kMedium;
-  o.size = Vec3(40, 40, 5);
-  o.seed = 7;
-  const Vec3 start(-14.14, -14.14, 1.5), goal(14.14, 14.14, 1.5);
-  o.keep_out = {start, goal};
-  const auto world = std::make_shared<FlightWorld>(generateScene(o));
-  const FlightResult& r = sim.fly(world, start, goal);
+  return options;
+}
+
+// Issue 22: replans from a moving start whose optimised trajectory breaks a limit by a margin
+// of a per cent or two were rejected, and the flight flew the search's trajectory (d_sear's
+// clearance only). forest_40m's flight (before issue 22, in this test: 8 of 45 attempts flew
+// the search's trajectory): no attempt may fail on the limits, none may fly the search's
+// trajectory.
+TEST(Flight, NoReplanFailsOnALimitMarginInTheMediumForest) {
+  Stack stack;
+  auto sim = stack.simulator(forest40Options());
+  const FlightResult& r = flyForest40(&sim, 7);
   ASSERT_TRUE(r.success()) << r.reason;
   std::size_t on_limits = 0, fallbacks = 0;
   for (const ReplanRecord& rec : r.replan_log) {
@@ -290,6 +300,24 @@ TEST(Flight, NoReplanFailsOnALimitMarginInTheMediumForest) {
   EXPECT_GE(r.replan_log.size(), 10u);
   // Limits held by the flown reference (perfect tracking: the vehicle is the reference).
   EXPECT_LE(r.max_speed, stack.vehicle.max_vel * 1.01);
+}
+
+// Issue 22: flights drifted down toward space no frame had shown. forest_40m's flight with scene
+// seed 3 went down to 0.77 m and spent 10 % of its time below 1.0 m before planner.preferred_z
+// (1.33 m and none after, with the pull toward 1.5 m of Stack).
+TEST(Flight, KeepsNearItsHeightWhereTheSensorLooks) {
+  Stack stack;
+  auto sim = stack.simulator(forest40Options());
+  const FlightResult& r = flyForest40(&sim, 3);
+  ASSERT_TRUE(r.success()) << r.reason;
+  std::size_t below = 0;
+  double z_min = 1e9;
+  for (const FlightSample& s : r.samples) {
+    below += s.p.z() < 1.0 ? 1 : 0;
+    z_min = std::min(z_min, s.p.z());
+  }
+  EXPECT_GT(z_min, 1.0);
+  EXPECT_LT(static_cast<double>(below) / static_cast<double>(r.samples.size()), 0.02);
 }
 
 // Issue 22: the heading reference stepped (the velocity's heading at once), and a controller
