@@ -211,3 +211,39 @@ TEST(SplineObjective, WorkspaceWeightGrowsWithTheObstacleWeight) {
   EXPECT_DOUBLE_EQ(scaled(w, OptimizeRequest{Deadline(), 16.0, 1.0}).lambda_b, 1600.0);
   EXPECT_DOUBLE_EQ(scaled(w, OptimizeRequest{Deadline(), 0.5, 10.0}).lambda_b, 100.0);
 }
+
+TEST(SplineObjective, AltitudeTermMatchesFiniteDifferencesAndComesFromTheRequest) {
+  // scaled() takes the preference from the request (issue 22), only when it is set.
+  ObjectiveWeights w;
+  OptimizeRequest request;
+  EXPECT_DOUBLE_EQ(scaled(w, request).lambda_h, 0.0);
+  request.preferred_z = 1.5;
+  EXPECT_DOUBLE_EQ(scaled(w, request).lambda_h, 0.0);  // no weight
+  request.height_weight = 0.3;
+  const ObjectiveWeights h = scaled(w, request);
+  EXPECT_DOUBLE_EQ(h.lambda_h, 0.3);
+  EXPECT_DOUBLE_EQ(h.preferred_z, 1.5);
+
+  ObjectiveWeights alone;
+  alone.lambda_s = alone.lambda_o = alone.lambda_f = alone.lambda_b = 0.0;
+  alone.lambda_h = 0.3;
+  alone.preferred_z = 1.5;
+  const auto traj = wigglyTrajectory(21, 0.25);
+  const SplineObjective f(traj, alone, Vehicle{}, nullptr);
+  const auto x = f.initialVariables();
+  // Against the sum written out: 0.3 * sum over the free control points of (z - 1.5)^2.
+  double expected = 0.0;
+  const PointList& q = traj.controlPoints();
+  for (std::size_t i = 3; i + 3 < q.size(); ++i) expected += 0.3 * (q[i].z() - 1.5) * (q[i].z() - 1.5);
+  EXPECT_NEAR(f.evaluate(x.data(), nullptr), expected, 1e-12);
+  expectGradientMatchesFiniteDifferences(f, x);
+  // With every other term too.
+  ObjectiveWeights all;
+  all.lambda_h = 0.3;
+  all.preferred_z = 1.5;
+  Vehicle v;
+  v.max_vel = 1.0;
+  v.max_acc = 1.0;
+  const SplineObjective g(traj, all, v, ballTerm(Vec3(3.0, 0.3, 1.0), 0.3, 1.0));
+  expectGradientMatchesFiniteDifferences(g, g.initialVariables());
+}
