@@ -35,11 +35,8 @@ void WarpedTrajectory::warp(double t, double* s, double* ds, double* dds, double
   *ddds = -c_ * (6.0 - 12.0 * u) / (ramp_ * ramp_);
 }
 
-TrajectorySample WarpedTrajectory::sample(double t) const {
-  t = std::clamp(t, 0.0, duration_);
-  double s, ds, dds, ddds;
-  warp(t, &s, &ds, &dds, &ddds);
-  const TrajectorySample b = base_->sample(std::min(s, base_->duration()));
+TrajectorySample warpedSample(const TrajectorySample& b, double t, double ds, double dds,
+                              double ddds) {
   TrajectorySample out;
   out.t = t;
   out.p = b.p;
@@ -47,6 +44,13 @@ TrajectorySample WarpedTrajectory::sample(double t) const {
   out.a = b.a * (ds * ds) + b.v * dds;
   out.j = b.j * (ds * ds * ds) + b.a * (3.0 * ds * dds) + b.v * ddds;
   return out;
+}
+
+TrajectorySample WarpedTrajectory::sample(double t) const {
+  t = std::clamp(t, 0.0, duration_);
+  double s, ds, dds, ddds;
+  warp(t, &s, &ds, &dds, &ddds);
+  return warpedSample(base_->sample(std::min(s, base_->duration())), t, ds, dds, ddds);
 }
 
 std::optional<WarpedTrajectory> retimeKeepingStart(std::shared_ptr<const Trajectory> base,

@@ -7,6 +7,7 @@
 
 #include "poiplan/cpu_clock.hpp"
 #include "poiplan/deadline.hpp"
+#include "poiplan/retime.hpp"
 #include "poiplan/safety.hpp"
 
 namespace poiplan::sim {
@@ -55,14 +56,7 @@ class RetimedStop final : public Trajectory {
     const double dsigma = (-6.0 * u + 6.0 * u * u) / T_;
     const double ddsigma = (-6.0 + 12.0 * u) / (T_ * T_);
     const double tau = T_ * (u - u * u * u + 0.5 * u * u * u * u);  // integral of sigma
-    const TrajectorySample b = base_->sample(t0_ + tau);
-    TrajectorySample s;
-    s.t = t;
-    s.p = b.p;
-    s.v = b.v * sigma;
-    s.a = b.a * (sigma * sigma) + b.v * dsigma;
-    s.j = b.j * (sigma * sigma * sigma) + b.a * (3.0 * sigma * dsigma) + b.v * ddsigma;
-    return s;
+    return warpedSample(base_->sample(t0_ + tau), t, sigma, dsigma, ddsigma);
   }
   /// Original time at which the stop is reached, from t0.
   double stopOffset() const { return 0.5 * T_; }

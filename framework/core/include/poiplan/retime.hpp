@@ -22,6 +22,11 @@
 
 namespace poiplan {
 
+/// `base` sampled at s(t), as a sample at t of base(s(t)), given the warp's rate s'(t) = ds and
+/// its derivatives dds, ddds (the chain rule up to jerk).
+TrajectorySample warpedSample(const TrajectorySample& base, double t, double ds, double dds,
+                              double ddds);
+
 class WarpedTrajectory final : public Trajectory {
  public:
   /// ratio >= 1, ramp > 0 [s of the new time]; the ramp is shortened to fit the base.
