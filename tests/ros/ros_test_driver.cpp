@@ -36,6 +36,21 @@
 // It prints the measured latencies (goal to first trajectory, new obstacle to republish), the
 // largest yaw rate seen and the altitude range; they are measurements, the verdicts are the
 // checks above. Every wait has a generous timeout.
+// With --forest-legs N (issue 22's forest target; CONFIG a generated scene such as
+// tests/ros/ros_forest.yaml) there is no pillar: from query.start the driver picks N legs of
+// 10 to 15 m (deterministically, pickLegs()), each from the last one's end to a point at the
+// start's height with a true clearance of at least 0.6 m, whose straight line the trees block,
+// and flies them one after the other: the next goal goes out when the node reports
+// reached_goal for this one (and the model is within fly.goal_tolerance of it), or after
+// kLegTimeoutS (the leg failed). Per leg and over all it records, from the model: reached,
+// collisions (entries into a true clearance below the radius), the least true clearance, the
+// altitude range, model steps outside the workspace box (the node's map box shrunk by the
+// radius, z within planner.z_min..z_max: SequentialPlanner::workspaceBox), the model's peak
+// speed and acceleration (from velocity differences at the driver's step), the setpoints' peak
+// yaw rate; from the node's status after every attempt: attempts, failed replans, search-only
+// fallbacks (search_fallback), plan_cpu_ms. Verdicts: every leg reached, no collision, no step
+// outside the workspace, and check (a); the rest (peaks against the limits, failed and fallback
+// shares, plan_cpu_ms median and p90, clearances) is printed as measurements, never judged.
 // Exit status 0: every check passed; 1: a check failed (the messages say which).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -58,12 +73,14 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "poiplan/error.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/plugin_registry.hpp"
+#include "poiplan/sequential_planner.hpp"
 #include "poiplan/sim/flight.hpp"
 #include "poiplan/sim/scene.hpp"
 #include "poiplan/sim/sensors.hpp"
@@ -125,22 +142,98 @@ Vec3 pointAt(const trajectory_msgs::MultiDOFJointTrajectory& traj, std::size_t i
 
 Vec3 fromMsg(const geometry_msgs::Vector3& v) { return Vec3(v.x, v.y, v.z); }
 
+constexpr double kLegTimeoutS = 90.0;  // one forest leg (10 to 15 m at 2 m/s take 6 to 15 s)
+constexpr double kLegEndClearance = 0.6;  // [m] least true clearance of a leg's ends
+constexpr double kLegMargin = 2.0;  // [m] a leg's end keeps this from the box's sides (x, y)
+
+/// The smallest true clearance on the segment a..b (every 1 cm).
+double segmentClearance(const FlightWorld& world, const Vec3& a, const Vec3& b) {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+  double c = INFINITY;
+  for (int k = 0; k <= n; ++k) c = std::min(c, world.clearance(a + (b - a) * (static_cast<double>(k) / n)));
+  return c;
+}
+
+/// One forest leg: what it is, and what the driver saw while flying it.
+struct Leg {
+  Vec3 from{Vec3::Zero()}, to{Vec3::Zero()};
+  double line_clearance = 0.0;  ///< of the straight line from..to (below the radius: blocked)
+  bool reached = false;
+  double time_s = 0.0;  ///< [s] ROS time from the goal sent to reached (or to the timeout)
+  // From the model, every step.
+  std::size_t steps = 0, collisions = 0, outside_workspace = 0;
+  bool in_collision = false;
+  double min_clearance = INFINITY, z_lo = INFINITY, z_hi = -INFINITY;
+  double peak_speed = 0.0, peak_acc = 0.0;
+  double peak_acc_step = 0.0;  ///< the same over fly.step (the flight simulator's log step)
+  // From the setpoints.
+  double peak_yaw_rate = 0.0, peak_ref_speed = 0.0, peak_ref_acc = 0.0;
+  // From the node's status, per attempt.
+  std::size_t attempts_before = 0;  ///< the node's attempts when the goal was sent
+  std::size_t attempts = 0, failed = 0, fallbacks = 0, unseen = 0;
+  std::vector<double> plan_cpu_ms;
+  bool node_reached = false;  ///< a status after this goal's first attempt said reached_goal
+};
+
+/// N legs from `start`, each from the last one's end: length uniform in [10, 15] m, direction
+/// uniform, at the start's height, the end at least kLegMargin inside `box` in x and y with a
+/// true clearance of at least kLegEndClearance, and a straight line whose true clearance is
+/// below `radius` (it goes through a tree). Deterministic: std::mt19937_64 (fixed by the
+/// standard) and our own uniform draw. Empty, with *why, when a leg cannot be found.
+std::vector<Leg> pickLegs(const FlightWorld& world, const poiplan::Box3& box, const Vec3& start,
+                          int n, double radius, std::uint64_t seed, std::string* why) {
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<Leg> legs;
+  Vec3 from = start;
+  for (int i = 0; i < n; ++i) {
+    bool found = false;
+    for (int attempt = 0; attempt < 200000 && !found; ++attempt) {
+      const double length = 10.0 + 5.0 * uniform();
+      const double heading = 2.0 * 3.14159265358979323846 * uniform();
+      const Vec3 to = from + length * Vec3(std::cos(heading), std::sin(heading), 0.0);
+      if (to.x() < box.min().x() + kLegMargin || to.x() > box.max().x() - kLegMargin ||
+          to.y() < box.min().y() + kLegMargin || to.y() > box.max().y() - kLegMargin)
+        continue;
+      if (world.clearance(to) < kLegEndClearance) continue;
+      const double line = segmentClearance(world, from, to);
+      if (line >= radius) continue;  // the straight line alone clears: not through the trees
+      Leg leg;
+      leg.from = from;
+      leg.to = to;
+      leg.line_clearance = line;
+      legs.push_back(leg);
+      from = to;
+      found = true;
+    }
+    if (!found) {
+      *why = "no leg " + std::to_string(i + 1) + " from (" + std::to_string(from.x()) + ", " +
+             std::to_string(from.y()) + ") in 200000 draws";
+      return {};
+    }
+  }
+  return legs;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "poiplan_test_driver");
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG [--cloud] [--no-tf] [--set K=V]...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG [--cloud] [--no-tf] [--turn] [--foreign-frame] "
+                 "[--forest-legs N] [--set K=V]...\n", argv[0]);
     return 2;
   }
   std::vector<std::string> overrides;
   bool cloud_frames = false, broadcast_tf = true, turn = false, foreign_frame = false;
+  int forest_legs = 0;
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--cloud") cloud_frames = true;
     if (std::string(argv[i]) == "--no-tf") broadcast_tf = false;
     if (std::string(argv[i]) == "--turn") turn = true;
     if (std::string(argv[i]) == "--foreign-frame") foreign_frame = cloud_frames = true;
     if (std::string(argv[i]) == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
+    if (std::string(argv[i]) == "--forest-legs" && i + 1 < argc) forest_legs = std::atoi(argv[++i]);
   }
   // The frame of the clouds and the odometry: 'map', on no TF, with --foreign-frame.
   const std::string data_frame = foreign_frame ? "map" : "world";
@@ -149,6 +242,8 @@ int main(int argc, char** argv) {
   poiplan::sim::FlightOptions fly;
   poiplan::Vehicle vehicle;
   Vec3 start, goal;
+  poiplan::Box3 workspace;
+  std::uint64_t query_seed = 1;
   try {
     const poiplan::PluginRegistry registry(poiplan::defaultSearchDirs({}));
     const auto config = poiplan::experiments::loadConfiguration(argv[1], overrides, registry);
@@ -157,6 +252,8 @@ int main(int argc, char** argv) {
     scene = poiplan::sim::makeScene(config.section("scene"), config.section("query"));
     start = config.section("query").getVec3("start");
     goal = config.section("query").getVec3("goal");
+    query_seed = static_cast<std::uint64_t>(config.section("query").getInt("seed"));
+    workspace = poiplan::SequentialPlanner::workspaceBox(scene.bounds, vehicle, config.plannerOptions());
   } catch (const poiplan::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
@@ -166,13 +263,22 @@ int main(int argc, char** argv) {
   pillar.radius = 0.5;
   pillar.z_min = scene.bounds.min().z();
   pillar.z_max = scene.bounds.max().z();
-  scene.cylinders.push_back(pillar);
+  if (forest_legs == 0) scene.cylinders.push_back(pillar);  // the forest has its trees
   auto world = std::make_shared<const FlightWorld>(scene);
   // The premise: the straight line from start to goal hits the pillar.
-  {
+  if (forest_legs == 0) {
     double c = INFINITY;
     for (int k = 0; k <= 1000; ++k) c = std::min(c, world->clearance(start + (goal - start) * (k / 1000.0)));
     if (c >= vehicle.radius) return fail("the test's scene does not block the straight line");
+  }
+  std::vector<Leg> legs;
+  if (forest_legs > 0) {
+    if (!scene.hasPrimitives()) return fail("--forest-legs needs a generated scene (true clearance)");
+    if (world->clearance(start) < kLegEndClearance) return fail("query.start is closer than 0.6 m to a tree");
+    std::string why;
+    legs = pickLegs(*world, scene.bounds, start, forest_legs, vehicle.radius, query_seed, &why);
+    if (legs.empty()) return fail("cannot pick the forest legs: " + why);
+    goal = legs.front().to;  // the first heading faces it
   }
   poiplan::sim::SimulatedSensor camera = fly.makeSensor();
   if (camera.kind() != poiplan::sim::SensorKind::kDepthCamera)
@@ -186,6 +292,8 @@ int main(int argc, char** argv) {
 
   ros::NodeHandle nh;
   Received rx;
+  Leg* leg = nullptr;  // the forest leg being flown: the callbacks and the model steps record into it
+  std::function<void(const std::map<std::string, std::string>&)> status_hook;
   auto image_pub = nh.advertise<sensor_msgs::Image>("camera/depth/image_rect_raw", 2);
   auto cloud_pub = nh.advertise<sensor_msgs::PointCloud2>("cloud", 2);
   auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera/depth/camera_info", 2, true);
@@ -212,12 +320,17 @@ int main(int argc, char** argv) {
           const double rate = std::abs(poiplan::sim::wrapAngle(yaw - rx.setpoint_yaw)) /
                               (m->header.stamp - rx.setpoint_stamp).toSec();
           rx.max_yaw_rate = std::max(rx.max_yaw_rate, rate);
+          if (leg) leg->peak_yaw_rate = std::max(leg->peak_yaw_rate, rate);
         }
         poiplan::State ref;
         ref.p = fromMsg(t.translation);
         if (!pt.velocities.empty()) ref.v = fromMsg(pt.velocities[0].linear);
         if (!pt.accelerations.empty()) ref.a = fromMsg(pt.accelerations[0].linear);
         rx.setpoint = ref;
+        if (leg) {
+          leg->peak_ref_speed = std::max(leg->peak_ref_speed, ref.v.norm());
+          leg->peak_ref_acc = std::max(leg->peak_ref_acc, ref.a.norm());
+        }
         rx.setpoint_yaw = yaw;
         rx.setpoint_yaw_rate = pt.velocities.empty() ? 0.0 : pt.velocities[0].angular.z;
         rx.max_published_yaw_rate = std::max(rx.max_published_yaw_rate, std::abs(rx.setpoint_yaw_rate));
@@ -226,8 +339,10 @@ int main(int argc, char** argv) {
       });
   auto status_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
       "/poiplan_node/status", 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
+        std::map<std::string, std::string> values;  // this message's
         for (const auto& s : m->status)
-          for (const auto& kv : s.values) rx.status[kv.key] = kv.value;
+          for (const auto& kv : s.values) rx.status[kv.key] = values[kv.key] = kv.value;
+        if (status_hook) status_hook(values);
       });
 
   sensor_msgs::CameraInfo info;
@@ -246,6 +361,10 @@ int main(int argc, char** argv) {
   const double start_yaw = poiplan::sim::wrapAngle(goal_heading - (turn ? 2.15 : 0.0));
   model.emplace(fly.quadrotor);
   model->reset(start, start_yaw);
+  // The model's acceleration from its velocity differences at the driver's step (the spin
+  // loop's, about 1 ms; shorter steps are merged until 1 ms has passed).
+  Vec3 v_before = Vec3::Zero(), v_before_step = Vec3::Zero();
+  double v_before_age = 0.0, v_before_step_age = 0.0;
   ros::Time model_time = ros::Time::now(), last_odom;
   // Check (b), over every model step.
   double z_lo = start.z(), z_hi = start.z(), flown_clearance = INFINITY, max_tilt = 0.0;
@@ -294,6 +413,33 @@ int main(int argc, char** argv) {
                 rx.setpoint ? rx.setpoint_yaw + rx.setpoint_yaw_rate * since : start_yaw,
                 rx.setpoint ? rx.setpoint_yaw_rate : 0.0);
     p = model->position();
+    if (leg) {
+      const Vec3& v = model->velocity();
+      const double c = world->clearance(p);
+      ++leg->steps;
+      leg->min_clearance = std::min(leg->min_clearance, c);
+      const bool colliding = c < vehicle.radius;
+      if (colliding && !leg->in_collision) ++leg->collisions;
+      leg->in_collision = colliding;
+      leg->z_lo = std::min(leg->z_lo, p.z());
+      leg->z_hi = std::max(leg->z_hi, p.z());
+      if (!workspace.contains(p)) ++leg->outside_workspace;
+      leg->peak_speed = std::max(leg->peak_speed, v.norm());
+    }
+    v_before_age += dt;
+    if (v_before_age >= 0.001) {
+      const Vec3& v = model->velocity();
+      if (leg) leg->peak_acc = std::max(leg->peak_acc, (v - v_before).norm() / v_before_age);
+      v_before = v;
+      v_before_age = 0.0;
+    }
+    v_before_step_age += dt;
+    if (v_before_step_age >= fly.step) {
+      const Vec3& v = model->velocity();
+      if (leg) leg->peak_acc_step = std::max(leg->peak_acc_step, (v - v_before_step).norm() / v_before_step_age);
+      v_before_step = v;
+      v_before_step_age = 0.0;
+    }
     z_lo = std::min(z_lo, p.z());
     z_hi = std::max(z_hi, p.z());
     max_tilt = std::max(max_tilt, model->tilt());
@@ -376,8 +522,9 @@ int main(int argc, char** argv) {
   // Frames at fly.rate; between them the driver spins every millisecond, so that it sees a
   // message about when it arrives (the latencies it prints).
   const ros::WallDuration period(1.0 / fly.sensor_rate_hz);
-  const auto waitFor = [&](const char* what, const std::function<bool()>& done) {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kTimeoutS);
+  const auto waitFor = [&](const std::string& what, const std::function<bool()>& done,
+                           double timeout_s = kTimeoutS) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
     while (ros::ok()) {
       publishFrame();
       const ros::WallTime next = ros::WallTime::now() + period;
@@ -388,7 +535,7 @@ int main(int argc, char** argv) {
         ros::WallDuration(0.001).sleep();
       }
       if (ros::WallTime::now() > deadline) {
-        std::fprintf(stderr, "FAIL: no %s within %.0f s\n", what, kTimeoutS);
+        std::fprintf(stderr, "FAIL: no %s within %.0f s\n", what.c_str(), timeout_s);
         return false;
       }
     }
@@ -431,6 +578,173 @@ int main(int argc, char** argv) {
     }
     return failures;
   };
+
+  if (forest_legs > 0) {
+    // The node's attempts, one status message each (finishAttempt publishes one per attempt;
+    // the status timer repeats the last): new ones go to the leg being flown.
+    std::size_t seen_attempts = 0, seen_replans = 0;
+    status_hook = [&](const std::map<std::string, std::string>& values) {
+      const auto attempts_it = values.find("attempts"), replans_it = values.find("replans");
+      if (attempts_it == values.end() || replans_it == values.end()) return;
+      const std::size_t attempts = std::stoul(attempts_it->second);
+      const std::size_t replans = std::stoul(replans_it->second);
+      if (attempts > seen_attempts) {
+        if (leg) {
+          const std::size_t n = attempts - seen_attempts;
+          leg->attempts += n;
+          leg->failed += (attempts - replans) - (seen_attempts - seen_replans);
+          leg->unseen += n - 1;  // attempts whose own status did not reach the driver
+          const auto fb = values.find("search_fallback");
+          if (fb != values.end() && fb->second == "true") ++leg->fallbacks;
+          const auto cpu = values.find("plan_cpu_ms");
+          if (cpu != values.end()) leg->plan_cpu_ms.push_back(std::stod(cpu->second));
+        }
+        seen_attempts = attempts;
+        seen_replans = replans;
+      }
+      const auto st = values.find("status");
+      if (leg && attempts > leg->attempts_before && st != values.end() && st->second == "reached_goal")
+        leg->node_reached = true;
+    };
+    if (!waitFor("status with 3 mapped frames from the node", [&] {
+          return rx.status.count("frames") && std::stoul(rx.status["frames"]) >= 3;
+        }))
+      return 1;
+    int failures = 0;
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      leg = &legs[i];
+      leg->attempts_before = seen_attempts;
+      geometry_msgs::PoseStamped g;
+      g.header.stamp = ros::Time::now();
+      g.header.frame_id = "world";
+      g.pose.position.x = leg->to.x();
+      g.pose.position.y = leg->to.y();
+      g.pose.position.z = leg->to.z();
+      g.pose.orientation.w = 1.0;
+      const ros::Time sent = ros::Time::now();
+      goal_pub.publish(g);
+      const bool done = waitFor("reached_goal for leg " + std::to_string(i + 1), [&] {
+        return leg->node_reached && (p - leg->to).norm() <= fly.goal_tolerance + 0.1;
+      }, kLegTimeoutS);
+      leg->time_s = (ros::Time::now() - sent).toSec();
+      leg->reached = done;
+      if (!done) {
+        std::fprintf(stderr, "FAIL: leg %zu from (%.2f, %.2f) to (%.2f, %.2f) not reached: the "
+                     "vehicle at (%.2f, %.2f, %.2f), %.2f m from the goal; node status '%s', "
+                     "event '%s', message '%s'\n", i + 1, leg->from.x(), leg->from.y(),
+                     leg->to.x(), leg->to.y(), p.x(), p.y(), p.z(), (p - leg->to).norm(),
+                     rx.status["status"].c_str(), rx.status["event"].c_str(),
+                     rx.status["message"].c_str());
+        ++failures;
+      }
+      if (!ros::ok()) return 1;
+    }
+    leg = nullptr;
+    // The table: one row per leg, then all of them.
+    Leg all;
+    std::vector<double> cpu_all, min_clearances;
+    std::size_t reached = 0;
+    for (const Leg& l : legs) {
+      reached += l.reached ? 1 : 0;
+      all.steps += l.steps;
+      all.collisions += l.collisions;
+      all.outside_workspace += l.outside_workspace;
+      all.min_clearance = std::min(all.min_clearance, l.min_clearance);
+      all.z_lo = std::min(all.z_lo, l.z_lo);
+      all.z_hi = std::max(all.z_hi, l.z_hi);
+      all.peak_speed = std::max(all.peak_speed, l.peak_speed);
+      all.peak_acc = std::max(all.peak_acc, l.peak_acc);
+      all.peak_acc_step = std::max(all.peak_acc_step, l.peak_acc_step);
+      all.peak_yaw_rate = std::max(all.peak_yaw_rate, l.peak_yaw_rate);
+      all.peak_ref_speed = std::max(all.peak_ref_speed, l.peak_ref_speed);
+      all.peak_ref_acc = std::max(all.peak_ref_acc, l.peak_ref_acc);
+      all.attempts += l.attempts;
+      all.failed += l.failed;
+      all.fallbacks += l.fallbacks;
+      all.unseen += l.unseen;
+      all.time_s += l.time_s;
+      cpu_all.insert(cpu_all.end(), l.plan_cpu_ms.begin(), l.plan_cpu_ms.end());
+      min_clearances.push_back(l.min_clearance);
+    }
+    std::printf("forest: %zu legs in %s (%zu cylinders, %zu rings); workspace [%.2f %.2f %.2f].."
+                "[%.2f %.2f %.2f]; limits max_vel %.2f m/s, max_acc %.2f m/s^2, max_yaw_rate "
+                "%.3f rad/s, radius %.2f m\n", legs.size(), scene.description.c_str(),
+                scene.cylinders.size(), scene.rings.size(), workspace.min().x(),
+                workspace.min().y(), workspace.min().z(), workspace.max().x(), workspace.max().y(),
+                workspace.max().z(), vehicle.max_vel, vehicle.max_acc, fly.yaw.max_rate,
+                vehicle.radius);
+    std::printf("%-4s %-29s %5s %5s %-4s %6s %4s %6s %-11s %4s %5s %5s %5s %5s %5s %4s %4s %4s "
+                "%7s %7s\n", "leg", "from -> to", "len", "line", "ok", "time", "coll", "clr",
+                "z range", "out", "v", "a", "v_ref", "a_ref", "yaw_r", "att", "fail", "fb",
+                "cpu_med", "cpu_p90");
+    const auto row = [&](const std::string& name, const std::string& what, double length,
+                         double line, const std::string& ok, const Leg& l,
+                         const std::vector<double>& cpu) {
+      const auto stats = poiplan::sim::timingStats(cpu);
+      std::printf("%-4s %-29s %5.1f %5.2f %-4s %6.1f %4zu %6.3f %5.2f-%5.2f %4zu %5.2f %5.2f %5.2f "
+                  "%5.2f %5.2f %4zu %4zu %4zu %7.1f %7.1f\n", name.c_str(), what.c_str(), length,
+                  line, ok.c_str(), l.time_s, l.collisions, l.min_clearance, l.z_lo, l.z_hi,
+                  l.outside_workspace, l.peak_speed, l.peak_acc, l.peak_ref_speed, l.peak_ref_acc,
+                  l.peak_yaw_rate, l.attempts, l.failed, l.fallbacks, stats.median, stats.p90);
+    };
+    double total_length = 0.0;
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const Leg& l = legs[i];
+      char what[64];
+      std::snprintf(what, sizeof what, "(%5.1f,%5.1f)->(%5.1f,%5.1f)", l.from.x(), l.from.y(),
+                    l.to.x(), l.to.y());
+      total_length += (l.to - l.from).norm();
+      row(std::to_string(i + 1), what, (l.to - l.from).norm(), l.line_clearance,
+          l.reached ? "yes" : "NO", l, l.plan_cpu_ms);
+    }
+    row("all", "", total_length, NAN, std::to_string(reached) + "/" + std::to_string(legs.size()),
+        all, cpu_all);
+    const auto cpu = poiplan::sim::timingStats(cpu_all);
+    const auto clr = poiplan::sim::timingStats(min_clearances);
+    const auto pct = [](std::size_t a, std::size_t b) { return b ? 100.0 * a / b : 0.0; };
+    std::printf("measured (not judged): peak speed %.3f m/s = %.1f %% of max_vel (reference %.3f); "
+                "peak acceleration %.3f m/s^2 = %.1f %% of max_acc (over fly.step %.3f s: %.3f; "
+                "reference %.3f); failed "
+                "replans %zu of %zu attempts = %.1f %%; search-only fallbacks %zu = %.1f %%; "
+                "plan_cpu_ms median %.1f, p90 %.1f, max %.1f over %zu attempts (%zu attempts' "
+                "status not seen); min true clearance per leg median %.3f m, worst %.3f m; "
+                "altitude %.3f..%.3f m; %.1f s of flight for %.1f m of legs\n",
+                all.peak_speed, 100.0 * all.peak_speed / vehicle.max_vel, all.peak_ref_speed,
+                all.peak_acc, 100.0 * all.peak_acc / vehicle.max_acc, fly.step, all.peak_acc_step,
+                all.peak_ref_acc, all.failed,
+                all.attempts, pct(all.failed, all.attempts), all.fallbacks,
+                pct(all.fallbacks, all.attempts), cpu.median, cpu.p90, cpu.max, cpu.count,
+                all.unseen, clr.median, all.min_clearance,
+                all.z_lo, all.z_hi, all.time_s, total_length);
+    // The verdicts.
+    if (reached != legs.size()) {
+      std::fprintf(stderr, "FAIL: %zu of %zu legs reached\n", reached, legs.size());
+    }
+    if (all.collisions > 0) {
+      std::fprintf(stderr, "FAIL: %zu collisions (entries into a true clearance below the radius "
+                   "%.2f m; least %.3f m)\n", all.collisions, vehicle.radius, all.min_clearance);
+      ++failures;
+    }
+    if (all.outside_workspace > 0) {
+      std::fprintf(stderr, "FAIL: %zu model steps outside the workspace box\n", all.outside_workspace);
+      ++failures;
+    }
+    const double yaw_limit = fly.yaw.max_rate + 0.05;
+    if (fly.yaw.max_rate > 0.0 && rx.max_yaw_rate > yaw_limit) {
+      std::fprintf(stderr, "FAIL (a): the setpoint's yaw turned at %.3f rad/s between two "
+                   "setpoints, more than fly.max_yaw_rate %.3f + 0.05\n", rx.max_yaw_rate,
+                   fly.yaw.max_rate);
+      ++failures;
+    }
+    if (rx.setpoints > 0 && rx.first_yaw_error > 0.1) {
+      std::fprintf(stderr, "FAIL (a): the first setpoint's yaw is %.3f rad from the vehicle's "
+                   "heading\n", rx.first_yaw_error);
+      ++failures;
+    }
+    if (failures > 0) return 1;
+    std::printf("PASS\n");
+    return 0;
+  }
 
   if (foreign_frame) {
     // Clouds and odometry in 'map', which nothing puts on TF: the node must refuse both.
