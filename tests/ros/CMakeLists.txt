@@ -13,4 +13,5 @@ add_test(NAME ros.node_integration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:poiplan_node>
                  $<TARGET_FILE:ros_test_driver> ${CMAKE_CURRENT_SOURCE_DIR}/ros_test.yaml
                  $<TARGET_FILE:poiplan> ${POIPLAN_ROS_PACKAGE_DIR})
-set_tests_properties(ros.node_integration PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# TIMEOUT: about 50 s with the default 2 forest legs; POIPLAN_ROS_FOREST_LEGS=10 adds ~85 s.
+set_tests_properties(ros.node_integration PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

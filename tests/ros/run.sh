@@ -10,7 +10,10 @@
 #      the published trajectories against the scene's ground truth, the setpoints' yaw rate and
 #      the flown path (ros_test_driver.cpp);
 #   3. a start facing away from the goal (issue 22's yaw step), flown to the goal, and clouds
-#      and odometry in a frame TF does not know, which the node must refuse.
+#      and odometry in a frame TF does not know, which the node must refuse;
+#   4. legs through a medium forest (ros_forest.yaml; POIPLAN_ROS_FOREST_LEGS=N of them, 2 by
+#      default, about 11 s each; 10 is issue 22's target, 0 skips), judged on reached,
+#      collisions, workspace and yaw rate; the rest of its table is measurements.
 # The master and the node are stopped on every exit. Exit 77 (SKIP) without rosmaster.
 set -u
 node=$1 driver=$2 config=$3 poiplan=$4 package_dir=$5
@@ -119,17 +122,18 @@ expect_cli_error missing_file _config:="$work/no_such.yaml" -- "$work/no_such.ya
 # 2. A goal behind a pillar, then a new obstacle: with depth images (TF for the camera), with
 #    world-frame point clouds (placed at the odometry's pose), and with depth images and no TF
 #    (the camera's pose from the odometry), each with a fresh node.
-fly_once() {  # NAME NODE_ARGS... -- DRIVER_ARGS...
+fly_once() {  # NAME NODE_ARGS... -- DRIVER_ARGS...  (fly_config, driver_timeout: optional)
   local name=$1; shift
+  local pass_config=${fly_config:-$config}
   local node_args=()
   while [ "$1" != "--" ]; do node_args+=("$1"); shift; done; shift
   # Private parameters stay on the master after a node exits: none from the last pass.
   python3 -c 'import os, xmlrpc.client; m = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"]); m.hasParam("/run.sh", "/poiplan_node")[2] and m.deleteParam("/run.sh", "/poiplan_node")'
-  "$node" __name:=poiplan_node _config:="$config" "${node_args[@]}" >"$work/node_$name.log" 2>&1 &
+  "$node" __name:=poiplan_node _config:="$pass_config" "${node_args[@]}" >"$work/node_$name.log" 2>&1 &
   local node_pid=$!
   pids+=($node_pid)
   echo "--- $name"
-  timeout 240 "$driver" "$config" "$@"
+  timeout "${driver_timeout:-240}" "$driver" "$pass_config" "$@"
   local code=$?
   if [ $code != 0 ]; then echo "FAIL ($name): ros_test_driver exited $code"; status=1; fi
   if ! kill -0 "$node_pid" 2>/dev/null; then echo "FAIL ($name): poiplan_node is not running any more"; status=1; fi
@@ -147,4 +151,15 @@ fly_once depth_without_tf _use_tf:=false -- --no-tf
 fly_once turn _overrides:="fly.replan_interval=0.5;fly.replan_distance=2" \
   -- --turn --set fly.replan_interval=0.5 --set fly.replan_distance=2
 fly_once foreign_frame -- --foreign-frame
+# 4. Issue 22's forest target: legs through a medium forest, 2 by default (about 22 s);
+#    POIPLAN_ROS_FOREST_LEGS=10 flies the target's 10 (about 105 s), 0 none (docs/ros.md).
+legs=${POIPLAN_ROS_FOREST_LEGS:-2}
+if ! [[ "$legs" =~ ^[0-9]+$ ]]; then
+  echo "FAIL: POIPLAN_ROS_FOREST_LEGS='$legs' is not a number of legs"; status=1
+elif [ "$legs" -gt 0 ]; then
+  fly_config=$here/ros_forest.yaml driver_timeout=$((60 + 100 * legs)) \
+    fly_once forest -- --forest-legs "$legs"
+else
+  echo "forest legs not flown (POIPLAN_ROS_FOREST_LEGS=0)"
+fi
 exit $status
