@@ -17,8 +17,8 @@ searcher:
 optimizer:
   plugin: nlopt_lbfgs
   params: {d_opt: 1.0, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}
-# Stay near the flight height, where the camera looks (docs/flight.md "Altitude").
-planner: {max_loops: 8, time_budget_ms: 0, preferred_z: 1.5}
+# Stay near the flight height, where the camera looks, and above 0.5 m (docs/flight.md "Altitude").
+planner: {max_loops: 8, time_budget_ms: 0, preferred_z: 1.5, z_min: 0.5}
 query: {start: [-11, -11, 1.5], goal: [11, 11, 1.5], seed: 1}
 fly:
   tracking: quadrotor  # the node does not simulate; the driver flies its QuadrotorModel
