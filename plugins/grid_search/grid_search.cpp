@@ -39,6 +39,9 @@ GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) {
   c.heuristic_weight = p.getDouble("heuristic_weight");
   c.max_nodes = p.getInt("max_nodes");
   c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
+  c.obstacle_heuristic = p.getBool("obstacle_heuristic");
+  c.obstacle_field.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
+  c.obstacle_field.margin = p.getDouble("obstacle_margin");
   return c;
 }
 
@@ -62,7 +65,14 @@ ParamSchema gridSearchSchema() {
       .addInt("max_nodes", d.max_nodes, 16, 1000000000, "", "node budget")
       .addDouble("corner_speed_ratio", d.timing.corner_speed_ratio, 0.0, 1.0, "",
                  "time parameterisation: speed at a straight-through vertex as a fraction of "
-                 "max_vel (0 stops at every vertex)");
+                 "max_vel (0 stops at every vertex)")
+      .addBool("obstacle_heuristic", d.obstacle_heuristic,
+               "h = max(octile, a coarse collision-free distance to the goal: Dijkstra per "
+               "query); admissible, not consistent")
+      .addInt("obstacle_cell_voxels", d.obstacle_field.cell_voxels, 1, 16, "",
+              "cell edge of the obstacle heuristic's coarse grid, in map voxels")
+      .addDouble("obstacle_margin", d.obstacle_field.margin, 0.0, 1000.0, "m",
+                 "the coarse grid covers the start/goal box grown by this on each side");
 }
 
 GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle)
@@ -90,7 +100,9 @@ double GridSearch::heuristic(const Vec3i& c) const {
   Vec3i d = (goal_cell_ - c).cwiseAbs();
   std::sort(d.data(), d.data() + 3);  // d[0] <= d[1] <= d[2]
   static const double kS2 = std::sqrt(2.0), kS3 = std::sqrt(3.0);
-  return grid_.resolution() * (kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]));
+  const double oct = grid_.resolution() * (kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]));
+  if (!use_field_ || c == goal_cell_) return oct;
+  return std::max(oct, field_.lowerBound(grid_.centre(c)));
 }
 
 bool GridSearch::hasForced(const Vec3i& c, int dir) {
@@ -161,6 +173,9 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
   goal_cell_ = grid_.cellOf(goal.p);
   const double w = config_.heuristic_weight;
   const double r = grid_.resolution();
+  use_field_ = config_.obstacle_heuristic;
+  field_ = search::CoarseDistanceField();
+  if (use_field_) field_.build(map, start.p, goal.p, config_.obstacle_field);
 
   // Node positions: cell centres, but the start and goal nodes sit at the exact endpoints.
   auto position = [&](const Node& n) {
@@ -179,10 +194,12 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     }
     Node& n = nodes_[static_cast<std::size_t>(slot)];
     if (n.closed || !(g < n.g)) return true;
+    const double h = heuristic(cell);
+    if (std::isinf(h)) return true;  // its coarse cell cannot reach the goal's
     n.g = static_cast<float>(g);
     n.parent = parent;
     n.dir = static_cast<std::int8_t>(dir);
-    const float f = static_cast<float>(g + w * heuristic(cell));
+    const float f = static_cast<float>(g + w * h);
     open_.push_back({{f, n.g}, slot});
     std::push_heap(open_.begin(), open_.end(), HeapLess{});
     return true;

@@ -7,6 +7,11 @@
 // must be free); the time parameterisation re-checks every edge it uses at
 // half-voxel samples. Step costs are Euclidean; the heuristic is the 3-D
 // octile distance (consistent), weighted by heuristic_weight (1: optimal).
+// With obstacle_heuristic, h = max(octile, L), L the coarse field's lower bound
+// of the collision-free distance (coarse_distance_field.hpp): admissible as far
+// as L is, but not consistent (L is constant per coarse cell), so with the
+// closed set A* may return a path somewhat longer than the shortest grid path;
+// cells whose coarse cell cannot reach the goal's are not generated.
 // POIs: the closest occupied voxel of every expanded node inside the band
 // (A*: every popped cell; JPS: every popped jump point).
 // Thread safety: one search at a time per object (buffers are reused).
@@ -16,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "poiplan/search_common/coarse_distance_field.hpp"
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/search_common/time_parameterization.hpp"
 #include "poiplan/searcher.hpp"
@@ -31,6 +37,9 @@ struct GridSearchConfig {
   double heuristic_weight = 1.0;            ///< f = g + w h; 1 finds shortest grid paths
   std::int64_t max_nodes = 4000000;         ///< node budget
   search::TimeParameterizationConfig timing;
+  /// h = max(octile, the coarse field's lower bound of the collision-free distance).
+  bool obstacle_heuristic = true;
+  search::CoarseFieldConfig obstacle_field;
 
   static GridSearchConfig fromParams(const ParamSet& params);
   void validate(const std::string& owner) const;
@@ -74,6 +83,8 @@ class GridSearch {
   std::vector<Node> nodes_;
   std::vector<std::pair<std::pair<float, float>, std::int32_t>> open_;
   Vec3i goal_cell_{Vec3i::Zero()};
+  search::CoarseDistanceField field_;
+  bool use_field_ = false;
   std::size_t jump_steps_ = 0;
 };
 

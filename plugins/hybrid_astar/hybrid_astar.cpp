@@ -52,6 +52,9 @@ HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) {
   c.one_shot_interval = static_cast<int>(p.getInt("one_shot_interval"));
   c.max_nodes = p.getInt("max_nodes");
   c.prune_resolution = p.getDouble("prune_resolution");
+  c.obstacle_heuristic = p.getBool("obstacle_heuristic");
+  c.obstacle_field.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
+  c.obstacle_field.margin = p.getDouble("obstacle_margin");
   return c;
 }
 
@@ -103,7 +106,14 @@ ParamSchema hybridAStarSchema() {
               "expansions between attempts of the analytic connection to the goal")
       .addInt("max_nodes", d.max_nodes, 16, 100000000, "", "node pool size")
       .addDouble("prune_resolution", d.prune_resolution, 0.0, 10.0, "m",
-                 "voxel size of pruning (one node per voxel); 0 = the map's resolution");
+                 "voxel size of pruning (one node per voxel); 0 = the map's resolution")
+      .addBool("obstacle_heuristic", d.obstacle_heuristic,
+               "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
+               "per query; h = least Pontryagin cost over durations >= that distance / max_vel)")
+      .addInt("obstacle_cell_voxels", d.obstacle_field.cell_voxels, 1, 16, "",
+              "cell edge of the obstacle heuristic's coarse grid, in map voxels")
+      .addDouble("obstacle_margin", d.obstacle_field.margin, 0.0, 1000.0, "m",
+                 "the coarse grid covers the start/goal box grown by this on each side");
 }
 
 HybridAStar::HybridAStar(HybridAStarConfig config, const Vehicle& vehicle)
@@ -126,6 +136,14 @@ std::uint64_t HybridAStar::voxelKey(const Vec3& p) const {
     return static_cast<std::uint64_t>(v) & ((std::uint64_t{1} << 21) - 1);
   };
   return axis(0) | (axis(1) << 21) | (axis(2) << 42);
+}
+
+double HybridAStar::heuristic(const State& s, const State& goal) const {
+  if (!config_.obstacle_heuristic || !field_.built())
+    return pontryaginHeuristic(s, goal, config_.time_weight).cost;
+  return obstacleAwareHeuristic(s, goal, config_.time_weight, limits_.max_vel,
+                                field_.lowerBound(s.p))
+      .cost;
 }
 
 double HybridAStar::trajectoryCost(const PolyTrajectory& trajectory) const {
@@ -172,6 +190,13 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
   index_.clear();
   open_.clear();
   nodes_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(config_.max_nodes, 8192)));
+  field_ = search::CoarseDistanceField();
+  if (config_.obstacle_heuristic) field_.build(map, start.p, goal.p, config_.obstacle_field);
+  auto heuristicOf = [&](const State& s) {
+    if (!config_.obstacle_heuristic) return pontryaginHeuristic(s, goal, config_.time_weight);
+    return obstacleAwareHeuristic(s, goal, config_.time_weight, limits_.max_vel,
+                                  field_.lowerBound(s.p));
+  };
 
   const double rho = config_.time_weight;
   const double eps = config_.heuristic_weight;
@@ -180,7 +205,13 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
   {
     Node n;
     n.state = start;
-    const HeuristicValue h = pontryaginHeuristic(start, goal, rho);
+    const HeuristicValue h = heuristicOf(start);
+    if (std::isinf(h.cost)) {
+      result.status = SearchStatus::kNoPath;
+      result.message = "the goal is not reachable from the start on the obstacle heuristic's "
+                       "coarse grid";
+      return done(result);
+    }
     n.f = eps * h.cost;
     n.one_shot_T = h.duration;
     nodes_.push_back(n);
@@ -243,7 +274,8 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
       if (vmax > limits_.max_vel * (1 + 1e-9)) continue;
       if (!checker.isSegmentFree(seg, vmax, &recorder)) continue;
       const State end_state = end.state();
-      const HeuristicValue h = pontryaginHeuristic(end_state, goal, rho);
+      const HeuristicValue h = heuristicOf(end_state);
+      if (std::isinf(h.cost)) continue;  // its coarse cell cannot reach the goal's
       std::int32_t target;
       if (it != index_.end()) {
         target = it->second;

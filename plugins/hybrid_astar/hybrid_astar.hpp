@@ -14,7 +14,11 @@
 //   energy without the division by the duration, plus the time term rho T
 //   (docs/searchers.md says why). Heuristic: h = min_T E(T) + rho T, the cost
 //   of the best unconstrained connection (pontryagin_heuristic.hpp); priority
-//   f = g + heuristic_weight * h.
+//   f = g + heuristic_weight * h. With obstacle_heuristic, the path is at least as
+//   long as the coarse field's lower bound L of the collision-free distance, so it
+//   lasts at least L / max_vel: h is the same minimum restricted to T >= L / max_vel
+//   (>= max(Pontryagin, rho L / max_vel)); positions whose cell cannot reach the
+//   goal's are not generated.
 // CheckFeasible: |a| <= max_acc (ends of the primitive; a is linear),
 //   |v| <= max_vel (exact maximum), and every sample, spaced half a voxel in
 //   travel, free by search::ClearanceChecker (d_sear in the long-term map).
@@ -31,6 +35,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "poiplan/search_common/coarse_distance_field.hpp"
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/searcher.hpp"
 
@@ -47,6 +52,10 @@ struct HybridAStarConfig {
   int one_shot_interval = 1;           ///< expansions between one-shot attempts
   std::int64_t max_nodes = 100000;     ///< node pool size
   double prune_resolution = 0.0;       ///< [m] pruning voxel; 0 = the map's resolution
+  /// Raise h by the coarse collision-free distance to the goal (coarse_distance_field.hpp):
+  /// h = min over T >= L / max_vel of E(T) + rho T (pontryagin_heuristic.hpp).
+  bool obstacle_heuristic = true;
+  search::CoarseFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
 
   static HybridAStarConfig fromParams(const ParamSet& params);
   void validate(const std::string& owner) const;
@@ -63,6 +72,10 @@ class HybridAStar {
   const HybridAStarConfig& config() const { return config_; }
   /// The cost the search assigns a trajectory: integral of |jerk|^2 plus rho * duration.
   double trajectoryCost(const PolyTrajectory& trajectory) const;
+  /// The field of the last search (empty when obstacle_heuristic is off), for tests.
+  const search::CoarseDistanceField& obstacleField() const { return field_; }
+  /// The heuristic h of the last search's goal at `s` (without the weight), for tests.
+  double heuristic(const State& s, const State& goal) const;
 
  private:
   struct Node {
@@ -92,6 +105,7 @@ class HybridAStar {
   std::vector<std::pair<double, std::int32_t>> open_;
   Vec3 origin_{Vec3::Zero()};
   double inv_prune_ = 10.0;
+  search::CoarseDistanceField field_;
 };
 
 }  // namespace poiplan::hybrid_astar

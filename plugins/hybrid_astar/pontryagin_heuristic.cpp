@@ -136,4 +136,35 @@ HeuristicValue pontryaginHeuristicExact(const State& from, const State& to, doub
   return best;
 }
 
+HeuristicValue pontryaginHeuristicAfter(const State& from, const State& to, double rho,
+                                        double t_min) {
+  const HeuristicValue free = pontryaginHeuristic(from, to, rho);
+  if (!(t_min > 0.0) || free.duration >= t_min) return free;
+  const ConnectionEnergy e = ConnectionEnergy::between(from, to);
+  HeuristicValue best{e(t_min) + rho * t_min, t_min};
+  if (coincide(e)) return {rho * t_min, t_min};
+  search::Polynomial q;
+  q.degree = 6;
+  const auto c = e.stationarity(rho);
+  for (int k = 0; k <= 6; ++k) q.c[static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
+  const auto range = e.rootRange(rho);
+  const double hi = 2.0 * range.second;
+  if (hi > t_min) {
+    for (double T : search::realRoots(q, t_min, hi)) {
+      const double J = e(T) + rho * T;
+      if (J < best.cost) best = {J, T};
+    }
+  }
+  // Never below the unrestricted minimum (rounding near a root at t_min).
+  if (best.cost < free.cost) best.cost = free.cost;
+  return best;
+}
+
+HeuristicValue obstacleAwareHeuristic(const State& from, const State& to, double rho,
+                                      double max_vel, double distance_lb) {
+  if (std::isinf(distance_lb))
+    return {std::numeric_limits<double>::infinity(), 0.0};
+  return pontryaginHeuristicAfter(from, to, rho, std::max(0.0, distance_lb) / max_vel);
+}
+
 }  // namespace poiplan::hybrid_astar

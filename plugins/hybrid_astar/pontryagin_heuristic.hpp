@@ -47,4 +47,18 @@ HeuristicValue pontryaginHeuristic(const State& from, const State& to, double rh
 /// Reference: every positive root of the sextic by the generic root finder (slower).
 HeuristicValue pontryaginHeuristicExact(const State& from, const State& to, double rho);
 
+/// The minimum of E(T) + rho T over T >= t_min only (every stationary point beyond t_min by
+/// the generic root finder, and t_min itself). Any motion between the states that lasts at
+/// least t_min costs at least this much, since E(T) is the least energy of any motion of
+/// duration T. Equals pontryaginHeuristic when its optimum is at or beyond t_min.
+HeuristicValue pontryaginHeuristicAfter(const State& from, const State& to, double rho,
+                                        double t_min);
+
+/// The obstacle-aware heuristic of hybrid A*: a path from `from` to `to` is at least
+/// `distance_lb` long (the coarse field's lower bound), so it lasts at least
+/// distance_lb / max_vel; the heuristic is the Pontryagin cost restricted to those durations,
+/// at least max(Pontryagin, rho distance_lb / max_vel). Infinite distance: infinite cost.
+HeuristicValue obstacleAwareHeuristic(const State& from, const State& to, double rho,
+                                      double max_vel, double distance_lb);
+
 }  // namespace poiplan::hybrid_astar

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "hybrid_astar.hpp"
 #include "pontryagin_heuristic.hpp"
@@ -145,6 +147,74 @@ TEST(HybridAStar, RejectsBadConfiguration) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("heuristic_weight = 0.5"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace poiplan::hybrid_astar
+
+namespace poiplan::hybrid_astar {
+namespace {
+
+// The restricted minimum against a scan of E(T) + rho T over T >= t_min.
+TEST(PontryaginHeuristicAfter, IsTheScannedMinimumOverLongerDurations) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    const State a{Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)) / 2, Vec3(u(rng), 0, 0) / 3};
+    const State b{Vec3(u(rng), u(rng), u(rng)) * 3, Vec3(u(rng), 0, u(rng)) / 2, Vec3::Zero()};
+    const double rho = 10.0, t_min = 0.2 + 0.05 * k;
+    const ConnectionEnergy e = ConnectionEnergy::between(a, b);
+    double scan = std::numeric_limits<double>::infinity();
+    for (double T = t_min; T < 200.0; T *= 1.0005) scan = std::min(scan, e(T) + rho * T);
+    const HeuristicValue h = pontryaginHeuristicAfter(a, b, rho, t_min);
+    EXPECT_LE(h.cost, scan * (1 + 1e-9)) << k;          // never above: admissible
+    EXPECT_GE(h.cost, scan * (1 - 1e-4)) << k;          // and the minimum, not less
+    EXPECT_GE(h.cost, pontryaginHeuristic(a, b, rho).cost * (1 - 1e-12));
+    EXPECT_GE(h.duration, t_min * (1 - 1e-12));
+  }
+}
+
+// A wall with a window between start and goal: the obstacle-aware heuristic at the start
+// never exceeds the cost of a trajectory the search finds (an upper bound of the optimum),
+// for A* with weight 1 and the default weight, and it is above the plain Pontryagin cost
+// where the wall forces a detour. A large time weight makes the Pontryagin optimum fast
+// enough that the detour's minimum time at max_vel binds (at the default rho = 10 it
+// rarely does: docs/searchers.md).
+TEST(HybridAStar, ObstacleHeuristicIsBelowFoundCosts) {
+  // Window y in [4.0, 5.2], z in [2.6, 3.6]: the wall is the four boxes around it.
+  auto carved = makeMap(Box3(Vec3(0, 0, 0), Vec3(14, 6, 4)));
+  carved->insertBox(Box3(Vec3(7.0, 0, 0), Vec3(7.3, 4.0, 4)));
+  carved->insertBox(Box3(Vec3(7.0, 5.2, 0), Vec3(7.3, 6, 4)));
+  carved->insertBox(Box3(Vec3(7.0, 4.0, 0), Vec3(7.3, 5.2, 2.6)));
+  carved->insertBox(Box3(Vec3(7.0, 4.0, 3.6), Vec3(7.3, 5.2, 4)));
+  int raised = 0, found = 0;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> uy(0.6, 5.4), uz(0.6, 3.4);
+  for (int q = 0; q < 6; ++q) {
+    const State start = rest(Vec3(3.0, uy(rng), uz(rng))), goal = rest(Vec3(11.0, uy(rng), uz(rng)));
+    for (double weight : {1.0, 5.0}) {
+      HybridAStarConfig on = untimed();
+      on.heuristic_weight = weight;
+      on.max_nodes = 60000;
+      on.time_weight = 2000.0;
+      HybridAStarConfig off = on;
+      off.obstacle_heuristic = false;
+      HybridAStar with(on, Vehicle{}), without(off, Vehicle{});
+      const SearchResult a = with.search(*carved, start, goal, Deadline());
+      const SearchResult b = without.search(*carved, start, goal, Deadline());
+      const double h = with.heuristic(start, goal);
+      const double plain = pontryaginHeuristic(start, goal, on.time_weight).cost;
+      EXPECT_GE(h, plain * (1 - 1e-12));
+      if (h > plain * 1.01) ++raised;
+      for (const SearchResult* r : {&a, &b}) {
+        if (!r->ok()) continue;
+        ++found;
+        EXPECT_LE(h, r->cost * (1 + 1e-9)) << "query " << q << " weight " << weight;
+      }
+    }
+  }
+  EXPECT_GE(found, 16);
+  EXPECT_GE(raised, 4);
 }
 
 }  // namespace
