@@ -38,7 +38,7 @@ struct GridSearchConfig {
   std::int64_t max_nodes = 4000000;         ///< node budget
   search::TimeParameterizationConfig timing;
   /// h = max(octile, the coarse field's lower bound of the collision-free distance).
-  bool obstacle_heuristic = true;
+  bool obstacle_heuristic = false;  // off by default: docs/searchers.md (cost measured on the forest)
   search::CoarseFieldConfig obstacle_field;
 
   static GridSearchConfig fromParams(const ParamSet& params);

@@ -54,7 +54,7 @@ struct HybridAStarConfig {
   double prune_resolution = 0.0;       ///< [m] pruning voxel; 0 = the map's resolution
   /// Raise h by the coarse collision-free distance to the goal (coarse_distance_field.hpp):
   /// h = min over T >= L / max_vel of E(T) + rho T (pontryagin_heuristic.hpp).
-  bool obstacle_heuristic = true;
+  bool obstacle_heuristic = false;  // off by default: docs/searchers.md (cost measured on the forest)
   search::CoarseFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
 
   static HybridAStarConfig fromParams(const ParamSet& params);

@@ -197,6 +197,7 @@ TEST(HybridAStar, ObstacleHeuristicIsBelowFoundCosts) {
       on.heuristic_weight = weight;
       on.max_nodes = 60000;
       on.time_weight = 2000.0;
+      on.obstacle_heuristic = true;
       HybridAStarConfig off = on;
       off.obstacle_heuristic = false;
       HybridAStar with(on, Vehicle{}), without(off, Vehicle{});
