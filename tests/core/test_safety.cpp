@@ -138,3 +138,56 @@ TEST(SegmentBoxDistance, AgreesWithFclCapsuleBoxCollision) {
   EXPECT_GT(touching, 300);
   EXPECT_GT(apart, 300);
 }
+
+// The body check reads the map's distance only where a ball of proven clearance around the last
+// read ends (safety.cpp, BodyClearance). Against a brute force that sweeps the capsule of every
+// pair of consecutive samples against every occupied voxel's box: the same verdict and the same
+// first unsafe sample, on random curves through random voxels.
+TEST(Safety, BodyCheckAgreesWithABruteForceSweepOfEverySample) {
+  auto registry = test::testRegistry();
+  const auto& info = registry->find(PluginKind::kMap, "test_map");
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Vehicle v;
+  v.radius = 0.15;
+  v.max_vel = 2.0;
+  std::size_t unsafe = 0, safe = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    auto map = registry->makeMap("test_map", ParamSet::defaults(info.descriptor.schema, "m"), {});
+    map->reset(Box3(Vec3(-5, -5, 0), Vec3(5, 5, 3)));
+    PointList voxels;
+    for (int k = 0; k < 25; ++k) {
+      const Vec3 p(2.0 * u(rng), 1.5 * u(rng), 1.5 + 0.6 * u(rng));
+      voxels.push_back(map->voxelCenter(p));
+    }
+    map->insertObstacles(voxels);
+    State a, b, c;
+    a.p = Vec3(-3.0, 1.2 * u(rng), 1.5 + 0.5 * u(rng));
+    b.p = Vec3(0.3 * u(rng), 1.2 * u(rng), 1.5 + 0.5 * u(rng));
+    b.v = Vec3(1.5, 0.5 * u(rng), 0.0);
+    c.p = Vec3(3.0, 1.2 * u(rng), 1.5 + 0.5 * u(rng));
+    const PolyTrajectory traj({PolySegment::minimumJerk(a, b, 2.5), PolySegment::minimumJerk(b, c, 2.5)});
+    const SafetyReport report = checkSafety(traj, *map, v);
+    // The reference, at the check's own sampling.
+    const double dt = std::min(0.01, 0.25 * map->resolution() / v.max_vel);
+    const auto s = traj.sampleEvery(dt);
+    const Vec3 half = Vec3::Constant(0.5 * map->resolution());
+    double first = -1.0;
+    for (std::size_t i = 0; i < s.size() && first < 0.0; ++i) {
+      if (map->isInflatedOccupied(s[i].p)) first = s[i].t;
+      for (std::size_t k = 0; i + 1 < s.size() && k < voxels.size() && first < 0.0; ++k)
+        if (segmentBoxDistance(s[i].p, s[i + 1].p, voxels[k] - half, voxels[k] + half) <= v.radius)
+          first = s[i].t;
+    }
+    ASSERT_EQ(report.collision_free, first < 0.0) << "trial " << trial << ": " << report.reason;
+    if (first >= 0.0) {
+      EXPECT_DOUBLE_EQ(report.first_unsafe_t, first) << "trial " << trial;
+      ++unsafe;
+    } else {
+      ++safe;
+    }
+  }
+  // Both verdicts occur, so the comparison means something.
+  EXPECT_GT(unsafe, 5u);
+  EXPECT_GT(safe, 5u);
+}

@@ -106,3 +106,37 @@ TEST(Trajectory, ArcLengthSamplingSpacing) {
   for (std::size_t i = 1; i + 1 < pts.size(); ++i) EXPECT_NEAR((pts[i] - pts[i - 1]).norm(), 0.1, 0.01);
   EXPECT_TRUE(pts.back().isApprox(Vec3(10, 0, 0)));
 }
+
+TEST(Trajectory, ArcLengthSamplesOfACurveLieOnItAtTheirArcLength) {
+  // A tight turn at speed (radius about 1 m) and a slow end: against a brute-force arc length
+  // at 0.1 ms steps, every sample is on the curve (within 1 mm of its nearest dense point) and
+  // ds of arc from the previous one (within 1 %).
+  State a, b, c;
+  a.v = Vec3(2.0, 0.0, 0.0);
+  b.p = Vec3(2.0, 1.0, 0.3);
+  b.v = Vec3(-0.5, 1.9, 0.0);
+  c.p = Vec3(0.5, 2.5, 0.5);
+  PolyTrajectory curve({PolySegment::minimumJerk(a, b, 1.6), PolySegment::minimumJerk(b, c, 2.5)});
+  std::vector<double> arc{0.0};
+  std::vector<Vec3> dense{curve.sample(0.0).p};
+  for (double t = 1e-4; t <= curve.duration(); t += 1e-4) {
+    dense.push_back(curve.sample(t).p);
+    arc.push_back(arc.back() + (dense.back() - dense[dense.size() - 2]).norm());
+  }
+  for (const double ds : {0.05, 0.2, 0.5}) {
+    const PointList pts = curve.samplePositionsByArcLength(ds);
+    ASSERT_GE(pts.size(), 3u);
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      // Nearest dense point at or after the last one (the samples run forward).
+      std::size_t best = j;
+      for (std::size_t k = j; k < dense.size() && k < j + 200000; ++k)
+        if ((dense[k] - pts[i]).norm() < (dense[best] - pts[i]).norm()) best = k;
+      EXPECT_LT((dense[best] - pts[i]).norm(), 1e-3) << "ds " << ds << " sample " << i;
+      if (i > 0 && i + 1 < pts.size())
+        EXPECT_NEAR(arc[best] - arc[j], ds, 0.01 * ds + 2e-4) << "ds " << ds << " sample " << i;
+      j = best;
+    }
+    EXPECT_NEAR(arc.back() / ds, static_cast<double>(pts.size() - 1), 1.0) << "ds " << ds;
+  }
+}

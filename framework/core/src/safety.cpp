@@ -92,15 +92,34 @@ bool sweptBodyCollides(const Map& map, const Vec3& a, const Vec3& b, double r) {
   return false;
 }
 
-/// False when the long-term map proves no occupied voxel is near enough for
-/// the body swept from a to b to touch it (most samples), so the voxels are not visited.
-bool bodyMayTouch(const Map& map, const Vec3& a, const Vec3& b, double r) {
-  const double reach = r + 0.87 * map.resolution() + (b - a).norm();
-  const DistanceResult d = map.longTermDistance(a);
-  if (d.valid) return d.distance <= reach;
-  // Unknown distance: beyond the band, which is wide enough, or no band at all.
-  return !(map.bandWidth() > reach);
-}
+/// The long-term map's proof that the body swept along a segment touches no occupied voxel, so
+/// that the voxels are not visited (most samples). One distance read at a point c proves every
+/// segment inside the ball around c of radius d(c) - (r + 0.87 voxel): by the triangle
+/// inequality each of its points is farther than that from every occupied voxel's centre, and
+/// a voxel's box reaches 0.87 voxel from its centre. Consecutive samples share a ball until
+/// they leave it, so a trajectory in the open reads the map once every few samples.
+class BodyClearance {
+ public:
+  BodyClearance(const Map& map, double r) : map_(map), reach_(r + 0.87 * map.resolution()) {}
+  /// False when the segment a-b is proven clear.
+  bool mayTouch(const Vec3& a, const Vec3& b) {
+    if (radius_ > 0.0 && (a - centre_).norm() < radius_ && (b - centre_).norm() < radius_)
+      return false;
+    const DistanceResult d = map_.longTermDistance(a);
+    // Unknown distance: beyond the band (as far as its width), or no band at all (nothing).
+    const double width = map_.bandWidth();
+    const double known = d.valid ? d.distance : (width > 0.0 ? width : -1.0);
+    centre_ = a;
+    radius_ = known - reach_;
+    return !(known > reach_ + (b - a).norm());
+  }
+
+ private:
+  const Map& map_;
+  double reach_;
+  Vec3 centre_{Vec3::Zero()};
+  double radius_ = -1.0;
+};
 
 }  // namespace
 
@@ -125,6 +144,7 @@ SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Veh
     os << std::fixed << why << " at t = " << s.t << " s, p = " << formatPoint(s.p);
     report.reason = os.str();
   };
+  BodyClearance body(map, vehicle.radius);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
     report.max_speed = std::max(report.max_speed, s.v.norm());
@@ -139,7 +159,7 @@ SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Veh
     } else if (map.isInflatedOccupied(s.p)) {
       collide(s, "the trajectory enters the inflated occupancy");
     } else if (options.check_body && vehicle.radius > 0.0 && i + 1 < samples.size() &&
-               bodyMayTouch(map, s.p, samples[i + 1].p, vehicle.radius) &&
+               body.mayTouch(s.p, samples[i + 1].p) &&
                sweptBodyCollides(map, s.p, samples[i + 1].p, vehicle.radius)) {
       collide(s, "the vehicle body (radius " + std::to_string(vehicle.radius) +
                      " m) touches an occupied voxel");

@@ -471,10 +471,18 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
   // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
   sw.reset();
   const auto& st = result.search.trajectory;
+  // Its length by chords 0.01 s apart (2 cm at 2 m/s; a chord is shorter than its arc by a
+  // fraction (c / R)^2 / 24, below 10^-4 here).
   const double length = std::max(1e-3, [&] {
     double l = 0.0;
-    const auto pts = st.samplePositionsByArcLength(0.05);
-    for (std::size_t i = 1; i < pts.size(); ++i) l += (pts[i] - pts[i - 1]).norm();
+    Vec3 prev = st.sample(0.0).p;
+    const double T = st.duration();
+    const int n = std::max(1, static_cast<int>(std::ceil(T / 0.01)));
+    for (int k = 1; k <= n; ++k) {
+      const Vec3 p = st.sample(T * k / n).p;
+      l += (p - prev).norm();
+      prev = p;
+    }
     return l;
   }());
   const double knot = std::max(0.02, st.duration() * options_.control_point_spacing / length);

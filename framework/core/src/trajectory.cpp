@@ -21,9 +21,14 @@ PointList Trajectory::samplePositionsByArcLength(double ds) const {
   PointList out;
   const double T = duration();
   if (!(ds > 0.0) || !(T > 0.0)) return out;
-  // Fine time steps; each crossing of the next multiple of ds is placed by
-  // linear interpolation inside the step (chord error is negligible at this step).
-  const double dt = std::min(0.002, T / 64.0);
+  // Time steps that cover at most ds / 8 of path at the trajectory's top speed (from 65 coarse
+  // samples), and at most T / 64; each crossing of the next multiple of ds is placed by linear
+  // interpolation inside the step (its chord error is below a millimetre for any curve a
+  // vehicle flies). A fixed 2 ms step cost a fifth of a replan (docs/performance.md).
+  double top_speed = 0.0;
+  for (int k = 0; k <= 64; ++k) top_speed = std::max(top_speed, sample(T * k / 64.0).v.norm());
+  double dt = T / 64.0;
+  if (top_speed > 0.0) dt = std::min(dt, ds / (8.0 * top_speed));
   Vec3 last = sample(0.0).p;
   out.push_back(last);
   double since_last_point = 0.0;
