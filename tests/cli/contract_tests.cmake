@@ -57,3 +57,15 @@ add_test(NAME contract.report_written
          COMMAND bash -c "grep -q '\"status\": \"plugin_contract\"' ${CONTRACT_OUT}/optimizer_moved_ends/report.json && grep -q 'moved fixed control point' ${CONTRACT_OUT}/optimizer_moved_ends/report.json && echo PASS")
 set_tests_properties(contract.report_written PROPERTIES DEPENDS contract.optimizer_moved_ends
                      PASS_REGULAR_EXPRESSION "PASS")
+
+# The installed searcher suite catches a searcher that never polls its deadline (issue 25):
+# test_line returns its straight line without a look at the deadline, so the suite's deadline
+# rule fails on it (exit 1), naming the plugin and the rule, both ways it is checked.
+add_test(NAME contract.suite_catches_a_searcher_that_never_polls
+         COMMAND bash -c "out=$(\"$1\" --gtest_filter='*PollsItsDeadline*' 2>&1); code=$?; echo \"$out\"; \
+                  [ $code = 1 ] && grep -q \"searcher 'test_line' never polled its deadline\" <<<\"$out\" && \
+                  grep -q \"searcher 'test_line' given an expired deadline returned success.*must poll Deadline::expired() and return kBudgetExceeded\" <<<\"$out\""
+                 bash $<TARGET_FILE:searcher_contract_test>)
+set_tests_properties(contract.suite_catches_a_searcher_that_never_polls PROPERTIES
+  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR}"
+  TIMEOUT 300)

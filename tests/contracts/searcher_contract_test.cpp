@@ -17,7 +17,10 @@
 // dense sample must be at least d_sear - (sqrt(3)/2 + 1/4) voxel.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <future>
 #include <functional>
 #include <limits>
 #include <map>
@@ -354,6 +357,47 @@ TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
     }
   }
   EXPECT_FALSE(r.message.empty());
+}
+
+// A searcher must poll its deadline while it works (issue 25: one that never polled, and slept,
+// passed every check above, because they count polls only when there are some). On a query that
+// takes real work (a goal shut in a box), a deadline that never expires counts the polls: there
+// must be some. One that expired before the call must end the search with kBudgetExceeded: a
+// searcher that polls stops at its first poll, one that never polls completes its search and
+// returns something else. Neither verdict reads a clock; the wall-clock guard below only ends a
+// searcher that hangs, and names the rule.
+TEST_P(SearcherContract, PollsItsDeadlineAndStopsWhenItHasExpired) {
+  const Box3 outer(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35));
+  PointList shell;
+  for (const auto& p : boxPoints(outer))
+    if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
+  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
+  const State start = rest(Vec3(0.5, 0.5, 0.8)), goal = rest(outer.center());
+  std::int64_t polls = 0;
+  const Deadline counting = Deadline::when([&] {
+    ++polls;
+    return false;
+  });
+  // The sampling planners' own iteration limit ends this search.
+  (void)makeSearcher(7)->search(scene.map(), start, goal, counting);
+  EXPECT_GT(polls, 0) << "searcher '" << searcherCase().plugin
+                      << "' never polled its deadline (Deadline::expired()) during a search "
+                         "that could not reach its goal; poll it in the main loop";
+  auto searcher = makeSearcher(7);
+  auto pending = std::async(std::launch::async, [&] {
+    return searcher->search(scene.map(), start, goal, Deadline::expiredNow());
+  });
+  constexpr int kHangGuardSeconds = 120;  // a hang guard only, never a verdict on speed
+  if (pending.wait_for(std::chrono::seconds(kHangGuardSeconds)) != std::future_status::ready) {
+    ADD_FAILURE() << "searcher '" << searcherCase().plugin << "' did not return within "
+                  << kHangGuardSeconds << " s of a deadline that had expired before the call";
+    std::abort();  // the searcher still runs on another thread; nothing else can be checked
+  }
+  const SearchResult r = pending.get();
+  EXPECT_EQ(r.status, SearchStatus::kBudgetExceeded)
+      << "searcher '" << searcherCase().plugin << "' given an expired deadline returned "
+      << toString(r.status) << " (" << r.message
+      << "); a searcher must poll Deadline::expired() and return kBudgetExceeded";
 }
 
 TEST_P(SearcherContract, SameSeedGivesTheSameResult) {
