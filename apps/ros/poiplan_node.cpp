@@ -379,6 +379,7 @@ class PlannerNode {
       goal_active_ = false;
       status_ = "reached_goal";
       ROS_INFO("poiplan_node: reached the goal");
+      publishStatus();  // at once, not on the status timer: a mission waits for it
     }
     if (pending_goal_) startGoal(*pending_goal_, pending_goal_received_);
   }
