@@ -40,8 +40,7 @@ GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) {
   c.max_nodes = p.getInt("max_nodes");
   c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
   c.obstacle_heuristic = p.getBool("obstacle_heuristic");
-  c.obstacle_field.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
-  c.obstacle_field.margin = p.getDouble("obstacle_margin");
+  c.obstacle_field = search::coarseFieldConfig(p);
   return c;
 }
 
@@ -59,7 +58,7 @@ ParamSchema gridSearchSchema() {
   ParamSchema s;
   const GridSearchConfig d;
   search::addCommonSearchParams(s, d.common.time_budget_ms);
-  return s
+  s
       .addDouble("heuristic_weight", d.heuristic_weight, 1.0, 100.0, "",
                  "w in f = g + w h with the octile heuristic; 1 finds shortest grid paths")
       .addInt("max_nodes", d.max_nodes, 16, 1000000000, "", "node budget")
@@ -68,11 +67,8 @@ ParamSchema gridSearchSchema() {
                  "max_vel (0 stops at every vertex)")
       .addBool("obstacle_heuristic", d.obstacle_heuristic,
                "h = max(octile, a coarse collision-free distance to the goal: Dijkstra per "
-               "query); admissible, not consistent")
-      .addInt("obstacle_cell_voxels", d.obstacle_field.cell_voxels, 1, 16, "",
-              "cell edge of the obstacle heuristic's coarse grid, in map voxels")
-      .addDouble("obstacle_margin", d.obstacle_field.margin, 0.0, 1000.0, "m",
-                 "the coarse grid covers the start/goal box grown by this on each side");
+               "query); admissible, not consistent");
+  return search::addCoarseFieldParams(s, d.obstacle_field);
 }
 
 GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle)

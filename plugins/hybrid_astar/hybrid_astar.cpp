@@ -53,8 +53,7 @@ HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) {
   c.max_nodes = p.getInt("max_nodes");
   c.prune_resolution = p.getDouble("prune_resolution");
   c.obstacle_heuristic = p.getBool("obstacle_heuristic");
-  c.obstacle_field.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
-  c.obstacle_field.margin = p.getDouble("obstacle_margin");
+  c.obstacle_field = search::coarseFieldConfig(p);
   return c;
 }
 
@@ -90,7 +89,7 @@ ParamSchema hybridAStarSchema() {
   ParamSchema s;
   search::addCommonSearchParams(s, 100.0);
   const HybridAStarConfig d;
-  return s
+  s
       .addDouble("max_jerk", d.max_jerk, 0.01, 1000.0, "m/s^3",
                  "cap of the jerk per axis; each duration tau uses min(max_jerk, max_acc / tau)")
       .addInt("jerk_levels", d.jerk_levels, 1, 4, "",
@@ -109,11 +108,8 @@ ParamSchema hybridAStarSchema() {
                  "voxel size of pruning (one node per voxel); 0 = the map's resolution")
       .addBool("obstacle_heuristic", d.obstacle_heuristic,
                "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
-               "per query; h = least Pontryagin cost over durations >= that distance / max_vel)")
-      .addInt("obstacle_cell_voxels", d.obstacle_field.cell_voxels, 1, 16, "",
-              "cell edge of the obstacle heuristic's coarse grid, in map voxels")
-      .addDouble("obstacle_margin", d.obstacle_field.margin, 0.0, 1000.0, "m",
-                 "the coarse grid covers the start/goal box grown by this on each side");
+               "per query; h = least Pontryagin cost over durations >= that distance / max_vel)");
+  return search::addCoarseFieldParams(s, d.obstacle_field);
 }
 
 HybridAStar::HybridAStar(HybridAStarConfig config, const Vehicle& vehicle)

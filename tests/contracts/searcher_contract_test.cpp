@@ -242,6 +242,16 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     }
   }
 
+  /// A closed box shell whose centre is the goal, in a small map so that the grid searchers
+  /// exhaust it.
+  static Box3 shutBox() { return Box3(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35)); }
+  Scene goalShutInABox() const {
+    PointList shell;
+    for (const auto& p : boxPoints(shutBox()))
+      if ((p - shutBox().center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
+    return makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
+  }
+
   static PointList wallWithDoor() {
     // A wall across the whole box at x = 3 with a 0.8 m square door around (y, z) = (2, 1).
     return boxPoints(Box3(Vec3(2.95, 0, 0), Vec3(3.05, 4, 2)), [](const Vec3& p) {
@@ -325,12 +335,8 @@ TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
 }
 
 TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
-  // A closed box shell around the goal, in a small map so that the grid searchers exhaust it.
-  const Box3 outer(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35));
-  PointList shell;
-  for (const auto& p : boxPoints(outer))
-    if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
-  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
+  const Box3 outer = shutBox();
+  const Scene scene = goalShutInABox();
   const bool grid = searcherCase().plugin == "astar" || searcherCase().plugin == "jps";
   const bool sampling = searcherCase().plugin == "ompl";
   // The grid searchers must prove there is no path (no deadline). The others must stop at the
@@ -367,12 +373,8 @@ TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
 // returns something else. Neither verdict reads a clock; the wall-clock guard below only ends a
 // searcher that hangs, and names the rule.
 TEST_P(SearcherContract, PollsItsDeadlineAndStopsWhenItHasExpired) {
-  const Box3 outer(Vec3(1.45, 0.95, 0.25), Vec3(2.55, 2.05, 1.35));
-  PointList shell;
-  for (const auto& p : boxPoints(outer))
-    if ((p - outer.center()).cwiseAbs().maxCoeff() > 0.45) shell.push_back(p);
-  const Scene scene = makeScene(shell, Box3(Vec3(0, 0, 0), Vec3(3, 3, 1.6)));
-  const State start = rest(Vec3(0.5, 0.5, 0.8)), goal = rest(outer.center());
+  const Scene scene = goalShutInABox();
+  const State start = rest(Vec3(0.5, 0.5, 0.8)), goal = rest(shutBox().center());
   std::int64_t polls = 0;
   const Deadline counting = Deadline::when([&] {
     ++polls;

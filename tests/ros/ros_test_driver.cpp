@@ -112,6 +112,26 @@ int fail(const std::string& why) {
   return 1;
 }
 
+/// Check (a) on what was received: the setpoint's yaw never turned faster than
+/// fly.max_yaw_rate + 0.05 rad/s between two setpoints, and the first setpoint's yaw is within
+/// 0.1 rad of the vehicle's heading (the heading starts where the vehicle faces). Prints each
+/// failure; returns how many.
+int yawFailures(const Received& rx, const poiplan::sim::FlightOptions& fly) {
+  int failures = 0;
+  if (fly.yaw.max_rate > 0.0 && rx.max_yaw_rate > fly.yaw.max_rate + 0.05) {
+    std::fprintf(stderr, "FAIL (a): the setpoint's yaw turned at %.3f rad/s between two "
+                 "setpoints, more than fly.max_yaw_rate %.3f + 0.05\n", rx.max_yaw_rate,
+                 fly.yaw.max_rate);
+    ++failures;
+  }
+  if (rx.setpoints > 0 && rx.first_yaw_error > 0.1) {
+    std::fprintf(stderr, "FAIL (a): the first setpoint's yaw is %.3f rad from the vehicle's "
+                 "heading (the heading must start where the vehicle faces)\n", rx.first_yaw_error);
+    ++failures;
+  }
+  return failures;
+}
+
 /// The smallest true clearance along the trajectory from time t_from on (linear between its
 /// points, 1 cm steps), and where.
 double minClearance(const trajectory_msgs::MultiDOFJointTrajectory& traj, const FlightWorld& world,
@@ -545,7 +565,6 @@ int main(int argc, char** argv) {
   // Checks (a) and (b), judged at the end of every pass that flew; all failures are printed.
   const auto flightChecks = [&] {
     int failures = 0;
-    const double yaw_limit = fly.yaw.max_rate + 0.05;
     std::printf("flight: %zu setpoints; max setpoint yaw rate %.3f rad/s over their stamps "
                 "(published angular.z up to %.3f, limit fly.max_yaw_rate %.3f); first setpoint's "
                 "yaw %.3f rad from the vehicle's heading; altitude %.3f..%.3f m (start %.3f); "
@@ -554,17 +573,7 @@ int main(int argc, char** argv) {
                 rx.setpoints, rx.max_yaw_rate, rx.max_published_yaw_rate, fly.yaw.max_rate,
                 rx.first_yaw_error, z_lo, z_hi, start.z(), flown_clearance, flown_where.x(),
                 flown_where.y(), flown_where.z(), max_tilt, model->saturatedSubsteps());
-    if (fly.yaw.max_rate > 0.0 && rx.max_yaw_rate > yaw_limit) {
-      std::fprintf(stderr, "FAIL (a): the setpoint's yaw turned at %.3f rad/s between two "
-                   "setpoints, more than fly.max_yaw_rate %.3f + 0.05\n", rx.max_yaw_rate,
-                   fly.yaw.max_rate);
-      ++failures;
-    }
-    if (rx.setpoints > 0 && rx.first_yaw_error > 0.1) {
-      std::fprintf(stderr, "FAIL (a): the first setpoint's yaw is %.3f rad from the vehicle's "
-                   "heading (the heading must start where the vehicle faces)\n", rx.first_yaw_error);
-      ++failures;
-    }
+    failures += yawFailures(rx, fly);
     if (z_lo < start.z() - 0.3 || z_hi > start.z() + 0.3) {
       std::fprintf(stderr, "FAIL (b): the flown altitude left start +- 0.3 m: %.3f..%.3f m "
                    "(start %.3f)\n", z_lo, z_hi, start.z());
@@ -729,18 +738,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "FAIL: %zu model steps outside the workspace box\n", all.outside_workspace);
       ++failures;
     }
-    const double yaw_limit = fly.yaw.max_rate + 0.05;
-    if (fly.yaw.max_rate > 0.0 && rx.max_yaw_rate > yaw_limit) {
-      std::fprintf(stderr, "FAIL (a): the setpoint's yaw turned at %.3f rad/s between two "
-                   "setpoints, more than fly.max_yaw_rate %.3f + 0.05\n", rx.max_yaw_rate,
-                   fly.yaw.max_rate);
-      ++failures;
-    }
-    if (rx.setpoints > 0 && rx.first_yaw_error > 0.1) {
-      std::fprintf(stderr, "FAIL (a): the first setpoint's yaw is %.3f rad from the vehicle's "
-                   "heading\n", rx.first_yaw_error);
-      ++failures;
-    }
+    failures += yawFailures(rx, fly);
     if (failures > 0) return 1;
     std::printf("PASS\n");
     return 0;

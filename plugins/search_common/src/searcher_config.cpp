@@ -42,6 +42,21 @@ ParamSchema& addCommonSearchParams(ParamSchema& schema, double default_budget_ms
                  "wall-clock budget of one search (0: no limit besides the host's deadline)");
 }
 
+ParamSchema& addCoarseFieldParams(ParamSchema& schema, const CoarseFieldConfig& d) {
+  return schema
+      .addInt("obstacle_cell_voxels", d.cell_voxels, 1, 16, "",
+              "cell edge of the obstacle heuristic's coarse grid, in map voxels")
+      .addDouble("obstacle_margin", d.margin, 0.0, 1000.0, "m",
+                 "the coarse grid covers the start/goal box grown by this on each side");
+}
+
+CoarseFieldConfig coarseFieldConfig(const ParamSet& p) {
+  CoarseFieldConfig c;
+  c.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
+  c.margin = p.getDouble("obstacle_margin");
+  return c;
+}
+
 DynamicLimits checkedLimits(const Vehicle& vehicle, const std::string& owner) {
   if (!(vehicle.max_vel > 0.0))
     throw ConfigError(owner + ": vehicle.max_vel = " + fmt(vehicle.max_vel) +

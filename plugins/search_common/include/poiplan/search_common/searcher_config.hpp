@@ -8,6 +8,7 @@
 #include "poiplan/deadline.hpp"
 #include "poiplan/params.hpp"
 #include "poiplan/search_common/clearance.hpp"
+#include "poiplan/search_common/coarse_distance_field.hpp"
 #include "poiplan/search_common/dynamic_limits.hpp"
 #include "poiplan/searcher.hpp"
 
@@ -26,6 +27,11 @@ struct CommonSearchConfig {
 
 /// Declares d_sear and time_budget_ms with the given budget default.
 ParamSchema& addCommonSearchParams(ParamSchema& schema, double default_budget_ms);
+
+/// The obstacle heuristic's coarse grid: `obstacle_cell_voxels` and `obstacle_margin`, with the
+/// defaults of `d`; and reading them back.
+ParamSchema& addCoarseFieldParams(ParamSchema& schema, const CoarseFieldConfig& d);
+CoarseFieldConfig coarseFieldConfig(const ParamSet& params);
 
 /// The vehicle limits, checked: @throw ConfigError naming vehicle.max_vel / vehicle.max_acc.
 DynamicLimits checkedLimits(const Vehicle& vehicle, const std::string& owner);
