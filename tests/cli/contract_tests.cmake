@@ -58,14 +58,24 @@ add_test(NAME contract.report_written
 set_tests_properties(contract.report_written PROPERTIES DEPENDS contract.optimizer_moved_ends
                      PASS_REGULAR_EXPRESSION "PASS")
 
-# The installed searcher suite catches a searcher that never polls its deadline (issue 25):
-# test_line returns its straight line without a look at the deadline, so the suite's deadline
-# rule fails on it (exit 1), naming the plugin and the rule, both ways it is checked.
+# The installed searcher suite catches what a third party's searcher gets wrong (issue 25), run
+# on the test plugin test_line:
+# - it returns its straight line without a look at the deadline: the deadline rule fails, both
+#   ways it is checked, naming the plugin;
+# - with fault=throw_int it throws a type that is not std::exception: the failure names the
+#   plugin, the rule and what was thrown, not gtest's "Unknown C++ exception".
+set(SUITE_FAILS_WITH bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_fails_with.sh $<TARGET_FILE:searcher_contract_test>)
 add_test(NAME contract.suite_catches_a_searcher_that_never_polls
-         COMMAND bash -c "out=$(\"$1\" --gtest_filter='*PollsItsDeadline*' 2>&1); code=$?; echo \"$out\"; \
-                  [ $code = 1 ] && grep -q \"searcher 'test_line' never polled its deadline\" <<<\"$out\" && \
-                  grep -q \"searcher 'test_line' given an expired deadline returned success.*must poll Deadline::expired() and return kBudgetExceeded\" <<<\"$out\""
-                 bash $<TARGET_FILE:searcher_contract_test>)
+         COMMAND ${SUITE_FAILS_WITH} "*PollsItsDeadline*"
+                 "searcher 'test_line' never polled its deadline"
+                 "searcher 'test_line' given an expired deadline returned success.*must poll Deadline::expired\\(\\) and return kBudgetExceeded")
+add_test(NAME contract.suite_names_a_searcher_that_throws
+         COMMAND ${SUITE_FAILS_WITH} "*EmptyMapGivesAStraight*"
+                 "searcher 'test_line' threw an exception of a type that is not std::exception; a searcher reports failure through SearchResult"
+                 --not "Unknown C\\+\\+ exception")
+set_tests_properties(contract.suite_catches_a_searcher_that_never_polls
+                     contract.suite_names_a_searcher_that_throws PROPERTIES TIMEOUT 300)
 set_tests_properties(contract.suite_catches_a_searcher_that_never_polls PROPERTIES
-  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR}"
-  TIMEOUT 300)
+  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR}")
+set_tests_properties(contract.suite_names_a_searcher_that_throws PROPERTIES
+  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR};POIPLAN_CONTRACT_PARAMS=fault=throw_int")

@@ -116,6 +116,29 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     return registry().makeSearcher(searcherCase().plugin, p, ctx);
   }
 
+  /// searcher.search(), with whatever it throws reported as a breach of the rule that a
+  /// searcher reports failure in its result, naming the plugin and what was thrown (gtest alone
+  /// says "Unknown C++ exception" for a thrown int). The result is then a failure (kNoPath, the
+  /// message says why), so the test's own checks go on.
+  SearchResult search(Searcher& searcher, const Map& map, const State& start, const State& goal,
+                      const Deadline& deadline) const {
+    std::string what;
+    try {
+      return searcher.search(map, start, goal, deadline);
+    } catch (const std::exception& e) {
+      what = std::string("a std::exception: ") + e.what();
+    } catch (...) {
+      what = "an exception of a type that is not std::exception";
+    }
+    ADD_FAILURE() << "searcher '" << searcherCase().plugin << "' threw " << what
+                  << "; a searcher reports failure through SearchResult's status and message, "
+                     "and never throws out of search()";
+    SearchResult r;
+    r.status = SearchStatus::kNoPath;
+    r.message = "threw " + what;
+    return r;
+  }
+
   Scene makeScene(const PointList& obstacles, const Box3& bounds = kBounds) const {
     Scene s;
     s.obstacles = obstacles;
@@ -263,7 +286,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
 TEST_P(SearcherContract, EmptyMapGivesAStraightFeasibleTrajectory) {
   const Scene scene = makeScene({});
   const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.5, 1.2));
-  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
   checkSuccess(r, scene, start, goal);
   const Vec3 u = (goal.p - start.p).normalized();
   for (const auto& s : r.trajectory.sampleEvery(0.01)) {
@@ -276,7 +299,7 @@ TEST_P(SearcherContract, EmptyMapGivesAStraightFeasibleTrajectory) {
 TEST_P(SearcherContract, SingleWallGoesAround) {
   const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
   const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.0, 1.0));
-  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
   checkSuccess(r, scene, start, goal);
   bool crossed = false;
   for (const auto& s : r.trajectory.sampleEvery(0.005))
@@ -291,7 +314,7 @@ TEST_P(SearcherContract, SingleWallGoesAround) {
 TEST_P(SearcherContract, DoorInAWallGoesThroughIt) {
   const Scene scene = makeScene(wallWithDoor());
   const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
-  const SearchResult r = makeSearcher()->search(scene.map(), start, goal, Deadline());
+  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
   checkSuccess(r, scene, start, goal);
   for (const auto& s : r.trajectory.sampleEvery(0.005))
     if (std::abs(s.p.x() - 3.0) < 0.02) {
@@ -305,7 +328,7 @@ TEST_P(SearcherContract, StartsFromAMovingState) {
   const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
   const State start{Vec3(1.0, 2.0, 1.0), Vec3(1.2, 0.4, 0.1), Vec3(0.4, -0.3, 0.0)};
   const State goal = rest(Vec3(5.0, 2.0, 1.0));
-  checkSuccess(makeSearcher()->search(scene.map(), start, goal, Deadline()), scene, start, goal);
+  checkSuccess(search(*makeSearcher(), scene.map(), start, goal, Deadline()), scene, start, goal);
 }
 
 TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
@@ -328,7 +351,7 @@ TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
        "start faster than max_vel"},
   };
   for (const auto& c : cases) {
-    const SearchResult r = searcher->search(scene.map(), c.start, c.goal, Deadline());
+    const SearchResult r = search(*searcher, scene.map(), c.start, c.goal, Deadline());
     EXPECT_EQ(r.status, c.expected) << c.what << ": " << toString(r.status) << " " << r.message;
     EXPECT_FALSE(r.message.empty()) << c.what;
   }
@@ -350,7 +373,7 @@ TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
   if (sampling) extra["max_iterations"] = std::int64_t{1000000000};
   auto searcher = makeSearcher(7, extra);
   const SearchResult r =
-      searcher->search(scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), deadline);
+      search(*searcher, scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), deadline);
   if (grid) {
     EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;  // the grid is exhausted
   } else {
@@ -381,13 +404,13 @@ TEST_P(SearcherContract, PollsItsDeadlineAndStopsWhenItHasExpired) {
     return false;
   });
   // The sampling planners' own iteration limit ends this search.
-  (void)makeSearcher(7)->search(scene.map(), start, goal, counting);
+  (void)search(*makeSearcher(7), scene.map(), start, goal, counting);
   EXPECT_GT(polls, 0) << "searcher '" << searcherCase().plugin
                       << "' never polled its deadline (Deadline::expired()) during a search "
                          "that could not reach its goal; poll it in the main loop";
   auto searcher = makeSearcher(7);
   auto pending = std::async(std::launch::async, [&] {
-    return searcher->search(scene.map(), start, goal, Deadline::expiredNow());
+    return search(*searcher, scene.map(), start, goal, Deadline::expiredNow());
   });
   constexpr int kHangGuardSeconds = 120;  // a hang guard only, never a verdict on speed
   if (pending.wait_for(std::chrono::seconds(kHangGuardSeconds)) != std::future_status::ready) {
@@ -405,8 +428,8 @@ TEST_P(SearcherContract, PollsItsDeadlineAndStopsWhenItHasExpired) {
 TEST_P(SearcherContract, SameSeedGivesTheSameResult) {
   const Scene scene = makeScene(wallWithDoor());
   const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
-  const SearchResult a = makeSearcher(11)->search(scene.map(), start, goal, Deadline());
-  const SearchResult b = makeSearcher(11)->search(scene.map(), start, goal, Deadline());
+  const SearchResult a = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
+  const SearchResult b = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
   ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
@@ -440,7 +463,7 @@ TEST_P(SearcherContract, HybridAStarCostIsBoundedBelowByTheOptimalConnection) {
   for (int k = 0; k < 8; ++k) {
     const State start{Vec3(ux(rng), uy(rng), uz(rng)), Vec3(uv(rng), uv(rng), 0), Vec3::Zero()};
     const State goal = rest(Vec3(ux(rng) + 3.0, uy(rng), uz(rng)));
-    const SearchResult r = searcher->search(scene.map(), start, goal, Deadline());
+    const SearchResult r = search(*searcher, scene.map(), start, goal, Deadline());
     if (!r.ok()) continue;
     ++checked;
     double traj_cost = rho * r.trajectory.duration();
