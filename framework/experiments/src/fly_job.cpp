@@ -201,11 +201,12 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["failed_replans"] = r.failed_replans;
   j["brakes"] = r.brakes;
   j["escapes"] = r.escapes;
-  std::size_t fallbacks = 0;
-  for (const auto& rec : r.replan_log) fallbacks += rec.used_search_fallback ? 1 : 0;
+  std::size_t fallbacks = 0, kept = 0;
+  for (const auto& rec : r.replan_log) {
+    fallbacks += rec.used_search_fallback ? 1 : 0;
+    kept += rec.kept_current ? 1 : 0;
+  }
   j["search_fallbacks"] = fallbacks;
-  std::size_t kept = 0;
-  for (const auto& rec : r.replan_log) kept += rec.kept_current ? 1 : 0;
   j["kept_current"] = kept;
   j["replan_attempts_by_reason"] = reasons;
   j["continuity"] = {{"max_position_jump", r.max_position_jump},

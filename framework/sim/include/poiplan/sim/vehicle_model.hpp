@@ -46,8 +46,6 @@ class YawReference {
   double update(double dt, const Vec3& velocity);
   double yaw() const { return yaw_; }
   double rate() const { return rate_; }
-  double target() const { return target_; }
-  const YawLimits& limits() const { return limits_; }
 
  private:
   YawLimits limits_;
@@ -91,7 +89,6 @@ class QuadrotorModel {
   double tilt() const;
   /// Rotor commands clipped by the mixer since reset() (substeps with at least one).
   std::size_t saturatedSubsteps() const { return saturated_; }
-  const QuadrotorParams& params() const { return params_; }
 
  private:
   void substep(double h, const State& reference, double yaw_ref, double yaw_rate_ref);
