@@ -76,6 +76,14 @@ poiplan_cli_test(check_unknown_section 2 "unknown section; did you mean 'vehicle
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set vehicel.max_vel=2)
 poiplan_cli_test(check_plugin_validation 2 "map plugin 'test_map': label 'b' needs count > 0"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=b)
+# Keys that are a word or a number are checked when the configuration loads, with the place
+# (`poiplan check` said OK to these before; only a plan or a flight refused them).
+poiplan_cli_test(check_bad_preferred_z 2
+                 "--set planner.preferred_z=high: planner.preferred_z: = 'high' is not allowed: 'none' \\(no preferred altitude\\) or metres"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set planner.preferred_z=high)
+poiplan_cli_test(check_bad_start_yaw 2
+                 "--set fly.start_yaw=north: fly.start_yaw: = 'north' is not allowed: 'goal' \\(facing the goal\\) or degrees in \\[-360, 360\\]"
+                 ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set fly.start_yaw=north)
 poiplan_cli_test(check_bad_choice 2 "map.params.label: = c is not allowed: one of: a, b"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set map.params.label=c)
 poiplan_cli_test(check_bad_poi_radius 2 "--set planner.poi_radius=far: planner.poi_radius: = 'far' is not allowed: one of band"

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -474,13 +475,20 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
          "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
              formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
   }
-  try {
+  // The planner's keys that are a word or a number, as fromParams reads them.
+  const auto checkPlannerKey = [&](const char* key, const std::function<void()>& parse) {
+    try {
+      parse();
+    } catch (const ConfigError& e) {
+      const YAML::Node planner = root["planner"];
+      fail(loc, std::string("planner.") + key,
+           planner && planner.IsMap() ? planner[key] : YAML::Node(), e.what());
+    }
+  };
+  checkPlannerKey("poi_radius", [&] {
     parsePoiRadius(c.planner_.getString("poi_radius"), optimizerDOpt(c.optimizer_));
-  } catch (const ConfigError& e) {
-    const YAML::Node planner = root["planner"];
-    fail(loc, "planner.poi_radius",
-         planner && planner.IsMap() ? planner["poi_radius"] : YAML::Node(), e.what());
-  }
+  });
+  checkPlannerKey("preferred_z", [&] { parsePreferredZ(c.planner_.getString("preferred_z")); });
   c.section_specs_ = registered;
   for (const auto& spec : registered) {
     ParamSet values = resolve(loc, spec.name, root[spec.name], *spec.schema,

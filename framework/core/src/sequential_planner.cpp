@@ -32,6 +32,17 @@ const char* toString(PlanStatus status) {
   return "?";
 }
 
+namespace {
+/// `value` as a finite number, written whole; nothing otherwise.
+std::optional<double> finiteNumber(const std::string& value) {
+  char* end = nullptr;
+  const double x = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(x))
+    return std::nullopt;
+  return x;
+}
+}  // namespace
+
 double parsePoiRadius(const std::string& value, double d_opt) {
   if (value == "band") return 0.0;
   if (value == "d_opt") {
@@ -40,14 +51,21 @@ double parsePoiRadius(const std::string& value, double d_opt) {
                         "metres, or 'band'");
     return d_opt;
   }
-  char* end = nullptr;
-  const double r = std::strtod(value.c_str(), &end);
-  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(r) || r < 0.0 ||
-      r > 100.0)
+  const std::optional<double> r = finiteNumber(value);
+  if (!r || *r < 0.0 || *r > 100.0)
     throw ConfigError("= '" + value +
                       "' is not allowed: one of band (the paper's rule), d_opt (the "
                       "optimizer's clearance target), or metres in [0, 100]");
-  return r;
+  return *r;
+}
+
+double parsePreferredZ(const std::string& value) {
+  if (value == "none") return std::numeric_limits<double>::quiet_NaN();
+  const std::optional<double> metres = finiteNumber(value);
+  if (!metres)
+    throw ConfigError("= '" + value +
+                      "' is not allowed: 'none' (no preferred altitude) or metres (world z)");
+  return *metres;
 }
 
 PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
@@ -71,12 +89,10 @@ PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
   o.workspace_bounds = p.getBool("workspace_bounds");
   o.z_min = p.getDouble("z_min");
   o.z_max = p.getDouble("z_max");
-  if (const std::string z = p.getString("preferred_z"); z != "none") {
-    char* end = nullptr;
-    o.preferred_z = std::strtod(z.c_str(), &end);
-    if (z.empty() || end != z.c_str() + z.size() || !std::isfinite(o.preferred_z))
-      throw ConfigError("planner.preferred_z: = '" + z +
-                        "' is not allowed: 'none' (no preferred altitude) or metres (world z)");
+  try {
+    o.preferred_z = parsePreferredZ(p.getString("preferred_z"));
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("planner.preferred_z: ") + e.what());
   }
   o.height_weight = p.getDouble("height_weight");
   o.safety.check_body = p.getBool("check_body");
@@ -633,7 +649,7 @@ PlanResult SequentialPlanner::plan(const State& start, const State& goal, const 
     result.time_rescaled = true;
     if (!checkedSafety(current, &result.safety)) return result;
   }
-  if (!retimed && !result.safety.safe() && !tryRetime()) return result;
+  if (!result.safety.safe() && !tryRetime()) return result;
 
   if (result.safety.safe()) {
     result.status = PlanStatus::kSuccess;

@@ -62,6 +62,13 @@ const std::vector<ConfigSection>& configSections() {
     fly.name = "fly";
     fly.schema = &sim::flySchema();
     fly.summary = "closed-loop flight (`poiplan fly`)";
+    fly.finish = [](ParamSet& values, const ConfigSource& source) {
+      try {
+        (void)sim::parseStartYaw(values.getString("start_yaw"));
+      } catch (const ConfigError& e) {
+        source.fail("fly.start_yaw", e.what());
+      }
+    };
     return std::vector<ConfigSection>{scene, query, fly};
   }();
   return sections;

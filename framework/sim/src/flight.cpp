@@ -105,6 +105,17 @@ const ParamSchema& flySchema() {
   return schema;
 }
 
+double parseStartYaw(const std::string& value) {
+  if (value == "goal") return std::numeric_limits<double>::quiet_NaN();
+  char* end = nullptr;
+  const double deg = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(deg) ||
+      std::abs(deg) > 360.0)
+    throw ConfigError(fmt::format(
+        "= '{}' is not allowed: 'goal' (facing the goal) or degrees in [-360, 360]", value));
+  return deg * 3.14159265358979323846 / 180.0;
+}
+
 FlightOptions FlightOptions::fromParams(const ParamSet& p) {
   FlightOptions o;
   o.sensor = p.getString("sensor") == "lidar" ? SensorKind::kLidar : SensorKind::kDepthCamera;
@@ -140,15 +151,10 @@ FlightOptions FlightOptions::fromParams(const ParamSet& p) {
   o.quadrotor.motor_time_constant = p.getDouble("quadrotor_motor_time_constant");
   o.yaw.max_rate = p.getDouble("max_yaw_rate");
   o.yaw.max_acc = p.getDouble("max_yaw_acc");
-  if (const std::string yaw = p.getString("start_yaw"); yaw != "goal") {
-    char* end = nullptr;
-    const double deg = std::strtod(yaw.c_str(), &end);
-    if (yaw.empty() || end != yaw.c_str() + yaw.size() || !std::isfinite(deg) ||
-        std::abs(deg) > 360.0)
-      throw ConfigError(fmt::format("fly.start_yaw = '{}' is not allowed: 'goal' (facing the "
-                                    "goal) or degrees in [-360, 360]",
-                                    yaw));
-    o.start_yaw = deg * 3.14159265358979323846 / 180.0;
+  try {
+    o.start_yaw = parseStartYaw(p.getString("start_yaw"));
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("fly.start_yaw ") + e.what());
   }
   o.keep_pois = p.getBool("keep_pois");
   o.local_goal_search = p.getDouble("local_goal_search");
@@ -316,7 +322,6 @@ void FlightSimulator::begin(std::shared_ptr<const FlightWorld> world, const Vec3
   takeFrame(&sample);
   record(loop_.replan(t_, ReplanReason::kInitial, reference_), &sample);
   sample.yaw = yaw_;
-  sample.yaw_reference = yaw_reference_.yaw();
   sample.replans = result_.replans;
   result_.samples.push_back(sample);
   if ((p_ - goal_).norm() <= options_.goal_tolerance)
@@ -403,7 +408,6 @@ void FlightSimulator::step() {
   sample.t = t_;
   sample.p = p_;
   sample.v = v_;
-  sample.a = a;
   sample.reference = reference_;
   sample.clearance = world_->clearance(p_);
   result_.min_clearance = std::min(result_.min_clearance, sample.clearance);
@@ -427,7 +431,6 @@ void FlightSimulator::step() {
       record(loop_.replan(t_, *reason, reference_), &sample);
   }
   sample.yaw = yaw_;
-  sample.yaw_reference = yaw_reference_.yaw();
   sample.replans = result_.replans;
   result_.samples.push_back(sample);
 

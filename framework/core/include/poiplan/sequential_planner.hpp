@@ -88,6 +88,11 @@ struct PlannerOptions {
 /// the caller puts the key in front.
 double parsePoiRadius(const std::string& value, double d_opt);
 
+/// planner.preferred_z: "none" -> NaN (no preferred altitude), or metres (world z).
+/// @throw ConfigError "= VALUE ..." naming the value and the choices; the caller puts the key in
+/// front.
+double parsePreferredZ(const std::string& value);
+
 enum class PlanStatus {
   kSuccess,       ///< a validated trajectory (possibly the search fallback)
   kSearchFailed,  ///< the searcher found no initial trajectory

@@ -121,6 +121,10 @@ struct FlightWorld {
 /// are FlightOptions', DepthCameraConfig's and LidarConfig's.
 const ParamSchema& flySchema();
 
+/// fly.start_yaw: "goal" -> NaN (facing the goal), or degrees in [-360, 360] -> radians.
+/// @throw ConfigError "= 'VALUE' ..." naming the choices; the caller puts the key in front.
+double parseStartYaw(const std::string& value);
+
 /// One sensor frame.
 struct FrameRecord {
   double t = 0.0;
@@ -145,8 +149,6 @@ struct FlightSample {
   Vec3 p{Vec3::Zero()}, v{Vec3::Zero()};  ///< the vehicle (actual)
   State reference;
   double yaw = 0.0;         ///< [rad] the vehicle's (and sensor's) heading
-  double yaw_reference = 0.0;  ///< [rad] the heading reference (YawReference)
-  Vec3 a{Vec3::Zero()};     ///< [m/s^2] the vehicle's acceleration (actual)
   double clearance = 0.0;   ///< [m] true, FlightWorld::clearance
   std::size_t replans = 0;  ///< successful replans so far (the initial plan included)
   double plan_ms = -1.0;    ///< planning time of a replan attempt in this step, -1 none
