@@ -43,7 +43,7 @@ CFG=$ROOT/configs/ablation
 CONFIGS=(poi_band poi_d_opt oracle_esdf)
 if [ -z "$KINDS" ]; then
   KINDS="forest:low forest:medium forest:high buildings:medium pillars:medium trees:medium"
-  for g in poles boulders plates; do
+  for g in poles boulders plates hall canopy; do
     "$POIPLAN" check "$CFG/poi_band.yaml" --set scene.generator=$g >/dev/null 2>&1 && KINDS="$KINDS $g:medium"
   done
   for f in "$ROOT"/../shared/maps/*.pcd; do

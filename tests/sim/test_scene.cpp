@@ -191,13 +191,14 @@ TEST(Scene, ShapesStayInTheirRangesAndInsideTheScene) {
 }
 
 TEST(Scene, PointsAreExactlyTheLatticeCellsInsideObstacles) {
-  for (const char* generator : {"forest", "poles", "boulders"}) {
+  for (const char* generator : {"forest", "poles", "boulders", "hall", "canopy"}) {
     SCOPED_TRACE(generator);
     SceneOptions o = smallForest(5);
     o.generator = generator;
     o.size = Vec3(6, 6, 3);
     o.resolution = 0.1;
     if (o.generator == "boulders") o.size = Vec3(9, 9, 3);  // at least one of each kind
+    if (o.generator == "hall") o.size = Vec3(8, 6, 4);     // room for windows up to 3.3 m
     const Scene s = generateScene(o);
     ASSERT_TRUE(s.hasPrimitives());
     expectExactlyTheCellsInside(s);
@@ -205,7 +206,7 @@ TEST(Scene, PointsAreExactlyTheLatticeCellsInsideObstacles) {
 }
 
 TEST(Scene, NewGeneratorsAreDeterministic) {
-  for (const char* generator : {"poles", "boulders"}) {
+  for (const char* generator : {"poles", "boulders", "hall", "canopy"}) {
     SCOPED_TRACE(generator);
     const Scene a = generateScene(smallScene(generator, 3));
     const Scene b = generateScene(smallScene(generator, 3));
@@ -425,6 +426,131 @@ TEST(Scene, NewGeneratorsKeepTheQueryFree) {
     ASSERT_TRUE(none.ground);
     for (const auto& p : none.points) EXPECT_LT(p.z(), groundTop(none));
     EXPECT_EQ(none.points.size(), 120u * 100u * 2u);  // 12 x 10 m, two layers of 0.1 m
+  }
+}
+
+// ------------------------------------------------------- 3-D structure ---
+
+/// Is p inside one of the scene's openings (a window's free box)?
+bool inAnOpening(const Scene& s, const Vec3& p) {
+  for (const auto& w : s.openings) {
+    const Vec3 local = w.R_W_P.transpose() * (p - w.centre);
+    if ((local.cwiseAbs() - w.half).maxCoeff() <= 1e-9) return true;
+  }
+  return false;
+}
+
+TEST(Scene, HallWallsSpanTheHallAndOnlyTheirWindowsAreOpen) {
+  const Vec3 paper(40, 40, 5);
+  EXPECT_EQ(obstacleCounts("hall", Density::kLow, paper).hall_walls, 3u);
+  EXPECT_EQ(obstacleCounts("hall", Density::kMedium, paper).hall_walls, 5u);
+  EXPECT_EQ(obstacleCounts("hall", Density::kHigh, paper).hall_walls, 7u);
+  EXPECT_EQ(obstacleCounts("hall", Density::kMedium, Vec3(80, 10, 5)).hall_walls, 10u);
+  EXPECT_EQ(obstacleCounts("hall", Density::kLow, Vec3(2, 10, 5)).hall_walls, 1u);
+
+  SceneOptions o = smallScene("hall", 9, Density::kMedium);
+  o.size = Vec3(20, 12, 5);
+  o.resolution = 0.2;
+  const Scene s = generateScene(o);
+  ASSERT_TRUE(s.ground);
+  EXPECT_EQ(s.unplaced, 0u);
+  const std::size_t walls = obstacleCounts("hall", Density::kMedium, o.size).hall_walls;
+  ASSERT_EQ(walls, 3u);  // 5 per 40 m of length, rounded
+  // 3 to 5 windows per wall, each 1.0 to 1.6 m wide and high, between 0.9 and 3.1 m above the
+  // floor's top, clear of every obstacle by exactly its nearer half extent (the wall's pieces
+  // touch its sides, nothing reaches into it).
+  ASSERT_GE(s.openings.size(), 3 * walls);
+  ASSERT_LE(s.openings.size(), 5 * walls);
+  const double floor_top = groundTop(s);
+  for (const auto& w : s.openings) {
+    EXPECT_GE(2 * w.half.x(), 1.0 - 1e-9);
+    EXPECT_LE(2 * w.half.x(), 1.6 + 1e-9);
+    EXPECT_GE(2 * w.half.z(), 1.0 - 1e-9);
+    EXPECT_LE(2 * w.half.z(), 1.6 + 1e-9);
+    EXPECT_GE(w.centre.z() - w.half.z(), floor_top + 0.9 - 1e-9);
+    EXPECT_LE(w.centre.z() + w.half.z(), floor_top + 3.1 + 1e-9);
+    EXPECT_NEAR(s.primitiveDistance(w.centre), std::min(w.half.x(), w.half.z()), 1e-9);
+  }
+  // Brute force over each wall's middle plane inside the bounds: every point is either solid or
+  // in a window, so the windows are the only way from one end of the hall to the other.
+  ASSERT_GE(s.openings.size(), 1u);
+  std::size_t solid = 0, open = 0;
+  for (const auto& w : s.openings) {
+    const Vec3 across = w.R_W_P.col(1), along = w.R_W_P.col(0);
+    ASSERT_NEAR(across.z(), 0.0, 1e-12);
+    // The wall's plane through this window; walk it across the hall from floor to ceiling.
+    for (double t = -20.0; t <= 20.0; t += 0.05)
+      for (double z = 0.05; z < o.size.z(); z += 0.1) {
+        Vec3 p = w.centre + t * along;
+        p.z() = z;
+        if (!s.bounds.contains(p)) continue;
+        if (inAnOpening(s, p)) {
+          ++open;
+          continue;
+        }
+        ++solid;
+        ASSERT_EQ(s.primitiveDistance(p), 0.0) << "a gap in a hall wall at " << p.transpose();
+      }
+  }
+  EXPECT_GT(open, 0u);
+  EXPECT_GT(solid, 4 * open);  // windows are a small part of a wall
+  // The ceiling: one lattice layer at the top over the whole footprint.
+  EXPECT_EQ(s.primitiveDistance(Vec3(3.3, -4.1, o.size.z() - 0.05)), 0.0);
+  EXPECT_GT(s.primitiveDistance(Vec3(3.3, -4.1, o.size.z() - 0.25)), 0.0);
+}
+
+TEST(Scene, CanopyBranchesLeaveTheirTrunksAcrossTheFlightHeights) {
+  const Vec3 paper(40, 40, 5);
+  for (Density d : {Density::kLow, Density::kMedium, Density::kHigh}) {
+    const auto c = obstacleCounts("canopy", d, paper);
+    EXPECT_EQ(c.branched_trunks, 15u * (static_cast<std::size_t>(d) + 1));
+    EXPECT_EQ(c.cylinders, 0u);  // the trunks are counted once, as branched trunks
+  }
+  SceneOptions o = smallScene("canopy", 4, Density::kMedium);
+  o.size = Vec3(30, 30, 5);
+  o.resolution = 0.2;
+  const Scene s = generateScene(o);
+  ASSERT_TRUE(s.ground);
+  ASSERT_EQ(s.cylinders.size(), obstacleCounts("canopy", Density::kMedium, o.size).branched_trunks);
+  ASSERT_GE(s.capsules.size(), 2 * s.cylinders.size());
+  ASSERT_LE(s.capsules.size(), 4 * s.cylinders.size());
+  std::size_t low = 0, high = 0;
+  for (const auto& b : s.capsules) {
+    // Leaves a trunk's axis at 0.8 to 3 m, 1.5 to 4 m long, within 10 degrees of level.
+    bool on_a_trunk = false;
+    for (const auto& t : s.cylinders)
+      on_a_trunk |= std::hypot(b.a.x() - t.axis.x(), b.a.y() - t.axis.y()) < 1e-12;
+    EXPECT_TRUE(on_a_trunk);
+    EXPECT_GE(b.a.z(), 0.8 - 1e-12);
+    EXPECT_LE(b.a.z(), 3.0 + 1e-12);
+    const Vec3 d = b.b - b.a;
+    EXPECT_GE(d.norm(), 1.5 - 1e-9);
+    EXPECT_LE(d.norm(), 4.0 + 1e-9);
+    EXPECT_LE(std::fabs(std::asin(d.z() / d.norm())), 10.0 * M_PI / 180.0 + 1e-9);
+    EXPECT_GE(b.radius, 0.09);
+    EXPECT_LE(b.radius, 0.15);
+    (b.a.z() < 1.5 ? low : high) += 1;
+  }
+  EXPECT_GT(low, 0u);  // below and above the middle of the flight band
+  EXPECT_GT(high, 0u);
+}
+
+TEST(Scene, HallAndCanopyKeepTheQueryFree) {
+  for (const char* generator : {"hall", "canopy"}) {
+    SCOPED_TRACE(generator);
+    SceneOptions o;
+    o.generator = generator;
+    o.density = Density::kHigh;
+    o.resolution = 0.2;
+    o.keep_out = {Vec3(-18, 0, 1.5), Vec3(18, 0, 1.5), Vec3(0, 0, 1.0), Vec3(5, 5, 2.0)};
+    o.keep_out_radius = 0.75;
+    const Scene s = generateScene(o);
+    EXPECT_EQ(s.unplaced, 0u);
+    const GroundTruth truth(s.points);
+    for (const auto& k : o.keep_out) {
+      EXPECT_GE(s.primitiveDistance(k), 0.75) << k.transpose();
+      EXPECT_GE(truth.distance(k), 0.75) << k.transpose();
+    }
   }
 }
 

@@ -60,6 +60,20 @@ constexpr double kPlateThicknessMin = 0.1, kPlateThicknessMax = 0.2;
 constexpr double kPlateTiltMin = -15.0 * kDegToRad, kPlateTiltMax = 45.0 * kDegToRad;  // < 0: flat
 constexpr double kPlateHeightMin = 1.0, kPlateHeightMax = 3.0;
 constexpr double kCapsulePiece = 0.5;  // [m] a capsule is filled piece by piece (tight boxes)
+// 3-D structure (docs/scenes.md "Halls and canopies"): the way on is up and down, not around.
+constexpr double kHallWallThicknessMin = 0.2, kHallWallThicknessMax = 0.4;
+constexpr double kHallWallYawMax = 12.0 * kDegToRad;         // off square to the hall's axis
+constexpr double kHallJitter = 0.3;                          // of a wall's slot, either way
+constexpr int kWindowsMin = 3, kWindowsMax = 5;              // per wall
+constexpr double kWindowSizeMin = 1.0, kWindowSizeMax = 1.6;  // [m] width and height, each
+constexpr double kWindowLow = 0.9, kWindowHigh = 3.1;        // [m] above the floor's top
+constexpr double kCanopyTrunksPerLevel = 15.0;               // per 40 m x 40 m
+constexpr double kTrunkRadiusMin = 0.15, kTrunkRadiusMax = 0.35;
+constexpr int kBranchesMin = 2, kBranchesMax = 4;            // per trunk
+constexpr double kBranchLengthMin = 1.5, kBranchLengthMax = 4.0;
+constexpr double kBranchRadiusMin = 0.09, kBranchRadiusMax = 0.15;  // >= kWireRadiusPerCell cells
+constexpr double kBranchLow = 0.8, kBranchHigh = 3.0;        // [m] where a branch leaves its trunk
+constexpr double kBranchPitchMax = 10.0 * kDegToRad;         // up or down from horizontal
 
 template <class Shape>
 bool inside(const Shape& shape, const Vec3& p) {
@@ -188,6 +202,26 @@ std::vector<Box3> coverBoxes(const Capsule& c) {
   return boxes;
 }
 
+/// A turned plate is covered piece by piece along its longest axis (a long wall turned by a
+/// few degrees has a bounding box many times its volume); an axis-aligned one by its box.
+std::vector<Box3> coverBoxes(const Plate& p) {
+  if (p.R_W_P.isIdentity(0.0)) return {boundingBox(p)};
+  int axis = 0;
+  p.half.maxCoeff(&axis);
+  const int pieces = std::max(1, static_cast<int>(std::ceil(2.0 * p.half[axis] / kCapsulePiece)));
+  std::vector<Box3> boxes;
+  for (int n = 0; n < pieces; ++n) {
+    Plate piece = p;
+    piece.half[axis] = p.half[axis] / pieces;
+    const double offset = -p.half[axis] + (2.0 * n + 1.0) * piece.half[axis];
+    piece.centre = p.centre + p.R_W_P.col(axis) * offset;
+    Box3 box = boundingBox(piece);
+    box.extend(box.min() - Vec3::Constant(1e-9)).extend(box.max() + Vec3::Constant(1e-9));
+    boxes.push_back(box);
+  }
+  return boxes;
+}
+
 /// A wire: two posts and the capsules of the line sagging between their tops;
 /// placed (and kept out) as one obstacle.
 struct WireSpan {
@@ -199,6 +233,40 @@ struct WireSpan {
     return d;
   }
 };
+
+/// A hall's wall: the plates of a wall from floor to ceiling with rectangular windows cut
+/// out; placed (and kept out) as one obstacle.
+struct HallWall {
+  std::vector<Plate> plates;
+  std::vector<Plate> windows;  ///< the free boxes, as thick as the wall
+  double distance(const Vec3& p) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& q : plates) d = std::min(d, q.distance(p));
+    return d;
+  }
+};
+
+/// A trunk with its branches; placed (and kept out) as one obstacle.
+struct BranchedTree {
+  Cylinder trunk;
+  std::vector<Capsule> branches;
+  double distance(const Vec3& p) const {
+    double d = trunk.distance(p);
+    for (const auto& b : branches) d = std::min(d, b.distance(p));
+    return d;
+  }
+};
+
+/// A box of `half` extents along the wall's axes (u along the wall, v across, z up) centred at
+/// (u, 0, z) in the wall's frame, which sits at `origin` turned by `yaw`.
+Plate wallPiece(const Vec3& origin, double yaw, double u0, double u1, double z0, double z1,
+                double thickness) {
+  Plate p;
+  p.R_W_P = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  p.centre = origin + p.R_W_P * Vec3(0.5 * (u0 + u1), 0.0, 0.5 * (z0 + z1));
+  p.half = Vec3(0.5 * (u1 - u0), 0.5 * thickness, 0.5 * (z1 - z0));
+  return p;
+}
 
 template <class Shape>
 bool clearOf(const Shape& shape, const SceneOptions& o) {
@@ -361,10 +429,15 @@ ObstacleCounts obstacleCounts(const std::string& generator, Density density, con
     c.boulders = scaled(20.0 * level);
     c.wires = scaled(8.0 * level);
     c.plates = scaled(10.0 * level);
+  } else if (generator == "hall") {
+    c.hall_walls = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::llround((2.0 * level + 1.0) * size.x() / 40.0)));
+  } else if (generator == "canopy") {
+    c.branched_trunks = scaled(kCanopyTrunksPerLevel * level);
   } else if (generator != "empty") {
     throw ConfigError("scene.generator: '" + generator +
-                      "' is not a generator; use boulders, buildings, empty, forest, pillars, "
-                      "poles or trees");
+                      "' is not a generator; use boulders, buildings, canopy, empty, forest, "
+                      "hall, pillars, poles or trees");
   }
   return c;
 }
@@ -449,8 +522,9 @@ Scene generateScene(const SceneOptions& o) {
 
   // Poles and boulders stand on a ground slab, at least one lattice layer thick.
   const bool poles = o.generator == "poles", boulders = o.generator == "boulders";
+  const bool hall = o.generator == "hall", canopy = o.generator == "canopy";
   const double ground_top = std::max(kGroundThickness, o.resolution);
-  if (poles || boulders) {
+  if (poles || boulders || hall || canopy) {
     Plate g;
     g.centre = Vec3(0.0, 0.0, 0.5 * ground_top);
     g.half = Vec3(0.5 * sx, 0.5 * sy, 0.5 * ground_top);
@@ -540,6 +614,84 @@ Scene generateScene(const SceneOptions& o) {
     p.centre = Vec3(x, y, z);
     return p;
   }, &scene.plates, &scene.unplaced);
+  // A hall: a ceiling one lattice layer thick, and walls across x in equal slots, each from the
+  // floor through the ceiling and across the whole width, with windows the only way on.
+  std::vector<HallWall> hall_walls;
+  if (hall) {
+    const double ceiling = o.resolution;
+    Plate c;
+    c.centre = Vec3(0.0, 0.0, sz - 0.5 * ceiling);
+    c.half = Vec3(0.5 * sx, 0.5 * sy, 0.5 * ceiling);
+    scene.plates.push_back(c);
+    const double slot = sx / static_cast<double>(counts.hall_walls);
+    for (std::size_t k = 0; k < counts.hall_walls; ++k)
+      place<HallWall>(1, o, rng, [&](detail::SceneRandom& g) {
+        HallWall w;
+        const double yaw = g.uniform(-kHallWallYawMax, kHallWallYawMax);
+        const double thickness = g.uniform(kHallWallThicknessMin, kHallWallThicknessMax);
+        const double x =
+            -0.5 * sx + (static_cast<double>(k) + 0.5 + g.uniform(-kHallJitter, kHallJitter)) * slot;
+        const Vec3 origin(x, 0.0, 0.0);
+        const double turn = 0.5 * kPi + yaw;  // the wall's u axis runs across the hall (y)
+        // Past the bounds on both sides (corners included), so nothing goes round the wall.
+        const double reach = 0.5 * sy / std::cos(yaw) + thickness;
+        // Windows one per equal sector of the part inside the bounds, 0.2 m from its ends.
+        const double inner = 0.5 * sy / std::cos(yaw) - 0.5;
+        const int windows = kWindowsMin + static_cast<int>(std::min<double>(
+                                              kWindowsMax - kWindowsMin,
+                                              std::floor(g.uniform(0.0, kWindowsMax - kWindowsMin + 1.0))));
+        const double sector = 2.0 * inner / windows;
+        double u = -reach;  // where the solid part of the wall resumes
+        for (int n = 0; n < windows; ++n) {
+          const double width = std::min(g.uniform(kWindowSizeMin, kWindowSizeMax), sector - 0.4);
+          const double height = g.uniform(kWindowSizeMin, kWindowSizeMax);
+          const double u0 = -inner + n * sector + 0.2 + g.uniform(0.0, 1.0) * (sector - 0.4 - width);
+          const double z0 = ground_top + g.uniform(kWindowLow, kWindowHigh - height);
+          const double u1 = u0 + width, z1 = std::min(z0 + height, sz);
+          w.plates.push_back(wallPiece(origin, turn, u, u0, 0.0, sz, thickness));
+          w.plates.push_back(wallPiece(origin, turn, u0, u1, 0.0, z0, thickness));
+          if (z1 < sz) w.plates.push_back(wallPiece(origin, turn, u0, u1, z1, sz, thickness));
+          w.windows.push_back(wallPiece(origin, turn, u0, u1, z0, z1, thickness));
+          u = u1;
+        }
+        w.plates.push_back(wallPiece(origin, turn, u, reach, 0.0, sz, thickness));
+        return w;
+      }, &hall_walls, &scene.unplaced);
+    for (const auto& w : hall_walls) {
+      scene.plates.insert(scene.plates.end(), w.plates.begin(), w.plates.end());
+      scene.openings.insert(scene.openings.end(), w.windows.begin(), w.windows.end());
+    }
+  }
+  // A canopy: trunks from the ground to the top, each carrying branches that leave it at 0.8 to
+  // 3 m and reach out nearly level, across the heights where the vehicle flies.
+  std::vector<BranchedTree> trees_with_branches;
+  place<BranchedTree>(counts.branched_trunks, o, rng, [&](detail::SceneRandom& g) {
+    BranchedTree t;
+    t.trunk.radius = g.uniform(kTrunkRadiusMin, kTrunkRadiusMax);
+    t.trunk.axis = Vec3(inside(g, sx, t.trunk.radius), inside(g, sy, t.trunk.radius), 0.0);
+    t.trunk.z_min = 0.0;
+    t.trunk.z_max = sz;
+    const int branches = kBranchesMin + static_cast<int>(std::min<double>(
+                                            kBranchesMax - kBranchesMin,
+                                            std::floor(g.uniform(0.0, kBranchesMax - kBranchesMin + 1.0))));
+    for (int n = 0; n < branches; ++n) {
+      Capsule b;
+      b.radius = g.uniform(kBranchRadiusMin, kBranchRadiusMax);
+      const double z = std::min(g.uniform(kBranchLow, kBranchHigh), sz - b.radius);
+      const double heading = g.uniform(0.0, 2.0 * kPi);
+      const double pitch = g.uniform(-kBranchPitchMax, kBranchPitchMax);
+      const double length = g.uniform(kBranchLengthMin, kBranchLengthMax);
+      b.a = Vec3(t.trunk.axis.x(), t.trunk.axis.y(), z);
+      b.b = b.a + length * Vec3(std::cos(pitch) * std::cos(heading),
+                                std::cos(pitch) * std::sin(heading), std::sin(pitch));
+      t.branches.push_back(b);
+    }
+    return t;
+  }, &trees_with_branches, &scene.unplaced);
+  for (const auto& t : trees_with_branches) {
+    scene.cylinders.push_back(t.trunk);
+    scene.capsules.insert(scene.capsules.end(), t.branches.begin(), t.branches.end());
+  }
   if (scene.unplaced > 0)
     spdlog::warn("scene: {} obstacle(s) could not be placed at least {:g} m from the keep-out "
                  "points in {} draws each; the scene has fewer obstacles",
@@ -596,6 +748,12 @@ Scene generateScene(const SceneOptions& o) {
     what = fmt::format("boulders ({}): {} boulders, {} wires, {} plates, ground",
                        toString(o.density), scene.ellipsoids.size(), wires.size(),
                        scene.plates.size());
+  else if (hall)
+    what = fmt::format("hall ({}): {} walls with {} windows, floor and ceiling", toString(o.density),
+                       hall_walls.size(), scene.openings.size());
+  else if (canopy)
+    what = fmt::format("canopy ({}): {} trunks with {} branches, ground", toString(o.density),
+                       trees_with_branches.size(), scene.capsules.size());
   else
     what = "empty scene";
   scene.description = fmt::format("{}; {}, seed {}; {} points at {:g} m", what, formatSize(o.size),
@@ -623,13 +781,14 @@ const ParamSchema& sceneSchema() {
     const SceneOptions d;
     return ParamSchema()
         .addString("generator", d.generator,
-                   {"forest", "buildings", "empty", "pillars", "trees", "poles", "boulders"},
+                   {"forest", "buildings", "empty", "pillars", "trees", "poles", "boulders",
+                    "hall", "canopy"},
                    "scene generator; ignored when `file` is given")
         .addString("file", "", {},
                    "point cloud (.pcd or .ply) to plan in instead of a generated scene; "
                    "relative paths are relative to the configuration file")
         .addString("density", toString(d.density), {"low", "medium", "high"},
-                   "forest density: 40/30, 80/60, 120/90 cylinders/rings per 40 m x 40 m")
+                   "obstacle density; the counts per generator are in docs/scenes.md")
         .addVec3("size", d.size, 0.5, 1000.0, "m",
                  "extent of a generated scene, centred on the origin in x and y, z from 0")
         .addInt("seed", static_cast<std::int64_t>(d.seed), 0, std::nullopt, "",

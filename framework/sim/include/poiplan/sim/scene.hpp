@@ -1,6 +1,8 @@
 // Scenes to plan in (paper §4.1, Fig. 3): generated forests and buildings
 // (and, to measure generalisation, tilted poles and boulders with wires and
-// plates), or a point-cloud file, and random start/goal queries in them.
+// plates, and 3-D structure: a hall of walls with windows between a floor and a
+// ceiling, a canopy of trunks with horizontal branches), or a point-cloud file,
+// and random start/goal queries in them.
 //
 // A generated scene is a deterministic function of its options: the same
 // seed gives the same cloud on every platform (std::mt19937_64, whose output
@@ -99,18 +101,25 @@ struct Plate {
 struct ObstacleCounts {
   std::size_t cylinders = 0, rings = 0, walls = 0;
   std::size_t poles = 0, boulders = 0, wires = 0, plates = 0;
+  /// hall: walls from floor to ceiling across the hall, each with windows (made of plates);
+  /// canopy: trunks that carry horizontal branches (the scene lists them as cylinders, their
+  /// branches as capsules).
+  std::size_t hall_walls = 0, branched_trunks = 0;
 };
 /// Forest: 40/30, 80/60, 120/90 cylinders/rings per 40 m x 40 m (paper §4.1);
 /// buildings: 20, 40, 60 walls; trees: 80, 160, 240 cylinders; poles: 60, 120,
 /// 180 poles; boulders: 20/8/10, 40/16/20, 60/24/30 boulders/wires/plates; all
 /// per 40 m x 40 m, scaled with the footprint area size.x * size.y / 1600 m^2
-/// and rounded; pillars: 9 cylinders; empty: none.
+/// and rounded; pillars: 9 cylinders; empty: none. hall: 3, 5, 7 walls per 40 m of
+/// size.x (scaled with size.x / 40 m, at least 1); canopy: 15, 30, 45 branched trunks per
+/// 40 m x 40 m.
 /// @throw ConfigError for an unknown generator.
 ObstacleCounts obstacleCounts(const std::string& generator, Density density, const Vec3& size);
 
 /// What to generate.
 struct SceneOptions {
-  std::string generator = "forest";  ///< forest, buildings, pillars, trees, poles, boulders, empty
+  /// forest, buildings, pillars, trees, poles, boulders, hall, canopy, empty
+  std::string generator = "forest";
   Density density = Density::kMedium;
   Vec3 size{40.0, 40.0, 5.0};        ///< [m]
   std::uint64_t seed = 7;
@@ -134,7 +143,9 @@ struct Scene {
   std::vector<Capsule> capsules;      ///< poles; or wire segments, eight per wire in order
   std::vector<Ellipsoid> ellipsoids;  ///< boulders
   std::vector<Plate> plates;
-  std::optional<Plate> ground;        ///< the ground slab over the footprint (poles, boulders)
+  std::optional<Plate> ground;        ///< the ground slab over the footprint (poles, boulders, hall, canopy)
+  /// Free boxes through an obstacle (a hall's windows): no obstacle reaches into them.
+  std::vector<Plate> openings;
   /// Obstacles the generator could not place clear of the keep-out points (warned).
   std::size_t unplaced = 0;
 
