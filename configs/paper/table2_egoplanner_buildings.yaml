@@ -10,7 +10,7 @@ map:
   params: {resolution: 0.1, d_map: 0.5}   # occupancy only: ego_rebound needs no distance field
 searcher:
   plugin: astar
-  params: {d_sear: 0.2, time_budget_ms: 1000}
+  params: {d_sear: 0.2, time_budget_ms: 1000, poi_source: search}
 optimizer:
   plugin: ego_rebound
   params: {d_opt: 1.5, lambda_s: 2.0, lambda_o: 1.0, lambda_f: 0.01}

@@ -41,6 +41,7 @@ GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) {
   c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
   c.obstacle_heuristic = p.getBool("obstacle_heuristic");
   c.obstacle_field = search::coarseFieldConfig(p);
+  c.poi_source = search::poiSource(p);
   return c;
 }
 
@@ -68,6 +69,7 @@ ParamSchema gridSearchSchema() {
       .addBool("obstacle_heuristic", d.obstacle_heuristic,
                "h = max(octile, a coarse collision-free distance to the goal: Dijkstra per "
                "query); admissible, not consistent");
+  search::addPoiSourceParam(s, d.poi_source);
   return search::addCoarseFieldParams(s, d.obstacle_field);
 }
 
@@ -213,7 +215,9 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     const Node cur = nodes_[static_cast<std::size_t>(idx)];
     ++result.expanded_nodes;
     // Expanded nodes near obstacles contribute their closest occupied voxel.
-    if (grid_.inBand(cur.cell) || cur.parent < 0) recorder.recordNear(position(cur));
+    if (config_.poi_source == search::PoiSource::kSearch &&
+        (grid_.inBand(cur.cell) || cur.parent < 0))
+      recorder.recordNear(position(cur));
     if (cur.cell == goal_cell_) {
       reached = idx;
       break;
@@ -320,6 +324,11 @@ SearchResult GridSearch::search(const Map& map, const State& start, const State&
     r.message = "grid path found, but no feasible trajectory along it: " + why;
   } else {
     r.trajectory = std::move(*traj);
+    if (config_.poi_source == search::PoiSource::kPath) {
+      search::PoiRecorder along(map);
+      along.recordAlong(r.waypoints, r.trajectory, checker.spacing());
+      r.pois = along.take();
+    }
   }
   r.time_ms = watch.elapsedMs();
   return r;

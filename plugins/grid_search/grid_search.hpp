@@ -39,6 +39,8 @@ struct GridSearchConfig {
   search::TimeParameterizationConfig timing;
   /// h = max(octile, the coarse field's lower bound of the collision-free distance).
   bool obstacle_heuristic = false;  // off by default: docs/searchers.md (cost measured on the forest)
+  /// POIs along the returned path (default), or of every examined sample (docs/searchers.md).
+  search::PoiSource poi_source = search::PoiSource::kPath;
   search::CoarseFieldConfig obstacle_field;
 
   static GridSearchConfig fromParams(const ParamSet& params);

@@ -54,6 +54,7 @@ HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) {
   c.prune_resolution = p.getDouble("prune_resolution");
   c.obstacle_heuristic = p.getBool("obstacle_heuristic");
   c.obstacle_field = search::coarseFieldConfig(p);
+  c.poi_source = search::poiSource(p);
   return c;
 }
 
@@ -109,6 +110,7 @@ ParamSchema hybridAStarSchema() {
       .addBool("obstacle_heuristic", d.obstacle_heuristic,
                "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
                "per query; h = least Pontryagin cost over durations >= that distance / max_vel)");
+  search::addPoiSourceParam(s, d.poi_source);
   return search::addCoarseFieldParams(s, d.obstacle_field);
 }
 
@@ -173,7 +175,11 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
   const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
   const search::ClearanceChecker checker(map, config_.common.d_sear);
   search::PoiRecorder recorder(map);
+  // poi_source: search records while checking; path records along the result only.
+  const bool along_path = config_.poi_source == search::PoiSource::kPath;
+  search::PoiRecorder* const examined = along_path ? nullptr : &recorder;
   auto done = [&](SearchResult r) {
+    if (along_path && r.ok()) recorder.recordAlong(r.waypoints, r.trajectory, checker.spacing());
     r.pois = recorder.take();
     r.time_ms = watch.elapsedMs();
     return r;
@@ -197,7 +203,7 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
   const double rho = config_.time_weight;
   const double eps = config_.heuristic_weight;
   SearchResult result;
-  checker.isFree(start.p, &recorder);  // the start's own POI
+  checker.isFree(start.p, examined);  // the start's own POI
   {
     Node n;
     n.state = start;
@@ -223,7 +229,7 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
       if (search::maxAcceleration(seg) > limits_.max_acc * (1 + 1e-9)) continue;
       const double vmax = search::maxSpeed(seg);
       if (vmax > limits_.max_vel * (1 + 1e-9)) continue;
-      if (!checker.isSegmentFree(seg, vmax, &recorder)) return false;
+      if (!checker.isSegmentFree(seg, vmax, examined)) return false;
       *out = seg;
       return true;
     }
@@ -268,7 +274,7 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
       }
       const double vmax = search::maxSpeed(seg);
       if (vmax > limits_.max_vel * (1 + 1e-9)) continue;
-      if (!checker.isSegmentFree(seg, vmax, &recorder)) continue;
+      if (!checker.isSegmentFree(seg, vmax, examined)) continue;
       const State end_state = end.state();
       const HeuristicValue h = heuristicOf(end_state);
       if (std::isinf(h.cost)) continue;  // its coarse cell cannot reach the goal's

@@ -55,6 +55,8 @@ struct HybridAStarConfig {
   /// Raise h by the coarse collision-free distance to the goal (coarse_distance_field.hpp):
   /// h = min over T >= L / max_vel of E(T) + rho T (pontryagin_heuristic.hpp).
   bool obstacle_heuristic = false;  // off by default: docs/searchers.md (cost measured on the forest)
+  /// POIs along the returned path (default), or of every examined sample (docs/searchers.md).
+  search::PoiSource poi_source = search::PoiSource::kPath;
   search::CoarseFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
 
   static HybridAStarConfig fromParams(const ParamSet& params);

@@ -308,7 +308,14 @@ TEST_P(SearcherContract, SingleWallGoesAround) {
       EXPECT_GT(std::abs(s.p.y() - 2.0), 1.0 + kDSear - kClearanceTol) << s.p.transpose();
     }
   EXPECT_TRUE(crossed);
-  EXPECT_FALSE(r.pois.empty());
+  // A path that comes inside the band has POIs (which ones: checkPois). Recording along the
+  // path (poi_source: path), one that keeps beyond the band has none, rightly.
+  bool near = false;
+  for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+    const DistanceResult d = scene.map().longTermDistance(s.p);
+    near |= d.valid && d.distance < scene.map().bandWidth();
+  }
+  if (near) EXPECT_FALSE(r.pois.empty());
 }
 
 TEST_P(SearcherContract, DoorInAWallGoesThroughIt) {

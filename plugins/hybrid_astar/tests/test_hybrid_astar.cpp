@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <set>
+#include <tuple>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -74,11 +77,48 @@ TEST(HybridAStar, GoesAroundAWallWithClearanceAndRecordsItsPois) {
   expectValid(r, start, goal, Vehicle{});
   EXPECT_GE(minClearance(r.trajectory, wall), 0.2 - 0.5 * std::sqrt(3.0) * kRes - 0.25 * kRes);
   EXPECT_GT(r.expanded_nodes, 1u);
-  ASSERT_FALSE(r.pois.empty());
   for (const auto& p : r.pois) EXPECT_EQ(map->occupancy(p), Occupancy::kOccupied);
   // The reported cost is the cost of the returned trajectory, and no less than the heuristic.
   EXPECT_NEAR(r.cost, search.trajectoryCost(r.trajectory), 1e-9 * r.cost);
   EXPECT_GE(r.cost, pontryaginHeuristic(start, goal, search.config().time_weight).cost);
+
+}
+
+TEST(HybridAStar, PoisAreTheClosestVoxelsAlongThePathOrOfEverySampleExamined) {
+  // A wall across the whole map with a 0.8 m door: the path passes inside the band.
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(8, 6, 2)));
+  PointList wall;
+  for (const Vec3& p : map->boxPoints(Box3(Vec3(3.95, 0.0, 0.0), Vec3(4.05, 6.0, 2.0))))
+    if (!(std::abs(p.y() - 3.0) < 0.4 && std::abs(p.z() - 1.0) < 0.4)) wall.push_back(p);
+  map->insertObstacles(wall);
+  HybridAStar search(untimed(), Vehicle{});
+  const State start = rest(Vec3(2, 1, 1)), goal = rest(Vec3(6, 1.2, 1.2));
+  const SearchResult r = search.search(*map, start, goal, Deadline());
+  expectValid(r, start, goal, Vehicle{});
+  // poi_source: path (the default): exactly the closest voxels of the waypoints and of the
+  // trajectory's positions half a voxel apart, by brute force; none of the other samples the
+  // search examined. poi_source: search records those too: a superset, and more.
+  std::set<std::tuple<long, long, long>> want, got;
+  const auto key = [](const Vec3& c) {
+    return std::make_tuple(std::lround(c.x() / kRes * 2), std::lround(c.y() / kRes * 2),
+                           std::lround(c.z() / kRes * 2));
+  };
+  PointList along = r.waypoints;
+  for (const Vec3& p : r.trajectory.samplePositionsByArcLength(0.5 * kRes)) along.push_back(p);
+  for (const Vec3& p : along)
+    if (const auto c = map->closestObstacle(p)) want.insert(key(*c));
+  for (const auto& p : r.pois) got.insert(key(p));
+  EXPECT_EQ(got, want);
+  EXPECT_FALSE(want.empty()) << "the path keeps beyond the band: the comparison proves nothing";
+  EXPECT_EQ(got.size(), r.pois.size());
+  HybridAStarConfig examined = untimed();
+  examined.poi_source = search::PoiSource::kSearch;
+  HybridAStar all(examined, Vehicle{});
+  const SearchResult e = all.search(*map, start, goal, Deadline());
+  ASSERT_TRUE(e.ok());
+  ASSERT_FALSE(e.pois.empty());
+  for (const auto& p : e.pois) EXPECT_EQ(map->occupancy(p), Occupancy::kOccupied);
+  EXPECT_GT(e.pois.size(), r.pois.size());
 }
 
 TEST(HybridAStar, StartsFromAMovingState) {

@@ -31,4 +31,13 @@ bool PoiRecorder::recordNear(const Vec3& p) {
   return c && recordVoxel(*c);
 }
 
+std::size_t PoiRecorder::recordAlong(const PointList& waypoints, const PolyTrajectory& trajectory,
+                                     double spacing) {
+  std::size_t added = 0;
+  for (const Vec3& w : waypoints) added += recordNear(w) ? 1 : 0;
+  if (trajectory.empty()) return added;
+  for (const Vec3& p : trajectory.samplePositionsByArcLength(spacing)) added += recordNear(p) ? 1 : 0;
+  return added;
+}
+
 }  // namespace poiplan::search

@@ -50,6 +50,20 @@ ParamSchema& addCoarseFieldParams(ParamSchema& schema, const CoarseFieldConfig& 
                  "the coarse grid covers the start/goal box grown by this on each side");
 }
 
+ParamSchema& addPoiSourceParam(ParamSchema& schema, PoiSource d) {
+  return schema.addString(
+      "poi_source", d == PoiSource::kPath ? "path" : "search", {"path", "search"},
+      "POIs of the search: the closest obstacles along the returned path (path), or of every "
+      "sample examined on the way (search: Algorithm 2 as written)");
+}
+
+PoiSource poiSource(const ParamSet& params) {
+  const std::string& v = params.getString("poi_source");
+  if (v == "path") return PoiSource::kPath;
+  if (v == "search") return PoiSource::kSearch;
+  throw ConfigError("poi_source: '" + v + "' is neither path nor search");
+}
+
 CoarseFieldConfig coarseFieldConfig(const ParamSet& p) {
   CoarseFieldConfig c;
   c.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));

@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "poiplan/map.hpp"
+#include "poiplan/trajectory.hpp"
 
 namespace poiplan::search {
 
@@ -19,6 +20,11 @@ class PoiRecorder {
   bool recordNear(const Vec3& p);
   /// Records an occupied voxel centre directly (already known to be c_oc of something).
   bool recordVoxel(const Vec3& centre);
+  /// Records c_oc of the path's waypoints and of its trajectory's positions `spacing` apart in
+  /// arc length (ends included): the obstacles that shape it (poi_source: path). Returns how
+  /// many were new.
+  std::size_t recordAlong(const PointList& waypoints, const PolyTrajectory& trajectory,
+                          double spacing);
 
   const PointList& pois() const { return pois_; }
   PointList take() { return std::move(pois_); }

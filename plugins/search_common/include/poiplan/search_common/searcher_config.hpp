@@ -28,6 +28,14 @@ struct CommonSearchConfig {
 /// Declares d_sear and time_budget_ms with the given budget default.
 ParamSchema& addCommonSearchParams(ParamSchema& schema, double default_budget_ms);
 
+/// Where a searcher takes its POIs from (`poi_source`): the closest obstacles along the path it
+/// returns (`path`: the obstacles that shape the chosen trajectory), or those of every sample it
+/// examined on its way (`search`: Algorithm 2 as written, thousands in a wall's face).
+enum class PoiSource { kPath, kSearch };
+ParamSchema& addPoiSourceParam(ParamSchema& schema, PoiSource d);
+/// @throw ConfigError for any other text than path or search (the schema already refuses it).
+PoiSource poiSource(const ParamSet& params);
+
 /// The obstacle heuristic's coarse grid: `obstacle_cell_voxels` and `obstacle_margin`, with the
 /// defaults of `d`; and reading them back.
 ParamSchema& addCoarseFieldParams(ParamSchema& schema, const CoarseFieldConfig& d);
