@@ -15,6 +15,8 @@
 //
 // BM_SearchDenseLong goes beyond Table 1: the high-density forest (120
 // cylinders, 90 rings) and 30 queries of 30 m, same parameters otherwise.
+// BM_Search3D: the medium hall and canopy (3-D structure), 30 queries of 15 m, each searcher
+// with its defaults (100 ms hybrid A* budget); cpu_us_per_expansion = CPU time / expansions.
 //
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
@@ -22,6 +24,7 @@
 #include <algorithm>
 #include <memory>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "grid_search.hpp"
@@ -46,10 +49,10 @@ struct Table1 {
   std::vector<QueryPair> queries;
 };
 
-Table1 makeSetting(Density density, double distance) {
+Table1 makeSetting(Density density, double distance, const char* generator = "forest") {
   Table1 s;
   SceneOptions o;
-  o.generator = "forest";
+  o.generator = generator;
   o.density = density;
   o.size = Vec3(40, 40, 5);
   o.seed = 7;
@@ -117,6 +120,8 @@ void runQueries(benchmark::State& state, Search& search, const Table1& t) {
   state.counters["expanded"] = expanded / runs;
   state.counters["pois"] = pois / runs;
   state.counters["success_of_30"] = 30.0 * successes / runs;
+  state.counters["cpu_us_per_expansion"] =
+      expanded > 0.0 ? 1e3 * mean(cpu) * runs / expanded : 0.0;
 }
 
 void BM_SearchHybridAStar(benchmark::State& state) {
@@ -151,6 +156,31 @@ BENCHMARK_CAPTURE(BM_SearchGrid, astar, grid_search::Algorithm::kAStar)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_SearchGrid, jps, grid_search::Algorithm::kJps)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// 3-D structure (issue 24): the medium hall (walls with windows between a floor and a ceiling)
+/// and the medium canopy (trunks with level branches), 30 queries of 15 m each.
+const Table1& structure(int kind) {
+  static const Table1 hall = makeSetting(Density::kMedium, 15.0, "hall");
+  static const Table1 canopy = makeSetting(Density::kMedium, 15.0, "canopy");
+  return kind == 0 ? hall : canopy;
+}
+
+void BM_Search3D(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0)), which = static_cast<int>(state.range(1));
+  const Table1& t = structure(kind);
+  state.SetLabel(std::string(kind == 0 ? "hall " : "canopy ") +
+                 (which == 0 ? "hybrid_astar" : which == 1 ? "astar" : "jps"));
+  if (which == 0) {
+    hybrid_astar::HybridAStar search(hybrid_astar::HybridAStarConfig{}, Vehicle{});
+    runQueries(state, search, t);
+  } else {
+    grid_search::GridSearch search(which == 1 ? grid_search::Algorithm::kAStar
+                                              : grid_search::Algorithm::kJps,
+                                   grid_search::GridSearchConfig{}, Vehicle{});
+    runQueries(state, search, t);
+  }
+}
+BENCHMARK(BM_Search3D)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 #ifdef POIPLAN_BENCH_WITH_OMPL
 void BM_SearchOmpl(benchmark::State& state, const char* planner) {

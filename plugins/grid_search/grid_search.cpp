@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "jps_rules.hpp"
@@ -17,14 +18,17 @@ std::string fmt(double v) {
   return os.str();
 }
 
-// Heap order: smallest f, then largest g (deeper first), then oldest node.
+// Heap order: smallest f, then largest g (deeper first), as one integer: the bit patterns of
+// non-negative floats order like their values, so key = bits(f) << 32 | ~bits(g).
+std::uint64_t openKey(float f, float g) {
+  std::uint32_t fb, gb;
+  std::memcpy(&fb, &f, sizeof fb);
+  std::memcpy(&gb, &g, sizeof gb);
+  return (static_cast<std::uint64_t>(fb) << 32) | static_cast<std::uint64_t>(~gb);
+}
 struct HeapLess {
-  bool operator()(const std::pair<std::pair<float, float>, std::int32_t>& a,
-                  const std::pair<std::pair<float, float>, std::int32_t>& b) const {
-    if (a.first.first != b.first.first) return a.first.first > b.first.first;
-    if (a.first.second != b.first.second) return a.first.second < b.first.second;
-    return a.second > b.second;
-  }
+  template <class E>
+  bool operator()(const E& a, const E& b) const { return a.key > b.key; }
 };
 
 constexpr std::size_t kDeadlineCheckEvery = 64;
@@ -95,10 +99,14 @@ double GridSearch::clearance(const Map& map) const {
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
-  Vec3i d = (goal_cell_ - c).cwiseAbs();
-  std::sort(d.data(), d.data() + 3);  // d[0] <= d[1] <= d[2]
-  static const double kS2 = std::sqrt(2.0), kS3 = std::sqrt(3.0);
-  const double oct = grid_.resolution() * (kS3 * d[0] + kS2 * (d[1] - d[0]) + (d[2] - d[1]));
+  // Octile distance in 3-D: sqrt 3 per step along the smallest offset, sqrt 2 along the middle
+  // one's excess, 1 along the largest's.
+  const int a = std::abs(goal_cell_.x() - c.x()), b = std::abs(goal_cell_.y() - c.y()),
+            d = std::abs(goal_cell_.z() - c.z());
+  const int lo = std::min(a, std::min(b, d)), hi = std::max(a, std::max(b, d));
+  const int mid = a + b + d - lo - hi;
+  constexpr double kS2 = 1.4142135623730951, kS3 = 1.7320508075688772;
+  const double oct = grid_.resolution() * ((kS3 - kS2) * lo + (kS2 - 1.0) * mid + hi);
   if (!use_field_ || c == goal_cell_) return oct;
   return std::max(oct, field_.lowerBound(grid_.centre(c)));
 }
@@ -162,7 +170,6 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
   if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
 
   grid_.reset(checker);
-  table_.clear();
   nodes_.clear();
   open_.clear();
   jump_steps_ = 0;
@@ -181,9 +188,10 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     if (n.cell == goal_cell_) return goal.p;
     return grid_.centre(n.cell);
   };
-  auto push = [&](const Vec3i& cell, double g, std::int32_t parent, int dir) -> bool {
+  auto push = [&](const Vec3i& cell, std::int64_t lin, double g, std::int32_t parent,
+                  int dir) -> bool {
     bool inserted = false;
-    std::int32_t& slot = table_.at(grid_.linear(cell), &inserted);
+    std::int32_t& slot = grid_.nodeAt(lin, cell, &inserted);
     if (inserted) {
       if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) return false;
       slot = static_cast<std::int32_t>(nodes_.size());
@@ -198,17 +206,17 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     n.parent = parent;
     n.dir = static_cast<std::int8_t>(dir);
     const float f = static_cast<float>(g + w * h);
-    open_.push_back({{f, n.g}, slot});
+    open_.push_back({openKey(f, n.g), slot});
     std::push_heap(open_.begin(), open_.end(), HeapLess{});
     return true;
   };
 
   SearchResult result;
-  push(start_cell, 0.0, -1, -1);
+  push(start_cell, grid_.linear(start_cell), 0.0, -1, -1);
   std::int32_t reached = -1;
   while (!open_.empty()) {
     std::pop_heap(open_.begin(), open_.end(), HeapLess{});
-    const std::int32_t idx = open_.back().second;
+    const std::int32_t idx = open_.back().node;
     open_.pop_back();
     if (nodes_[static_cast<std::size_t>(idx)].closed) continue;
     nodes_[static_cast<std::size_t>(idx)].closed = true;
@@ -230,16 +238,22 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     }
     bool budget = false;
     auto successor = [&](const Vec3i& cell, int dir) {
+      // A jump's step is a multiple of one of the 26 offsets.
       const double g = cur.g + r * (cell - cur.cell).cast<double>().norm();
-      if (!push(cell, g, idx, dir)) budget = true;
+      if (!push(cell, grid_.linear(cell), g, idx, dir)) budget = true;
       ++result.generated_nodes;
     };
     if (algorithm_ == Algorithm::kAStar) {
+      // Away from the grid's border every neighbour is inside: its index is an offset of ours.
+      const bool interior = grid_.interior(cur.cell);
+      const std::int64_t here = grid_.linear(cur.cell);
       for (int d = 0; d < 26 && !budget; ++d) {
         const Vec3i n = cur.cell + dirs.offset[d];
-        if (n != goal_cell_ && grid_.blocked(n)) continue;
-        if (!grid_.inside(n)) continue;
-        successor(n, d);
+        if (!interior && !grid_.inside(n)) continue;
+        const std::int64_t lin = here + grid_.delta(d);
+        if (n != goal_cell_ && grid_.blockedAt(lin, n)) continue;
+        if (!push(n, lin, cur.g + r * dirs.length[d], idx, d)) budget = true;
+        ++result.generated_nodes;
       }
     } else {
       auto tryDirection = [&](int d) {

@@ -81,9 +81,12 @@ class GridSearch {
   /// The clearance a cell keeps: d_sear, and at least what keeps the body off every voxel.
   double clearance(const Map& map) const;
   SearchGrid grid_;
-  CellTable table_;
   std::vector<Node> nodes_;
-  std::vector<std::pair<std::pair<float, float>, std::int32_t>> open_;
+  struct OpenEntry {
+    std::uint64_t key;  ///< f and g, ordered (grid_search.cpp openKey)
+    std::int32_t node;
+  };
+  std::vector<OpenEntry> open_;
   Vec3i goal_cell_{Vec3i::Zero()};
   search::CoarseDistanceField field_;
   bool use_field_ = false;

@@ -41,11 +41,16 @@ void SearchGrid::reset(const search::ClearanceChecker& checker) {
   if (dims != dims_ || state_.size() != cells) {
     dims_ = dims;
     state_.assign(cells, 0);
+    node_.assign(cells, -1);
     generation_ = 0;
+  }
+  for (int d = 0; d < 26; ++d) {
+    const Vec3i& o = Directions::get().offset[d];
+    delta_[d] = (static_cast<std::int64_t>(o.z()) * dims_.y() + o.y()) * dims_.x() + o.x();
   }
   open_test_ = map.bandWidth() - std::sqrt(3.0) * resolution_ >= checker.dSear() &&
                std::isfinite(map.bandWidth());
-  if (++generation_ > 63) {
+  if (++generation_ > kGenerations) {
     std::fill(state_.begin(), state_.end(), 0);
     generation_ = 1;
   }
@@ -61,53 +66,11 @@ Vec3i SearchGrid::cellOf(const Vec3& p) const {
 
 std::uint8_t SearchGrid::evaluate(const Vec3i& c) const {
   const Vec3 p = centre(c);
-  std::uint8_t s = static_cast<std::uint8_t>(generation_ << 2);
+  std::uint8_t s = static_cast<std::uint8_t>(generation_ << kGenerationShift);
   bool in_band = false;
   if (!checker_->isFree(p, nullptr, &in_band)) s |= kBlocked;
   if (in_band) s |= kInBand;
   return s;
-}
-
-std::size_t CellTable::slotOf(std::int64_t key) const {
-  // Fibonacci hashing of the linear index.
-  return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
-}
-
-void CellTable::grow() {
-  const std::size_t capacity = keys_.empty() ? 4096 : 2 * keys_.size();
-  std::vector<std::int64_t> keys(capacity, -1);
-  std::vector<std::int32_t> values(capacity, -1);
-  keys.swap(keys_);
-  values.swap(values_);
-  mask_ = capacity - 1;
-  std::vector<std::size_t> used;
-  used.reserve(used_.size());
-  for (std::size_t old : used_) {
-    std::size_t s = slotOf(keys[old]);
-    while (keys_[s] != -1) s = (s + 1) & mask_;
-    keys_[s] = keys[old];
-    values_[s] = values[old];
-    used.push_back(s);
-  }
-  used_.swap(used);
-}
-
-std::int32_t& CellTable::at(std::int64_t key, bool* inserted) {
-  if (2 * (used_.size() + 1) > keys_.size()) grow();
-  std::size_t s = slotOf(key);
-  while (keys_[s] != -1 && keys_[s] != key) s = (s + 1) & mask_;
-  *inserted = keys_[s] == -1;
-  if (*inserted) {
-    keys_[s] = key;
-    values_[s] = -1;
-    used_.push_back(s);
-  }
-  return values_[s];
-}
-
-void CellTable::clear() {
-  for (std::size_t s : used_) keys_[s] = -1;
-  used_.clear();
 }
 
 }  // namespace poiplan::grid_search

@@ -1,7 +1,8 @@
 // The voxel grid the A* and JPS searchers walk: cells of the map's resolution
 // over the map's bounds, each blocked when its centre is not free for
 // search::ClearanceChecker (inflated-occupied, or closer than d_sear), with
-// the answers cached for the duration of one search.
+// the answers cached for the duration of one search, and the search's node table (one index
+// per cell, flat, forgotten by the same generation count).
 #pragma once
 
 #include <cstdint>
@@ -46,6 +47,28 @@ class SearchGrid {
     if (!inside(c)) return true;
     return (lookup(c) & kBlocked) != 0;
   }
+  /// Not on the grid's outer layer: all 26 neighbours are inside.
+  bool interior(const Vec3i& c) const {
+    return c.x() > 0 && c.y() > 0 && c.z() > 0 && c.x() < dims_.x() - 1 &&
+           c.y() < dims_.y() - 1 && c.z() < dims_.z() - 1;
+  }
+  /// linear(c + Directions::get().offset[d]) - linear(c).
+  std::int64_t delta(int d) const { return delta_[d]; }
+  /// blocked(c) for an inside cell c whose linear index is `lin`.
+  bool blockedAt(std::int64_t lin, const Vec3i& c) {
+    return (lookupAt(lin, c) & kBlocked) != 0;
+  }
+  /// The search node of inside cell c (linear index `lin`) this search: a flat table over the
+  /// grid, forgotten with the rest at reset(). `inserted` tells whether it was new (then -1).
+  std::int32_t& nodeAt(std::int64_t lin, const Vec3i& c, bool* inserted) {
+    std::uint8_t& s = lookupAt(lin, c);
+    *inserted = (s & kHasNode) == 0;
+    if (*inserted) {
+      s |= kHasNode;
+      node_[static_cast<std::size_t>(lin)] = -1;
+    }
+    return node_[static_cast<std::size_t>(lin)];
+  }
   /// The centre lies inside the map's distance band (its closest obstacle is a POI candidate).
   bool inBand(const Vec3i& c) { return inside(c) && (lookup(c) & kInBand) != 0; }
   /// True only when all 26 neighbours of c are certainly free: c is not next to the grid's
@@ -60,38 +83,26 @@ class SearchGrid {
   }
 
  private:
-  static constexpr std::uint8_t kBlocked = 1, kInBand = 2;
-  std::uint8_t lookup(const Vec3i& c) {
-    std::uint8_t& s = state_[static_cast<std::size_t>(linear(c))];
-    if ((s >> 2) != generation_) s = evaluate(c);
+  static constexpr std::uint8_t kBlocked = 1, kInBand = 2, kHasNode = 4;
+  static constexpr int kGenerationShift = 3;
+  static constexpr std::uint8_t kGenerations = 31;  ///< 1..31 in the top five bits
+  std::uint8_t& lookupAt(std::int64_t lin, const Vec3i& c) {
+    std::uint8_t& s = state_[static_cast<std::size_t>(lin)];
+    if ((s >> kGenerationShift) != generation_) s = evaluate(c);
     return s;
   }
+  std::uint8_t lookup(const Vec3i& c) { return lookupAt(linear(c), c); }
   std::uint8_t evaluate(const Vec3i& c) const;
 
   const search::ClearanceChecker* checker_ = nullptr;
   Vec3 origin_{Vec3::Zero()};
   double resolution_ = 0.1;
   Vec3i dims_{Vec3i::Zero()};
-  std::vector<std::uint8_t> state_;  ///< generation << 2 | kInBand | kBlocked
-  std::uint8_t generation_ = 0;      ///< 1..63
+  std::vector<std::uint8_t> state_;  ///< generation << 3 | kHasNode | kInBand | kBlocked
+  std::vector<std::int32_t> node_;   ///< valid where the state has kHasNode
+  std::int64_t delta_[26] = {};
+  std::uint8_t generation_ = 0;      ///< 1..kGenerations
   bool open_test_ = false;           ///< surelyOpen() may answer true
-};
-
-/// Open-addressing map from a cell's linear index to a node index; cleared in O(entries).
-class CellTable {
- public:
-  /// Slot of `key`, inserting -1 when absent; `inserted` tells which.
-  std::int32_t& at(std::int64_t key, bool* inserted);
-  void clear();
-  std::size_t size() const { return used_.size(); }
-
- private:
-  std::size_t slotOf(std::int64_t key) const;
-  void grow();
-  std::vector<std::int64_t> keys_;
-  std::vector<std::int32_t> values_;
-  std::vector<std::size_t> used_;
-  std::size_t mask_ = 0;
 };
 
 }  // namespace poiplan::grid_search
