@@ -8,6 +8,7 @@
 #include "poiplan/experiments/bench.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
+#include "view_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,6 +48,7 @@ int benchCommand(const std::vector<std::string>& plugin_paths, const BenchComman
       spdlog::warn("the merged shards do not cover every trial; the summary says which are missing");
     writeBenchOutputs(o.out_dir, merged);
     printDone(merged, o.out_dir);
+    if (o.view) writeBenchView(o.out_dir);
     return 0;
   }
   if (o.configs.empty())
@@ -70,6 +72,7 @@ int benchCommand(const std::vector<std::string>& plugin_paths, const BenchComman
   const BenchResult result = runBench(spec, registry, o.out_dir);
   writeBenchOutputs(o.out_dir, result);
   printDone(result, o.out_dir);
+  if (o.view) writeBenchView(o.out_dir);
   return 0;  // failed trials are results, reported in the files
 }
 

@@ -18,6 +18,7 @@ struct BenchCommandOptions {
   double timeout_s = 0.0;
   std::string vary = "scene", shard, name, out_dir = "out/bench";
   bool quiet = false;
+  bool view = false;                    ///< --view: also view.html (docs/view.md)
 };
 
 /// `poiplan bench CONFIG... [--trials N] [--set K=V]... [--jobs J] [--shard k/n] [--out DIR]`

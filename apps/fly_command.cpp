@@ -10,6 +10,7 @@
 #include "poiplan/experiments/fly_job.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/plugin_registry.hpp"
+#include "view_command.hpp"
 
 namespace poiplan::app {
 
@@ -17,12 +18,13 @@ using namespace poiplan::sim;
 using namespace poiplan::experiments;
 
 int flyCommand(const std::vector<std::string>& plugin_paths, const std::string& config_path,
-               const std::vector<std::string>& sets, const std::string& out_dir) {
+               const std::vector<std::string>& sets, const std::string& out_dir, bool view) {
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
   const auto config = poiplan::experiments::loadConfiguration(config_path, sets, registry);
   const FlightRun run = runFlight(config, registry);
   writeFlightOutputs(out_dir, config, run);
+  if (view) writeFlightView(out_dir, config, run);
 
   const FlightResult& r = run.result;
   std::vector<double> plan_ms, map_ms;

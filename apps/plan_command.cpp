@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "poiplan/error.hpp"
+#include "view_command.hpp"
 
 namespace poiplan::app {
 
@@ -27,12 +28,13 @@ Vec3 parsePoint(const std::string& text, const std::string& flag) {
 
 int planCommand(const std::vector<std::string>& plugin_paths, const std::string& config_path,
                 const std::vector<std::string>& sets, const PlanInputs& inputs,
-                const std::string& out_dir) {
+                const std::string& out_dir, bool view) {
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
   const auto config = poiplan::experiments::loadConfiguration(config_path, sets, registry);
   const PlanRun run = runPlan(config, registry, inputs);
   writePlanOutputs(out_dir, config, run);
+  if (view) writePlanView(out_dir, config, run);  // a failed plan too: it shows why
 
   const PlanResult& r = run.result;
   std::ostringstream os;

@@ -20,6 +20,7 @@
 #include "bench_command.hpp"
 #include "commands.hpp"
 #include "fly_command.hpp"
+#include "view_command.hpp"
 #include "poiplan/assembly.hpp"
 #include "poiplan/config.hpp"
 #include "poiplan/experiments/plugin_listing.hpp"
@@ -187,6 +188,8 @@ int main(int argc, char** argv) {
   plan->add_option("--goal", goal, "goal position X,Y,Z");
   plan->add_option("--set", sets, "override a key (repeatable)")->take_all();
   plan->add_option("--out", out_dir, "output folder (default out/plan)");
+  bool view = false;
+  plan->add_flag("--view", view, "also write view.html, a 3-D view to open in a browser (docs/view.md)");
 
   auto* bench = app.add_subcommand("bench", "run configurations on paired scenes and queries "
                                             "(or --merge the folders of shards)");
@@ -210,12 +213,22 @@ int main(int argc, char** argv) {
                     "seconds one configuration of a trial may take before it is killed (0: none)");
   bench->add_option("--name", bench_options.name, "experiment name (default: the output folder's)");
   bench->add_flag("--quiet,-q", bench_options.quiet, "no progress bar");
+  bench->add_flag("--view", bench_options.view, "also write view.html: charts and a sortable table "
+                                                "of trials.csv for a browser (docs/view.md)");
   bench->add_option("--out", bench_options.out_dir, "output folder (default out/bench)");
 
   auto* fly = app.add_subcommand("fly", "closed-loop flight with a simulated sensor");
   fly->add_option("config", config_path, "configuration file (YAML)")->required();
   fly->add_option("--set", sets, "override a key: --set fly.sensor=lidar (repeatable)")->take_all();
   fly->add_option("--out", out_dir, "output folder (default out/fly)");
+  fly->add_flag("--view", view, "also write view.html, a 3-D view of the flight (docs/view.md)");
+
+  auto* view_cmd = app.add_subcommand("view", "write view.html into a run folder of plan, fly or "
+                                              "bench: a page to open in a browser (docs/view.md)");
+  std::string view_dir;
+  view_cmd->add_option("dir", view_dir, "the run's --out folder")->required();
+  view_cmd->add_option("--scene", scene_path,
+                       "the point cloud the plan was made with (when it was run with --scene)");
 
   auto* scene = app.add_subcommand("scene", "write the configured scene as a point cloud");
   scene->add_option("config", config_path, "configuration file (YAML)")->required();
@@ -246,12 +259,13 @@ int main(int argc, char** argv) {
       if (!start.empty()) inputs.start = poiplan::app::parsePoint(start, "--start");
       if (!goal.empty()) inputs.goal = poiplan::app::parsePoint(goal, "--goal");
       return poiplan::app::planCommand(g.plugin_paths, config_path, sets, inputs,
-                                       out_dir.empty() ? "out/plan" : out_dir);
+                                       out_dir.empty() ? "out/plan" : out_dir, view);
     }
     if (*bench) return poiplan::app::benchCommand(g.plugin_paths, bench_options);
     if (*fly)
       return poiplan::app::flyCommand(g.plugin_paths, config_path, sets,
-                                      out_dir.empty() ? "out/fly" : out_dir);
+                                      out_dir.empty() ? "out/fly" : out_dir, view);
+    if (*view_cmd) return poiplan::app::viewCommand(g.plugin_paths, view_dir, scene_path);
     if (*scene) return writeScene(g, config_path, sets, out_dir, png_path);
   } catch (const poiplan::InputError& e) {
     spdlog::error("{}", e.what());
