@@ -14,6 +14,7 @@ POIPLAN_PACKAGES=(
   libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libtrajectory-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev
   python3-rosmaster python3-roslaunch
+  libjs-three chromium chromium-driver python3-selenium
 )
 
 poiplan_install_packages() {
