@@ -150,6 +150,8 @@ void writeFlightView(const std::string& dir, const Configuration& config, const 
   d.map_voxels = render::subsample(all, kFlightVoxelBudget);
   d.map_voxels_total = all.size();
   d.voxel_size = run.map->resolution();
+  d.scene_points = render::subsample(scene.points, kFlightPointBudget);
+  d.scene_points_total = scene.points.size();
   for (const auto& s : r.samples) {
     render::FlightViewSample v;
     v.t = s.t;

@@ -16,6 +16,8 @@ namespace poiplan::app {
 inline constexpr std::size_t kPlanPointBudget = 300000;
 /// Final-map voxels a flight page carries at most.
 inline constexpr std::size_t kFlightVoxelBudget = 400000;
+/// True scene points a flight page carries at most (grey, for what the map no longer holds).
+inline constexpr std::size_t kFlightPointBudget = 200000;
 /// [m] occupied voxels this near the trajectory (or the search path) are drawn as boxes.
 inline constexpr double kVoxelRadius = 2.0;
 

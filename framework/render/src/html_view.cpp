@@ -436,6 +436,9 @@ std::string flightViewHtml(const FlightViewData& d, const ThreeJsSources& three)
   packedPoints(j, d.map_voxels);
   j.key("voxels_total").number(static_cast<double>(d.map_voxels_total));
   j.key("voxel_size").number(d.voxel_size);
+  j.key("points");
+  packedPoints(j, d.scene_points);
+  j.key("points_total").number(static_cast<double>(d.scene_points_total));
   // Samples as flat rows: t, x, y, z, vx, vy, vz, ref x, y, z, yaw, clearance.
   j.key("samples").begin('[');
   for (const auto& s : d.samples) {

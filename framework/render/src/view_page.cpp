@@ -160,6 +160,10 @@ var Side = {
   }
 };
 
+/// ", 1 in k of N" when a layer was sub-sampled to n of N.
+function sampled(n, total) {
+  return n < total ? ', 1 in ' + Math.ceil(total / Math.max(1, n)) + ' of ' + total : '';
+}
 /// A 1-2-5 step near `x`.
 function niceStep(x) {
   var p = Math.pow(10, Math.floor(Math.log10(x))), m = x / p;
@@ -235,13 +239,14 @@ function Viewer(bounds) {
     m.position.set(x0 - 1.5 * labelH, ly, z);
     this.scene.add(m);
   }
-  var axes = new THREE.AxesHelper(Math.max(major, size.z));
+  var axisLength = Math.max(2 * step, 0.5 * size.z);
+  var axes = new THREE.AxesHelper(axisLength);
   axes.position.copy(lo);
   this.scene.add(axes);
   ['x', 'y', 'z'].forEach(function (name, i) {
     var a = makeLabel(name, labelH, ['#c62828', '#2e7d32', '#1565c0'][i]);
     a.position.copy(lo);
-    a.position.setComponent(i, lo.getComponent(i) + Math.max(major, size.z) + labelH);
+    a.position.setComponent(i, lo.getComponent(i) + axisLength + labelH);
     self.scene.add(a);
   });
   window.addEventListener('resize', function () {
@@ -404,8 +409,7 @@ var marker = v.add(sphere([0, 0, 0], 0.14, 0x000000));
 marker.visible = false;
 
 Side.heading('Layers');
-Side.layer('scene points' + (DATA.points.n < DATA.points_total ? ', every ' +
-           Math.ceil(DATA.points_total / Math.max(1, DATA.points.n)) + 'th of ' + DATA.points_total : ''),
+Side.layer('scene points' + sampled(DATA.points.n, DATA.points_total),
            rampCss('height'), cloud, v, DATA.points.n);
 Side.layer('occupied voxels within ' + fmt(DATA.voxel_radius, 1) + ' m of the path', '#8d6e63', boxes, v, DATA.voxels.n);
 if (slice) Side.layer('distance slice at z = ' + fmt(DATA.slice.z) + ' m', rampCss('distance'), slice, v, undefined, false);
@@ -453,6 +457,8 @@ var zlo = b.min[2], zhi = b.max[2];
 
 var vox = decodePoints(DATA.voxels);
 var map = v.add(pointCloud(vox, heightColours(vox, zlo, zhi), Math.max(0.06, DATA.voxel_size)));
+var truthPts = decodePoints(DATA.points), grey = new Float32Array(truthPts.length).fill(0.72);
+var truth = v.add(pointCloud(truthPts, grey, 0.04));
 
 var S = DATA.samples, n = S.length, vmax = 1e-9;
 S.forEach(function (r) { vmax = Math.max(vmax, norm3(r, 4)); });
@@ -510,9 +516,10 @@ vehicle.add(cone);
 v.add(vehicle);
 
 Side.heading('Layers');
-Side.layer('final map: occupied voxels' + (DATA.voxels.n < DATA.voxels_total ? ', every ' +
-           Math.ceil(DATA.voxels_total / Math.max(1, DATA.voxels.n)) + 'th of ' + DATA.voxels_total : ''),
+Side.layer('final map: occupied voxels' + sampled(DATA.voxels.n, DATA.voxels_total),
            rampCss('height'), map, v, DATA.voxels.n);
+Side.layer('true obstacles (scene points' + sampled(DATA.points.n, DATA.points_total) + ')',
+           '#b8b8b8', truth, v, DATA.points.n);
 if (flown) Side.layer('flown path (colour: speed)', rampCss('speed'), flown, v, n);
 if (reference) Side.layer('reference (dashed)', '#424242', reference, v);
 Side.layer('replans', '#2e7d32', okCloud, v, ok.length / 3);
@@ -577,7 +584,7 @@ Side.heading('Run');
 Side.facts(DATA.facts);
 window.poiplanShowStep = showStep;
 showStep(Math.floor(n / 3));
-ready(v, { voxels: DATA.voxels.n, samples: n, replans: DATA.replans.length, replans_ok: ok.length / 3,
+ready(v, { voxels: DATA.voxels.n, points: DATA.points.n, samples: n, replans: DATA.replans.length, replans_ok: ok.length / 3,
            replans_failed: failed.length / 3 });
 })();
 )js";

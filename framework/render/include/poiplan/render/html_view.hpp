@@ -111,6 +111,8 @@ struct FlightViewData {
   PointList map_voxels;               ///< occupied voxel centres of the final map (sub-sampled)
   std::size_t map_voxels_total = 0;   ///< before sub-sampling
   double voxel_size = 0.1;
+  PointList scene_points;             ///< the true obstacles (sub-sampled), for context
+  std::size_t scene_points_total = 0;
   std::vector<FlightViewSample> samples;
   std::vector<FlightViewReplan> replans;
   Vec3 start{Vec3::Zero()}, goal{Vec3::Zero()};
