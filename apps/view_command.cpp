@@ -92,8 +92,10 @@ void writePlanView(const std::string& dir, const Configuration& config, const Pl
   PointList path;
   if (planned) path = r.trajectory->samplePositionsByArcLength(0.1);
   if (r.search.ok()) d.search_path = r.search.trajectory.samplePositionsByArcLength(0.1);
-  d.occupied_voxels = render::occupiedVoxelsNear(map, scene.points,
-                                                 path.empty() ? d.search_path : path, kVoxelRadius);
+  // No path at all (the search failed): no voxels, rather than every one of the map.
+  const PointList& near_path = path.empty() ? d.search_path : path;
+  if (near_path.size() >= 2)
+    d.occupied_voxels = render::occupiedVoxelsNear(map, scene.points, near_path, kVoxelRadius);
   const double band = map.bandWidth();
   const double slice_range = std::isfinite(band) && band > 0.0 ? band : 2.0;
   try {

@@ -12,3 +12,15 @@ add_test(NAME browser.view_pages
                  ${CMAKE_CURRENT_BINARY_DIR}/work --configs ${PROJECT_SOURCE_DIR}/configs)
 # TIMEOUT: about 15 s (runs ~8 s, Chromium ~6 s); a hang guard only.
 set_tests_properties(browser.view_pages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Bad input to the view: a folder that is no run, and three.js missing (exit 2, one line naming
+# the fix). poiplan_cli_test, EXPECT, POIPLAN_EXE, TP and CLI_DATA come from tests/CMakeLists.txt.
+set(VIEW_OUT ${CMAKE_CURRENT_BINARY_DIR}/view_cli)
+file(MAKE_DIRECTORY ${VIEW_OUT}/empty)
+poiplan_cli_test(view_not_a_run_folder 2
+                 "poiplan view '.*empty': the folder has no report.json \\(plan\\), flight.csv \\(fly\\) or trials.csv \\(bench\\)"
+                 ${POIPLAN_EXE} ${TP} view ${VIEW_OUT}/empty)
+poiplan_cli_test(view_without_three_js 2
+                 "cannot read three.js for the 3-D view \\('/nonexistent/three/three.min.js'\\): install Debian's libjs-three"
+                 env POIPLAN_THREE_JS_DIR=/nonexistent/three ${POIPLAN_EXE} ${TP} plan ${CLI_DATA}/good.yaml
+                 --view --out ${VIEW_OUT}/no_three ${UNTIMED})

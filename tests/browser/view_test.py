@@ -199,10 +199,14 @@ def main():
     default = os.path.join(configs, "default.yaml")
     # Planning budgets off: the runs (and `poiplan view`'s re-runs) must not depend on speed.
     untimed = ["--set", "planner.time_budget_ms=0", "--set", "searcher.params.time_budget_ms=0"]
+    # A 20 x 20 m corner of the default forest keeps the test short (the 40 x 40 m page is
+    # measured in docs/view.md).
+    corner = ["--set", "scene.size=[20,20,5]", "--set", "query.start=[-8,-1,1.5]",
+             "--set", "query.goal=[8,1,1.5]"] + untimed
     plan_a, plan_b = os.path.join(work, "plan_a"), os.path.join(work, "plan_b")
-    run([exe, "plan", default, "--out", plan_a, "--view"] + untimed, "plan A")
+    run([exe, "plan", default, "--out", plan_a, "--view"] + corner, "plan A")
     # B: another forest; written by `poiplan view DIR`, which plans again from config.yaml.
-    run([exe, "plan", default, "--out", plan_b, "--set", "scene.seed=8"] + untimed, "plan B")
+    run([exe, "plan", default, "--out", plan_b, "--set", "scene.seed=8"] + corner, "plan B")
     run([exe, "view", plan_b], "poiplan view plan B")
     fly = os.path.join(work, "fly")
     run([exe, "fly", os.path.join(configs, "fly", "pillars_depth.yaml"), "--out", fly, "--view"], "fly")
@@ -315,10 +319,14 @@ def main():
             small = Browser((1100, 700))
             try:
                 for folder, name, setup in (
-                        (os.path.join(work, "hall"), "view_plan_hall.png", None),
+                        # Under the ceiling, from the side the walls' windows face.
+                        (os.path.join(work, "hall"), "view_plan_hall.png",
+                         "poiplanCutAbove(4.2);"),
                         (fly, "view_flight.png", None),
                         (bench, "view_bench.png", None)):
                     small.open(os.path.join(folder, "view.html"))
+                    if setup:
+                        small.driver.execute_script(setup)
                     small.screenshot(os.path.join(shots, name))
                     print("wrote " + os.path.join(shots, name))
             finally:

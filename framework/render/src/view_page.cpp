@@ -287,6 +287,27 @@ Viewer.prototype.project = function (x, y, z) {
   return [r.left + (v.x + 1) / 2 * r.width, r.top + (1 - v.y) / 2 * r.height];
 };
 
+/// A slider in the side panel that hides everything of `objects` above a height (to look under
+/// a ceiling or a canopy); window.poiplanCutAbove(z) sets it.
+function heightCut(viewer, objects, lo, hi) {
+  viewer.renderer.localClippingEnabled = true;
+  var plane = new THREE.Plane(new THREE.Vector3(0, 0, -1), hi + 1);
+  objects.forEach(function (o) { o.material.clippingPlanes = [plane]; });
+  var row = el('div', { 'class': 'row' }), label = el('span', {}, '');
+  var range = el('input', { type: 'range', min: lo, max: hi + 0.01, step: 0.05, value: hi + 0.01 });
+  function set(z) {
+    range.value = z;
+    plane.constant = +z;
+    label.textContent = +z > hi ? 'obstacles: all heights' : 'obstacles below z = ' + fmt(+z) + ' m';
+    viewer.render();
+  }
+  range.addEventListener('input', function () { set(range.value); });
+  row.appendChild(range);
+  row.appendChild(label);
+  Side.box.appendChild(row);
+  set(hi + 0.01);
+  window.poiplanCutAbove = set;
+}
 /// Points with per-point colours.
 function pointCloud(positions, colours, size) {
   var g = new THREE.BufferGeometry();
@@ -320,6 +341,28 @@ function polyline(points, colour, colours, dashed) {
   var line = new THREE.Line(g, mat);
   if (dashed) line.computeLineDistances();
   return line;
+}
+/// A tube of `radius` through every `step`-th point of a flat x, y, z array (WebGL draws lines
+/// one pixel wide); colours: one [r, g, b] per kept point, else one colour.
+function tube(flat, radius, step, colour, colours) {
+  var pts = [], keep = [];
+  for (var i = 0; i < flat.length / 3; i += step) keep.push(i);
+  if (keep[keep.length - 1] !== flat.length / 3 - 1) keep.push(flat.length / 3 - 1);
+  keep.forEach(function (i) { pts.push(new THREE.Vector3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2])); });
+  if (pts.length < 2) return new THREE.Group();
+  var radial = 6, segs = pts.length - 1;
+  var geo = new THREE.TubeBufferGeometry(new THREE.CatmullRomCurve3(pts, false, 'centripetal'), segs, radius, radial, false);
+  var mat;
+  if (colours) {
+    var c = new Float32Array(3 * (segs + 1) * (radial + 1));
+    for (var k = 0; k <= segs; ++k)
+      for (var r = 0; r <= radial; ++r) c.set(colours(keep[k]), 3 * (k * (radial + 1) + r));
+    geo.setAttribute('color', new THREE.BufferAttribute(c, 3));
+    mat = new THREE.MeshLambertMaterial({ vertexColors: THREE.VertexColors });
+  } else {
+    mat = new THREE.MeshLambertMaterial({ color: colour });
+  }
+  return new THREE.Mesh(geo, mat);
 }
 function sphere(p, radius, colour) {
   var m = new THREE.Mesh(new THREE.SphereBufferGeometry(radius, 16, 12),
@@ -389,7 +432,8 @@ function poiCloud(list, colour) {
 }
 var poiBand = poiCloud(band, 0xd81b60), poiBeyond = poiCloud(beyond, 0x00acc1);
 
-var search = DATA.search.length ? v.add(polyline(DATA.search, 0xff9800)) : null;
+var tubeRadius = Math.max(0.03, v.gridStep * 0.025);
+var search = DATA.search.length ? v.add(tube([].concat.apply([], DATA.search), 0.7 * tubeRadius, 1, 0xff9800)) : null;
 
 // The trajectory, coloured by speed, and its samples (clickable).
 var S = DATA.samples, n = S.length, vmax = 1e-9;
@@ -400,8 +444,8 @@ S.forEach(function (r, i) {
   var c = ramp('speed', norm3(r, 4) / vmax);
   tc[3 * i] = c[0]; tc[3 * i + 1] = c[1]; tc[3 * i + 2] = c[2];
 });
-var traj = n ? v.add(polyline(Array.prototype.slice.call(tp), null, Array.prototype.slice.call(tc))) : null;
-var samples = v.add(pointCloud(tp, tc, 0.1));
+var traj = n ? v.add(tube(tp, tubeRadius, 5, null, function (i) { return [tc[3 * i], tc[3 * i + 1], tc[3 * i + 2]]; })) : null;
+var samples = v.add(pointCloud(tp, tc, 2.6 * tubeRadius));
 
 v.add(sphere(DATA.start, 0.25, 0x2e7d32));
 v.add(sphere(DATA.goal, 0.25, 0xc62828));
@@ -420,6 +464,7 @@ if (traj) Side.layer('trajectory (colour: speed)', rampCss('speed'), traj, v);
 Side.layer('trajectory samples, 0.01 s apart (click one)', rampCss('speed'), samples, v, n);
 Side.layer('start', '#2e7d32');
 Side.layer('goal', '#c62828');
+heightCut(v, [cloud, boxes], zlo, zhi);
 Side.colourBar('height (points)', 'height', zlo, zhi, 'm');
 Side.colourBar('speed (trajectory)', 'speed', 0, vmax, 'm/s');
 if (slice) Side.colourBar('distance (slice; grey: no value)', 'distance', 0, DATA.slice.max_distance, 'm');
@@ -469,7 +514,7 @@ S.forEach(function (r) {
   var c = ramp('speed', norm3(r, 4) / vmax);
   fc.push(c[0], c[1], c[2]);
 });
-var flown = n ? v.add(polyline(fp, null, fc)) : null;
+var flown = n ? v.add(tube(fp, Math.max(0.03, v.gridStep * 0.025), 10, null, function (i) { return fc.slice(3 * i, 3 * i + 3); })) : null;
 var reference = n ? v.add(polyline(rp, 0x424242, null, 0.3)) : null;
 
 // Replan points: successful green, failed red (and listed with their message).
@@ -527,6 +572,7 @@ Side.layer('failed replans', '#d50000', failedCloud, v, failed.length / 3);
 Side.layer('vehicle and ' + (C.lidar ? 'LiDAR' : 'camera') + ' view (' + fmt(R, 1) + ' m)', '#ff6f00', vehicle, v);
 Side.layer('start', '#2e7d32');
 Side.layer('goal', '#c62828');
+heightCut(v, [map, truth], zlo, zhi);
 Side.colourBar('height (map)', 'height', zlo, zhi, 'm');
 Side.colourBar('speed (flown)', 'speed', 0, vmax, 'm/s');
 Side.text('scale', 'grid: ' + v.gridStep + ' m squares, labels every ' + 5 * v.gridStep + ' m');
