@@ -78,6 +78,7 @@ std::string plugins(const Configuration& config) {
 }  // namespace
 
 void writePlanView(const std::string& dir, const Configuration& config, const PlanRun& run) {
+  const auto three = render::loadThreeJs();  // first: a missing package fails before any work
   const Map& map = *run.prepared.map;
   const Scene& scene = run.prepared.scene;
   const PlanResult& r = run.result;
@@ -125,7 +126,6 @@ void writePlanView(const std::string& dir, const Configuration& config, const Pl
   }
   d.start = run.start.p;
   d.goal = run.goal.p;
-  const auto three = render::loadThreeJs();
   d.facts = {{"status", toString(r.status)},
              {"plugins", plugins(config)},
              {"loops", std::to_string(r.loops.size())},
@@ -143,6 +143,7 @@ void writePlanView(const std::string& dir, const Configuration& config, const Pl
 }
 
 void writeFlightView(const std::string& dir, const Configuration& config, const FlightRun& run) {
+  const auto three = render::loadThreeJs();
   const FlightResult& r = run.result;
   const Scene& scene = run.world->scene;
   render::FlightViewData d;
@@ -188,7 +189,6 @@ void writeFlightView(const std::string& dir, const Configuration& config, const 
     d.cone.elevation_max_deg = o.camera.fov_vertical_deg / 2.0;
     d.cone.range = o.camera.max_range;
   }
-  const auto three = render::loadThreeJs();
   d.facts = {{"status", std::string(sim::toString(r.status)) + (r.success() ? "" : ": " + r.reason)},
              {"plugins", plugins(config)},
              {"sensor", r.sensor},

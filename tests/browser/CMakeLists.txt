@@ -23,4 +23,5 @@ poiplan_cli_test(view_not_a_run_folder 2
 poiplan_cli_test(view_without_three_js 2
                  "cannot read three.js for the 3-D view \\('/nonexistent/three/three.min.js'\\): install Debian's libjs-three"
                  env POIPLAN_THREE_JS_DIR=/nonexistent/three ${POIPLAN_EXE} ${TP} plan ${CLI_DATA}/good.yaml
-                 --view --out ${VIEW_OUT}/no_three ${UNTIMED})
+                 --view --out ${VIEW_OUT}/no_three --set scene.size=[8,8,3] --set query.start=[-3,0,1.5]
+                 --set query.goal=[3,0,1.5] ${UNTIMED_PLANNER})
