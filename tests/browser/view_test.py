@@ -226,7 +226,7 @@ def main():
              "--set", "query.start=[-10,0,1.5]", "--set", "query.goal=[10,0,1.5]"] + untimed,
             "plan through the hall's windows")
 
-    b = Browser((1000, 640))
+    b = Browser((800, 500))
     try:
         d = b.driver
         # Plans.
