@@ -11,9 +11,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <memory>
+#include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "distance_band.hpp"
@@ -209,6 +212,199 @@ void BM_RaycastDepthFrame(benchmark::State& state) { raycastFlight(state, depthF
 void BM_RaycastLidarScan(benchmark::State& state) { raycastFlight(state, lidarFlight()); }
 BENCHMARK(BM_RaycastDepthFrame)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RaycastLidarScan)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
+
+/// The plain reference raycaster of issue 23 (benchmark only): a dense array of log-odds over
+/// the same grid, the sensor model of OccupancyConfig's defaults, and for every point of the
+/// frame one ray walked from the sensor to the point with a branch-free 3-D DDA (Amanatides
+/// and Woo 1987): a miss in every voxel before the end, a hit in the end voxel when the point
+/// is within range (a miss there too when it is not, the ray then being cut at the range). No
+/// distance field, no end-voxel binning, no per-frame bookkeeping: a voxel that several rays
+/// cross gets a miss from each. `T` is float (log-odds in natural units) or std::int8_t
+/// (quantised to 1/16, as compact as a grid can be).
+template <class T>
+class ReferenceRaycaster {
+ public:
+  explicit ReferenceRaycaster(const Box3& bounds) : grid_(bounds, kRes), cells_(grid_.size(), T(0)) {
+    const auto q = [](double l) { return std::is_integral_v<T> ? T(std::lround(l * 16.0)) : T(l); };
+    hit_ = q(std::log(0.7 / 0.3));
+    miss_ = q(std::log(0.35 / 0.65));
+    min_ = q(std::log(0.12 / 0.88));
+    max_ = q(std::log(0.97 / 0.03));
+  }
+  void reset() { std::fill(cells_.begin(), cells_.end(), T(0)); }
+  void insertFrame(const SensorFrame& f, double max_range) {
+    const Vec3 o = f.T_W_S.translation();
+    const double range = std::min(f.max_range, max_range);
+    for (const Vec3& p : f.points_W) {
+      const Vec3 ray = p - o;
+      const double length = ray.norm();
+      if (!(length > 0.0)) continue;
+      const bool hit = length <= range;
+      castRay(o, hit ? p : Vec3(o + ray * (range / length)), hit);
+    }
+  }
+  std::size_t steps() const { return steps_; }
+  /// Voxels whose log-odds are below 0 (free) and above 0 (occupied or leaning so).
+  std::size_t count(bool free) const {
+    std::size_t n = 0;
+    for (const T v : cells_) n += free ? v < 0 : v > 0;
+    return n;
+  }
+
+ private:
+  void add(std::uint32_t i, T delta) {
+    cells_[i] = std::clamp(T(cells_[i] + delta), min_, max_);
+  }
+  void castRay(const Vec3& from_W, const Vec3& to_W, bool hit) {
+    // Clip to the grid (slabs), in voxel units.
+    Vec3 a = grid_.toVoxelUnits(from_W), b = grid_.toVoxelUnits(to_W);
+    const Vec3 d = b - a;
+    double t0 = 0.0, t1 = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double n = grid_.dims()[k];
+      if (d[k] == 0.0) {
+        if (a[k] < 0.0 || a[k] >= n) return;
+        continue;
+      }
+      double ta = -a[k] / d[k], tb = (n - a[k]) / d[k];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (t0 > t1) return;
+    const bool end_inside = t1 >= 1.0;
+    b = a + t1 * d;
+    a = a + t0 * d;
+    int first[3], remaining[3];
+    std::ptrdiff_t step[3];
+    double t_max[3], t_delta[3];
+    const std::ptrdiff_t stride[3] = {1, grid_.strideY(), grid_.strideZ()};
+    for (int k = 0; k < 3; ++k) {
+      const int hi = grid_.dims()[k] - 1;
+      first[k] = std::clamp(int(std::floor(a[k])), 0, hi);
+      const int last = std::clamp(int(std::floor(b[k])), 0, hi);
+      remaining[k] = std::abs(last - first[k]);
+      const bool up = last > first[k];
+      step[k] = up ? stride[k] : -stride[k];
+      t_delta[k] = remaining[k] > 0 ? 1.0 / std::abs(d[k]) : 0.0;
+      t_max[k] = remaining[k] > 0
+                     ? (up ? first[k] + 1.0 - a[k] : a[k] - first[k]) * t_delta[k]
+                     : std::numeric_limits<double>::infinity();
+    }
+    std::ptrdiff_t idx = first[0] + first[1] * stride[1] + first[2] * stride[2];
+    double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+    int rx = remaining[0], ry = remaining[1], rz = remaining[2];
+    const int total = rx + ry + rz;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < total; ++i) {
+      add(std::uint32_t(idx), miss_);
+      const bool x = tx <= ty && tx <= tz;
+      const bool y = !x && ty <= tz;
+      const bool z = !x && !y;
+      idx += (x ? step[0] : 0) + (y ? step[1] : 0) + (z ? step[2] : 0);
+      rx -= x;
+      ry -= y;
+      rz -= z;
+      tx = x ? (rx > 0 ? tx + t_delta[0] : kInf) : tx;
+      ty = y ? (ry > 0 ? ty + t_delta[1] : kInf) : ty;
+      tz = z ? (rz > 0 ? tz + t_delta[2] : kInf) : tz;
+    }
+    steps_ += std::size_t(total) + 1;
+    add(std::uint32_t(idx), hit && end_inside ? hit_ : miss_);
+  }
+
+  map_common::VoxelGrid grid_;
+  std::vector<T> cells_;
+  T hit_{}, miss_{}, min_{}, max_{};
+  std::size_t steps_ = 0;
+};
+
+/// CPU time of the calling thread [ms].
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+/// The reference alone over the same 20-frame flights as BM_RaycastDepthFrame and
+/// BM_RaycastLidarScan. Arguments: 0 depth / 1 LiDAR, 0 float / 1 int8.
+void BM_RaycastReference(benchmark::State& state) {
+  const auto& frames = state.range(0) == 0 ? depthFlight() : lidarFlight();
+  const auto run = [&](auto& ref) {
+    std::size_t k = 0;
+    for (auto _ : state) {
+      if (k % frames.size() == 0) {
+        state.PauseTiming();
+        ref.reset();
+        state.ResumeTiming();
+      }
+      ref.insertFrame(frames[k++ % frames.size()], 20.0);
+    }
+    state.counters["steps"] = double(ref.steps()) / double(std::max<std::size_t>(k, 1));
+  };
+  if (state.range(1) == 0) {
+    ReferenceRaycaster<float> ref(forest().bounds);
+    run(ref);
+  } else {
+    ReferenceRaycaster<std::int8_t> ref(forest().bounds);
+    run(ref);
+  }
+  state.SetLabel(std::string(state.range(0) == 0 ? "depth 320 x 240" : "LiDAR 30k rays") +
+                 (state.range(1) == 0 ? ", float" : ", int8"));
+}
+BENCHMARK(BM_RaycastReference)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+/// The ratio of issue 23 in one run: each frame of the flight goes into poiplan's map (the
+/// raycaster alone, OccupancyGrid, or the whole heuristic map with its band) and into the
+/// reference (int8, the faster of the two), alternately, each timed in thread CPU time.
+/// Counters: poiplan_ms and reference_ms per frame (mean over the run) and their ratio.
+/// Arguments: 0 depth / 1 LiDAR, 0 raycaster alone / 1 heuristic map (d_map 0.5).
+void BM_RaycastVsReference(benchmark::State& state) {
+  const auto& frames = state.range(0) == 0 ? depthFlight() : lidarFlight();
+  const bool whole_map = state.range(1) != 0;
+  map_common::OccupancyConfig config;
+  config.resolution = kRes;
+  config.max_range = 20.0;
+  map_common::OccupancyGrid grid(config);
+  map_common::OccupancyChanges changes;
+  heuristic_map::HeuristicMapConfig hc;
+  hc.occupancy = config;
+  heuristic_map::HeuristicMap map(hc);
+  ReferenceRaycaster<std::int8_t> ref(forest().bounds);
+  double ours = 0.0, theirs = 0.0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (k % frames.size() == 0) {
+      state.PauseTiming();
+      if (whole_map) {
+        map.reset(forest().bounds);
+      } else {
+        grid.reset(forest().bounds);
+      }
+      ref.reset();
+      state.ResumeTiming();
+    }
+    const SensorFrame& f = frames[k++ % frames.size()];
+    const double t0 = threadCpuMs();
+    if (whole_map) {
+      map.insertFrame(f);
+    } else {
+      changes.clear();
+      grid.insertFrame(f, &changes);
+    }
+    const double t1 = threadCpuMs();
+    ref.insertFrame(f, config.max_range);
+    theirs += threadCpuMs() - t1;
+    ours += t1 - t0;
+  }
+  const double n = double(std::max<std::size_t>(k, 1));
+  state.counters["poiplan_ms"] = ours / n;
+  state.counters["reference_ms"] = theirs / n;
+  state.counters["ratio"] = theirs > 0.0 ? ours / theirs : 0.0;
+  state.SetLabel(std::string(state.range(0) == 0 ? "depth 320 x 240" : "LiDAR 30k rays") +
+                 (whole_map ? ", heuristic map" : ", raycaster"));
+}
+BENCHMARK(BM_RaycastVsReference)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 /// The heuristic map chooses how to update its band (kHeuristic); the two others force one way.
 enum Kind { kHeuristic, kEsdf, kPoint, kHeuristicWavefront, kHeuristicRebuild };
