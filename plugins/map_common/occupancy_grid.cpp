@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "poiplan/error.hpp"
@@ -121,6 +122,90 @@ std::size_t OccupancyGrid::clearLeaving(const Vec3i& shift) {
   return occupied;
 }
 
+template <bool kWraps>
+void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
+                                  OccupancyChanges* changes) {
+  // Amanatides and Woo as walkSegment (raycast.hpp), with the per-voxel rule of insertFrame
+  // written into the loop so that the walk's state (run, counters, the DDA) stays in
+  // registers. Walked from the ray's end to the sensor, the sensor's voxel included.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Vec3 d = s.b - s.a;
+  const std::ptrdiff_t stride[3] = {1, grid_.strideY(), grid_.strideZ()};
+  int remaining[3];
+  std::ptrdiff_t step[3];
+  double t_max[3], t_delta[3];
+  for (int k = 0; k < 3; ++k) {
+    remaining[k] = std::abs(s.last[k] - s.first[k]);
+    if (remaining[k] == 0 || d[k] == 0.0) {
+      remaining[k] = 0;
+      step[k] = 0;
+      t_max[k] = t_delta[k] = kInf;
+      continue;
+    }
+    const bool up = s.last[k] > s.first[k];
+    step[k] = up ? stride[k] : -stride[k];
+    t_delta[k] = 1.0 / std::abs(d[k]);
+    t_max[k] = (up ? (s.first[k] + 1.0 - s.a[k]) : (s.a[k] - s.first[k])) * t_delta[k];
+  }
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int rx = remaining[0], ry = remaining[1], rz = remaining[2];
+  std::ptrdiff_t idx = std::ptrdiff_t(grid_.index(s.first));
+  const std::ptrdiff_t n = std::ptrdiff_t(grid_.size());
+  const int total = rx + ry + rz;
+  const int stop_after = config_.stop_after_traversed > 0 ? config_.stop_after_traversed
+                                                          : std::numeric_limits<int>::max();
+  Cell* const cells = cells_.data();
+  int run = 0, i = 0;
+  std::size_t misses = 0;
+  for (;; ++i) {
+    Cell& c = cells[idx];
+    const std::uint8_t f = c.flags;
+    if (f & kFrameMiss) {
+      // Traversed by an earlier ray of this frame: a long enough run of these ends the walk
+      // (OccupancyConfig::stop_after_traversed); the sensor's voxel is visited regardless.
+      if (++run >= stop_after && i < total) {
+        ++i;
+        break;
+      }
+    } else {
+      run = 0;
+      if (!(f & kFrameHit)) {  // another ray's end voxel keeps its hit
+        if (!(f & kFrameAny)) frame_touched_.push_back(std::uint32_t(idx));
+        const int l = std::max(c.log_odds + miss_, min_);
+        c.log_odds = std::int16_t(l);
+        c.flags = std::uint8_t(f | kFrameMiss | kObserved);
+        // A miss can only turn an occupied voxel free.
+        if ((f & kOccupied) && l <= occupied_above_) {
+          c.flags ^= kOccupied;
+          --occupied_count_;
+          changes->freed.push_back(std::uint32_t(idx));
+        }
+        ++misses;
+      }
+    }
+    if (i == total) {
+      ++i;
+      break;
+    }
+    const bool x = tx <= ty && tx <= tz;
+    const bool y = !x && ty <= tz;
+    const bool z = !x && !y;
+    idx += (x ? step[0] : 0) + (y ? step[1] : 0) + (z ? step[2] : 0);
+    if constexpr (kWraps) {
+      idx += idx < 0 ? n : 0;
+      idx -= idx >= n ? n : 0;
+    }
+    rx -= x;
+    ry -= y;
+    rz -= z;
+    tx = x ? (rx > 0 ? tx + t_delta[0] : kInf) : tx;
+    ty = y ? (ry > 0 ? ty + t_delta[1] : kInf) : ty;
+    tz = z ? (rz > 0 ? tz + t_delta[2] : kInf) : tz;
+  }
+  stats->steps += std::size_t(i);
+  stats->misses += misses;
+}
+
 void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* changes) {
   if (grid_.empty()) return;
   const Vec3 origin = frame.T_W_S.translation();
@@ -134,6 +219,10 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   const double range2 = range * range;
   ray_ends_.clear();
   outside_ends_.clear();
+  // Neighbouring points of an image or a scan often end in the same voxel: a point that ends
+  // where the previous one did has nothing to add unless it is a hit and the previous was not.
+  std::uint32_t previous = kNoVoxel;
+  bool previous_hit = false;
   for (const Vec3& p : frame.points_W) {
     if (!p.allFinite()) continue;
     const Vec3 ray = p - origin;
@@ -146,6 +235,9 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
       outside_ends_.push_back(end);  // from beyond the grid: one per entry voxel, found below
       continue;
     }
+    if (i == previous && (previous_hit || !hit)) continue;
+    previous = i;
+    previous_hit = hit;
     const std::uint8_t f = cells_[i].flags;
     if (hit && !(f & kFrameHit)) {
       markFrame(i, kFrameHit);
@@ -158,19 +250,6 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   // A run of voxels that earlier rays of this frame traversed (kFrameMiss) ends the walk: the
   // ray has joined their path to the same sensor (OccupancyConfig::stop_after_traversed).
   // Another ray's end voxel (kFrameHit) keeps its hit and the walk goes through it.
-  const int stop_after = config_.stop_after_traversed;
-  int run = 0;
-  const auto miss = [&](std::uint32_t i) {
-    ++stats.steps;
-    const std::uint8_t f = cells_[i].flags;
-    if (f & kFrameMiss) return stop_after <= 0 || ++run < stop_after;
-    run = 0;
-    if (f & kFrameHit) return true;
-    markFrame(i, kFrameMiss);
-    update(i, miss_, changes);
-    ++stats.misses;
-    return true;
-  };
   const auto cast = [&](const Vec3& end, bool from_outside) {
     ClippedSegment s;
     if (!clipSegment(grid_, end, origin, &s)) return;
@@ -181,10 +260,13 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
       markFrame(e, kFrameRay);
     }
     ++stats.rays;
-    run = 0;
-    // Walked from the end to the sensor; the end voxel of a hit is skipped by the visitor
-    // (kFrameHit), the sensor's own voxel is free space.
-    walkSegment(grid_, s, /*include_last=*/true, miss);
+    // Walked from the end to the sensor; the end voxel of a hit is skipped (kFrameHit), the
+    // sensor's own voxel is free space.
+    if (grid_.wraps()) {
+      castFreeSpace<true>(s, &stats, changes);
+    } else {
+      castFreeSpace<false>(s, &stats, changes);
+    }
   };
   for (const Vec3& end : ray_ends_) cast(end, false);
   for (const Vec3& end : outside_ends_) cast(end, true);

@@ -34,6 +34,8 @@
 
 namespace poiplan::map_common {
 
+struct ClippedSegment;  // raycast.hpp
+
 /// Sensor model and grid settings, in probabilities (as OctoMap's API; defaults as Fast-Planner's).
 struct OccupancyConfig {
   double resolution = 0.1;  ///< [m] voxel edge
@@ -124,6 +126,9 @@ class OccupancyGrid {
     kFrameAny = kFrameHit | kFrameMiss | kFrameRay,
   };
   void update(std::uint32_t index, int delta, OccupancyChanges* changes);
+  /// Walks one ray of free space of insertFrame (from its end to the sensor).
+  template <bool kWraps>
+  void castFreeSpace(const ClippedSegment& s, FrameStats* stats, OccupancyChanges* changes);
   void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
   void markFrame(std::uint32_t index, std::uint8_t flag) {
     if ((cells_[index].flags & kFrameAny) == 0) frame_touched_.push_back(index);

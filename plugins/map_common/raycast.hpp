@@ -60,11 +60,26 @@ inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& t
     return (u.array() >= 0.0).all() && (u.array() < n.cast<double>().array()).all();
   };
   s->ends_inside = inside(s->b);
-  // Most rays start and end in the grid: no clipping (and its divisions) for them.
-  if (!(s->ends_inside && inside(s->a)) && !clipSegmentToGrid(n, s->a, s->b)) return false;
+  if (s->ends_inside) {
+    // Most rays start and end in the grid: no clipping (and its divisions) for them. A ray
+    // walked from beyond the grid to a sensor inside it (insertFrame) is clipped at its start
+    // only: the segment leaves no face after entering, so only the faces the start lies
+    // beyond can cut it, one division each.
+    double t0 = 0.0;
+    const Vec3 d = s->b - s->a;
+    for (int k = 0; k < 3; ++k) {
+      const double face = s->a[k] < 0.0 ? 0.0 : double(n[k]);
+      if (s->a[k] < 0.0 || s->a[k] >= n[k]) t0 = std::max(t0, (face - s->a[k]) / d[k]);
+    }
+    if (t0 > 0.0) s->a += t0 * d;
+  } else if (!clipSegmentToGrid(n, s->a, s->b)) {
+    return false;
+  }
+  // Clipped, both ends lie in [0, n] up to rounding, where truncation is floor (or both clamp
+  // to 0): no floor() needed.
   for (int k = 0; k < 3; ++k) {
-    s->first[k] = std::clamp(int(std::floor(s->a[k])), 0, n[k] - 1);
-    s->last[k] = std::clamp(int(std::floor(s->b[k])), 0, n[k] - 1);
+    s->first[k] = std::clamp(int(s->a[k]), 0, n[k] - 1);
+    s->last[k] = std::clamp(int(s->b[k]), 0, n[k] - 1);
   }
   return true;
 }

@@ -2,9 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
 
 #include "occupancy_grid.hpp"
 #include "poiplan/error.hpp"
+#include "raycast.hpp"
 
 namespace poiplan::map_common {
 namespace {
@@ -97,6 +102,122 @@ TEST_F(OccupancyGridTest, SensorOutsideTheGridAndJunkPointsAreHandled) {
   OccupancyGrid unset{OccupancyConfig{}};
   unset.insertFrame(frameFrom(Vec3::Zero(), {Vec3::Ones()}), &changes_);
   EXPECT_EQ(unset.occupancy(Vec3::Zero()), Occupancy::kOutOfBounds);
+}
+
+/// insertFrame's rules written out plainly (occupancy_grid.hpp): sets instead of frame flags, a
+/// map of log-odds instead of the packed cells, raycast.hpp's generic walk instead of the
+/// grid's own loop. The fast path must give the same log-odds in every voxel.
+class PlainRaycaster {
+ public:
+  explicit PlainRaycaster(const OccupancyConfig& c) : c_(c) {
+    const auto q = [](double p) { return int(std::lround(std::log(p / (1 - p)) * 1024.0)); };
+    hit_ = q(c.p_hit);
+    miss_ = q(c.p_miss);
+    min_ = q(c.clamp_min);
+    max_ = q(c.clamp_max);
+  }
+  void insertFrame(const VoxelGrid& g, const SensorFrame& f) {
+    const Vec3 o = f.T_W_S.translation();
+    const double range = std::min(f.max_range, c_.max_range);
+    std::set<std::uint32_t> hits, misses, rays;
+    PointList inside, outside;
+    for (const Vec3& p : f.points_W) {
+      if (!p.allFinite() || !((p - o).squaredNorm() > 0.0)) continue;
+      const double len = (p - o).norm();
+      const bool hit = len <= range;
+      const Vec3 end = hit ? p : Vec3(o + (p - o) * (range / len));
+      const std::uint32_t i = g.indexOf(end);
+      if (i == kNoVoxel) {
+        outside.push_back(end);
+        continue;
+      }
+      if (hit && hits.insert(i).second) add(i, hit_);
+      if (rays.insert(i).second) inside.push_back(end);
+    }
+    const auto cast = [&](const Vec3& end, bool from_outside) {
+      ClippedSegment s;
+      if (!clipSegment(g, end, o, &s)) return;
+      if (from_outside && !rays.insert(g.index(s.first)).second) return;
+      int run = 0;
+      walkSegment(g, s, true, [&](std::uint32_t i) {
+        if (misses.count(i)) {
+          return c_.stop_after_traversed <= 0 || ++run < c_.stop_after_traversed;
+        }
+        run = 0;
+        if (!hits.count(i)) {
+          misses.insert(i);
+          add(i, miss_);
+        }
+        return true;
+      });
+    };
+    for (const Vec3& e : inside) cast(e, false);
+    for (const Vec3& e : outside) cast(e, true);
+  }
+  int logOdds(std::uint32_t i) const {
+    const auto it = l_.find(i);
+    return it == l_.end() ? 0 : it->second;
+  }
+
+ private:
+  void add(std::uint32_t i, int delta) { l_[i] = std::clamp(logOdds(i) + delta, min_, max_); }
+  OccupancyConfig c_;
+  int hit_ = 0, miss_ = 0, min_ = 0, max_ = 0;
+  std::map<std::uint32_t, int> l_;
+};
+
+TEST(OccupancyGridRaycasting, AgreesWithAPlainImplementationOnRandomFrames) {
+  // Frames of rays in runs that end in the same voxel (as an image's neighbouring pixels),
+  // some beyond range, some leaving the grid, some junk; a fixed grid and a moved window.
+  for (const bool moved : {false, true}) {
+    for (const int stop_after : {0, 1, 8}) {
+      OccupancyConfig c;
+      c.stop_after_traversed = stop_after;
+      c.max_range = 2.5;
+      c.rolling = moved;
+      c.window_xy = 3.2;
+      OccupancyGrid grid(c);
+      grid.reset(Box3(Vec3(0, 0, 0), Vec3(3.2, 3.2, 1.6)));
+      if (moved) {
+        grid.moveWindow(Vec3i(24, 8, 0));
+        ASSERT_TRUE(grid.grid().wraps());
+      }
+      const VoxelGrid& g = grid.grid();
+      PlainRaycaster plain(c);
+      std::mt19937 rng(31 + stop_after);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      const Vec3 lo = g.bounds().min(), extent = g.bounds().max() - lo;
+      OccupancyChanges changes;
+      for (int frame = 0; frame < 12; ++frame) {
+        SensorFrame f;
+        f.T_W_S.translation() = lo + Vec3(0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng), 0.5 * u(rng)).cwiseProduct(extent);
+        f.max_range = 2.0 + u(rng);
+        while (f.points_W.size() < 3000) {
+          const Vec3 dir = Vec3(u(rng) - 0.5, u(rng) - 0.5, 0.6 * (u(rng) - 0.5)).normalized();
+          // A run ends at one length, or straddles the range: hits and misses in one voxel.
+          const bool straddle = rng() % 3 == 0;
+          const double len = straddle ? std::min(f.max_range, c.max_range) : 0.2 + 3.5 * u(rng);
+          const int run = 1 + int(rng() % 6);
+          for (int k = 0; k < run; ++k)
+            f.points_W.push_back(f.T_W_S.translation() +
+                                 dir * (len + (straddle ? 0.04 * (u(rng) - 0.5) : 0.0)) +
+                                 0.004 * Vec3(u(rng), u(rng), u(rng)));
+          if (rng() % 97 == 0) f.points_W.push_back(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+          if (rng() % 89 == 0) f.points_W.push_back(f.T_W_S.translation());
+        }
+        grid.insertFrame(f, &changes);
+        plain.insertFrame(g, f);
+        int wrong = 0;
+        for (std::uint32_t i = 0; i < g.size(); ++i)
+          wrong += int(std::lround(grid.logOdds(i) * OccupancyGrid::kLogOddsScale)) != plain.logOdds(i);
+        ASSERT_EQ(wrong, 0) << "moved " << moved << ", stop after " << stop_after << ", frame " << frame;
+      }
+      std::size_t occupied = 0;
+      for (std::uint32_t i = 0; i < g.size(); ++i) occupied += grid.isOccupied(i);
+      EXPECT_EQ(occupied, grid.occupiedCount());
+      EXPECT_GT(occupied, 0u);  // some voxels were hit in two frames
+    }
+  }
 }
 
 TEST(OccupancyConfig, RefusesInconsistentProbabilities) {
