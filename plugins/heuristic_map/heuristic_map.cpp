@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
 #include "poiplan/error.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace poiplan::heuristic_map {
 
@@ -67,8 +72,25 @@ HeuristicMap::HeuristicMap(const HeuristicMapConfig& config)
 
 void HeuristicMap::reset(const Box3& bounds_W) {
   resetOccupancy(bounds_W);
-  band_.reset(occupancyGrid().grid(), config_.d_map);
-  pois_.reset(occupancyGrid().grid().origin());
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
+  band_.reset(g, config_.d_map);
+  pois_.reset(g.origin());
+  // The corners of the cell around a query (nearestInBand): a grid one voxel thick along an
+  // axis repeats its one layer. A window move keeps the dims, so these hold until the next reset.
+  const Vec3i& n = g.dims();
+  const int sx = n.x() > 1 ? 1 : 0, sy = n.y() > 1 ? 1 : 0, sz = n.z() > 1 ? 1 : 0;
+  for (int k = 0; k < 8; ++k) {
+    const int kx = (k & 1) * sx, ky = ((k >> 1) & 1) * sy, kz = (k >> 2) * sz;
+    corner_offsets_[std::size_t(k)] = {kx, ky, kz};
+    // As SSE lanes: corners 0-3 then 4-7, x, y, z each.
+    const std::size_t h = std::size_t(k / 4), lane = std::size_t(k % 4);
+    corner_lanes_[h * 12 + lane] = kx;
+    corner_lanes_[h * 12 + 4 + lane] = ky;
+    corner_lanes_[h * 12 + 8 + lane] = kz;
+    corner_steps_[std::size_t(k)] =
+        std::uint32_t(kx + ky * g.strideY() + std::ptrdiff_t(kz) * g.strideZ());
+  }
+  inv_resolution_ = 1.0 / g.resolution();
 }
 
 void HeuristicMap::applyChanges(const map_common::OccupancyChanges& changes) {
@@ -102,7 +124,7 @@ bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
 std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
   const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3& o = g.origin();
-  const double inv = 1.0 / g.resolution();
+  const double inv = inv_resolution_;
   const double ux = (p_W.x() - o.x()) * inv, uy = (p_W.y() - o.y()) * inv,
                uz = (p_W.z() - o.z()) * inv;
   const Vec3i& n = g.dims();
@@ -114,33 +136,87 @@ std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W
     return std::clamp(int(u - 0.5), 0, std::max(dim - 2, 0));
   };
   const int x0 = corner(ux, n.x()), y0 = corner(uy, n.y()), z0 = corner(uz, n.z());
-  const int sx = n.x() > 1 ? 1 : 0, sy = n.y() > 1 ? 1 : 0, sz = n.z() > 1 ? 1 : 0;
-  const std::ptrdiff_t step[3] = {sx, sy * g.strideY(), sz * g.strideZ()};
-  const std::uint32_t base = g.index(x0, y0, z0);
-  // Branch-free: whether a corner is in the band is data dependent and mispredicts.
-  double best = std::numeric_limits<double>::infinity();
-  double bx = 0.0, by = 0.0, bz = 0.0;
+  const std::uint32_t base = g.index(x0, y0, z0), size = std::uint32_t(g.size());
+  // The 8 corners are read straight from the band: base + a fixed step each (corner_steps_),
+  // taken modulo the voxel count for a moved window (base < size, step < size).
+  std::uint32_t at[8];
   for (int k = 0; k < 8; ++k) {
-    const int kx = k & 1, ky = (k >> 1) & 1, kz = k >> 2;
-    const DistanceBand::Cell c = band_.cell(g.step(base, kx * step[0] + ky * step[1] + kz * step[2]));
-    // Obstacle centre in voxel units: its coordinates + 0.5.
-    const double cx = x0 + kx * sx + c.dx + 0.5, cy = y0 + ky * sy + c.dy + 0.5,
-                 cz = z0 + kz * sz + c.dz + 0.5;
-    const double dx = ux - cx, dy = uy - cy, dz = uz - cz;
-    const double sq =
-        c.known() ? dx * dx + dy * dy + dz * dz : std::numeric_limits<double>::infinity();
+    const std::uint32_t i = base + corner_steps_[std::size_t(k)];
+    at[k] = i >= size ? i - size : i;
+  }
+  const auto cellAt = [&](int k) { return band_.cell(at[k]); };
+  // Which corner's obstacle is nearest: chosen in float, relative to corner 0's centre (the
+  // query's offset f from it is in [-0.5, 1.5), the obstacles' offsets are small integers),
+  // without a branch (whether a corner is in the band is data dependent and mispredicts),
+  // four corners per SSE register. The winner's distance is then computed in double as
+  // before; float can only pick another corner among obstacles whose distances agree to
+  // about 1e-5 voxel (test: a brute force over the 8 corners in double,
+  // test_heuristic_map.cpp). Ties keep the first corner, as the scalar loop does.
+  const float fx = float(ux - (x0 + 0.5)), fy = float(uy - (y0 + 0.5)),
+              fz = float(uz - (z0 + 0.5));
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float best = kInf;
+  int winner = 0;
+#if defined(__SSE2__)
+  {
+    static_assert(sizeof(DistanceBand::Cell) == 4);
+    // The cells go into the registers one by one (a 16-byte load of 4-byte stores would stall).
+    const auto word = [&](int k) {
+      std::int32_t w;
+      std::memcpy(&w, &band_.cell(at[k]), sizeof(w));
+      return w;
+    };
+    const __m128 vf[3] = {_mm_set1_ps(fx), _mm_set1_ps(fy), _mm_set1_ps(fz)};
+    const __m128 inf = _mm_set1_ps(kInf);
+    __m128 sq[2];
+    for (int h = 0; h < 2; ++h) {
+      const int k = 4 * h;
+      const __m128i v = _mm_set_epi32(word(k + 3), word(k + 2), word(k + 1), word(k));
+      // Bytes 0, 1, 2 of each cell: dx, dy, dz, sign-extended.
+      const __m128i dx = _mm_srai_epi32(_mm_slli_epi32(v, 24), 24);
+      const __m128i dy = _mm_srai_epi32(_mm_slli_epi32(v, 16), 24);
+      const __m128i dz = _mm_srai_epi32(_mm_slli_epi32(v, 8), 24);
+      const __m128i unknown = _mm_cmpeq_epi32(dx, _mm_set1_epi32(DistanceBand::Cell::kNone));
+      const __m128i* lanes = reinterpret_cast<const __m128i*>(corner_lanes_.data());
+      const __m128 ex = _mm_sub_ps(vf[0], _mm_cvtepi32_ps(_mm_add_epi32(dx, _mm_load_si128(lanes + 3 * h))));
+      const __m128 ey = _mm_sub_ps(vf[1], _mm_cvtepi32_ps(_mm_add_epi32(dy, _mm_load_si128(lanes + 3 * h + 1))));
+      const __m128 ez = _mm_sub_ps(vf[2], _mm_cvtepi32_ps(_mm_add_epi32(dz, _mm_load_si128(lanes + 3 * h + 2))));
+      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
+      const __m128 mask = _mm_castsi128_ps(unknown);
+      sq[h] = _mm_or_ps(_mm_and_ps(mask, inf), _mm_andnot_ps(mask, d2));
+    }
+    __m128 m = _mm_min_ps(sq[0], sq[1]);
+    m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+    m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+    best = _mm_cvtss_f32(m);
+    const int equal = _mm_movemask_ps(_mm_cmpeq_ps(sq[0], m)) |
+                      (_mm_movemask_ps(_mm_cmpeq_ps(sq[1], m)) << 4);
+    winner = equal != 0 ? __builtin_ctz(unsigned(equal)) : 0;
+  }
+#else
+  for (int k = 0; k < 8; ++k) {
+    const DistanceBand::Cell c = cellAt(k);
+    const float ex = fx - float(corner_offsets_[std::size_t(k)][0] + c.dx);
+    const float ey = fy - float(corner_offsets_[std::size_t(k)][1] + c.dy);
+    const float ez = fz - float(corner_offsets_[std::size_t(k)][2] + c.dz);
+    const float sq = c.known() ? ex * ex + ey * ey + ez * ez : kInf;
     const bool closer = sq < best;
     best = closer ? sq : best;
-    bx = closer ? cx : bx;
-    by = closer ? cy : by;
-    bz = closer ? cz : bz;
+    winner = closer ? k : winner;
   }
+#endif
+  if (best == kInf) return std::nullopt;
+  const DistanceBand::Cell c = cellAt(winner);
+  const auto& a = corner_offsets_[std::size_t(winner)];
+  // Obstacle centre in voxel units: its coordinates + 0.5.
+  const double cx = x0 + a[0] + c.dx + 0.5, cy = y0 + a[1] + c.dy + 0.5, cz = z0 + a[2] + c.dz + 0.5;
+  const double dx = ux - cx, dy = uy - cy, dz = uz - cz;
   const double r = g.resolution();
-  const double d = std::sqrt(best) * r;
+  const double d = std::sqrt(dx * dx + dy * dy + dz * dz) * r;
   // The tolerance keeps a voxel centre exactly d_map from an obstacle inside the band
   // whatever the rounding of its coordinates.
   if (!(d <= config_.d_map + kBandEdgeTolerance)) return std::nullopt;
-  return BandHit{d, o + Vec3(bx, by, bz) * r};
+  return BandHit{d, o + Vec3(cx, cy, cz) * r};
 }
 
 namespace {

@@ -20,7 +20,9 @@
 // a mutating call (as every Map).
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 
 #include "distance_band.hpp"
@@ -91,6 +93,11 @@ class HeuristicMap final : public map_common::OccupancyMap {
   HeuristicMapConfig config_;
   DistanceBand band_;
   PoiSet pois_;
+  /// nearestInBand(): the 8 corners' coordinates relative to the first and their index steps.
+  std::array<std::array<int, 3>, 8> corner_offsets_{};
+  std::array<std::uint32_t, 8> corner_steps_{};
+  alignas(16) std::array<std::int32_t, 24> corner_lanes_{};  ///< corner_offsets_ as SSE lanes
+  double inv_resolution_ = 1.0;
 };
 
 }  // namespace poiplan::heuristic_map

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "heuristic_map.hpp"
@@ -217,6 +219,94 @@ TEST(HeuristicMap, AtMostEightBytesPerVoxel) {
   const MapStats s = map.stats();
   EXPECT_EQ(s.voxels, 100u * 100u * 30u);
   EXPECT_LE(double(s.memory_bytes) / double(s.voxels), 8.0);
+}
+
+}  // namespace
+}  // namespace poiplan::heuristic_map
+
+namespace poiplan::heuristic_map {
+namespace {
+
+/// nearestInBand() picks the nearest of the 8 corners' obstacles in float with SSE; this is the
+/// straightforward version in double (the code before issue 23), to compare with.
+struct BruteCorner {
+  bool valid = false;
+  double distance = 0.0;
+  Vec3 obstacle{Vec3::Zero()};
+};
+BruteCorner bruteNearestInBand(const HeuristicMap& map, const Vec3& p) {
+  const auto& g = map.band().grid();
+  const Vec3 u = g.toVoxelUnits(p);
+  const Vec3i& n = g.dims();
+  BruteCorner out;
+  if (!((u.array() >= 0.0).all() && (u.array() < n.cast<double>().array()).all())) return out;
+  const auto corner = [](double v, int dim) {
+    return std::clamp(int(v - 0.5), 0, std::max(dim - 2, 0));
+  };
+  const Vec3i c0(corner(u.x(), n.x()), corner(u.y(), n.y()), corner(u.z(), n.z()));
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_c = Vec3::Zero();
+  for (int k = 0; k < 8; ++k) {
+    const Vec3i kk((k & 1) * (n.x() > 1), ((k >> 1) & 1) * (n.y() > 1), (k >> 2) * (n.z() > 1));
+    const Vec3i v = c0 + kk;
+    const DistanceBand::Cell& cell = map.band().cell(g.index(v));
+    if (!cell.known()) continue;
+    const Vec3 c = (v + Vec3i(cell.dx, cell.dy, cell.dz)).cast<double>() + Vec3::Constant(0.5);
+    const double sq = (u - c).squaredNorm();
+    if (sq < best) {
+      best = sq;
+      best_c = c;
+    }
+  }
+  const double d = std::sqrt(best) * g.resolution();
+  if (!(d <= map.config().d_map + HeuristicMap::kBandEdgeTolerance)) return out;
+  out.valid = true;
+  out.distance = d;
+  out.obstacle = g.origin() + best_c * g.resolution();
+  return out;
+}
+
+TEST(HeuristicMap, BandQueryAgreesWithABruteForceOverTheEightCorners) {
+  // Random obstacles in a rolling map whose window has moved (its indices wrap), queried at
+  // random points, at voxel centres and on cell faces (where corners tie).
+  HeuristicMapConfig c = config(0.5, 0.1);
+  c.occupancy.rolling = true;
+  c.occupancy.window_xy = 3.2;
+  HeuristicMap map(c);
+  map.reset(Box3(Vec3(0, 0, 0), Vec3(6.4, 6.4, 1.6)));
+  map.moveWindow(Vec3i(8, 8, 0));
+  map.moveWindow(Vec3i(8, -8, 0));
+  ASSERT_TRUE(map.band().grid().wraps());
+  const auto& g = map.band().grid();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const Vec3 lo = g.bounds().min(), extent = g.bounds().max() - lo;
+  PointList obstacles;
+  for (int k = 0; k < 60; ++k)
+    obstacles.push_back(lo + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(extent));
+  map.insertObstacles(obstacles);
+  int compared = 0, valid = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Vec3 p = lo + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(extent);
+    if (k % 4 == 1) p = g.centre(g.coordOf(p));  // a voxel centre
+    if (k % 4 == 2) p.x() = lo.x() + std::round((p.x() - lo.x()) / 0.1) * 0.1;  // a face
+    const BruteCorner b = bruteNearestInBand(map, p);
+    const DistanceResult r = map.longTermDistance(p);
+    ASSERT_EQ(r.valid, b.valid) << p.transpose();
+    ++compared;
+    if (!b.valid) continue;
+    ++valid;
+    // The same distance; the obstacle may differ only between equidistant ones.
+    EXPECT_NEAR(r.distance, b.distance, 1e-6) << p.transpose();
+    const auto o = map.closestObstacle(p);
+    ASSERT_TRUE(o);
+    EXPECT_NEAR((p - *o).norm(), b.distance, 1e-6) << p.transpose();
+    if ((*o - b.obstacle).norm() < 1e-9 && b.distance > 0.0) {
+      EXPECT_LT((r.gradient - (p - b.obstacle) / b.distance).norm(), 1e-9) << p.transpose();
+    }
+  }
+  EXPECT_EQ(compared, 20000);
+  EXPECT_GT(valid, 2000);
 }
 
 }  // namespace
