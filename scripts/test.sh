@@ -10,7 +10,8 @@ poiplan_build "$POIPLAN_ROOT/build"
 if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   echo "poiplan: sanitizer build (address, undefined)" >&2
   poiplan_build_sanitized "$POIPLAN_ROOT/build-asan"
-  # The install test rebuilds a plugin outside the tree; once, in the plain build, is enough.
+  # The install test rebuilds a plugin outside the tree, and the browser test drives Chromium on
+  # pages the plain build wrote the same way: once, in the plain build, is enough.
   (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
-     ctest -j "$jobs" --output-on-failure -E '^install\.')
+     ctest -j "$jobs" --output-on-failure -E '^(install|browser)\.')
 fi
