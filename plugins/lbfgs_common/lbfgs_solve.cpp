@@ -3,10 +3,22 @@
 #include <nlopt.hpp>
 
 #include <limits>
+#include <stdexcept>
 
+#include "lbfgs.hpp"
 #include "poiplan/deadline.hpp"
 
 namespace poiplan::optim {
+
+const char* toString(LbfgsBackend backend) {
+  return backend == LbfgsBackend::kNative ? "native" : "nlopt";
+}
+
+LbfgsBackend parseLbfgsBackend(const std::string& name) {
+  if (name == "native") return LbfgsBackend::kNative;
+  if (name == "nlopt") return LbfgsBackend::kNlopt;
+  throw std::invalid_argument("L-BFGS backend '" + name + "' is not one of nlopt, native");
+}
 
 namespace {
 struct CallbackData {
@@ -36,9 +48,82 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
   }
   return f;
 }
-}  // namespace
 
-OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsConfig& config,
+/// The spline objective for the native solver; keeps the cost terms of its lowest value.
+class NativeObjective final : public LbfgsFunction {
+ public:
+  explicit NativeObjective(const SplineObjective& objective) : objective_(objective) {}
+  double evaluate(const double* x, double* g) override {
+    CostTerms terms;
+    const double f = objective_.evaluate(x, g, &terms);
+    if (first_) initial = terms;
+    if (first_ || f < best_f) {
+      best_f = f;
+      best = terms;
+    }
+    first_ = false;
+    return f;
+  }
+  CostTerms initial, best;
+  double best_f = std::numeric_limits<double>::infinity();
+
+ private:
+  const SplineObjective& objective_;
+  bool first_ = true;
+};
+
+OptimizeResult minimiseNatively(const SplineObjective& objective, const LbfgsConfig& config,
+                                const Deadline& deadline, LbfgsWarmStart* warm) {
+  const Stopwatch sw;
+  OptimizeResult result;
+  // Without a caller's warm start, one solver per thread: its storage is kept from one solve
+  // to the next, so a solve of a size it has seen allocates nothing.
+  thread_local LbfgsWarmStart own;
+  LbfgsWarmStart& keep = warm ? *warm : own;
+  std::vector<double> x = objective.initialVariables();
+  const bool from_last = config.warm_start && warm && objective.knotInterval() == keep.last_dt &&
+                         objective.controlPoints(x.data()) == keep.last_output;
+  LbfgsOptions options;
+  options.memory = config.memory;
+  options.max_evaluations = config.max_iterations;
+  options.ftol_rel = config.ftol_rel;
+  options.xtol_rel = config.xtol_rel;
+  NativeObjective f(objective);
+  const LbfgsOutcome out =
+      keep.solver.minimise(f, x.data(), x.size(), options, deadline, from_last);
+  result.initial_cost = f.initial;
+  switch (out.stop) {
+    case LbfgsStop::kFtol:
+    case LbfgsStop::kXtol:
+    case LbfgsStop::kGradient:
+    case LbfgsStop::kRoundoff:
+      result.status = OptimizeStatus::kConverged;
+      break;
+    case LbfgsStop::kMaxEvaluations:
+      result.status = OptimizeStatus::kMaxIterations;
+      break;
+    case LbfgsStop::kDeadline:
+      result.status = OptimizeStatus::kBudgetExceeded;
+      break;
+    case LbfgsStop::kNotFinite:
+      result.status = OptimizeStatus::kFailed;
+      break;
+  }
+  result.stop_reason = toString(out.stop);
+  result.trajectory = objective.trajectory(x.data());
+  if (warm) {
+    keep.last_output = result.trajectory.controlPoints();
+    keep.last_dt = result.trajectory.knotInterval();
+  }
+  // x is the point of the lowest value, whose terms the objective kept.
+  result.final_cost = out.stop == LbfgsStop::kNotFinite ? f.initial : f.best;
+  result.evaluations = out.evaluations;
+  result.iterations = out.iterations;
+  result.time_ms = sw.elapsedMs();
+  return result;
+}
+
+OptimizeResult minimiseWithNlopt(const SplineObjective& objective, const LbfgsConfig& config,
                                  const Deadline& deadline) {
   const Stopwatch sw;
   OptimizeResult result;
@@ -89,6 +174,14 @@ OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsCo
   result.iterations = data.evaluations;  // NLopt does not expose L-BFGS steps separately
   result.time_ms = sw.elapsedMs();
   return result;
+}
+}  // namespace
+
+OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsConfig& config,
+                                 const Deadline& deadline, LbfgsWarmStart* warm) {
+  return config.backend == LbfgsBackend::kNative
+             ? minimiseNatively(objective, config, deadline, warm)
+             : minimiseWithNlopt(objective, config, deadline);
 }
 
 }  // namespace poiplan::optim

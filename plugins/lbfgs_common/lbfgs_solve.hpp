@@ -1,7 +1,13 @@
-// NLopt's L-BFGS (LD_LBFGS) on the discretised objective of Eq. (13): the solver the paper uses
-// (§3.3.3), shared by the nlopt_lbfgs and ego_rebound plugins. NLopt is private to this library.
+// L-BFGS on the discretised objective of Eq. (13), shared by the nlopt_lbfgs and ego_rebound
+// plugins, with two backends: NLopt's (LD_LBFGS, Luksan's code), the solver the paper uses
+// (§3.3.3), and our own (lbfgs.hpp), which keeps NLopt's stopping rules and deadline polling
+// without its per-solve allocation and bookkeeping (docs/performance.md, issue 23). NLopt is
+// private to this library.
 #pragma once
 
+#include <string>
+
+#include "lbfgs.hpp"
 #include "optimizer_params.hpp"
 #include "poiplan/deadline.hpp"
 #include "poiplan/optimizer.hpp"
@@ -9,17 +15,44 @@
 
 namespace poiplan::optim {
 
+enum class LbfgsBackend {
+  kNlopt,   ///< NLopt's LD_LBFGS
+  kNative,  ///< lbfgs.hpp
+};
+const char* toString(LbfgsBackend backend);
+/// "nlopt" or "native"; @throw std::invalid_argument naming the value and the choices.
+LbfgsBackend parseLbfgsBackend(const std::string& name);
+
 struct LbfgsConfig {
   ObjectiveWeights weights;
   int max_iterations = kDefaultMaxIterations;  ///< NLopt counts evaluations (maxeval); L-BFGS needs ~1.1 per step
   double ftol_rel = 1e-5;     ///< relative change of F that counts as converged
   double xtol_rel = 1e-6;     ///< relative change of x that counts as converged
   int memory = 8;             ///< L-BFGS history length (NLopt's vector storage)
+  /// NLopt here (ego_rebound's choice); the nlopt_lbfgs plugin's parameter `backend` picks.
+  LbfgsBackend backend = LbfgsBackend::kNlopt;
+  /// Native only: an optimisation of the trajectory the last one returned starts from its
+  /// curvature pairs (LbfgsWarmStart).
+  bool warm_start = false;
 };
 
-/// Minimises `objective` from its initial variables with NLopt L-BFGS under
-/// `deadline`; fills the status, iterations, costs and trajectory of a result.
+/// What the native solver keeps from one optimisation to the next: its storage, its curvature
+/// pairs, and the trajectory it returned. The sequential planner re-optimises its last result
+/// in every refinement loop after the first and in every safety retry, with a few more POIs or
+/// a larger weight: the curvature of that problem is mostly the last one's (the smoothness and
+/// feasibility terms do not change), so the solve can start from it.
+struct LbfgsWarmStart {
+  LbfgsSolver solver;
+  PointList last_output;  ///< the control points last returned
+  double last_dt = 0.0;
+};
+
+/// Minimises `objective` from its initial variables with the configured L-BFGS under
+/// `deadline`; fills the status, iterations, costs and trajectory of a result. With NLopt,
+/// iterations are the evaluations (NLopt does not count steps); natively, accepted steps.
+/// `warm` (native backend only; null: none) holds the solver between calls; with
+/// config.warm_start, a solve from warm->last_output starts from the last solve's pairs.
 OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsConfig& config,
-                                 const Deadline& deadline);
+                                 const Deadline& deadline, LbfgsWarmStart* warm = nullptr);
 
 }  // namespace poiplan::optim

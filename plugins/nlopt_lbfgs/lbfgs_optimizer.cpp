@@ -10,7 +10,15 @@ ParamSchema LbfgsOptimizer::schema() {
                  "stop when F changes by less than this fraction")
       .addDouble("xtol_rel", d.xtol_rel, 0.0, 1.0, "",
                  "stop when x changes by less than this fraction")
-      .addInt("memory", d.memory, 1, 100, "", "L-BFGS history length");
+      .addInt("memory", d.memory, 1, 100, "", "L-BFGS history length")
+      .addString("backend", "native", {"native", "nlopt"},
+                 "the L-BFGS code: native (our own, lbfgs_common/lbfgs.hpp: two-loop recursion, "
+                 "strong-Wolfe line search, NLopt's stopping rules) or nlopt (NLopt's LD_LBFGS, "
+                 "the paper's solver)")
+      .addBool("warm_start", false,
+               "native backend: an optimisation of the trajectory this optimizer last returned "
+               "(the planner's next refinement loop, a safety retry) starts from the last "
+               "solve's curvature pairs");
   return s;
 }
 
@@ -21,6 +29,8 @@ LbfgsOptimizer::LbfgsOptimizer(const ParamSet& p, const PluginContext& context)
   config_.ftol_rel = p.getDouble("ftol_rel");
   config_.xtol_rel = p.getDouble("xtol_rel");
   config_.memory = static_cast<int>(p.getInt("memory"));
+  config_.backend = parseLbfgsBackend(p.getString("backend"));
+  config_.warm_start = p.getBool("warm_start");
 }
 
 OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
@@ -35,7 +45,7 @@ OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory&
   }
   const SplineObjective objective(initial, w, vehicle_, distanceFieldTerm(map, w.d_opt),
                                   request.workspace);
-  return minimiseWithLbfgs(objective, config_, request.deadline);
+  return minimiseWithLbfgs(objective, config_, request.deadline, &warm_);
 }
 
 }  // namespace poiplan::optim

@@ -1,6 +1,7 @@
-// `nlopt_lbfgs`: Eq. (13) minimised with NLopt's L-BFGS (LD_LBFGS), the
-// solver the paper uses (§3.3.3). The obstacle term reads the map's fused
-// distance d_hat and its gradient at every free control point.
+// `nlopt_lbfgs`: Eq. (13) minimised with L-BFGS: NLopt's (LD_LBFGS), the solver the paper
+// uses (§3.3.3), or our own with NLopt's stopping rules (parameter `backend`, lbfgs_solve.hpp).
+// The obstacle term reads the map's fused distance d_hat and its gradient at every free
+// control point.
 #pragma once
 
 #include "lbfgs_solve.hpp"
@@ -18,6 +19,7 @@ class LbfgsOptimizer final : public Optimizer {
  private:
   LbfgsConfig config_;
   Vehicle vehicle_;
+  LbfgsWarmStart warm_;  ///< the native solver between optimisations
 };
 
 }  // namespace poiplan::optim

@@ -7,6 +7,10 @@
 using namespace poiplan;
 using namespace poiplan::optim;
 
+/// Every test runs with both backends (parameter `backend`).
+class LbfgsBackends : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Both, LbfgsBackends, ::testing::Values("native", "nlopt"));
+
 namespace {
 /// A 0.2 m square pillar at (5, 0.3), full height, in the brute-force test map.
 PluginPtr<Map> pillarMap(PluginRegistry& registry, PointList* points) {
@@ -19,6 +23,12 @@ PluginPtr<Map> pillarMap(PluginRegistry& registry, PointList* points) {
   map->insertObstacles(*points);
   return map;
 }
+/// The plugin's defaults with the backend under test (both run every test below).
+ParamSet paramsWith(const std::string& backend) {
+  auto p = ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs");
+  p.set("backend", backend);
+  return p;
+}
 double clearance(const Trajectory& t, const PointList& obstacles) {
   double m = 1e9;
   for (const auto& s : t.sampleEvery(0.01))
@@ -27,7 +37,7 @@ double clearance(const Trajectory& t, const PointList& obstacles) {
 }
 }  // namespace
 
-TEST(LbfgsOptimizer, ReachesTheClearanceTargetWhereThereIsRoom) {
+TEST_P(LbfgsBackends, ReachesTheClearanceTargetWhereThereIsRoom) {
   auto registry = test::testRegistry();
   PointList pillar;
   auto map = pillarMap(*registry, &pillar);
@@ -35,7 +45,7 @@ TEST(LbfgsOptimizer, ReachesTheClearanceTargetWhereThereIsRoom) {
   line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
   // Knots 0.2 s apart at about 2.5 m/s: the planner's default control point spacing (0.5 m).
   const auto initial = fitBSpline(line, 0.2);
-  LbfgsOptimizer opt(ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs"), PluginContext{});
+  LbfgsOptimizer opt(paramsWith(GetParam()), PluginContext{});
   const double before = clearance(initial, pillar);
   ASSERT_LT(before, 0.5);
   const auto r = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0});
@@ -47,14 +57,14 @@ TEST(LbfgsOptimizer, ReachesTheClearanceTargetWhereThereIsRoom) {
   EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
 }
 
-TEST(LbfgsOptimizer, StopsAtItsDeadline) {
+TEST_P(LbfgsBackends, StopsAtItsDeadline) {
   auto registry = test::testRegistry();
   PointList pillar;
   auto map = pillarMap(*registry, &pillar);
   PolyTrajectory line;
   line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
   const auto initial = fitBSpline(line, 0.2);
-  LbfgsOptimizer opt(ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs"), PluginContext{});
+  LbfgsOptimizer opt(paramsWith(GetParam()), PluginContext{});
   // Expires at its fourth poll: a deadline independent of the machine's speed. The solver
   // needs far more than four evaluations here (the first test above), so only the deadline
   // can stop it this early.
@@ -66,14 +76,14 @@ TEST(LbfgsOptimizer, StopsAtItsDeadline) {
   EXPECT_LT((r.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
 }
 
-TEST(LbfgsOptimizer, LargerObstacleWeightScaleNeverLowersClearance) {
+TEST_P(LbfgsBackends, LargerObstacleWeightScaleNeverLowersClearance) {
   auto registry = test::testRegistry();
   PointList pillar;
   auto map = pillarMap(*registry, &pillar);
   PolyTrajectory line;
   line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
   const auto initial = fitBSpline(line, 0.2);
-  auto params = ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs");
+  auto params = paramsWith(GetParam());
   params.set("lambda_s", 200.0);  // stiff: the pillar cannot push it all the way
   LbfgsOptimizer opt(params, PluginContext{});
   const auto weak = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0});
@@ -105,14 +115,14 @@ double lowestZ(const BSplineTrajectory& t) {
 
 // The slab pushes a line at z = 0.5 (0.5 m under it, d_opt 1 m) towards the
 // floor; the workspace box (the map shrunk by a 0.15 m body) stops it there.
-TEST(LbfgsOptimizer, WorkspaceBoundKeepsTheTrajectoryAboveTheFloor) {
+TEST_P(LbfgsBackends, WorkspaceBoundKeepsTheTrajectoryAboveTheFloor) {
   auto registry = test::testRegistry();
   auto map = slabMap(*registry);
   PolyTrajectory line;
   line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 0.5)}, State{Vec3(10, 0, 0.5)}, 7.0));
   const auto initial = fitBSpline(line, 0.2);
   const Box3 box(Vec3(-0.85, -4.85, 0.15), Vec3(10.85, 4.85, 2.85));
-  auto params = ParamSet::defaults(LbfgsOptimizer::schema(), "lbfgs");
+  auto params = paramsWith(GetParam());
   params.set("lambda_o", 10.0);  // a strong push, as after safety retries
   LbfgsOptimizer opt(params, PluginContext{});
   const auto bounded = opt.optimize(*map, initial, OptimizeRequest{Deadline(), 1.0, 1.0, box});
@@ -130,4 +140,63 @@ TEST(LbfgsOptimizer, WorkspaceBoundKeepsTheTrajectoryAboveTheFloor) {
   EXPECT_GE(lowestZ(bounded.trajectory), 0.15 - 0.005);
   EXPECT_LT(lowestZ(bounded.trajectory), 0.3);
   EXPECT_LT((bounded.trajectory.endState().p - initial.endState().p).norm(), 1e-12);
+}
+
+// The native solver against NLopt's on the pillar problem, with the same stopping rules: both
+// run to the 200 evaluations here (the valley along the pillar is flat), and the native one
+// ends within a few per cent of NLopt's cost (2 % above it to 10 % below, by scale).
+TEST(LbfgsOptimizer, NativeReachesNloptsCostOnThePillar) {
+  auto registry = test::testRegistry();
+  PointList pillar;
+  auto map = pillarMap(*registry, &pillar);
+  PolyTrajectory line;
+  line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
+  const auto initial = fitBSpline(line, 0.2);
+  LbfgsOptimizer native(paramsWith("native"), PluginContext{});
+  LbfgsOptimizer nlopt(paramsWith("nlopt"), PluginContext{});
+  for (double scale : {1.0, 4.0, 16.0}) {
+    const OptimizeRequest request{Deadline(), scale, 1.0};
+    const auto a = native.optimize(*map, initial, request);
+    const auto b = nlopt.optimize(*map, initial, request);
+    EXPECT_NE(a.status, OptimizeStatus::kFailed) << a.stop_reason;
+    EXPECT_DOUBLE_EQ(a.initial_cost.total(), b.initial_cost.total());
+    EXPECT_LT(a.final_cost.total(), 1.05 * b.final_cost.total()) << "scale " << scale;
+    EXPECT_LT(a.final_cost.total(), 0.1 * a.initial_cost.total()) << "scale " << scale;
+    EXPECT_GT(clearance(a.trajectory, pillar), 0.9) << "scale " << scale;
+  }
+}
+
+// A warm start only applies to the trajectory the optimizer last returned: any other input
+// is solved from scratch, exactly as by a fresh optimizer.
+TEST(LbfgsOptimizer, AWarmStartAppliesOnlyToTheLastResult) {
+  auto registry = test::testRegistry();
+  PointList pillar;
+  auto map = pillarMap(*registry, &pillar);
+  PolyTrajectory line;
+  line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
+  const auto a = fitBSpline(line, 0.2);
+  PolyTrajectory other;
+  other.append(PolySegment::minimumJerk(State{Vec3(0, 0.2, 1.4)}, State{Vec3(10, 0, 1.5)}, 7.0));
+  const auto b = fitBSpline(other, 0.2);
+  auto params = paramsWith("native");
+  params.set("warm_start", true);
+  LbfgsOptimizer used(params, PluginContext{}), fresh(params, PluginContext{});
+  const OptimizeRequest request{Deadline(), 1.0, 1.0};
+  const auto first = used.optimize(*map, a, request);
+  const auto from_used = used.optimize(*map, b, request);
+  const auto from_fresh = fresh.optimize(*map, b, request);
+  EXPECT_EQ(from_used.evaluations, from_fresh.evaluations);
+  EXPECT_EQ(from_used.trajectory.controlPoints(), from_fresh.trajectory.controlPoints());
+  // Re-optimised with a stronger push (a safety retry), warm or cold: nearly the same cost
+  // and the clearance target reached (both run to the evaluation cap on this flat problem).
+  LbfgsOptimizer cold(paramsWith("native"), PluginContext{});
+  (void)used.optimize(*map, a, request);
+  const auto again = used.optimize(*map, first.trajectory, OptimizeRequest{Deadline(), 4.0, 1.0});
+  const auto again_cold =
+      cold.optimize(*map, first.trajectory, OptimizeRequest{Deadline(), 4.0, 1.0});
+  EXPECT_NE(again.status, OptimizeStatus::kFailed) << again.stop_reason;
+  EXPECT_NEAR(again.final_cost.total(), again_cold.final_cost.total(),
+              0.05 * again_cold.final_cost.total());
+  EXPECT_GT(clearance(again.trajectory, pillar), 0.9);
+  EXPECT_GT(clearance(again_cold.trajectory, pillar), 0.9);
 }
