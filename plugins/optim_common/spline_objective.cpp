@@ -48,6 +48,8 @@ SplineObjective::SplineObjective(const BSplineTrajectory& initial, const Objecti
   }
   num_free_ = fixed_.size() - 6;
   if (workspace && !workspace->isEmpty()) bounds_ = widenedToBoundary(*workspace, fixed_);
+  scratch_q_ = fixed_;
+  scratch_g_.assign(fixed_.size(), Vec3::Zero());
 }
 
 std::vector<double> SplineObjective::initialVariables() const {
@@ -82,9 +84,13 @@ double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms
 
 double SplineObjective::evaluate(const double* x, double* grad, CostTerms* terms,
                                  bool with_feasibility) const {
-  const PointList q = controlPoints(x);
+  // The scratch control points and gradient, sized once by the constructor: an evaluation
+  // allocates nothing (issue 23).
+  PointList& q = scratch_q_;
+  for (std::size_t i = 0; i < num_free_; ++i) q[3 + i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
   const std::size_t n = q.size();
-  PointList g(n, Vec3::Zero());  // gradient w.r.t. every control point; fixed ones dropped
+  PointList& g = scratch_g_;  // gradient w.r.t. every control point; fixed ones dropped
+  std::fill(g.begin(), g.end(), Vec3::Zero());
   CostTerms c;
 
   // Smoothness: third differences.

@@ -53,6 +53,8 @@ using ObstacleTerm = std::function<double(std::size_t index, const Vec3& q, Vec3
 /// phi(d(q)) from a map's fused distance field (heuristic map, ESDF, point map).
 ObstacleTerm distanceFieldTerm(const Map& map, double d_opt);
 
+/// Thread safety: evaluate() writes scratch buffers of the object; one evaluation at a time
+/// per object (each optimisation builds its own).
 class SplineObjective {
  public:
   /// `workspace`: the box the free control points must stay in (nothing: no
@@ -93,6 +95,8 @@ class SplineObjective {
   Vehicle vehicle_;
   ObstacleTerm obstacle_;
   std::optional<Box3> bounds_;
+  /// evaluate()'s control points (the fixed ones in place) and gradient, kept between calls.
+  mutable PointList scratch_q_, scratch_g_;
 };
 
 /// The box that keeps a problem feasible: `workspace` grown to contain the first
