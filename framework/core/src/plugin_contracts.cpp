@@ -30,17 +30,19 @@ std::string compare(const char* what, const Vec3& got, const Vec3& want, double 
 
 std::string checkDistance(const DistanceResult& r, const Vec3& p) {
   if (!r.valid) return "";
-  const std::string at = "distance(" + fmt(p) + ") ";
-  if (!std::isfinite(r.distance)) return at + "is valid but not finite";
-  if (!r.gradient.allFinite()) return at + "is valid with a gradient that is not finite";
+  // The message is formatted only for a breach: the planner checks every answer it uses, and
+  // formatting p each time cost more than the map's queries (issue 23).
+  const auto at = [&p] { return "distance(" + fmt(p) + ") "; };
+  if (!std::isfinite(r.distance)) return at() + "is valid but not finite";
+  if (!r.gradient.allFinite()) return at() + "is valid with a gradient that is not finite";
   const double g = r.gradient.norm();
   const bool exact =
       r.source == DistanceSource::kLongTerm || r.source == DistanceSource::kShortTerm;
   if (exact && std::abs(g - 1.0) > kUnitGradientTol)
-    return at + "is valid (source " + toString(r.source) + ") with a gradient of length " + fmt(g) +
-           "; an exact distance has a unit gradient (allowed " + fmt(kUnitGradientTol) + ")";
+    return at() + "is valid (source " + toString(r.source) + ") with a gradient of length " +
+           fmt(g) + "; an exact distance has a unit gradient (allowed " + fmt(kUnitGradientTol) + ")";
   if (r.source == DistanceSource::kField && g > kFieldGradientMax)
-    return at + "has a gradient of length " + fmt(g) +
+    return at() + "has a gradient of length " + fmt(g) +
            "; a distance field's gradient is at most sqrt(3) long";
   return "";
 }
@@ -48,15 +50,15 @@ std::string checkDistance(const DistanceResult& r, const Vec3& p) {
 std::string checkClosestObstacle(const std::optional<Vec3>& obstacle, const Vec3& p, double radius,
                                  double slack, const Box3& bounds) {
   if (!obstacle) return "";
-  const std::string at = "the closest obstacle to " + fmt(p) + " ";
-  if (!obstacle->allFinite()) return at + "is not finite";
+  const auto at = [&p] { return "the closest obstacle to " + fmt(p) + " "; };  // for a breach only
+  if (!obstacle->allFinite()) return at() + "is not finite";
   const Box3 grown(bounds.min() - Vec3::Constant(slack), bounds.max() + Vec3::Constant(slack));
   if (!grown.contains(*obstacle))
-    return at + "is " + fmt(*obstacle) + ", outside the map's bounds " + fmt(bounds.min()) +
+    return at() + "is " + fmt(*obstacle) + ", outside the map's bounds " + fmt(bounds.min()) +
            " to " + fmt(bounds.max());
   const double d = (*obstacle - p).norm();
   if (std::isfinite(radius) && d > radius + slack)
-    return at + "is " + fmt(*obstacle) + ", " + fmt(d) + " m away, beyond the radius " +
+    return at() + "is " + fmt(*obstacle) + ", " + fmt(d) + " m away, beyond the radius " +
            fmt(radius) + " m it was asked within";
   return "";
 }
