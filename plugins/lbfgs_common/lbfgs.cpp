@@ -63,9 +63,8 @@ double cubicStep(double a, double fa, double ga, double b, double fb, double gb)
 }
 }  // namespace
 
-void LbfgsSolver::reserve(std::size_t n, int memory, bool warm) {
+void LbfgsSolver::reserve(std::size_t n, int memory) {
   const int m = std::max(1, memory);
-  if (warm && n == n_ && m == m_) return;
   if (n != n_ || m != m_) {
     n_ = n;
     m_ = m;
@@ -115,9 +114,8 @@ void LbfgsSolver::direction() {
 }
 
 LbfgsOutcome LbfgsSolver::minimise(LbfgsFunction& f, double* x, std::size_t n,
-                                   const LbfgsOptions& options, const Deadline& deadline,
-                                   bool warm) {
-  reserve(n, options.memory, warm);
+                                   const LbfgsOptions& options, const Deadline& deadline) {
+  reserve(n, options.memory);
   LbfgsOutcome out;
   double best = std::numeric_limits<double>::infinity();
   bool stopped = false;  // the deadline expired or the evaluations ran out: poll no more

@@ -64,16 +64,12 @@ class LbfgsSolver {
  public:
   /// Minimises `f` from x (n entries), leaving in x the point of the lowest value evaluated
   /// (a caller that wants more of that point than f keeps it from its own evaluate()).
-  /// `warm`: start from the curvature pairs of the previous solve instead of none, when it had
-  /// the same size and memory (a warm start for a problem close to the last one).
   LbfgsOutcome minimise(LbfgsFunction& f, double* x, std::size_t n, const LbfgsOptions& options,
-                        const Deadline& deadline, bool warm = false);
-  /// Curvature pairs held from the last solve.
-  int storedPairs() const { return stored_; }
+                        const Deadline& deadline);
 
  private:
-  /// Sizes the storage; keeps the pairs only when `warm` and the size and memory are unchanged.
-  void reserve(std::size_t n, int memory, bool warm);
+  /// Sizes the storage (kept when the size and memory are unchanged) and forgets the pairs.
+  void reserve(std::size_t n, int memory);
   /// d = -H g by the two-loop recursion over the `stored_` newest pairs.
   void direction();
 

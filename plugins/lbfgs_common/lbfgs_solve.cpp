@@ -73,24 +73,19 @@ class NativeObjective final : public LbfgsFunction {
 };
 
 OptimizeResult minimiseNatively(const SplineObjective& objective, const LbfgsConfig& config,
-                                const Deadline& deadline, LbfgsWarmStart* warm) {
+                                const Deadline& deadline, LbfgsWorkspace* workspace) {
   const Stopwatch sw;
   OptimizeResult result;
-  // Without a caller's warm start, one solver per thread: its storage is kept from one solve
-  // to the next, so a solve of a size it has seen allocates nothing.
-  thread_local LbfgsWarmStart own;
-  LbfgsWarmStart& keep = warm ? *warm : own;
+  thread_local LbfgsWorkspace own;
+  LbfgsSolver& solver = (workspace ? *workspace : own).solver;
   std::vector<double> x = objective.initialVariables();
-  const bool from_last = config.warm_start && warm && objective.knotInterval() == keep.last_dt &&
-                         objective.controlPoints(x.data()) == keep.last_output;
   LbfgsOptions options;
   options.memory = config.memory;
   options.max_evaluations = config.max_iterations;
   options.ftol_rel = config.ftol_rel;
   options.xtol_rel = config.xtol_rel;
   NativeObjective f(objective);
-  const LbfgsOutcome out =
-      keep.solver.minimise(f, x.data(), x.size(), options, deadline, from_last);
+  const LbfgsOutcome out = solver.minimise(f, x.data(), x.size(), options, deadline);
   result.initial_cost = f.initial;
   switch (out.stop) {
     case LbfgsStop::kFtol:
@@ -111,10 +106,6 @@ OptimizeResult minimiseNatively(const SplineObjective& objective, const LbfgsCon
   }
   result.stop_reason = toString(out.stop);
   result.trajectory = objective.trajectory(x.data());
-  if (warm) {
-    keep.last_output = result.trajectory.controlPoints();
-    keep.last_dt = result.trajectory.knotInterval();
-  }
   // x is the point of the lowest value, whose terms the objective kept.
   result.final_cost = out.stop == LbfgsStop::kNotFinite ? f.initial : f.best;
   result.evaluations = out.evaluations;
@@ -178,9 +169,9 @@ OptimizeResult minimiseWithNlopt(const SplineObjective& objective, const LbfgsCo
 }  // namespace
 
 OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsConfig& config,
-                                 const Deadline& deadline, LbfgsWarmStart* warm) {
+                                 const Deadline& deadline, LbfgsWorkspace* workspace) {
   return config.backend == LbfgsBackend::kNative
-             ? minimiseNatively(objective, config, deadline, warm)
+             ? minimiseNatively(objective, config, deadline, workspace)
              : minimiseWithNlopt(objective, config, deadline);
 }
 

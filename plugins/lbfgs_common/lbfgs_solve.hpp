@@ -31,28 +31,19 @@ struct LbfgsConfig {
   int memory = 8;             ///< L-BFGS history length (NLopt's vector storage)
   /// NLopt here (ego_rebound's choice); the nlopt_lbfgs plugin's parameter `backend` picks.
   LbfgsBackend backend = LbfgsBackend::kNlopt;
-  /// Native only: an optimisation of the trajectory the last one returned starts from its
-  /// curvature pairs (LbfgsWarmStart).
-  bool warm_start = false;
 };
 
-/// What the native solver keeps from one optimisation to the next: its storage, its curvature
-/// pairs, and the trajectory it returned. The sequential planner re-optimises its last result
-/// in every refinement loop after the first and in every safety retry, with a few more POIs or
-/// a larger weight: the curvature of that problem is mostly the last one's (the smoothness and
-/// feasibility terms do not change), so the solve can start from it.
-struct LbfgsWarmStart {
+/// The native solver's storage, kept by a caller from one optimisation to the next so that a
+/// solve of a size it has seen allocates nothing.
+struct LbfgsWorkspace {
   LbfgsSolver solver;
-  PointList last_output;  ///< the control points last returned
-  double last_dt = 0.0;
 };
 
 /// Minimises `objective` from its initial variables with the configured L-BFGS under
 /// `deadline`; fills the status, iterations, costs and trajectory of a result. With NLopt,
 /// iterations are the evaluations (NLopt does not count steps); natively, accepted steps.
-/// `warm` (native backend only; null: none) holds the solver between calls; with
-/// config.warm_start, a solve from warm->last_output starts from the last solve's pairs.
+/// `workspace` (native backend only; null: one per thread) holds the solver between calls.
 OptimizeResult minimiseWithLbfgs(const SplineObjective& objective, const LbfgsConfig& config,
-                                 const Deadline& deadline, LbfgsWarmStart* warm = nullptr);
+                                 const Deadline& deadline, LbfgsWorkspace* workspace = nullptr);
 
 }  // namespace poiplan::optim

@@ -14,11 +14,7 @@ ParamSchema LbfgsOptimizer::schema() {
       .addString("backend", "native", {"native", "nlopt"},
                  "the L-BFGS code: native (our own, lbfgs_common/lbfgs.hpp: two-loop recursion, "
                  "strong-Wolfe line search, NLopt's stopping rules) or nlopt (NLopt's LD_LBFGS, "
-                 "the paper's solver)")
-      .addBool("warm_start", false,
-               "native backend: an optimisation of the trajectory this optimizer last returned "
-               "(the planner's next refinement loop, a safety retry) starts from the last "
-               "solve's curvature pairs");
+                 "the paper's solver)");
   return s;
 }
 
@@ -30,7 +26,6 @@ LbfgsOptimizer::LbfgsOptimizer(const ParamSet& p, const PluginContext& context)
   config_.xtol_rel = p.getDouble("xtol_rel");
   config_.memory = static_cast<int>(p.getInt("memory"));
   config_.backend = parseLbfgsBackend(p.getString("backend"));
-  config_.warm_start = p.getBool("warm_start");
 }
 
 OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
@@ -45,7 +40,7 @@ OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory&
   }
   const SplineObjective objective(initial, w, vehicle_, distanceFieldTerm(map, w.d_opt),
                                   request.workspace);
-  return minimiseWithLbfgs(objective, config_, request.deadline, &warm_);
+  return minimiseWithLbfgs(objective, config_, request.deadline, &workspace_);
 }
 
 }  // namespace poiplan::optim

@@ -19,7 +19,7 @@ class LbfgsOptimizer final : public Optimizer {
  private:
   LbfgsConfig config_;
   Vehicle vehicle_;
-  LbfgsWarmStart warm_;  ///< the native solver between optimisations
+  LbfgsWorkspace workspace_;  ///< the native solver's storage between optimisations
 };
 
 }  // namespace poiplan::optim

@@ -165,38 +165,3 @@ TEST(LbfgsOptimizer, NativeReachesNloptsCostOnThePillar) {
     EXPECT_GT(clearance(a.trajectory, pillar), 0.9) << "scale " << scale;
   }
 }
-
-// A warm start only applies to the trajectory the optimizer last returned: any other input
-// is solved from scratch, exactly as by a fresh optimizer.
-TEST(LbfgsOptimizer, AWarmStartAppliesOnlyToTheLastResult) {
-  auto registry = test::testRegistry();
-  PointList pillar;
-  auto map = pillarMap(*registry, &pillar);
-  PolyTrajectory line;
-  line.append(PolySegment::minimumJerk(State{Vec3(0, 0, 1.5)}, State{Vec3(10, 0, 1.5)}, 7.0));
-  const auto a = fitBSpline(line, 0.2);
-  PolyTrajectory other;
-  other.append(PolySegment::minimumJerk(State{Vec3(0, 0.2, 1.4)}, State{Vec3(10, 0, 1.5)}, 7.0));
-  const auto b = fitBSpline(other, 0.2);
-  auto params = paramsWith("native");
-  params.set("warm_start", true);
-  LbfgsOptimizer used(params, PluginContext{}), fresh(params, PluginContext{});
-  const OptimizeRequest request{Deadline(), 1.0, 1.0};
-  const auto first = used.optimize(*map, a, request);
-  const auto from_used = used.optimize(*map, b, request);
-  const auto from_fresh = fresh.optimize(*map, b, request);
-  EXPECT_EQ(from_used.evaluations, from_fresh.evaluations);
-  EXPECT_EQ(from_used.trajectory.controlPoints(), from_fresh.trajectory.controlPoints());
-  // Re-optimised with a stronger push (a safety retry), warm or cold: nearly the same cost
-  // and the clearance target reached (both run to the evaluation cap on this flat problem).
-  LbfgsOptimizer cold(paramsWith("native"), PluginContext{});
-  (void)used.optimize(*map, a, request);
-  const auto again = used.optimize(*map, first.trajectory, OptimizeRequest{Deadline(), 4.0, 1.0});
-  const auto again_cold =
-      cold.optimize(*map, first.trajectory, OptimizeRequest{Deadline(), 4.0, 1.0});
-  EXPECT_NE(again.status, OptimizeStatus::kFailed) << again.stop_reason;
-  EXPECT_NEAR(again.final_cost.total(), again_cold.final_cost.total(),
-              0.05 * again_cold.final_cost.total());
-  EXPECT_GT(clearance(again.trajectory, pillar), 0.9);
-  EXPECT_GT(clearance(again_cold.trajectory, pillar), 0.9);
-}
