@@ -15,6 +15,7 @@
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_contracts.hpp"
 #include "poiplan/retime.hpp"
+#include "closest_chain.hpp"
 
 namespace poiplan {
 
@@ -234,6 +235,13 @@ std::optional<OptimizeResult> SequentialPlanner::optimizeChecked(const BSplineTr
   return std::nullopt;
 }
 
+namespace {
+/// How much further than asked the chains of exposeObstacles query the map [m]: the next
+/// points within this of a point with nothing near are answered without a query
+/// (closest_chain.hpp). Measured in docs/performance.md (issue 23).
+constexpr double kChainMargin = 0.0;
+}  // namespace
+
 SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
                                                               const Trajectory& traj,
                                                               double spacing, double radius,
@@ -251,28 +259,21 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   const auto breach = [&](std::string broken) {
     if (out.broken.empty()) out.broken = std::move(broken);
   };
-  // The closest obstacle of a point lies within d + |step| of the next point (the triangle
-  // inequality), so each query may search a smaller radius than the last answer allows: the
-  // same answer, fewer bricks visited.
-  struct Chain {
-    Vec3 p{Vec3::Zero()};
-    double d = -1.0;  ///< the last answer's distance; < 0: none
-    double radius(const Vec3& q, double r) const {
-      return d < 0.0 ? r : std::min(r, d + (q - p).norm() + 1e-9);
-    }
-    void record(const Vec3& q, const std::optional<Vec3>& c) {
-      p = q;
-      d = c ? (*c - q).norm() : -1.0;
-    }
+  // Each chain of nearby points (the samples, and the corridor points on each side) asks the
+  // map less often and within smaller radii than one query per point, with the same answers
+  // (closest_chain.hpp). The host checks what the map answered, within what it was asked.
+  detail::ClosestChain along(kChainMargin);
+  const auto ask = [&](detail::ClosestChain& chain, const Vec3& q) {
+    detail::ClosestChain::Asked asked;
+    const auto c = chain.within(map, q, r, &asked);
+    if (asked.map)
+      breach(contracts::checkClosestObstacle(asked.answer, q, asked.radius, slack, bounds));
+    return c;
   };
-  Chain along;
   for (const Vec3& p : samples) {
     std::optional<Vec3> c;
     if (radius > 0.0) {
-      const double within = along.radius(p, r);
-      c = map.closestObstacleWithin(p, within);
-      breach(contracts::checkClosestObstacle(c, p, within, slack, bounds));
-      along.record(p, c);
+      c = ask(along, p);
     } else {
       c = map.closestObstacle(p);
       // closestObstacle() answers where the map knows it (the band, or everywhere for a full
@@ -293,7 +294,10 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
   // their closest obstacles, those the optimizer will push the trajectory toward. Without
   // them each loop's move exposes the next ones, and the loop runs on (docs/results-poi.md).
   if (radius > 0.0 && corridor > 0.0) {
-    Chain side[4];
+    detail::ClosestChain side[4] = {detail::ClosestChain(kChainMargin),
+                                    detail::ClosestChain(kChainMargin),
+                                    detail::ClosestChain(kChainMargin),
+                                    detail::ClosestChain(kChainMargin)};
     for (std::size_t i = 0; i < samples.size(); i += 3) {
       const Vec3 t = (samples[std::min(i + 1, samples.size() - 1)] - samples[i > 0 ? i - 1 : 0]);
       if (t.norm() < 1e-9) continue;
@@ -307,14 +311,11 @@ SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
         const Vec3 q = samples[i] + corridor * offsets[k];
         const Occupancy o = map.occupancy(q);
         if (o == Occupancy::kOccupied || o == Occupancy::kOutOfBounds) {
-          side[k].d = -1.0;
+          side[k].forget();
           continue;
         }
-        const double within = side[k].radius(q, r);
-        const auto c = map.closestObstacleWithin(q, within);
-        breach(contracts::checkClosestObstacle(c, q, within, slack, bounds));
+        const auto c = ask(side[k], q);
         if (!out.broken.empty()) return out;
-        side[k].record(q, c);
         if (c) keep(*c, samples[i]);
       }
     }
