@@ -33,6 +33,9 @@ bool converged(LbfgsStop stop) {
 }
 
 namespace {
+/// Steps in a row a tolerance must hold for (Luksan's MTESF and MTESX).
+constexpr int kTolSteps = 2;
+
 double dot(const double* a, const double* b, std::size_t n) {
   double s = 0.0;
   for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
@@ -166,6 +169,7 @@ LbfgsOutcome LbfgsSolver::minimise(LbfgsFunction& f, double* x, std::size_t n,
     return finish();
   }
 
+  int ftol_steps = 0, xtol_steps = 0;  // consecutive steps that met each tolerance
   for (;;) {
     direction();
     double dg0 = dot(d_.data(), g_.data(), n);
@@ -270,7 +274,7 @@ LbfgsOutcome LbfgsSolver::minimise(LbfgsFunction& f, double* x, std::size_t n,
     for (std::size_t i = 0; i < n; ++i) {
       s[i] = x_trial_[i] - x[i];
       y[i] = g_trial_[i] - g_[i];
-      if (!relstop(x[i], x_trial_[i], options.xtol_rel)) xtol = false;
+      if (!(std::abs(s[i]) < options.xtol_rel * std::abs(x_trial_[i]))) xtol = false;
       x[i] = x_trial_[i];
     }
     std::swap(g_, g_trial_);
@@ -285,11 +289,15 @@ LbfgsOutcome LbfgsSolver::minimise(LbfgsFunction& f, double* x, std::size_t n,
     const double f_old = fx;
     fx = f_acc;
     ++out.iterations;
-    if (relstop(f_old, fx, options.ftol_rel)) {
+    // As Luksan's PLIS (NLopt's LD_LBFGS) does: a tolerance stops the solve only after it has
+    // held for two steps in a row, not at one short step in a flat stretch.
+    ftol_steps = relstop(f_old, fx, options.ftol_rel) ? ftol_steps + 1 : 0;
+    xtol_steps = xtol ? xtol_steps + 1 : 0;
+    if (ftol_steps >= kTolSteps) {
       out.stop = LbfgsStop::kFtol;
       return finish();
     }
-    if (xtol) {
+    if (xtol_steps >= kTolSteps) {
       out.stop = LbfgsStop::kXtol;
       return finish();
     }

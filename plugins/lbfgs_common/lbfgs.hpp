@@ -4,10 +4,11 @@
 // hot path: the history lives in storage allocated once per size (a ring of `memory` pairs),
 // and a solve allocates nothing once the solver has seen a problem of that size.
 //
-// The stopping rules are NLopt's (relstop in nlopt/src/util/stop.c, as Luksan's L-BFGS applies
-// them after every step): |f_k - f_{k-1}| < ftol_rel * (|f_k| + |f_{k-1}|) / 2, every
-// |x_k,i - x_{k-1},i| < xtol_rel * (|x_k,i| + |x_{k-1},i|) / 2, or `max_evaluations` function
-// evaluations; and a gradient test, |g|_inf <= gtol * max(1, |f|), which Luksan has as well.
+// The stopping rules are those of Luksan's PLIS, which NLopt's LD_LBFGS runs: the relative
+// change of f (NLopt's relstop: |f_k - f_{k-1}| < ftol_rel * (|f_k| + |f_{k-1}|) / 2) or of
+// every x_i (|x_k,i - x_{k-1},i| < xtol_rel * |x_k,i|, NLopt's stop_dx), each only once it has
+// held for two steps in a row (PLIS's MTESF = MTESX = 2); `max_evaluations` function
+// evaluations; and a gradient test, |g|_inf <= gtol * max(1, |f|) (PLIS: |g|_inf <= 1e-8).
 // The deadline is polled before every evaluation but the first, and no more once it has expired.
 //
 // Thread safety: one solve at a time per LbfgsSolver.

@@ -149,8 +149,9 @@ TEST(Flight, ShortFlightThroughASmallForestReachesTheGoalWithoutCollision) {
   EXPECT_LE(r.max_speed, stack.vehicle.max_vel * 1.01);
   EXPECT_GT(r.frames.size(), 15u);
   EXPECT_GT(stack.map->stats().occupied_voxels, 0u);  // the map was built from frames
-  // The map started unknown: far corners it never saw stay unknown.
-  EXPECT_EQ(stack.map->occupancy(Vec3(5.9, 3.9, 2.9)), Occupancy::kUnknown);
+  // The map started unknown: a far corner it never saw stays unknown. Behind the start: the
+  // goal's corners are in view of the last approach, depending on its heading.
+  EXPECT_EQ(stack.map->occupancy(Vec3(-5.9, 3.9, 2.9)), Occupancy::kUnknown);
   expectContinuousReplans(r, stack.vehicle, testOptions().step);
 }
 
