@@ -48,3 +48,8 @@ add_test(NAME cli.reproduce_paper_ci
                  --out ${BENCH_OUT}/paper)
 set_tests_properties(cli.reproduce_paper_ci PROPERTIES TIMEOUT 900
                      PASS_REGULAR_EXPRESSION "wrote .*results.md")
+# Issue 24's 3-D queries, short form: every searcher in a small hall and canopy, untimed.
+add_test(NAME cli.structure_queries_every_searcher
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/structure_queries.sh ${POIPLAN_EXE}
+                 ${BENCH_OUT}/structure ${PROJECT_SOURCE_DIR}/configs)
+set_tests_properties(cli.structure_queries_every_searcher PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
