@@ -73,8 +73,17 @@ add_test(NAME contract.suite_names_a_searcher_that_throws
          COMMAND ${SUITE_FAILS_WITH} "*EmptyMapGivesAStraight*"
                  "searcher 'test_line' threw an exception of a type that is not std::exception; a searcher reports failure through SearchResult"
                  --not "Unknown C\\+\\+ exception")
+# - with fault=wrong_start its trajectory starts 0.7 m off: each broken rule is one line with
+#   the count of samples that break it, not one line per sample.
+add_test(NAME contract.suite_reports_a_broken_rule_once
+         COMMAND ${SUITE_FAILS_WITH} "*EmptyMapGivesAStraight*"
+                 --once "in an empty map the trajectory keeps to the straight line \\(1 mm\\): broken at [0-9]+ sample\\(s\\); the first: t = 0"
+                 --not "off the straight line at t")
 set_tests_properties(contract.suite_catches_a_searcher_that_never_polls
-                     contract.suite_names_a_searcher_that_throws PROPERTIES TIMEOUT 300)
+                     contract.suite_names_a_searcher_that_throws
+                     contract.suite_reports_a_broken_rule_once PROPERTIES TIMEOUT 300)
+set_tests_properties(contract.suite_reports_a_broken_rule_once PROPERTIES
+  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR};POIPLAN_CONTRACT_PARAMS=fault=wrong_start")
 set_tests_properties(contract.suite_catches_a_searcher_that_never_polls PROPERTIES
   ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR}")
 set_tests_properties(contract.suite_names_a_searcher_that_throws PROPERTIES

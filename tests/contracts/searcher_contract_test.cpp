@@ -26,6 +26,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "contract_support.hpp"
 #include "poiplan/error.hpp"
@@ -81,6 +82,36 @@ struct Scene {
 };
 
 using ContractParam = std::tuple<SearcherCase, std::string /*map*/>;
+
+/// One failure line per broken rule, not one per sample: counts the samples that break the
+/// rule and reports how many, with the first, when it goes out of scope (a start 0.5 m off
+/// used to print the same line for each of 360 samples).
+class RuleTally {
+ public:
+  explicit RuleTally(std::string rule) : rule_(std::move(rule)) {}
+  RuleTally(const RuleTally&) = delete;
+  RuleTally& operator=(const RuleTally&) = delete;
+  /// `describe()` names the sample; called only for the first that breaks the rule.
+  template <class Describe>
+  void check(bool ok, Describe describe) {
+    if (!ok && broken_++ == 0) first_ = describe();
+  }
+  ~RuleTally() {
+    if (broken_ > 0)
+      ADD_FAILURE() << rule_ << ": broken at " << broken_ << " sample(s); the first: " << first_;
+  }
+
+ private:
+  std::string rule_;
+  std::size_t broken_ = 0;
+  std::string first_;
+};
+
+std::string str(const Vec3& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
 
 class SearcherContract : public ::testing::TestWithParam<ContractParam> {
  protected:
@@ -197,12 +228,15 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     EXPECT_LT((s1.v - goal.v).norm(), 1e-6);
     EXPECT_LT((s1.a - goal.a).norm(), 1e-6);
     double worst_v = 0, worst_a = 0, clearance = std::numeric_limits<double>::infinity();
-    for (const auto& s : traj.sampleEvery(0.01)) {
-      worst_v = std::max(worst_v, s.v.norm());
-      worst_a = std::max(worst_a, s.a.norm());
-      if (!scene.obstacles.empty())
-        clearance = std::min(clearance, groundTruthDistance(s.p, scene.obstacles));
-      EXPECT_TRUE(kBounds.contains(s.p)) << s.p.transpose();
+    {
+      RuleTally inside("the trajectory stays inside the map bounds");
+      for (const auto& s : traj.sampleEvery(0.01)) {
+        worst_v = std::max(worst_v, s.v.norm());
+        worst_a = std::max(worst_a, s.a.norm());
+        if (!scene.obstacles.empty())
+          clearance = std::min(clearance, groundTruthDistance(s.p, scene.obstacles));
+        inside.check(kBounds.contains(s.p), [&] { return str(s.p); });
+      }
     }
     EXPECT_LE(worst_v, vehicle.max_vel + 1e-6);
     EXPECT_LE(worst_a, vehicle.max_acc + 1e-6);
@@ -218,12 +252,16 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   void checkPois(const SearchResult& r, const Scene& scene) const {
     const Map& map = scene.map();
     std::set<std::tuple<long, long, long>> seen;
-    for (const auto& p : r.pois) {
-      EXPECT_EQ(map.occupancy(p), Occupancy::kOccupied) << p.transpose();
-      EXPECT_TRUE(isVoxelCentre(p, map)) << p.transpose();
-      EXPECT_TRUE(seen.insert({std::lround(p.x() / kRes * 2), std::lround(p.y() / kRes * 2),
-                               std::lround(p.z() / kRes * 2)}).second)
-          << "duplicate POI " << p.transpose();
+    {
+      RuleTally occupied("a POI is an occupied voxel"), centre("a POI is a voxel centre"),
+          unique("POIs are unique");
+      for (const auto& p : r.pois) {
+        occupied.check(map.occupancy(p) == Occupancy::kOccupied, [&] { return str(p); });
+        centre.check(isVoxelCentre(p, map), [&] { return str(p); });
+        unique.check(seen.insert({std::lround(p.x() / kRes * 2), std::lround(p.y() / kRes * 2),
+                                  std::lround(p.z() / kRes * 2)}).second,
+                     [&] { return str(p); });
+      }
     }
     auto isPoi = [&](const Vec3& c) {
       for (const auto& p : r.pois)
@@ -231,24 +269,28 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
       return false;
     };
     // The searched path's own positions inside the band contributed their closest voxel.
+    RuleTally waypoint_pois("every waypoint inside the band contributed its closest voxel");
     for (const auto& w : r.waypoints) {
       const DistanceResult d = map.longTermDistance(w);
       if (!d.valid || !(d.distance < map.bandWidth())) continue;  // not inside the band
-      if (const auto c = map.closestObstacle(w)) {
-        EXPECT_TRUE(isPoi(*c)) << "waypoint " << w.transpose();
-      }
+      if (const auto c = map.closestObstacle(w))
+        waypoint_pois.check(isPoi(*c), [&] { return "waypoint " + str(w); });
     }
     // Searchers that record along their final trajectory (hybrid A*: every primitive sample;
     // OMPL: the final path) approximate the distance along it: d_S ~ d_O inside the band.
     const bool along_path = searcherCase().plugin == "hybrid_astar" || searcherCase().plugin == "ompl";
     if (!along_path || scene.obstacles.empty()) return;
     const double slack = (std::sqrt(3.0) + 0.25) * kRes;
+    RuleTally near("the POIs give the distance along the trajectory inside the band (d_S ~ d_O)");
     for (const auto& s : r.trajectory.sampleEvery(0.01)) {
       const double d = groundTruthDistance(s.p, scene.obstacles);
       if (d > kDMap - 2 * kRes) continue;
       double d_s = std::numeric_limits<double>::infinity();
       for (const auto& p : r.pois) d_s = std::min(d_s, (p - s.p).norm());
-      EXPECT_LE(d_s, d + slack) << "at " << s.p.transpose();
+      near.check(d_s <= d + slack, [&] {
+        return "at " + str(s.p) + ": nearest POI " + std::to_string(d_s) + " m, true " +
+               std::to_string(d) + " m";
+      });
     }
     if (searcherCase().plugin == "ompl") {
       // Its POIs come from the final path only: each lies within the band of it.
@@ -289,9 +331,11 @@ TEST_P(SearcherContract, EmptyMapGivesAStraightFeasibleTrajectory) {
   const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
   checkSuccess(r, scene, start, goal);
   const Vec3 u = (goal.p - start.p).normalized();
+  RuleTally straight("in an empty map the trajectory keeps to the straight line (1 mm)");
   for (const auto& s : r.trajectory.sampleEvery(0.01)) {
     const Vec3 rel = s.p - start.p;
-    EXPECT_LT((rel - rel.dot(u) * u).norm(), 1e-3) << "off the straight line at t = " << s.t;
+    straight.check((rel - rel.dot(u) * u).norm() < 1e-3,
+                   [&] { return "t = " + std::to_string(s.t) + " s at " + str(s.p); });
   }
   EXPECT_TRUE(r.pois.empty());
 }
@@ -439,11 +483,19 @@ TEST_P(SearcherContract, SameSeedGivesTheSameResult) {
   const SearchResult b = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
   ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
-  for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
+  {
+    RuleTally same("the same query gives the same waypoints");
+    for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+      same.check(a.waypoints[i] == b.waypoints[i], [&] { return "waypoint " + std::to_string(i); });
+  }
   EXPECT_EQ(a.trajectory.duration(), b.trajectory.duration());
   const auto sa = a.trajectory.sampleEvery(0.05), sb = b.trajectory.sampleEvery(0.05);
   ASSERT_EQ(sa.size(), sb.size());
-  for (std::size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].p, sb[i].p);
+  {
+    RuleTally same("the same query gives the same trajectory");
+    for (std::size_t i = 0; i < sa.size(); ++i)
+      same.check(sa[i].p == sb[i].p, [&] { return "sample " + std::to_string(i); });
+  }
   EXPECT_EQ(a.pois, b.pois);
   EXPECT_EQ(a.expanded_nodes, b.expanded_nodes);
   EXPECT_EQ(a.cost, b.cost);
