@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -311,4 +312,105 @@ TEST(SharedMaps, LoadWithTheDocumentedPointCounts) {
   EXPECT_NEAR(box.min().x(), -7.96, 0.01);
   EXPECT_NEAR(box.max().x(), 30.92, 0.01);
   EXPECT_NEAR(box.max().z(), 2.76, 0.01);
+}
+
+namespace {
+
+/// The FileError message of parsing `bytes` in memory, or "(no error)".
+std::string parseError(const std::string& bytes, bool ply = false) {
+  try {
+    if (ply)
+      (void)parsePly(bytes, "f.ply");
+    else
+      (void)parsePcd(bytes, "f.pcd");
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string pcdHeader(const std::string& fields, const std::string& counts,
+                      const std::string& tail) {
+  const std::size_t n = static_cast<std::size_t>(std::count(fields.begin(), fields.end(), ' ')) + 1;
+  std::string sizes, types;
+  for (std::size_t i = 0; i < n; ++i) sizes += i ? " 4" : "4", types += i ? " F" : "F";
+  return "VERSION 0.7\nFIELDS " + fields + "\nSIZE " + sizes + "\nTYPE " + types +
+         (counts.empty() ? "" : "\nCOUNT " + counts) + "\n" + tail;
+}
+
+}  // namespace
+
+// Found by fuzzing and confirmed under ASan/UBSan (tests/fuzz/corpus/pcd/regress-*): a PCD
+// header whose COUNT wraps the size of a point sent the ascii reader to value 2^64 - 1 of a
+// 2-value row and the binary reader 4 bytes before its buffer, and one that wraps it to 0
+// divided by zero; WIDTH x HEIGHT wrapped to POINTS 0; a binary_compressed size header of 4 GB
+// over 2 bytes of stream allocated 12 GB before the stream was read.
+TEST(PointCloudHostile, FuzzPcdHeaderThatLies) {
+  const std::string one = "WIDTH 1\nHEIGHT 1\nPOINTS 1\n";
+  EXPECT_NE(
+      parseError(pcdHeader("a x y z", "18446744073709551615 1 1 1", one + "DATA ascii\n0 0\n"))
+          .find("field 'a' has COUNT 18446744073709551615; at most 16777216 values"),
+      std::string::npos);
+  EXPECT_NE(parseError(pcdHeader("a x y z", "18446744073709551615 1 1 1", one + "DATA binary\n") +
+                       std::string("\0\0\x80\x3f\0\0\0\x40", 8))
+                .find("at most 16777216 values per field"),
+            std::string::npos);
+  EXPECT_NE(parseError(pcdHeader("x y z a", "1 1 1 4611686018427387901", one + "DATA binary\n") +
+                       std::string("\0\0\x80\x3f", 4))
+                .find("field 'a' has COUNT 4611686018427387901"),
+            std::string::npos);
+  EXPECT_NE(parseError(pcdHeader("x y z", "",
+                                 "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA ascii\n"))
+                .find("WIDTH 4294967296 x HEIGHT 4294967296 overflows"),
+            std::string::npos);
+  std::string lzf = pcdHeader(
+      "x y z", "", "WIDTH 357913941\nHEIGHT 1\nPOINTS 357913941\nDATA binary_compressed\n");
+  put<std::uint32_t>(lzf, 2);
+  put<std::uint32_t>(lzf, 4294967292u);
+  lzf += std::string("\0\0", 2);
+  EXPECT_NE(
+      parseError(lzf).find("2 compressed bytes cannot hold the 4294967292 the header announces"),
+      std::string::npos)
+      << parseError(lzf);
+  // The densest honest streams still read: 100 back references of the longest length (264
+  // bytes from 3) after a 12-byte literal, 26412 bytes from 313 (a ratio of 84 < 88).
+  std::string stream = std::string(1, '\x0b') + std::string(12, '\0');
+  for (int k = 0; k < 100; ++k) stream += std::string("\xe0\xff\x00", 3);
+  std::string dense =
+      pcdHeader("x y z", "", "WIDTH 2201\nHEIGHT 1\nPOINTS 2201\nDATA binary_compressed\n");
+  put<std::uint32_t>(dense, static_cast<std::uint32_t>(stream.size()));
+  put<std::uint32_t>(dense, 2201 * 12);
+  const auto cloud = parsePcd(dense + stream, "dense.pcd");
+  EXPECT_EQ(cloud.points.size(), 2201u);
+  for (const Vec3& p : cloud.points) EXPECT_EQ(p, Vec3::Zero());
+}
+
+// Found by fuzzing and confirmed under UBSan / libFuzzer's timeout (tests/fuzz/corpus/ply/
+// regress-*): an element without properties and a count of 2^64 - 1 looped for hours over
+// nothing; a list count of 1e300 or nan was cast to size_t (undefined behaviour).
+TEST(PointCloudHostile, FuzzPlyCountsThatLie) {
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string empty_element =
+      "ply\nformat ascii 1.0\nelement face 18446744073709551615\n"
+      "element vertex 1\n" +
+      xyz + "end_header\n1 2 3\n";
+  const auto cloud = parsePly(empty_element, "e.ply");
+  ASSERT_EQ(cloud.points.size(), 1u);
+  EXPECT_EQ(cloud.points[0], Vec3(1, 2, 3));
+  const std::string list = "ply\nformat ascii 1.0\nelement vertex 1\n" + xyz +
+                           "property list uchar int l\nend_header\n1 2 3 ";
+  EXPECT_NE(parseError(list + "1e300 1\n", true).find("truncated"), std::string::npos);
+  EXPECT_NE(parseError(list + "nan 1\n", true)
+                .find("list 'l' has count nan; expected a non-negative integer"),
+            std::string::npos)
+      << parseError(list + "nan 1\n", true);
+  EXPECT_NE(parseError(list + "1.5 1\n", true).find("list 'l' has count 1.5"), std::string::npos);
+  EXPECT_EQ(parseError(list + "2 7 8\n", true), "(no error)");
+  // Binary: a uint32 list count of 4e9 with 4 bytes left.
+  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + xyz +
+                    "property list uint int l\nend_header\n";
+  for (float f : {1.f, 2.f, 3.f}) put(bin, f);
+  put<std::uint32_t>(bin, 4000000000u);
+  put<std::int32_t>(bin, 5);
+  EXPECT_NE(parseError(bin, true).find("truncated"), std::string::npos);
 }

@@ -15,6 +15,10 @@
 
 namespace poiplan::detail {
 
+/// No stream decompresses to more than this many times its size (a 3-byte back reference
+/// of the longest length, 264 bytes).
+constexpr std::size_t kLzfMaxRatio = 88;
+
 /// Compresses `size` bytes; the result always decompresses to the input.
 std::vector<std::uint8_t> lzfCompress(const std::uint8_t* data, std::size_t size);
 

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "lzf.hpp"
@@ -136,6 +137,9 @@ std::string plural(std::size_t n, const char* word) {
 
 // ------------------------------------------------------------------ PCD ---
 
+/// Largest COUNT of a PCD field (PCL's descriptors have a few hundred).
+constexpr std::size_t kMaxPcdCount = std::size_t(1) << 24;
+
 struct PcdField {
   std::string name;
   ScalarType type;
@@ -230,8 +234,16 @@ PcdHeader parsePcdHeader(const std::string& path, const std::string& file) {
                      "; allowed are F 4/8, I or U 1/2/4/8");
     if (!counts.empty() && (!parseSize(counts[i], &f.count) || f.count == 0))
       fail(path, "field '" + f.name + "' has COUNT '" + counts[i] + "'; expected an integer >= 1");
+    // Bounded so that a point's size and its number of values cannot overflow (a lying
+    // COUNT once wrapped them and sent the ascii reader past the end of a row).
+    if (f.count > kMaxPcdCount)
+      fail(path, "field '" + f.name + "' has COUNT " + counts[i] + "; at most " +
+                     std::to_string(kMaxPcdCount) + " values per field are read; fix the header");
   }
   if (!h.has_width) fail(path, "the PCD header has no WIDTH; add 'WIDTH <number of points>'");
+  if (h.height != 0 && h.width > std::numeric_limits<std::size_t>::max() / h.height)
+    fail(path, "WIDTH " + std::to_string(h.width) + " x HEIGHT " + std::to_string(h.height) +
+                   " overflows; fix the header");
   if (!h.has_points) h.points = h.width * h.height;
   if (h.width * h.height != h.points)
     fail(path, "POINTS " + std::to_string(h.points) + " disagrees with WIDTH " +
@@ -243,7 +255,11 @@ PcdHeader parsePcdHeader(const std::string& path, const std::string& file) {
 }  // namespace
 
 PointCloudFile readPcd(const std::string& path) {
-  const std::string file = readWholeFile(path);
+  return parsePcd(readWholeFile(path), path);
+}
+
+PointCloudFile parsePcd(const std::string& file, const std::string& path) {
+  if (file.empty()) fail(path, "the file is empty (0 bytes); re-export the point cloud");
   const PcdHeader h = parsePcdHeader(path, file);
 
   int xyz[3] = {-1, -1, -1};
@@ -364,6 +380,12 @@ PointCloudFile readPcd(const std::string& path) {
                      "compressed block holds " + std::to_string(raw) + " bytes, that is " +
                      std::to_string(raw / step) + " points of " + std::to_string(step) +
                      " bytes; fix POINTS, WIDTH and HEIGHT");
+    // Allocate only what the stream can produce: an LZF back reference of 3 bytes yields at
+    // most 264, so a raw size beyond kLzfMaxRatio x the compressed size is a lie.
+    if (raw > std::uint64_t{compressed} * detail::kLzfMaxRatio)
+      fail(path, "corrupt binary_compressed data: " + std::to_string(compressed) +
+                     " compressed bytes cannot hold the " + std::to_string(raw) +
+                     " the header announces; the file is damaged");
     const std::size_t need = raw;
     cloud.points.reserve(h.points);
     std::vector<std::uint8_t> buf(need);
@@ -420,7 +442,11 @@ bool plyType(const std::string& s, ScalarType* t) {
 }  // namespace
 
 PointCloudFile readPly(const std::string& path) {
-  const std::string file = readWholeFile(path);
+  return parsePly(readWholeFile(path), path);
+}
+
+PointCloudFile parsePly(const std::string& file, const std::string& path) {
+  if (file.empty()) fail(path, "the file is empty (0 bytes); re-export the point cloud");
   std::size_t pos = 0, line_no = 0;
   std::string line;
   nextLine(file, &pos, &line);
@@ -521,6 +547,9 @@ PointCloudFile readPly(const std::string& path) {
   };
   for (const auto& e : elements) {
     const bool is_vertex = &e == vertex;
+    // An element without properties has no data, whatever its count (a count of 2^64 once
+    // looped for hours over nothing).
+    if (e.properties.empty()) continue;
     if (is_vertex) cloud.points.reserve(std::min<std::size_t>(e.count, static_cast<std::size_t>(end - c) / 3));
     for (std::size_t i = 0; i < e.count; ++i) {
       double v[3] = {0, 0, 0};
@@ -529,7 +558,14 @@ PointCloudFile readPly(const std::string& path) {
         double value = 0;
         if (p.is_list) {
           double n = 0;
-          if (!next(p.count_type, &n) || n < 0) truncated(e, i);
+          if (!next(p.count_type, &n)) truncated(e, i);
+          // Every entry takes at least one byte: a count beyond the bytes left is a lie (and
+          // casting a count beyond size_t, or a NaN, to size_t is undefined).
+          if (!(n >= 0) || std::floor(n) != n)
+            fail(path, "element '" + e.name + "' entry " + std::to_string(i + 1) + ": list '" +
+                           p.name + "' has count " + std::to_string(n) +
+                           "; expected a non-negative integer");
+          if (n > static_cast<double>(end - c)) truncated(e, i);
           for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
             if (!next(p.type, &value)) truncated(e, i);
           continue;
@@ -543,6 +579,11 @@ PointCloudFile readPly(const std::string& path) {
     if (is_vertex) break;
   }
   return cloud;
+}
+
+PointCloudFile parsePointCloud(const std::string& bytes, const std::string& name) {
+  if (bytes.compare(0, 3, "ply") == 0) return parsePly(bytes, name);
+  return parsePcd(bytes, name);
 }
 
 PointCloudFile readPointCloud(const std::string& path) {

@@ -65,10 +65,17 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory, d
 }
 
 std::vector<TrajectorySample> readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in)
     throw FileError("cannot read trajectory '" + path + "': " + std::strerror(errno) +
                     "; check the path");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseTrajectoryCsv(text.str(), path);
+}
+
+std::vector<TrajectorySample> parseTrajectoryCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || line != kCsvHeader)
     throw FileError("trajectory '" + path + "': the first line is not the header '" +

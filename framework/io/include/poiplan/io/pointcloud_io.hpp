@@ -40,6 +40,14 @@ PointCloudFile readPcd(const std::string& path);
 /// @throw FileError as readPointCloud.
 PointCloudFile readPly(const std::string& path);
 
+/// The readers on a file's bytes already in memory (a fuzzer, a message); `name` stands for
+/// the file in messages. @throw FileError as readPointCloud.
+PointCloudFile parsePointCloud(const std::string& bytes, const std::string& name);
+/// @throw FileError as readPointCloud.
+PointCloudFile parsePcd(const std::string& bytes, const std::string& name);
+/// @throw FileError as readPointCloud.
+PointCloudFile parsePly(const std::string& bytes, const std::string& name);
+
 /// readPointCloud, then a spdlog warning naming the file when points were dropped.
 /// @throw FileError as readPointCloud, and when no finite point remains.
 PointList loadPointCloud(const std::string& path);

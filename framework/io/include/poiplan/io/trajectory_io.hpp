@@ -28,6 +28,8 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
 /// Reads a trajectory.csv back (t, p, v, a; jerk left zero), for tools and tests.
 /// @throw FileError when the file is missing, has another header or a malformed row.
 std::vector<TrajectorySample> readTrajectoryCsv(const std::string& path);
+/// readTrajectoryCsv on the file's text; `path` stands for the file in messages.
+std::vector<TrajectorySample> parseTrajectoryCsv(const std::string& text, const std::string& path);
 
 /// Writes `contents` to a temporary file beside `path`, then renames it over
 /// `path`: readers see the old file or the complete new one, never a part.
