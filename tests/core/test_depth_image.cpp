@@ -77,3 +77,27 @@ TEST(DepthImage, BadInputNamesTheValue) {
   EXPECT_NE(message(2, 2, 2, ok, 0).find("max_range = 0 m"), std::string::npos);
   EXPECT_EQ(message(2, 2, 2, ok, 5), "no error");
 }
+
+// Found by fuzzing (tests/fuzz/corpus/depth_image/regress-*): a focal length near 0 (denormal
+// fy) gave infinite end points, and a NaN pose NaN ones; both reached the maps.
+TEST(DepthImage, FuzzNonFiniteEndPointsAndPoseAreRefused) {
+  const std::vector<float> image = {1.0f, 2.0f, 3.0f, 4.0f};
+  const auto I = Eigen::Isometry3d::Identity();
+  const SensorFrame tiny =
+      depthImageFrame(I, image.data(), 2, 2, 2, {1e-300, 8e-320, 1e-320, 1e-320}, 10.0);
+  for (const Vec3& p : tiny.points_W) EXPECT_TRUE(p.allFinite()) << p.transpose();
+  // A huge depth times a large offset from the principal point overflows too.
+  const std::vector<float> huge = {3e38f, 3e38f};
+  const SensorFrame big = depthImageFrame(I, huge.data(), 2, 1, 2, {1e-30, 1e-30, -1e300, 0}, 10.0);
+  for (const Vec3& p : big.points_W) EXPECT_TRUE(p.allFinite()) << p.transpose();
+  Eigen::Isometry3d nan_pose = I;
+  nan_pose.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  try {
+    depthImageFrame(nan_pose, image.data(), 2, 2, 2, {10, 10, 1, 1}, 10.0);
+    ADD_FAILURE() << "a NaN pose was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pose T_W_S has a NaN or infinite entry"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -178,3 +178,51 @@ TEST(Configuration, AltitudeLimitsMustLeaveRoom) {
       << msg;
   EXPECT_EQ(errorOf(kGood, {"planner.z_min=0.5", "planner.z_max=2"}), "(no error)");
 }
+
+// Found by fuzzing (tests/fuzz/corpus/config/regress-*): a key that is not a name (a tagged key
+// yaml-cpp reads as a mapping, a list) escaped as yaml-cpp's TypedBadConversion instead of a
+// ConfigError with the place.
+TEST(Configuration, FuzzKeysThatAreNotNamesAreConfigErrors) {
+  const std::string rest = "searcher: {plugin: test_line}\noptimizer: {plugin: test_pass}\n";
+  // The fuzzer's input: after a tag glued to its colon, yaml-cpp reads the key as a mapping.
+  const std::string top = errorOf(
+      "{map: {plugin: test_map}, searcher: {plugin: test_line}, optimizer: {plugin: test_pass},"
+      "!planner: {max_loops: 3}}");
+  EXPECT_NE(top.find("cfg.yaml:1: a key of the top level is a mapping, not a name"), std::string::npos)
+      << top;
+  const std::string section = errorOf("map: {plugin: test_map}\nplanner: {[a, b]: 3}\n" + rest);
+  EXPECT_NE(section.find("a key of 'planner' is a list, not a name"), std::string::npos) << section;
+  const std::string component = errorOf("map: {plugin: test_map, {x: 1}: 2}\n" + rest);
+  EXPECT_NE(component.find("a key of 'map' is a mapping, not a name"), std::string::npos)
+      << component;
+  const std::string params = errorOf("map: {plugin: test_map, params: {? [x]: 1}}\n" + rest);
+  EXPECT_NE(params.find("a key of 'map.params' is a list, not a name"), std::string::npos) << params;
+}
+
+// An anchor bomb (each level aliases the one below ten times: 10^10 leaves if expanded) costs
+// nothing: yaml-cpp shares aliased nodes, and the loader walks no value it does not need. It
+// is refused as the wrong type; a recursion 10^5 lists deep is malformed YAML (yaml-cpp's depth
+// guard), without a stack overflow.
+TEST(Configuration, FuzzAnchorBombAndDeepNestingAreRefusedCheaply) {
+  std::string bomb = "[&l0 [x, x, x, x, x, x, x, x, x, x]";
+  for (int i = 1; i <= 9; ++i) {
+    bomb += ", &l" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    bomb += "]";
+  }
+  bomb += "]";
+  const std::string rest = "searcher: {plugin: test_line}\noptimizer: {plugin: test_pass}\n";
+  const std::string in_file =
+      errorOf("map: {plugin: test_map, params: {offset: " + bomb + "}}\n" + rest);
+  EXPECT_NE(in_file.find("map.params.offset: is a list; expected a list of 3 numbers"),
+            std::string::npos)
+      << in_file;
+  const std::string in_set =
+      errorOf("map: {plugin: test_map}\n" + rest, {"map.params.offset=" + bomb});
+  EXPECT_NE(in_set.find("map.params.offset: is a list; expected a list of 3 numbers"),
+            std::string::npos)
+      << in_set;
+  const std::string deep =
+      errorOf("map: " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  EXPECT_NE(deep.find("malformed YAML"), std::string::npos) << deep.substr(0, 200);
+}

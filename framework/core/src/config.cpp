@@ -212,6 +212,16 @@ std::string describeNode(const YAML::Node& node) {
   return "?";
 }
 
+/// The name of a mapping key. YAML allows any node as a key (`? [a, b]: 1`, `!tag : 1`, an
+/// empty key); a configuration's keys are names, so anything else is refused here (it once
+/// escaped as yaml-cpp's TypedBadConversion instead of a ConfigError).
+std::string keyName(const Locator& loc, const std::string& prefix, const YAML::Node& key) {
+  if (key.IsScalar()) return key.Scalar();
+  const std::string where = prefix.empty() ? "the top level" : "'" + prefix + "'";
+  throw ConfigError(loc.where(prefix, key) + ": a key of " + where + " is " + describeNode(key) +
+                    ", not a name; write `name: value`");
+}
+
 bool parseDouble(const std::string& s, double* out) {
   if (s.empty()) return false;
   // YAML's spellings of the special values, so that they reach the finiteness check.
@@ -290,7 +300,7 @@ ParamSet resolve(const Locator& loc, const std::string& prefix, const YAML::Node
   if (!node.IsMap())
     fail(loc, prefix, node, "is " + describeNode(node) + "; expected a mapping of key: value");
   for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = keyName(loc, prefix, kv.first);
     const std::string key = prefix + "." + name;
     const ParamSpec* spec = schema.find(name);
     if (!spec) {
@@ -348,7 +358,7 @@ ComponentConfig resolveComponent(const Locator& loc, const YAML::Node& root,
   if (!node.IsMap())
     fail(loc, section, node, "is " + describeNode(node) + "; expected {plugin: NAME, params: {...}}");
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = keyName(loc, section, kv.first);
     if (k != "plugin" && k != "params") {
       std::string msg = "unknown key; a component section has only 'plugin' and 'params'";
       if (auto guess = didYouMean(k, {"plugin", "params"})) msg += "; did you mean '" + *guess + "'?";
@@ -447,56 +457,63 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
     throw ConfigError(loc.where("", root) + ": the configuration must be a mapping of sections "
                       "(" + joinNames(sections) + "), not " + describeNode(root));
   }
-  for (const auto& o : overrides) applyOverride(root, o);
-  loc.setRoot(root);
+  // Whatever yaml-cpp throws while the document is walked (a conversion of a node it cannot
+  // make) is a ConfigError too: only InputErrors leave a loader.
+  try {
+    for (const auto& o : overrides) applyOverride(root, o);
+    loc.setRoot(root);
 
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    if (std::find(sections.begin(), sections.end(), k) == sections.end()) {
-      std::string msg = "unknown section";
-      if (auto guess = didYouMean(k, sections)) msg += "; did you mean '" + *guess + "'?";
-      msg += "; sections: " + joinNames(sections);
-      fail(loc, k, kv.first, msg);
+    for (const auto& kv : root) {
+      const std::string k = keyName(loc, "", kv.first);
+      if (std::find(sections.begin(), sections.end(), k) == sections.end()) {
+        std::string msg = "unknown section";
+        if (auto guess = didYouMean(k, sections)) msg += "; did you mean '" + *guess + "'?";
+        msg += "; sections: " + joinNames(sections);
+        fail(loc, k, kv.first, msg);
+      }
     }
-  }
 
-  Configuration c;
-  c.source_name_ = source_name;
-  c.vehicle_ = resolve(loc, "vehicle", root["vehicle"], vehicleSchema(), "section 'vehicle'", "");
-  c.planner_ = resolve(loc, "planner", root["planner"], plannerSchema(), "section 'planner'", "");
-  c.map_ = resolveComponent(loc, root, "map", PluginKind::kMap, registry);
-  c.searcher_ = resolveComponent(loc, root, "searcher", PluginKind::kSearcher, registry);
-  c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
+    Configuration c;
+    c.source_name_ = source_name;
+    c.vehicle_ = resolve(loc, "vehicle", root["vehicle"], vehicleSchema(), "section 'vehicle'", "");
+    c.planner_ = resolve(loc, "planner", root["planner"], plannerSchema(), "section 'planner'", "");
+    c.map_ = resolveComponent(loc, root, "map", PluginKind::kMap, registry);
+    c.searcher_ = resolveComponent(loc, root, "searcher", PluginKind::kSearcher, registry);
+    c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
 
-  // Cross-key rules of the framework's own sections.
-  if (c.planner_.getDouble("z_min") >= c.planner_.getDouble("z_max")) {
-    const YAML::Node planner = root["planner"];
-    fail(loc, "planner.z_min", planner && planner.IsMap() ? planner["z_min"] : YAML::Node(),
-         "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
-             formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
-  }
-  // The planner's keys that are a word or a number, as fromParams reads them.
-  const auto checkPlannerKey = [&](const char* key, const std::function<void()>& parse) {
-    try {
-      parse();
-    } catch (const ConfigError& e) {
+    // Cross-key rules of the framework's own sections.
+    if (c.planner_.getDouble("z_min") >= c.planner_.getDouble("z_max")) {
       const YAML::Node planner = root["planner"];
-      fail(loc, std::string("planner.") + key,
-           planner && planner.IsMap() ? planner[key] : YAML::Node(), e.what());
+      fail(loc, "planner.z_min", planner && planner.IsMap() ? planner["z_min"] : YAML::Node(),
+           "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
+               formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
     }
-  };
-  checkPlannerKey("poi_radius", [&] {
-    parsePoiRadius(c.planner_.getString("poi_radius"), optimizerDOpt(c.optimizer_));
-  });
-  checkPlannerKey("preferred_z", [&] { parsePreferredZ(c.planner_.getString("preferred_z")); });
-  c.section_specs_ = registered;
-  for (const auto& spec : registered) {
-    ParamSet values = resolve(loc, spec.name, root[spec.name], *spec.schema,
-                              "section '" + spec.name + "'", "");
-    if (spec.finish) spec.finish(values, loc);
-    c.sections_.push_back(std::move(values));
+    // The planner's keys that are a word or a number, as fromParams reads them.
+    const auto checkPlannerKey = [&](const char* key, const std::function<void()>& parse) {
+      try {
+        parse();
+      } catch (const ConfigError& e) {
+        const YAML::Node planner = root["planner"];
+        fail(loc, std::string("planner.") + key,
+             planner && planner.IsMap() ? planner[key] : YAML::Node(), e.what());
+      }
+    };
+    checkPlannerKey("poi_radius", [&] {
+      parsePoiRadius(c.planner_.getString("poi_radius"), optimizerDOpt(c.optimizer_));
+    });
+    checkPlannerKey("preferred_z", [&] { parsePreferredZ(c.planner_.getString("preferred_z")); });
+    c.section_specs_ = registered;
+    for (const auto& spec : registered) {
+      ParamSet values =
+          resolve(loc, spec.name, root[spec.name], *spec.schema, "section '" + spec.name + "'", "");
+      if (spec.finish) spec.finish(values, loc);
+      c.sections_.push_back(std::move(values));
+    }
+    return c;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg +
+                      "; fix the YAML there");
   }
-  return c;
 }
 
 PlannerOptions Configuration::plannerOptions() const {

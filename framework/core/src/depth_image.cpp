@@ -30,6 +30,7 @@ SensorFrame depthImageFrame(const Eigen::Isometry3d& T_W_S, const float* depth_m
     fail(os.str());
   }
   if (!std::isfinite(camera.cx) || !std::isfinite(camera.cy)) fail("the principal point (cx, cy) must be finite");
+  if (!T_W_S.matrix().allFinite()) fail("the sensor pose T_W_S has a NaN or infinite entry");
   if (!(max_range > 0.0)) {
     os << "max_range = " << max_range << " m: give the sensor's range, a positive number";
     fail(os.str());
@@ -46,7 +47,9 @@ SensorFrame depthImageFrame(const Eigen::Isometry3d& T_W_S, const float* depth_m
       const double d = row[u];
       if (!(d > 0.0) || !std::isfinite(d)) continue;  // no measurement
       const Vec3 p_S(d, -(u - camera.cx) * inv_fx * d, z_rel * d);
-      frame.points_W.push_back(T_W_S * p_S);
+      const Vec3 p_W = T_W_S * p_S;
+      // A tiny focal length or a huge depth overflows: no usable measurement either.
+      if (p_W.allFinite()) frame.points_W.push_back(p_W);
     }
   }
   return frame;

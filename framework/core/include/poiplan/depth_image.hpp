@@ -6,7 +6,8 @@
 // u grows to the right (-y_S), v grows downwards (-z_S). A depth is z-depth along the optical
 // axis (what RealSense and ROS publish), in metres; the end point of pixel (u, v) is
 //   p_S = d * (1, -(u - cx) / fx, -(v - cy) / fy),   p_W = T_W_S * p_S.
-// A pixel whose depth is 0, negative or not finite measured nothing and gives no point. A point
+// A pixel whose depth is 0, negative or not finite measured nothing and gives no point, nor does
+// one whose back-projection overflows (a focal length near 0, a depth near FLT_MAX). A point
 // farther than max_range from the sensor is a miss at max_range for the maps (map.hpp).
 #pragma once
 
@@ -25,7 +26,8 @@ struct PinholeCamera {
 /// Back-projects a row-major `height` x `width` image of z-depths [m] (see the file comment).
 /// `row_stride` is the distance between rows in elements (width for a packed image).
 /// @throw InputError naming the bad value: a non-positive size or focal length, a non-finite
-/// principal point, a max_range that is not positive, a stride below the width.
+/// principal point, a pose with a NaN or infinite entry, a max_range that is not positive, a
+/// stride below the width.
 SensorFrame depthImageFrame(const Eigen::Isometry3d& T_W_S, const float* depth_m, int width,
                             int height, std::size_t row_stride, const PinholeCamera& camera,
                             double max_range);
