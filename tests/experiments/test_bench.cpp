@@ -367,3 +367,70 @@ query: {random_pairs: 3, distance: 8.0}
   EXPECT_FALSE(fs::exists(dir / "out" / "pictures" / "ours_t1_plan.png"));
   fs::remove_all(dir);
 }
+
+// Found by fuzzing `--merge`'s reader (tests/fuzz/corpus/bench_merge/regress-*): a lying count
+// in bench.json or trials.jsonl was used as it came. trials 32147483648 wrapped through
+// get<int>() and the coverage loop ran for billions of trials; shard count 0 divided by zero;
+// config_index past the configurations indexed outside them in the summaries; loops = 1e9 made
+// the figure allocate a bar per loop; a float beyond int cast with undefined behaviour. Each is
+// now a FileError naming the file (and the line of trials.jsonl).
+TEST_F(BenchTest, FuzzLyingCountsInABenchFolderAreRefused) {
+  const auto manifest = [](const std::string& trials, const std::string& shard) {
+    return R"({"format": 1, "name": "n", "trials": )" + trials +
+           R"(, "variation": "scene", "shards": [)" + shard +
+           R"(], "configs": [{"label": "a", "yaml": "x: 1\n"}]})";
+  };
+  const std::string row0 =
+      R"({"config": "a", "config_index": 0, "trial": 0, "status": "success", "values": {"loops": 2}})";
+  const auto message = [&](const std::string& bench_json, const std::string& rows) {
+    const fs::path d = dir_ / "folder";
+    fs::create_directories(d);
+    std::ofstream(d / "bench.json") << bench_json;
+    std::ofstream(d / "trials.jsonl") << rows;
+    try {
+      const BenchResult r = readBenchFolder(d.string());
+      (void)r.coversAllTrials();
+      return std::string("(no error)");
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+  };
+  const std::string one = R"({"index": 1, "count": 1})";
+  EXPECT_EQ(message(manifest("2", one), row0 + "\n"), "(no error)");
+  EXPECT_NE(message(manifest("32147483648", one), "")
+                .find("bench.json': trials = 32147483648 is not an integer in [1, 1000000]"),
+            std::string::npos);
+  EXPECT_NE(message(manifest("2.5", one), "").find("trials = 2.5 is not an integer"),
+            std::string::npos);
+  EXPECT_NE(message(manifest("2", R"({"index": 1, "count": 0})"), "")
+                .find("count = 0 is not an integer in [1, 1000000]"),
+            std::string::npos);
+  EXPECT_NE(message(manifest("2", R"({"index": 3, "count": 2})"), "")
+                .find("index = 3 is not an integer in [1, 2]"),
+            std::string::npos);
+  EXPECT_NE(message(manifest("2", one + ", " + one), "").find("lists shard 1/1 twice"),
+            std::string::npos);
+  std::string bad = row0;
+  bad.replace(bad.find("\"config_index\": 0"), 17, "\"config_index\": 7");
+  EXPECT_NE(message(manifest("2", one), row0 + "\n" + bad + "\n")
+                .find("trials.jsonl':2: config_index 7 but bench.json lists 1"),
+            std::string::npos);
+  bad = row0;
+  bad.replace(bad.find("\"trial\": 0"), 10, "\"trial\": 1e300");
+  EXPECT_NE(
+      message(manifest("2", one), bad).find("trials.jsonl':1: trial = 1e+300 is not an integer"),
+      std::string::npos);
+  bad = row0;
+  bad.replace(bad.find("\"trial\": 0"), 10, "\"trial\": 5");
+  EXPECT_NE(message(manifest("2", one), bad).find("trial 5 but the bench has 2"),
+            std::string::npos);
+  bad = row0;
+  bad.replace(bad.find("\"loops\": 2"), 10, "\"loops\": 1e9");
+  EXPECT_NE(message(manifest("2", one), bad)
+                .find("loops = 1000000000.000000 is not a loop count in [0, 1000]"),
+            std::string::npos);
+  // A truncated trials.jsonl: the cut line is named.
+  EXPECT_NE(message(manifest("2", one), row0 + "\n" + row0.substr(0, 40))
+                .find("trials.jsonl':2: malformed bench row"),
+            std::string::npos);
+}

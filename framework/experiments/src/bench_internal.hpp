@@ -11,6 +11,11 @@ namespace poiplan::experiments::bench_detail {
 std::string rowToJsonLine(const TrialRow& row);
 TrialRow rowFromJsonLine(const std::string& line);
 
+/// readBenchFolder on the texts of a folder's bench.json and trials.jsonl (`dir` names the
+/// folder in messages). @throw FileError when malformed.
+BenchResult parseBenchFolder(const std::string& dir, const std::string& bench_json,
+                             const std::string& trials_jsonl);
+
 /// Now as local ISO 8601 ("2026-05-01T12:34:56").
 std::string localTimeIso();
 /// gethostname(), or "unknown".

@@ -2,24 +2,24 @@
 // trials.csv, summary.md, summary.csv, ompl_benchmark.log; and --merge.
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "bench_internal.hpp"
-#include "poiplan/experiments/bench.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/experiments/bench.hpp"
 #include "poiplan/io/trajectory_io.hpp"
 
 namespace fs = std::filesystem;
@@ -52,14 +52,50 @@ json rowJson(const TrialRow& r) {
           {"message", r.message}, {"values", values}};
 }
 
+/// The most trials and shards a bench folder may declare (a bench of more would run for years);
+/// bounded so that a corrupt count cannot make the merge loop over billions.
+constexpr std::int64_t kMaxTrials = 1000000;
+
+/// j[key] (or `fallback` when absent and fallback is given) as an integer in [lo, hi]. nlohmann's
+/// get<int>() wraps a large integer and casts a float out of range (undefined behaviour), so a
+/// bench file's integers are read through this.
+/// @throw FileError "KEY = VALUE is not an integer in [lo, hi]" (the caller adds the file).
+std::int64_t integerIn(const json& j, const char* key, std::int64_t lo, std::int64_t hi,
+                       std::optional<std::int64_t> fallback = std::nullopt) {
+  if (fallback && !j.contains(key)) return *fallback;
+  const json& v = j.at(key);
+  bool ok = false;
+  std::int64_t x = 0;
+  if (v.is_number_unsigned()) {
+    ok = v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi);
+    if (ok) x = static_cast<std::int64_t>(v.get<std::uint64_t>());
+  } else if (v.is_number_integer()) {
+    x = v.get<std::int64_t>();
+    ok = true;
+  } else if (v.is_number_float()) {
+    const double d = v.get<double>();
+    ok = std::floor(d) == d && d >= static_cast<double>(lo) && d <= static_cast<double>(hi);
+    if (ok) x = static_cast<std::int64_t>(d);
+  }
+  if (!ok || x < lo || x > hi)
+    throw FileError(std::string(key) + " = " + v.dump().substr(0, 40) + " is not an integer in [" +
+                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+/// The most optimisation loops a row may report (planner.max_loops is at most 100).
+constexpr int kMaxLoops = 1000;
+
+constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+
 TrialRow rowFrom(const json& j) {
   TrialRow r;
   r.config = j.at("config").get<std::string>();
-  r.config_index = j.at("config_index").get<std::size_t>();
-  r.trial = j.at("trial").get<int>();
+  r.config_index = static_cast<std::size_t>(integerIn(j, "config_index", 0, kInt64Max));
+  r.trial = static_cast<int>(integerIn(j, "trial", 0, kMaxTrials - 1));
   r.scene = j.value("scene", "");
-  r.scene_seed = j.value("scene_seed", std::int64_t{0});
-  r.query_seed = j.value("query_seed", std::int64_t{0});
+  r.scene_seed = integerIn(j, "scene_seed", -kInt64Max, kInt64Max, 0);
+  r.query_seed = integerIn(j, "query_seed", -kInt64Max, kInt64Max, 0);
   r.start = vecFrom(j.value("start", json()));
   r.goal = vecFrom(j.value("goal", json()));
   r.status = j.at("status").get<std::string>();
@@ -502,19 +538,38 @@ void writeBenchOutputs(const std::string& dir, const BenchResult& result) {
 
 BenchResult readBenchFolder(const std::string& dir) {
   const fs::path d(dir);
+  const std::string manifest = readFile((d / "bench.json").string());
+  return bench_detail::parseBenchFolder(dir, manifest, readFile((d / "trials.jsonl").string()));
+}
+
+namespace bench_detail {
+
+BenchResult parseBenchFolder(const std::string& dir, const std::string& bench_json,
+                             const std::string& trials_jsonl) {
+  const fs::path d(dir);
+  const std::string manifest = (d / "bench.json").string();
   BenchResult r;
   try {
-    const json m = json::parse(readFile((d / "bench.json").string()));
-    if (m.value("format", 0) != kFormatVersion)
-      throw FileError("'" + (d / "bench.json").string() + "' has format " +
-                      std::to_string(m.value("format", 0)) + "; this poiplan reads format " +
-                      std::to_string(kFormatVersion));
+    const json m = json::parse(bench_json);
+    if (!m.is_object()) throw FileError("'" + manifest + "' is not a JSON object");
+    const std::int64_t format = integerIn(m, "format", -kInt64Max, kInt64Max, 0);
+    if (format != kFormatVersion)
+      throw FileError("'" + manifest + "' has format " + std::to_string(format) +
+                      "; this poiplan reads format " + std::to_string(kFormatVersion));
     r.name = m.at("name").get<std::string>();
-    r.trials = m.at("trials").get<int>();
+    r.trials = static_cast<int>(integerIn(m, "trials", 1, kMaxTrials));
     r.variation = parseTrialVariation(m.at("variation").get<std::string>());
-    for (const auto& s : m.at("shards")) r.shards.push_back({s.at("index").get<int>(), s.at("count").get<int>()});
+    std::set<std::pair<int, int>> seen;
+    for (const auto& s : m.at("shards")) {
+      const int count = static_cast<int>(integerIn(s, "count", 1, kMaxTrials));
+      const int index = static_cast<int>(integerIn(s, "index", 1, count));
+      if (!seen.insert({index, count}).second)
+        throw FileError("'" + manifest + "' lists shard " + std::to_string(index) + "/" +
+                        std::to_string(count) + " twice");
+      r.shards.push_back({index, count});
+    }
     r.sweep_keys = m.value("sweep_keys", std::vector<std::string>{});
-    r.jobs = m.value("jobs", 1);
+    r.jobs = static_cast<int>(integerIn(m, "jobs", 1, 1 << 16, 1));
     r.wall_s = m.value("wall_s", 0.0);
     r.started = m.value("started", "");
     r.host = m.value("host", "");
@@ -528,14 +583,44 @@ BenchResult readBenchFolder(const std::string& dir) {
       r.configs.push_back(std::move(bc));
     }
   } catch (const json::exception& e) {
-    throw FileError("malformed '" + (d / "bench.json").string() + "': " + e.what());
+    throw FileError("malformed '" + manifest + "': " + e.what());
+  } catch (const InputError& e) {  // integerIn, parseTrialVariation
+    const std::string what = e.what();
+    throw FileError(
+        what.rfind("'" + manifest + "'", 0) == 0 ? what : "malformed '" + manifest + "': " + what);
   }
-  std::istringstream rows(readFile((d / "trials.jsonl").string()));
+  // Every row must belong to this folder: a configuration it lists, a trial it has (the merge
+  // and the summaries index with them), a loop count a planner can report (the figures make
+  // a bar per loop).
+  const std::string jsonl = (d / "trials.jsonl").string();
+  std::istringstream rows(trials_jsonl);
   std::string line;
-  while (std::getline(rows, line))
-    if (!line.empty()) r.rows.push_back(bench_detail::rowFromJsonLine(line));
+  for (std::size_t line_no = 1; std::getline(rows, line); ++line_no) {
+    if (line.empty()) continue;
+    const auto bad = [&](const std::string& what) {
+      throw FileError("'" + jsonl + "':" + std::to_string(line_no) + ": " + what);
+    };
+    TrialRow row;
+    try {
+      row = bench_detail::rowFromJsonLine(line);
+    } catch (const FileError& e) {
+      bad(e.what());
+    }
+    if (row.config_index >= r.configs.size())
+      bad("config_index " + std::to_string(row.config_index) + " but bench.json lists " +
+          std::to_string(r.configs.size()) + " configurations");
+    if (row.trial >= r.trials)
+      bad("trial " + std::to_string(row.trial) + " but the bench has " + std::to_string(r.trials));
+    const double loops = row.value("loops");
+    if (std::isfinite(loops) && !(loops >= 0 && loops <= kMaxLoops && std::floor(loops) == loops))
+      bad("loops = " + std::to_string(loops) + " is not a loop count in [0, " +
+          std::to_string(kMaxLoops) + "]");
+    r.rows.push_back(std::move(row));
+  }
   return r;
 }
+
+}  // namespace bench_detail
 
 BenchResult mergeBenchResults(const std::vector<BenchResult>& parts) {
   if (parts.empty()) throw InputError("--merge: give at least one bench folder");
