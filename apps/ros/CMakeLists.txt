@@ -3,6 +3,29 @@
 # Without them, or with POIPLAN_SANITIZE (ROS's libraries are not built with it), the node is
 # skipped with one configure line and its test (tests/ros) reports SKIP.
 set(POIPLAN_ROS_NODE OFF CACHE INTERNAL "")
+# The message conversions (msg_convert.cpp) need the message headers only, no ROS library: they
+# are built, and fuzzed (tests/fuzz), also in the sanitizer and fuzz builds, where the node is not.
+find_path(POIPLAN_ROS_MSG_INCLUDE sensor_msgs/PointCloud2.h PATHS /opt/ros/noetic/include)
+find_path(POIPLAN_ROS_CPP_INCLUDE ros/serialization.h PATHS /opt/ros/noetic/include)
+foreach(header nav_msgs/Odometry.h geometry_msgs/PoseStamped.h sensor_msgs/CameraInfo.h)
+  string(MAKE_C_IDENTIFIER ${header} _var)
+  find_path(POIPLAN_ROS_MSG_${_var} ${header} PATHS /opt/ros/noetic/include)
+  if(NOT POIPLAN_ROS_MSG_${_var})
+    set(POIPLAN_ROS_MSG_INCLUDE POIPLAN_ROS_MSG_INCLUDE-NOTFOUND)
+  endif()
+endforeach()
+if(POIPLAN_ROS_MSG_INCLUDE AND POIPLAN_ROS_CPP_INCLUDE)
+  add_library(poiplan_ros_convert STATIC msg_convert.cpp)
+  target_include_directories(poiplan_ros_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(poiplan_ros_convert SYSTEM PUBLIC ${POIPLAN_ROS_MSG_INCLUDE}
+                             ${POIPLAN_ROS_CPP_INCLUDE})
+  target_link_libraries(poiplan_ros_convert PUBLIC poiplan_core PRIVATE poiplan_warnings)
+endif()
+if(POIPLAN_FUZZ)
+  set(POIPLAN_ROS_SKIP_REASON "POIPLAN_FUZZ is ON (a fuzz build); build without it" CACHE INTERNAL "")
+  message(STATUS "poiplan: ROS node not built: ${POIPLAN_ROS_SKIP_REASON}")
+  return()
+endif()
 set(_ros_packages "libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libvisualization-msgs-dev libdiagnostic-msgs-dev python3-rosmaster")
 if(POIPLAN_SANITIZE)
   set(POIPLAN_ROS_SKIP_REASON "POIPLAN_SANITIZE is ON (ROS 1's libraries are not built with the sanitizers); build without it" CACHE INTERNAL "")
@@ -40,8 +63,8 @@ message(STATUS "poiplan: ROS node poiplan_node (roscpp ${POIPLAN_ROS_roscpp_VERS
 add_executable(poiplan_node poiplan_node.cpp)
 # ROS's headers are not ours: no warnings from them.
 target_include_directories(poiplan_node SYSTEM PRIVATE ${POIPLAN_ROS_INCLUDE_DIRS})
-target_link_libraries(poiplan_node PRIVATE poiplan_experiments poiplan_sim poiplan_warnings
-                      PkgConfig::POIPLAN_ROS)
+target_link_libraries(poiplan_node PRIVATE poiplan_ros_convert poiplan_experiments poiplan_sim
+                      poiplan_warnings PkgConfig::POIPLAN_ROS)
 install(TARGETS poiplan_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # A ROS package "poiplan" for roslaunch and rosrun, found through ROS_PACKAGE_PATH: in the build

@@ -20,7 +20,19 @@
 // The configuration is a poiplan YAML file (the CLI's schema and errors); ROS parameters name
 // it (~config) and its --set overrides (~overrides), plus topics, frames and rates.
 //
+// Hostile topics (issue 26): every message is checked (msg_convert.hpp) before it is used; a
+// malformed one (a PointCloud2 whose layout disagrees with its data, a depth image whose step is
+// below its width, CameraInfo with a zero focal length, NaN odometry or goal) is dropped,
+// counted in the status (dropped_messages, last_drop) and warned about at most every 5 s per
+// topic and field, naming both. The node keeps flying on what it has. When frames stop for
+// ~frame_timeout (1 s) during a flight it brakes to a hover (status hover_no_frames) and
+// replans when they come back. A goal that is not finite, outside the map or in a known
+// obstacle is refused in the status (goal_refused, goal_outside_map, goal_in_obstacle).
+//
 // Time: the loop's clock is ROS time in seconds since the node started (use_sim_time works).
+// When ROS time jumps back (a bag that loops) the clock is rebased so that the loop's time
+// goes on from where it was: its timers restart instead of every one firing (no replan storm);
+// the jump is counted in the status (clock_jumps).
 // Threads: one spinner thread runs every callback; tf2's listener has its own.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -31,7 +43,6 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/image_encodings.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/Header.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
@@ -41,12 +52,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "msg_convert.hpp"
 #include "poiplan/assembly.hpp"
 #include "poiplan/config.hpp"
 #include "poiplan/deadline.hpp"
@@ -81,16 +94,6 @@ Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Vec3(t.translation.x, t.translation.y, t.translation.z);
   T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  return T;
-}
-
-Eigen::Isometry3d toIsometry(const geometry_msgs::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
-  T.linear() = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
-                                  p.orientation.z)
                    .normalized()
                    .toRotationMatrix();
   return T;
@@ -157,6 +160,7 @@ struct NodeOptions {
   double marker_rate = 1.0;     ///< [Hz], only while someone listens
   double marker_range = 4.0;    ///< [m] half-width of the occupied-voxel box around the vehicle
   double trajectory_dt = 0.05;  ///< [s] between points of the published trajectory
+  double frame_timeout = 1.0;   ///< [s] without a frame during a flight: brake and hover
 
   static NodeOptions fromParams(const ros::NodeHandle& p) {
     NodeOptions o;
@@ -177,6 +181,7 @@ struct NodeOptions {
     p.param("marker_rate", o.marker_rate, o.marker_rate);
     p.param("marker_range", o.marker_range, o.marker_range);
     p.param("trajectory_dt", o.trajectory_dt, o.trajectory_dt);
+    p.param("frame_timeout", o.frame_timeout, o.frame_timeout);
     if (o.config_path.empty())
       throw poiplan::ConfigError(
           "~config: no configuration given; set the node's private parameter 'config' to a "
@@ -185,10 +190,10 @@ struct NodeOptions {
     if (o.sensor_offset.size() != 3)
       throw poiplan::ConfigError("~sensor_offset: needs 3 numbers [x, y, z] in metres, got " +
                                  std::to_string(o.sensor_offset.size()));
-    for (const auto& [name, value] : {std::pair{"setpoint_rate", o.setpoint_rate},
-                                      std::pair{"status_rate", o.status_rate},
-                                      std::pair{"marker_rate", o.marker_rate},
-                                      std::pair{"trajectory_dt", o.trajectory_dt}})
+    for (const auto& [name, value] :
+         {std::pair{"setpoint_rate", o.setpoint_rate}, std::pair{"status_rate", o.status_rate},
+          std::pair{"marker_rate", o.marker_rate}, std::pair{"trajectory_dt", o.trajectory_dt},
+          std::pair{"frame_timeout", o.frame_timeout}})
       if (!(value > 0.0))
         throw poiplan::ConfigError(std::string("~") + name + " = " + std::to_string(value) +
                                    " must be positive");
@@ -233,6 +238,9 @@ class PlannerNode {
                                     [this](const ros::TimerEvent&) { publishStatus(); });
     marker_timer_ = nh_.createTimer(ros::Duration(1.0 / options_.marker_rate),
                                     [this](const ros::TimerEvent&) { publishMarkers(); });
+    // Wall time: a sensor that went silent is silent whatever a bag's clock does.
+    watchdog_timer_ = nh_.createWallTimer(ros::WallDuration(0.1),
+                                          [this](const ros::WallTimerEvent&) { checkFrames(); });
     ROS_INFO("poiplan_node: %s, %s, %s; map over [%.1f %.1f %.1f]..[%.1f %.1f %.1f] in '%s'; "
              "depth '%s', cloud '%s', odometry '%s', goal '%s'",
              config.map().plugin.c_str(), config.searcher().plugin.c_str(),
@@ -251,7 +259,56 @@ class PlannerNode {
         config.plannerOptions(), fly_.recedingHorizon(), components_.names);
   }
 
-  double now() const { return (ros::Time::now() - t_base_).toSec(); }
+  /// The loop's clock [s]: ROS time since the start, rebased when ROS time jumps back.
+  double now() {
+    const ros::Time stamp = ros::Time::now();
+    if (!last_ros_time_.isZero() && stamp + ros::Duration(0.5) < last_ros_time_) {
+      // Go on from the last loop time: the trajectory keeps its times, the timers restart.
+      const double t_last = (last_ros_time_ - t_base_).toSec();
+      t_base_ = stamp - ros::Duration(t_last);
+      if (yaw_time_) yaw_time_ = stamp;
+      ++clock_jumps_;
+      ROS_WARN(
+          "poiplan_node: ROS time jumped back by %.2f s (a bag that loops?); the loop's "
+          "clock goes on from %.2f s",
+          (last_ros_time_ - stamp).toSec(), t_last);
+    }
+    last_ros_time_ = stamp;
+    return (stamp - t_base_).toSec();
+  }
+
+  /// A malformed message: dropped, counted, warned about at most every 5 s per topic and field.
+  void drop(const char* what, const std::string& topic, const poiplan::ros_convert::Refusal& r) {
+    ++dropped_messages_;
+    last_drop_ = std::string(what) + " on '" + topic + "' dropped: " + r.text();
+    const std::string key = topic + "|" + r.field;
+    const ros::WallTime t = ros::WallTime::now();
+    auto it = last_warned_.find(key);
+    if (it == last_warned_.end() || (t - it->second).toSec() >= 5.0) {
+      ROS_WARN("poiplan_node: %s (%zu dropped so far)", last_drop_.c_str(), dropped_messages_);
+      last_warned_[key] = t;
+    }
+  }
+
+  /// Frames that stopped during a flight: brake to a hover until they come back.
+  void checkFrames() {
+    if (!goal_active_ || frames_stale_ || last_frame_wall_.isZero()) return;
+    const double silent = (ros::WallTime::now() - last_frame_wall_).toSec();
+    if (silent < options_.frame_timeout) return;
+    const double t = now();
+    const std::optional<State> ref = reference(t);
+    if (!ref) return;
+    frames_stale_ = true;
+    ++frame_timeouts_;
+    loop_->stop(t, *ref);
+    status_ = "hover_no_frames";
+    ROS_WARN(
+        "poiplan_node: no sensor frame for %.1f s (~frame_timeout %.1f s); braking to a "
+        "hover until frames come back",
+        silent, options_.frame_timeout);
+    if (loop_->trajectory() != published_) publishTrajectory();
+    publishStatus();
+  }
 
   /// T_W_X of `frame` at `stamp` through TF (stamp 0: the latest transform, "now"), waiting at
   /// most `timeout`; with `latest_fallback` the latest transform when TF does not have the stamp
@@ -348,10 +405,17 @@ class PlannerNode {
   }
 
   void onCameraInfo(const sensor_msgs::CameraInfo& info) {
-    camera_ = poiplan::PinholeCamera{info.K[0], info.K[4], info.K[2], info.K[5]};
+    poiplan::PinholeCamera camera;
+    if (auto refused = poiplan::ros_convert::pinholeFromInfo(info, &camera))
+      return drop("camera info", nh_.resolveName(options_.camera_info_topic), *refused);
+    camera_ = camera;  // a bad one keeps the last good one
   }
 
   void onOdometry(const nav_msgs::Odometry& odom) {
+    Eigen::Isometry3d T_O_B;
+    Vec3 v_B;
+    if (auto refused = poiplan::ros_convert::odometryState(odom, &T_O_B, &v_B))
+      return drop("odometry", nh_.resolveName(options_.odom_topic), *refused);
     // Odometry in another frame goes through TF (at its stamp, or the latest transform while TF
     // has not caught up; no wait: odometry comes often and shares the one spinner thread), or is
     // dropped: a pose in the wrong frame would be flown as if it were right.
@@ -371,10 +435,14 @@ class PlannerNode {
       }
       T_W_O = *T;
     }
-    T_W_B_ = T_W_O * toIsometry(odom.pose.pose);
+    if (!T_W_O.matrix().allFinite()) {
+      return drop("odometry", nh_.resolveName(options_.odom_topic),
+                  {"header.frame_id",
+                   "TF gives a NaN or infinite transform to '" + odom.header.frame_id + "'"});
+    }
+    T_W_B_ = T_W_O * T_O_B;
     // The twist is in the child frame (the body).
-    v_W_ = T_W_B_->linear() * Vec3(odom.twist.twist.linear.x, odom.twist.twist.linear.y,
-                                   odom.twist.twist.linear.z);
+    v_W_ = T_W_B_->linear() * v_B;
     if (goal_active_ && (T_W_B_->translation() - loop_->goal()).norm() <= fly_.goal_tolerance) {
       goal_active_ = false;
       status_ = "reached_goal";
@@ -385,50 +453,26 @@ class PlannerNode {
   }
 
   void onDepth(const sensor_msgs::ImageConstPtr& image) {
-    namespace enc = sensor_msgs::image_encodings;
     if (!camera_) {
       ROS_WARN_THROTTLE(5.0, "poiplan_node: depth image without camera info yet (waiting on '%s')",
                         nh_.resolveName(options_.camera_info_topic).c_str());
       return;
     }
-    const bool mm = image->encoding == enc::TYPE_16UC1 || image->encoding == enc::MONO16;
-    if (!mm && image->encoding != enc::TYPE_32FC1) {
-      ROS_ERROR_THROTTLE(5.0, "poiplan_node: depth image '%s' has encoding '%s'; poiplan reads "
-                         "16UC1 (millimetres) and 32FC1 (metres)", nh_.resolveName(options_.depth_topic).c_str(),
-                         image->encoding.c_str());
-      return;
-    }
-    if (image->is_bigendian) {
-      ROS_ERROR_THROTTLE(5.0, "poiplan_node: big-endian depth images are not supported");
-      return;
-    }
-    const std::size_t w = image->width, h = image->height;
-    const std::size_t bytes = mm ? 2 : 4;
-    if (image->step < w * bytes || image->data.size() < image->step * h) {
-      ROS_ERROR_THROTTLE(5.0, "poiplan_node: depth image of %zu x %zu with step %u holds %zu bytes",
-                         w, h, image->step, image->data.size());
-      return;
-    }
+    const std::string topic = nh_.resolveName(options_.depth_topic);
+    if (auto refused = poiplan::ros_convert::depthMetres(*image, &depth_m_))
+      return drop("depth image", topic, *refused);
     Eigen::Isometry3d T_W_C, T_W_S;
-    if (!placeSensor(image->header, "depth image", nh_.resolveName(options_.depth_topic), true,
-                     &T_W_C, &T_W_S))
-      return;
-    depth_m_.resize(w * h);
-    for (std::size_t v = 0; v < h; ++v) {
-      const std::uint8_t* row = image->data.data() + v * image->step;
-      for (std::size_t u = 0; u < w; ++u) {
-        if (mm) {
-          std::uint16_t d;
-          std::memcpy(&d, row + 2 * u, 2);
-          depth_m_[v * w + u] = d == 0 ? 0.0f : 0.001f * static_cast<float>(d);
-        } else {
-          std::memcpy(&depth_m_[v * w + u], row + 4 * u, 4);
-        }
-      }
+    if (!placeSensor(image->header, "depth image", topic, true, &T_W_C, &T_W_S)) return;
+    poiplan::SensorFrame frame;
+    try {
+      frame = poiplan::depthImageFrame(T_W_S, depth_m_.data(), static_cast<int>(image->width),
+                                       static_cast<int>(image->height), image->width, *camera_,
+                                       fly_.camera.max_range);
+    } catch (const poiplan::InputError& e) {  // a pose from TF with a NaN, say
+      return drop("depth image", topic, {"header.frame_id", e.what()});
     }
     last_frame_stamp_ = image->header.stamp;
-    insertFrame(poiplan::depthImageFrame(T_W_S, depth_m_.data(), static_cast<int>(w),
-                                         static_cast<int>(h), w, *camera_, fly_.camera.max_range));
+    insertFrame(frame);
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud) {
@@ -439,17 +483,10 @@ class PlannerNode {
     poiplan::SensorFrame frame;
     frame.T_W_S = T_W_S;
     frame.max_range = fly_.lidar.max_range;
-    frame.points_W.reserve(static_cast<std::size_t>(cloud->width) * cloud->height);
-    try {
-      sensor_msgs::PointCloud2ConstIterator<float> x(*cloud, "x"), y(*cloud, "y"), z(*cloud, "z");
-      for (; x != x.end(); ++x, ++y, ++z)
-        if (std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*z))
-          frame.points_W.push_back(T_W_C * Vec3(*x, *y, *z));
-    } catch (const std::runtime_error& e) {
-      ROS_ERROR_THROTTLE(5.0, "poiplan_node: point cloud '%s': %s (needs float32 fields x, y, z)",
-                         nh_.resolveName(options_.cloud_topic).c_str(), e.what());
-      return;
-    }
+    std::size_t non_finite = 0;
+    if (auto refused =
+            poiplan::ros_convert::cloudPoints(*cloud, T_W_C, &frame.points_W, &non_finite))
+      return drop("point cloud", nh_.resolveName(options_.cloud_topic), *refused);
     last_frame_stamp_ = cloud->header.stamp;
     insertFrame(frame);
   }
@@ -467,17 +504,30 @@ class PlannerNode {
     components_.map->insertFrame(frame);
     last_map_ms_ = watch.elapsedMs();
     ++frames_;
+    last_frame_wall_ = ros::WallTime::now();
     if (!goal_active_) return;
     const double t = now();
     const std::optional<State> ref = reference(t);
     if (!ref) return;
+    if (frames_stale_) {
+      // Frames are back: plan on from the hover at once.
+      frames_stale_ = false;
+      ROS_INFO("poiplan_node: sensor frames are back; replanning");
+      finishAttempt(loop_->replan(t, poiplan::sim::ReplanReason::kTimer, *ref));
+      return;
+    }
     bool safe = true;
     if (auto rec = loop_->onFrame(t, *ref, &safe)) finishAttempt(*rec);
   }
 
   void onGoal(const geometry_msgs::PoseStamped& goal) {
     const ros::WallTime received = ros::WallTime::now();
-    Vec3 g(goal.pose.position.x, goal.pose.position.y, goal.pose.position.z);
+    Vec3 g;
+    if (auto refused = poiplan::ros_convert::goalPosition(goal, &g)) {
+      refuseGoal("goal_refused", "goal on '" + nh_.resolveName(options_.goal_topic) +
+                                     "' refused: " + refused->text());
+      return;
+    }
     if (!goal.header.frame_id.empty() && goal.header.frame_id != options_.frame_id) {
       std::string why;
       if (auto T = lookup(goal.header.frame_id, ros::Time(0), options_.tf_timeout, &why)) {
@@ -495,16 +545,35 @@ class PlannerNode {
                   nh_.resolveName(options_.odom_topic).c_str());
   }
 
+  /// A goal that cannot be flown to: said in the status (and the log); the flight goes on.
+  void refuseGoal(const char* status, const std::string& why) {
+    status_ = status;
+    last_goal_refusal_ = why;
+    ++refused_goals_;
+    ROS_ERROR("poiplan_node: %s", why.c_str());
+    publishStatus();
+  }
+
   void startGoal(Vec3 g, ros::WallTime received) {
     pending_goal_.reset();
     // RViz's 2D Nav Goal lies on the ground: fly there at the vehicle's height.
     if (std::abs(g.z()) < 1e-3) g.z() = T_W_B_->translation().z();
+    char where[160];
+    std::snprintf(where, sizeof where, "(%.2f, %.2f, %.2f)", g.x(), g.y(), g.z());
     if (!bounds_.contains(g)) {
-      status_ = "goal_outside_map";
-      ROS_ERROR("poiplan_node: goal (%.2f, %.2f, %.2f) is outside the map's box [%.1f %.1f %.1f].."
-                "[%.1f %.1f %.1f] (the configuration's scene section); goal ignored",
-                g.x(), g.y(), g.z(), bounds_.min().x(), bounds_.min().y(), bounds_.min().z(),
-                bounds_.max().x(), bounds_.max().y(), bounds_.max().z());
+      char box[160];
+      std::snprintf(box, sizeof box, "[%.1f %.1f %.1f]..[%.1f %.1f %.1f]", bounds_.min().x(),
+                    bounds_.min().y(), bounds_.min().z(), bounds_.max().x(), bounds_.max().y(),
+                    bounds_.max().z());
+      refuseGoal("goal_outside_map", std::string("goal ") + where + " is outside the map's box " +
+                                         box +
+                                         " (the configuration's scene section); goal ignored");
+      return;
+    }
+    if (components_.map->isInflatedOccupied(g)) {
+      refuseGoal("goal_in_obstacle", std::string("goal ") + where +
+                                         " is inside an obstacle of the map (within the "
+                                         "vehicle's radius of one); goal ignored");
       return;
     }
     loop_->setGoal(g);
@@ -585,8 +654,9 @@ class PlannerNode {
   void onSetpointTimer(const ros::TimerEvent&) {
     // One instant for the reference, the heading filter's step and the stamp: a consumer that
     // differentiates the yaw over the stamps sees the filter's own rate.
-    const ros::Time stamp = ros::Time::now();
-    const auto ref = loop_->reference((stamp - t_base_).toSec());
+    const double t = now();
+    const ros::Time stamp = last_ros_time_;
+    const auto ref = loop_->reference(t);
     if (!ref) return;
     const double dt = yaw_time_ ? std::max(0.0, (stamp - *yaw_time_).toSec()) : 0.0;
     yaw_time_ = stamp;
@@ -628,7 +698,8 @@ class PlannerNode {
     diagnostic_msgs::DiagnosticStatus s;
     s.name = "poiplan_node: planner";
     s.hardware_id = ros::this_node::getName();
-    s.level = status_ == "replan_failed" || status_ == "goal_outside_map" || refusing_
+    s.level = status_ == "replan_failed" || status_.rfind("goal_", 0) == 0 ||
+                      status_ == "hover_no_frames" || refusing_
                   ? diagnostic_msgs::DiagnosticStatus::WARN
                   : diagnostic_msgs::DiagnosticStatus::OK;
     s.message = refusing_ ? status_ + "; refusing sensor frames: " + last_refusal_ : status_;
@@ -636,6 +707,12 @@ class PlannerNode {
     s.values.push_back(keyValue("frames", std::to_string(frames_)));
     s.values.push_back(keyValue("refused_frames", std::to_string(refused_frames_)));
     s.values.push_back(keyValue("refused_odometry", std::to_string(refused_odometry_)));
+    s.values.push_back(keyValue("dropped_messages", std::to_string(dropped_messages_)));
+    s.values.push_back(keyValue("last_drop", last_drop_));
+    s.values.push_back(keyValue("refused_goals", std::to_string(refused_goals_)));
+    s.values.push_back(keyValue("last_goal_refusal", last_goal_refusal_));
+    s.values.push_back(keyValue("frame_timeouts", std::to_string(frame_timeouts_)));
+    s.values.push_back(keyValue("clock_jumps", std::to_string(clock_jumps_)));
     s.values.push_back(keyValue("last_refusal", last_refusal_));
     s.values.push_back(keyValue("last_frame_stamp_ns", std::to_string(last_frame_stamp_.toNSec())));
     s.values.push_back(keyValue("map_update_ms", number(last_map_ms_)));
@@ -718,6 +795,7 @@ class PlannerNode {
   ros::Publisher trajectory_pub_, setpoint_pub_, path_pub_, marker_pub_, status_pub_;
   ros::Subscriber depth_sub_, info_sub_, cloud_sub_, odom_sub_, goal_sub_;
   ros::Timer setpoint_timer_, status_timer_, marker_timer_;
+  ros::WallTimer watchdog_timer_;
   std::optional<poiplan::PinholeCamera> camera_;
   std::optional<Eigen::Isometry3d> T_W_B_;
   Vec3 v_W_{Vec3::Zero()};
@@ -737,6 +815,14 @@ class PlannerNode {
   std::size_t refused_frames_ = 0, refused_odometry_ = 0;
   bool refusing_ = false;  ///< the last sensor message was refused
   std::string last_refusal_;
+  /// Malformed messages dropped (msg_convert.hpp), the last one, and when each topic and field
+  /// was last warned about.
+  std::size_t dropped_messages_ = 0, refused_goals_ = 0, frame_timeouts_ = 0, clock_jumps_ = 0;
+  std::string last_drop_, last_goal_refusal_;
+  std::map<std::string, ros::WallTime> last_warned_;
+  ros::WallTime last_frame_wall_;
+  bool frames_stale_ = false;  ///< braked to a hover for lack of frames
+  ros::Time last_ros_time_;
 };
 
 }  // namespace

@@ -51,6 +51,15 @@
 // fallbacks (search_fallback), plan_cpu_ms. Verdicts: every leg reached, no collision, no step
 // outside the workspace, and check (a); the rest (peaks against the limits, failed and fallback
 // shares, plan_cpu_ms median and p90, clearances) is printed as measurements, never judged.
+// With --hostile (issue 26) the driver attacks the node's topics once it has mapped a few
+// frames: a PointCloud2 whose data is shorter than its rows and one whose z field lies past
+// point_step, a depth image whose step is below its width, CameraInfo with zero focal lengths,
+// NaN odometry; each must be dropped with the status's dropped_messages counting it and
+// last_drop naming the topic and the field. Then goals that are NaN, at 10^30 m and inside the
+// pillar must be refused in the status (goal_refused, goal_outside_map, goal_in_obstacle). Then
+// the real goal: once the vehicle flies, the frames stop for 1.5 s (odometry goes on): the node
+// must report hover_no_frames and its setpoints come to rest; the frames resume and the vehicle
+// must reach the goal (status reached_goal), under checks (a) and (b).
 // Exit status 0: every check passed; 1: a check failed (the messages say which).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -246,11 +255,13 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> overrides;
   bool cloud_frames = false, broadcast_tf = true, turn = false, foreign_frame = false;
+  bool hostile = false;
   int forest_legs = 0;
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--cloud") cloud_frames = true;
     if (std::string(argv[i]) == "--no-tf") broadcast_tf = false;
     if (std::string(argv[i]) == "--turn") turn = true;
+    if (std::string(argv[i]) == "--hostile") hostile = true;
     if (std::string(argv[i]) == "--foreign-frame") foreign_frame = cloud_frames = true;
     if (std::string(argv[i]) == "--set" && i + 1 < argc) overrides.push_back(argv[++i]);
     if (std::string(argv[i]) == "--forest-legs" && i + 1 < argc) forest_legs = std::atoi(argv[++i]);
@@ -772,6 +783,121 @@ int main(int argc, char** argv) {
         return rx.status.count("frames") && std::stoul(rx.status["frames"]) >= 3;
       }))
     return 1;
+  if (hostile) {
+    // Each malformed message: dropped, counted, and named (topic and field) in the status.
+    const auto dropped = [&](const std::string& what, const std::function<void()>& send,
+                             const std::string& topic, const std::string& field) {
+      const std::size_t before =
+          rx.status.count("dropped_messages") ? std::stoul(rx.status["dropped_messages"]) : 0;
+      send();
+      const bool ok = waitFor("drop of " + what, [&] {
+        return rx.status.count("dropped_messages") &&
+               std::stoul(rx.status["dropped_messages"]) > before;
+      });
+      const std::string last = rx.status["last_drop"];
+      if (!ok) return false;
+      if (last.find(topic) == std::string::npos || last.find(field) == std::string::npos) {
+        std::fprintf(stderr,
+                     "FAIL: %s: last_drop '%s' does not name the topic '%s' and the field '%s'\n",
+                     what.c_str(), last.c_str(), topic.c_str(), field.c_str());
+        return false;
+      }
+      std::printf("hostile: %s dropped: %s\n", what.c_str(), last.c_str());
+      return true;
+    };
+    sensor_msgs::PointCloud2 bad_cloud;
+    bad_cloud.header.frame_id = "world";
+    sensor_msgs::PointCloud2Modifier(bad_cloud).setPointCloud2FieldsByString(1, "xyz");
+    bad_cloud.width = 100;
+    bad_cloud.height = 1;
+    bad_cloud.row_step = bad_cloud.width * bad_cloud.point_step;
+    bad_cloud.data.assign(5 * bad_cloud.point_step + 3, 0);  // 5 points' worth, not 100
+    sensor_msgs::PointCloud2 bad_offset = bad_cloud;
+    bad_offset.data.assign(static_cast<std::size_t>(bad_cloud.row_step), 0);
+    bad_offset.fields[2].offset = bad_offset.point_step - 2;
+    sensor_msgs::Image bad_step;
+    bad_step.header.frame_id = kCameraFrame;
+    bad_step.width = W;
+    bad_step.height = H;
+    bad_step.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+    bad_step.step = W * 2;  // below width x 4 bytes
+    bad_step.data.assign(static_cast<std::size_t>(bad_step.step) * H, 0);
+    sensor_msgs::CameraInfo zero_focal = info;
+    zero_focal.K = {0, 0, 0, 0, 0, 0, 0, 0, 1};
+    nav_msgs::Odometry nan_odom;
+    nan_odom.header.frame_id = "world";
+    nan_odom.pose.pose.position.x = std::nan("");
+    nan_odom.pose.pose.orientation.w = 1.0;
+    const bool all_dropped =
+        dropped(
+            "a cloud shorter than its rows",
+            [&] {
+              bad_cloud.header.stamp = ros::Time::now();
+              cloud_pub.publish(bad_cloud);
+            },
+            "/cloud", "data") &&
+        dropped(
+            "a cloud with z past point_step",
+            [&] {
+              bad_offset.header.stamp = ros::Time::now();
+              cloud_pub.publish(bad_offset);
+            },
+            "/cloud", "fields[z].offset") &&
+        dropped(
+            "a depth image with step < width",
+            [&] {
+              bad_step.header.stamp = ros::Time::now();
+              image_pub.publish(bad_step);
+            },
+            "/camera/depth/image_rect_raw", "step") &&
+        dropped(
+            "CameraInfo with zero focal lengths", [&] { info_pub.publish(zero_focal); },
+            "/camera/depth/camera_info", "K") &&
+        dropped(
+            "NaN odometry",
+            [&] {
+              nan_odom.header.stamp = ros::Time::now();
+              odom_pub.publish(nan_odom);
+            },
+            "/odom", "pose.pose.position");
+    if (!all_dropped) return 1;
+    // Goals that cannot be flown to: refused in the status, the node keeps going.
+    const auto refusedGoal = [&](const std::string& what, const Vec3& at,
+                                 const std::string& status) {
+      const std::size_t before =
+          rx.status.count("refused_goals") ? std::stoul(rx.status["refused_goals"]) : 0;
+      geometry_msgs::PoseStamped bad;
+      bad.header.stamp = ros::Time::now();
+      bad.header.frame_id = "world";
+      bad.pose.position.x = at.x();
+      bad.pose.position.y = at.y();
+      bad.pose.position.z = at.z();
+      bad.pose.orientation.w = 1.0;
+      goal_pub.publish(bad);
+      if (!waitFor("refusal of " + what, [&] {
+            return rx.status.count("refused_goals") &&
+                   std::stoul(rx.status["refused_goals"]) > before;
+          }))
+        return false;
+      if (rx.status["status"] != status) {
+        std::fprintf(stderr, "FAIL: %s: status '%s', expected '%s' (%s)\n", what.c_str(),
+                     rx.status["status"].c_str(), status.c_str(),
+                     rx.status["last_goal_refusal"].c_str());
+        return false;
+      }
+      std::printf("hostile: %s refused: %s\n", what.c_str(),
+                  rx.status["last_goal_refusal"].c_str());
+      return true;
+    };
+    // Just inside the pillar's face toward the start: seen by the camera by now.
+    const Vec3 face = pillar.axis + (start - pillar.axis).normalized() * (pillar.radius - 0.05);
+    const Vec3 in_pillar(face.x(), face.y(), start.z());
+    if (!refusedGoal("a NaN goal", Vec3(std::nan(""), 0.0, 1.0), "goal_refused") ||
+        !refusedGoal("a goal at 1e30 m", Vec3(1e30, 0.0, 1.0), "goal_outside_map") ||
+        !refusedGoal("a goal inside the pillar", in_pillar, "goal_in_obstacle"))
+      return 1;
+    if (rx.trajectories.size() != 0) return fail("a refused goal was planned to");
+  }
   geometry_msgs::PoseStamped g;
   g.header.stamp = ros::Time::now();
   g.header.frame_id = "world";
@@ -808,6 +934,49 @@ int main(int argc, char** argv) {
     return 1;
   const std::string node_goal_ms = rx.status["goal_to_trajectory_ms"];
   const std::string node_plan_ms = rx.status["plan_ms"];
+
+  if (hostile) {
+    // Frames stop while the vehicle flies (odometry goes on): after ~frame_timeout the node
+    // must brake to a hover; the silence lasts until the setpoints are at rest (at most 8 s).
+    if (!waitFor("setpoints faster than 0.5 m/s", [&] { return rx.setpoint && rx.setpoint->v.norm() > 0.5; }))
+      return 1;
+    const ros::WallTime silent_from = ros::WallTime::now();
+    const double speed_before = rx.setpoint ? rx.setpoint->v.norm() : 0.0;
+    bool hovered = false, at_rest = false;
+    while (ros::ok() && !(hovered && at_rest) &&
+           (ros::WallTime::now() - silent_from).toSec() < 8.0) {
+      advance();
+      ros::spinOnce();
+      hovered = hovered || rx.status["status"] == "hover_no_frames";
+      at_rest = rx.setpoint && rx.setpoint->v.norm() < 0.05;
+      ros::WallDuration(0.001).sleep();
+    }
+    if (!hovered)
+      return fail(
+          "the frames stopped for 8 s and the node did not report hover_no_frames (status '" +
+          rx.status["status"] + "')");
+    if (!at_rest) return fail("the frames stopped for 8 s and the setpoints did not come to rest");
+    std::printf(
+        "hostile: frames stopped: status hover_no_frames (frame_timeouts %s), setpoints from "
+        "%.2f m/s to rest within %.1f s of silence\n",
+        rx.status["frame_timeouts"].c_str(), speed_before,
+        (ros::WallTime::now() - silent_from).toSec());
+    // The frames come back: the node must fly on and reach the goal.
+    if (!waitFor("status reached_goal after the frames came back",
+                 [&] { return rx.status["status"] == "reached_goal"; })) {
+      flightChecks();
+      return 1;
+    }
+    std::printf(
+        "hostile: frames back: reached the goal with the vehicle at (%.2f, %.2f, %.2f); node "
+        "alive, "
+        "dropped_messages %s, refused_goals %s\n",
+        p.x(), p.y(), p.z(), rx.status["dropped_messages"].c_str(),
+        rx.status["refused_goals"].c_str());
+    if (flightChecks() > 0) return 1;
+    std::printf("PASS\n");
+    return 0;
+  }
 
   if (turn) {
     // Fly to the goal: the node replans as the camera turns toward the pillar.

@@ -151,6 +151,10 @@ fly_once depth_without_tf _use_tf:=false -- --no-tf
 fly_once turn _overrides:="fly.replan_interval=0.5;fly.replan_distance=2" \
   -- --turn --set fly.replan_interval=0.5 --set fly.replan_distance=2
 fly_once foreign_frame -- --foreign-frame
+# Issue 26: malformed messages dropped and named, bad goals refused, frames that stop make it
+# hover, and it still reaches the goal when they come back.
+fly_once hostile _overrides:="fly.replan_interval=0.5;fly.replan_distance=2" \
+  -- --hostile --set fly.replan_interval=0.5 --set fly.replan_distance=2
 # 4. Issue 22's forest target: legs through a medium forest, 2 by default (about 22 s);
 #    POIPLAN_ROS_FOREST_LEGS=10 flies the target's 10 (about 105 s), 0 none (docs/ros.md).
 legs=${POIPLAN_ROS_FOREST_LEGS:-2}

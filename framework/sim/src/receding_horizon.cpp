@@ -359,6 +359,17 @@ void RecedingHorizon::keepOrBrake(double t, const State& reference, ReplanRecord
   rec->event += brake == along ? ";brake_along_path" : ";brake_straight";
 }
 
+void RecedingHorizon::stop(double t, const State& reference) {
+  if (trajectory_is_stop_) return;
+  if (trajectory_)
+    trajectory_ = stopAlong(trajectory_, t - trajectory_t0_, vehicle_);
+  else
+    trajectory_ = std::make_shared<PolyTrajectory>(brakingTrajectory(reference, vehicle_));
+  trajectory_t0_ = t;
+  trajectory_to_goal_ = false;
+  trajectory_is_stop_ = true;
+}
+
 ReplanRecord RecedingHorizon::replan(double t, ReplanReason reason, const State& reference) {
   last_attempt_t_ = t;
   if (!options_.keep_pois) map_.clearPois();

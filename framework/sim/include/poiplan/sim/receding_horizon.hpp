@@ -105,6 +105,10 @@ class RecedingHorizon {
   /// Plans from `reference` (v and a scaled onto the limits when a validated trajectory's
   /// sampling slack puts them above) to the local goal; on failure keeps, brakes or escapes.
   ReplanRecord replan(double t, ReplanReason reason, const State& reference);
+  /// Brakes to rest now (along the trajectory's path, or straight from `reference` without
+  /// one), whatever the map says: for a host whose sensor went silent. The next replan
+  /// starts from the stop. Nothing happens when already braking.
+  void stop(double t, const State& reference);
 
   /// The trajectory being flown (a plan, a brake or an escape) and the time it started at.
   const std::shared_ptr<const Trajectory>& trajectory() const { return trajectory_; }
