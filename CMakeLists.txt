@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(POIPLAN_BUILD_TESTS "Build the test suite" ON)
 option(POIPLAN_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(POIPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(POIPLAN_FUZZ "Also build libFuzzer binaries of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 option(POIPLAN_WERROR "Treat warnings as errors" OFF)
 option(POIPLAN_CCACHE "Compile through ccache when it is installed" ON)
 # ccache makes a rebuild of unchanged sources (a second clone, the sanitizer build after a
@@ -43,6 +44,21 @@ target_compile_options(poiplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(POIPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer: every library is instrumented for coverage and built with ASan and UBSan; the
+# fuzz targets link -fsanitize=fuzzer (tests/fuzz). The replay drivers are built in any case.
+set(POIPLAN_FUZZ_LIBFUZZER OFF)
+if(POIPLAN_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(POIPLAN_FUZZ_LIBFUZZER ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+  else()
+    message(WARNING "POIPLAN_FUZZ needs clang (CXX=clang++-16); with ${CMAKE_CXX_COMPILER_ID} "
+                    "only the replay drivers of tests/fuzz are built")
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -96,6 +96,7 @@ poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 9
 
 # The libraries depend only downward and no framework file includes itself round a cycle.
 add_subdirectory(ros)  # the ROS node's integration test
+add_subdirectory(fuzz)  # fuzz targets: fuzz.* replays their corpora and mutations
 
 add_test(NAME source.layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/layering.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(source.layering PROPERTIES PASS_REGULAR_EXPRESSION "PASS")

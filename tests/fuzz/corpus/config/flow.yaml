@@ -1,0 +1,1 @@
+{map: {plugin: test_map}, searcher: {plugin: test_line}, optimizer: {plugin: test_pass}, planner: {preferred_z: 1.5, poi_radius: 0.5, z_min: -1, z_max: 3}, fly: {start_yaw: goal}}
