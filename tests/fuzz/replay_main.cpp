@@ -288,10 +288,15 @@ int main(int argc, char** argv) {
   if (files.empty()) usage("no input files; give a corpus folder");
 
   std::snprintf(g_crash_path, sizeof g_crash_path, "fuzz-crash-%s", program_invocation_short_name);
-  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(saveCurrent);
   g_hang_seconds = hang_seconds;
   if (hang_seconds) ::signal(SIGALRM, onAlarm);
-  for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, onSignal);
+  // Under a sanitizer its own handlers report a SEGV (and call the death callback): keep them.
+  if (__sanitizer_set_death_callback) {
+    __sanitizer_set_death_callback(saveCurrent);
+    ::signal(SIGABRT, onSignal);  // a FUZZ_CHECK
+  } else {
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, onSignal);
+  }
 
   std::vector<Input> corpus;
   std::size_t bytes = 0;
