@@ -20,6 +20,6 @@ if(POIPLAN_BUILD_TESTS)
   poiplan_add_test(search_common_tests
     SOURCES tests/test_polynomial.cpp tests/test_dynamic_limits.cpp tests/test_time_parameterization.cpp
             tests/test_poi_recorder.cpp tests/test_reference_map.cpp
-            tests/test_coarse_distance_field.cpp
+            tests/test_coarse_distance_field.cpp tests/test_clearance.cpp
     LIBRARIES poiplan_search_common)
 endif()

@@ -10,7 +10,10 @@
 // known, a d_sear larger than the band is clamped to the band width.
 // Unknown voxels are free (optimistic search, as the paper's long-term map).
 //
-// Paths are checked at samples no farther apart than half a voxel in travel.
+// Paths are checked at samples no farther apart than half a voxel in travel. Without a POI
+// recorder the samples are read ends first, then coarse to fine (the verdict is the same; a
+// colliding segment is rejected after fewer reads); with one, from start to end, stopping at
+// the first sample that is not free (its POI still recorded).
 #pragma once
 
 #include "poiplan/map.hpp"
