@@ -50,21 +50,22 @@ mkdir -p "$RUNS" "$IMG"
 
 # ------------------------------------------------------------ trial counts ---
 case $mode in
-  full)  T_FIG5=5; T_TABLE1=30; T_FIG7=1000; T_TABLE2=30; T_FIG9=30; T_ABL=30
+  full)  T_FIG5=5; T_TABLE1=30; T_FIG7=1000; T_TABLE2=30; T_FIG9=30; T_ABL=30; T_3D=40
          DOPTS="0.5 1.0 1.5 2.0"; DENSITIES="low medium high" ;;
-  quick) T_FIG5=1; T_TABLE1=3; T_FIG7=30; T_TABLE2=3; T_FIG9=2; T_ABL=3
+  quick) T_FIG5=1; T_TABLE1=3; T_FIG7=30; T_TABLE2=3; T_FIG9=2; T_ABL=3; T_3D=4
          DOPTS="0.5 1.0 1.5 2.0"; DENSITIES="low medium high" ;;
-  ci)    T_FIG5=1; T_TABLE1=1; T_FIG7=4; T_TABLE2=2; T_FIG9=1; T_ABL=1
+  ci)    T_FIG5=1; T_TABLE1=1; T_FIG7=4; T_TABLE2=2; T_FIG9=1; T_ABL=1; T_3D=1
          DOPTS="1.0 2.0"; DENSITIES="low high" ;;
 esac
 # Scene and query size: the paper's, or a small one in CI.
-FIXED=(); RANDOM_Q=(); FIG7_SCENE=()
+FIXED=(); RANDOM_Q=(); FIG7_SCENE=(); STRUCTURE_Q=(--set query.distance=15)
 if [ $mode = ci ]; then
   # CI's run must not depend on the machine's speed: no wall-clock budgets, only counts.
   UNTIMED=(--set planner.time_budget_ms=0 --set searcher.params.time_budget_ms=0)
   FIXED=(--set scene.size=[14,14,3] --set query.start=[-6,0,1.5] --set query.goal=[6,0,1.5] "${UNTIMED[@]}")
   RANDOM_Q=(--set scene.size=[16,16,3] --set query.distance=6 "${UNTIMED[@]}")
   FIG7_SCENE=(--set scene.size=[20,20,3] --set query.distance=6 "${UNTIMED[@]}")
+  STRUCTURE_Q=(--set scene.size=[16,12,5] --set query.distance=8 "${UNTIMED[@]}")
 fi
 
 bench() { [ $report_only = 1 ] || "$POIPLAN" bench "$@"; }
@@ -88,6 +89,14 @@ echo "== Table 1 and Fig. 6: searchers with the heuristic map" >&2
 bench "$CFG/table1_astar.yaml" "$CFG/table1_jps.yaml" "$CFG/table1_hybrid_astar.yaml" \
   "$CFG/table1_ompl_rrtconnect.yaml" "${FIXED[@]}" --trials $T_TABLE1 --jobs 1 --pictures 1 \
   --name table1 --out "$RUNS/table1"
+
+echo "== Table 1 beyond the paper: the searchers in 3-D structure (hall, canopy)" >&2
+for kind in hall canopy; do
+  bench "$CFG/table1_astar.yaml" "$CFG/table1_jps.yaml" "$CFG/table1_hybrid_astar.yaml" \
+    "$CFG/table1_hybrid_astar.yaml@searcher.params.poi_source=path" "$CFG/table1_ompl_rrtconnect.yaml" \
+    --set scene.generator=$kind --set query.random_pairs=$T_3D "${STRUCTURE_Q[@]}" --vary query \
+    --trials $T_3D --jobs 1 --name "table1_$kind" --out "$RUNS/table1_$kind"
+done
 
 echo "== Fig. 7: refinement loops over random 10 m queries" >&2
 bench "$CFG/fig7_low.yaml" "$CFG/fig7_medium.yaml" "$CFG/fig7_high.yaml" "${FIG7_SCENE[@]}" \
@@ -456,6 +465,28 @@ map has no distance there: outside the band and with no POI to fall back on).
 ![Table 1 times](images/results_table1_time.png)
 
 EOF
+
+cat <<EOF
+### Table 1 beyond the paper: 3-D structure
+
+The same searcher configurations in scenes the paper has no counterpart for (docs/scenes.md
+"Halls and canopies"): the medium \`hall\` (walls from floor to ceiling whose windows are the only
+way on) and the medium \`canopy\` (trunks with level branches across the flight heights),
+$T_3D random queries each (\`--vary query\`, the same in every row), every searcher with the
+budget of its Table 1 configuration. "(path)" is hybrid A* with \`poi_source: path\` (POIs along
+the chosen trajectory, the default outside configs/paper); the other rows record the paper's way.
+
+| scene | searcher | ok | search [ms] | POIs (search) | POIs (all) | loops | min / avg safety [m] |
+|---|---|---|---|---|---|---|---|
+EOF
+for kind in hall canopy; do
+  d="$R/table1_$kind"
+  for c in table1_astar table1_jps table1_hybrid_astar table1_hybrid_astar@poi_source=path table1_ompl_rrtconnect; do
+    name=${c#table1_}; name=${name/@poi_source=path/ (path)}
+    echo "| $kind | $name | $(ok "$d" "$c")/$(total "$d" "$c") | $(ms "$d" "$c" search_ms) | $(num "$(mean "$d" "$c" pois_search)" 1) | $(num "$(mean "$d" "$c" pois)" 1) | $(num "$(mean "$d" "$c" loops)" 2) | $(num "$(mean "$d" "$c" min_clearance)") / $(num "$(mean "$d" "$c" mean_clearance)") |"
+  done
+done
+echo
 
 # ------------------------------------------------------------------ Fig. 5 ---
 cat <<EOF
