@@ -69,6 +69,7 @@ int benchCommand(const std::vector<std::string>& plugin_paths, const BenchComman
 
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
+  for (const auto& r : registry.shadowed()) spdlog::warn("{}", r.reason);
   const BenchResult result = runBench(spec, registry, o.out_dir);
   writeBenchOutputs(o.out_dir, result);
   printDone(result, o.out_dir);

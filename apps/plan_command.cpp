@@ -31,6 +31,7 @@ int planCommand(const std::vector<std::string>& plugin_paths, const std::string&
                 const std::string& out_dir, bool view) {
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
+  for (const auto& r : registry.shadowed()) spdlog::warn("{}", r.reason);
   const auto config = poiplan::experiments::loadConfiguration(config_path, sets, registry);
   const PlanRun run = runPlan(config, registry, inputs);
   writePlanOutputs(out_dir, config, run);

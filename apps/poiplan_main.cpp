@@ -46,6 +46,7 @@ struct GlobalOptions {
 poiplan::PluginRegistry makeRegistry(const GlobalOptions& g) {
   poiplan::PluginRegistry registry(poiplan::defaultSearchDirs(g.plugin_paths));
   for (const auto& r : registry.rejected()) spdlog::warn("{}", r.reason);
+  for (const auto& r : registry.shadowed()) spdlog::warn("{}", r.reason);
   return registry;
 }
 

@@ -244,6 +244,7 @@ int viewCommand(const std::vector<std::string>& plugin_paths, const std::string&
                     "in the run's files); write the page with --view when running");
   PluginRegistry registry(defaultSearchDirs(plugin_paths));
   for (const auto& rej : registry.rejected()) spdlog::warn("{}", rej.reason);
+  for (const auto& rej : registry.shadowed()) spdlog::warn("{}", rej.reason);
   const auto config = loadConfiguration((d / "config.yaml").string(), {}, registry);
   std::cerr << "poiplan view: running the " << (flight ? "flight" : "plan") << " of "
             << (d / "config.yaml").string() << " again (the map and POIs are not in the files)\n";

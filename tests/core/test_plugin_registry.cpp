@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "poiplan/config.hpp"
 #include "poiplan/error.hpp"
@@ -156,4 +157,31 @@ TEST(PluginRegistry, SearchOrderAndFirstWins) {
   // The same folder twice: its plugins are listed once.
   PluginRegistry twice({{POIPLAN_TEST_PLUGIN_DIR, "a"}, {POIPLAN_TEST_PLUGIN_DIR, "b"}});
   EXPECT_EQ(twice.plugins().size(), 3u);
+  EXPECT_TRUE(twice.shadowed().empty());
+}
+
+TEST(PluginRegistry, APluginHiddenByOneOfTheSameNameIsReportedNamingBoth) {
+  // A copy of the test plugins' library in a second folder: the first folder wins, and each
+  // hidden plugin is reported with both libraries.
+  namespace fs = std::filesystem;
+  const fs::path copy = fs::temp_directory_path() / "poiplan_shadow_test";
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  std::string original;
+  for (const auto& e : fs::directory_iterator(POIPLAN_TEST_PLUGIN_DIR))
+    if (e.path().extension() == ".so") {
+      fs::copy_file(e.path(), copy / e.path().filename());
+      original = e.path().string();
+    }
+  ASSERT_FALSE(original.empty());
+  PluginRegistry registry({{POIPLAN_TEST_PLUGIN_DIR, "first"}, {copy.string(), "second"}});
+  EXPECT_EQ(registry.plugins().size(), 3u);
+  for (const auto& p : registry.plugins()) EXPECT_EQ(fs::path(p.search_dir), fs::path(POIPLAN_TEST_PLUGIN_DIR));
+  ASSERT_EQ(registry.shadowed().size(), 3u);
+  for (const auto& h : registry.shadowed()) {
+    EXPECT_NE(h.reason.find((copy / fs::path(original).filename()).string()), std::string::npos) << h.reason;
+    EXPECT_NE(h.reason.find("is hidden by the one of the same name in '" + original + "'"),
+              std::string::npos) << h.reason;
+  }
+  fs::remove_all(copy);
 }

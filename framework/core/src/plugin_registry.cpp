@@ -141,6 +141,7 @@ struct PluginRegistry::Impl {
   std::vector<SearchDir> dirs;
   std::vector<PluginInfo> plugins;
   std::vector<RejectedLibrary> rejected;
+  std::vector<RejectedLibrary> shadowed;
 };
 
 std::vector<PluginInfo> PluginRegistry::loadLibrary(const std::string& path) {
@@ -205,12 +206,23 @@ PluginRegistry::PluginRegistry(std::vector<SearchDir> dirs) : impl_(std::make_un
     for (const auto& file : files) {
       try {
         for (auto& info : loadLibrary(file.string())) {
-          const bool shadowed =
-              std::any_of(impl_->plugins.begin(), impl_->plugins.end(), [&](const PluginInfo& p) {
+          const auto winner =
+              std::find_if(impl_->plugins.begin(), impl_->plugins.end(), [&](const PluginInfo& p) {
                 return p.descriptor.kind == info.descriptor.kind &&
                        p.descriptor.name == info.descriptor.name;
               });
-          if (shadowed) continue;  // an earlier folder wins
+          if (winner != impl_->plugins.end()) {  // an earlier folder wins; say so
+            std::error_code same_ec;
+            if (fs::equivalent(winner->library_path, file, same_ec)) continue;  // the same file
+            impl_->shadowed.push_back(
+                {file.string(), std::string(toString(info.descriptor.kind)) + " plugin '" +
+                                    info.descriptor.name + "' in '" + file.string() +
+                                    "' is hidden by the one of the same name in '" +
+                                    winner->library_path +
+                                    "', found first; remove one, or change the order of "
+                                    "--plugin-path / POIPLAN_PLUGIN_PATH"});
+            continue;
+          }
           info.search_dir = dir.path;
           impl_->plugins.push_back(std::move(info));
         }
@@ -227,6 +239,7 @@ PluginRegistry& PluginRegistry::operator=(PluginRegistry&&) noexcept = default;
 
 const std::vector<PluginInfo>& PluginRegistry::plugins() const { return impl_->plugins; }
 const std::vector<RejectedLibrary>& PluginRegistry::rejected() const { return impl_->rejected; }
+const std::vector<RejectedLibrary>& PluginRegistry::shadowed() const { return impl_->shadowed; }
 const std::vector<SearchDir>& PluginRegistry::searchDirs() const { return impl_->dirs; }
 
 const PluginInfo& PluginRegistry::find(PluginKind kind, const std::string& name) const {

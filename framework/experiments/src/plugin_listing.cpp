@@ -36,6 +36,7 @@ std::string pluginListText(const PluginRegistry& registry) {
   }
   if (plugins.empty()) os << "(no plugins found; add a folder with --plugin-path)\n";
   for (const auto& r : registry.rejected()) os << "refused: " << r.reason << "\n";
+  for (const auto& r : registry.shadowed()) os << "hidden: " << r.reason << "\n";
   return os.str();
 }
 

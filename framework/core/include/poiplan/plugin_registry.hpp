@@ -72,6 +72,9 @@ class PluginRegistry {
 
   const std::vector<PluginInfo>& plugins() const;
   const std::vector<RejectedLibrary>& rejected() const;
+  /// Plugins not registered because one of the same kind and name was found first (an earlier
+  /// folder, or an earlier library of the same folder); `reason` names both libraries.
+  const std::vector<RejectedLibrary>& shadowed() const;
   const std::vector<SearchDir>& searchDirs() const;
 
   /// @throw PluginError naming every folder tried and every plugin found, with a did-you-mean.
