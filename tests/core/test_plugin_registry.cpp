@@ -108,6 +108,17 @@ TEST(PluginRegistry, RefusesOtherInterfaceHeadersByFingerprintNamingBoth) {
   }
 }
 
+TEST(PluginRegistry, RefusesAPluginNotBuiltWithPoiplanAddPlugin) {
+  try {
+    PluginRegistry::loadLibrary(badPlugin("test_no_fingerprint"));
+    FAIL() << "expected PluginError";
+  } catch (const PluginError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("it was not built with poiplan_add_plugin()"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("other interface headers"), std::string::npos) << msg;
+  }
+}
+
 TEST(PluginRegistry, RefusesLibraryWithoutEntry) {
   EXPECT_THROW(PluginRegistry::loadLibrary(badPlugin("test_no_entry")), PluginError);
   EXPECT_THROW(PluginRegistry::loadLibrary("/nonexistent/libx.so"), PluginError);
@@ -116,7 +127,7 @@ TEST(PluginRegistry, RefusesLibraryWithoutEntry) {
 TEST(PluginRegistry, ScanRecordsRejectedAndKeepsGood) {
   PluginRegistry registry({{POIPLAN_TEST_BAD_PLUGIN_DIR, "bad"}, {POIPLAN_TEST_PLUGIN_DIR, "good"}});
   EXPECT_EQ(registry.plugins().size(), 3u);
-  EXPECT_EQ(registry.rejected().size(), 4u);
+  EXPECT_EQ(registry.rejected().size(), 5u);  // one per test_bad_* library
 }
 
 TEST(PluginRegistry, MissingPluginListsPathsAndFoundPlugins) {

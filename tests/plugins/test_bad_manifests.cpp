@@ -1,10 +1,11 @@
 // Shared objects whose manifests the loader must refuse. Which one is built
-// is chosen by a compile definition: BAD_VERSION, BAD_SIZE, BAD_FINGERPRINT or NO_ENTRY.
+// is chosen by a compile definition: BAD_VERSION, BAD_SIZE, BAD_FINGERPRINT, NO_FINGERPRINT or
+// NO_ENTRY.
 #include <vector>
 
 #include "poiplan/plugin.hpp"
 
-#if defined(BAD_VERSION) || defined(BAD_SIZE) || defined(BAD_FINGERPRINT)
+#if defined(BAD_VERSION) || defined(BAD_SIZE) || defined(BAD_FINGERPRINT) || defined(NO_FINGERPRINT)
 static void describeNothing(std::vector<poiplan::PluginDescriptor>* out) {
   // Must never run: the loader refuses the manifest first.
   out->clear();
@@ -18,6 +19,9 @@ poiplan_plugin_manifest() {
   m.interface_version = 999;
 #elif defined(BAD_SIZE)
   m.sizeof_map += 8;
+#elif defined(NO_FINGERPRINT)
+  // What plugin.hpp stamps when the build did not define it: a plain add_library().
+  m.interface_fingerprint = "none";
 #else
   // Every size as the host's, but built against other headers (a virtual added, say).
   m.interface_fingerprint = "0123456789abcdef";

@@ -76,6 +76,10 @@ std::string compareManifest(const PoiplanPluginManifest& plugin) {
   }
   // Sizes can agree while a virtual was added or a field moved: the headers' hash cannot.
   const std::string fp = plugin.interface_fingerprint ? plugin.interface_fingerprint : "none";
+  if (fp == "none")
+    return "it carries no interface fingerprint: it was not built with poiplan_add_plugin(); "
+           "build it with find_package(poiplan) and poiplan_add_plugin() (docs/plugin-guide.md), "
+           "which stamps the hash of the interface headers it is compiled against";
   if (fp != kHostManifest.interface_fingerprint) {
     return "interface fingerprint " + fp + " of the plugin does not match the host's " +
            kHostManifest.interface_fingerprint +
