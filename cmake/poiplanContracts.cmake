@@ -6,7 +6,8 @@
 # against the installed poiplan, with the plugin's name, its build folder and PARAMS compiled
 # in, and adds each of the suite's checks as a ctest named contract.<KIND>.<check>. NAME is the
 # name in the plugin's manifest (default: the target's name); PARAMS override the plugin's
-# defaults for every check (the suite's scenes use 0.1 m voxels, d_sear 0.2 m and a 1 m band).
+# defaults for every check (the suites' scenes use 0.1 m voxels and d_sear 0.2 m; the map and
+# searcher suites a 0.5 m band, the optimizer suite a 1 m band).
 # Call enable_testing() (or include(CTest)) in the top-level CMakeLists.txt; GoogleTest is looked
 # for only here, so that a plugin build that adds no contract tests does not need it.
 #
