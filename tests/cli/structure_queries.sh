@@ -13,7 +13,7 @@ untimed=(--set planner.time_budget_ms=0 --set searcher.params.time_budget_ms=0)
 fail=0
 for scene in "hall:[16,12,5]" "canopy:[14,14,5]"; do
   kind=${scene%%:*}; size=${scene#*:}
-  "$exe" bench "$cfg/scenes/$kind.yaml" "$cfg/heuristic_astar.yaml" "$cfg/heuristic_jps.yaml" \
+  "$exe" bench "$cfg/default.yaml" "$cfg/heuristic_astar.yaml" "$cfg/heuristic_jps.yaml" \
     "$cfg/heuristic_ompl.yaml" --set scene.generator="$kind" --set scene.size="$size" \
     --set query.random_pairs=4 --set query.distance=8 "${untimed[@]}" --vary query --trials 4 \
     --quiet --out "$out/$kind" >"$out/$kind.log" 2>&1 || { echo "FAIL: bench in $kind"; cat "$out/$kind.log"; exit 1; }
