@@ -114,3 +114,9 @@ install(FILES tests/contracts/map_contract_test.cpp tests/contracts/searcher_con
         tests/contracts/optimizer_contract_test.cpp tests/support/contract_support.hpp
         tests/support/reference_map.hpp DESTINATION ${POIPLAN_CONTRACTS_INSTALL_DIR})
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/poiplan/configs)
+# The documentation and the example plugin project (docs/plugin-guide.md builds it), so that a
+# user with only the prefix has the guide next to the headers and the suites.
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES tests/out_of_tree/CMakeLists.txt tests/out_of_tree/example_optimizer.cpp
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/example)

@@ -17,6 +17,14 @@ cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYP
 cmake --build "$work/build" -j"$jobs" >"$work/build.log" || { cat "$work/build.log"; exit 1; }
 plugin_dir=$work/build
 ls "$plugin_dir"/libpoiplan_example_optimizer.so
+# The guide and the example project are installed with the headers (issue 25).
+for f in README.md plugin-guide.md library.md configuration.md; do
+  [ -s "$prefix/share/doc/poiplan/$f" ] || { echo "FAIL: share/doc/poiplan/$f is not installed"; exit 1; }
+done
+for f in CMakeLists.txt example_optimizer.cpp; do
+  cmp -s "$src/$f" "$prefix/share/doc/poiplan/example/$f" \
+    || { echo "FAIL: share/doc/poiplan/example/$f is not the example project's $f"; exit 1; }
+done
 # The installed contract suite, built by poiplan_add_contract_tests, passes on the plugin.
 ls "$prefix"/share/poiplan/contracts/optimizer_contract_test.cpp
 (cd "$work/build" && ctest --output-on-failure >"$work/ctest.log" 2>&1) \
