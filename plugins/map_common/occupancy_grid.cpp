@@ -125,39 +125,18 @@ std::size_t OccupancyGrid::clearLeaving(const Vec3i& shift) {
 template <bool kWraps>
 void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
                                   OccupancyChanges* changes) {
-  // Amanatides and Woo as walkSegment (raycast.hpp), with the per-voxel rule of insertFrame
-  // written into the loop so that the walk's state (run, counters, the DDA) stays in
-  // registers. Walked from the ray's end to the sensor, the sensor's voxel included.
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Vec3 d = s.b - s.a;
-  const std::ptrdiff_t stride[3] = {1, grid_.strideY(), grid_.strideZ()};
-  int remaining[3];
-  std::ptrdiff_t step[3];
-  double t_max[3], t_delta[3];
-  for (int k = 0; k < 3; ++k) {
-    remaining[k] = std::abs(s.last[k] - s.first[k]);
-    if (remaining[k] == 0 || d[k] == 0.0) {
-      remaining[k] = 0;
-      step[k] = 0;
-      t_max[k] = t_delta[k] = kInf;
-      continue;
-    }
-    const bool up = s.last[k] > s.first[k];
-    step[k] = up ? stride[k] : -stride[k];
-    t_delta[k] = 1.0 / std::abs(d[k]);
-    t_max[k] = (up ? (s.first[k] + 1.0 - s.a[k]) : (s.a[k] - s.first[k])) * t_delta[k];
-  }
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  int rx = remaining[0], ry = remaining[1], rz = remaining[2];
-  std::ptrdiff_t idx = std::ptrdiff_t(grid_.index(s.first));
-  const std::ptrdiff_t n = std::ptrdiff_t(grid_.size());
-  const int total = rx + ry + rz;
+  // Amanatides and Woo as walkSegment (raycast.hpp, detail::DdaWalk), with the per-voxel rule
+  // of insertFrame written into the loop. Walked from the ray's end to the sensor, the sensor's
+  // voxel included.
+  detail::DdaWalk<kWraps> w(grid_, s);
+  const int total = w.total;
   const int stop_after = config_.stop_after_traversed > 0 ? config_.stop_after_traversed
                                                           : std::numeric_limits<int>::max();
   Cell* const cells = cells_.data();
   int run = 0, i = 0;
   std::size_t misses = 0;
   for (;; ++i) {
+    const std::ptrdiff_t idx = w.idx;
     Cell& c = cells[idx];
     const std::uint8_t f = c.flags;
     if (f & kFrameMiss) {
@@ -187,20 +166,7 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
       ++i;
       break;
     }
-    const bool x = tx <= ty && tx <= tz;
-    const bool y = !x && ty <= tz;
-    const bool z = !x && !y;
-    idx += (x ? step[0] : 0) + (y ? step[1] : 0) + (z ? step[2] : 0);
-    if constexpr (kWraps) {
-      idx += idx < 0 ? n : 0;
-      idx -= idx >= n ? n : 0;
-    }
-    rx -= x;
-    ry -= y;
-    rz -= z;
-    tx = x ? (rx > 0 ? tx + t_delta[0] : kInf) : tx;
-    ty = y ? (ry > 0 ? ty + t_delta[1] : kInf) : ty;
-    tz = z ? (rz > 0 ? tz + t_delta[2] : kInf) : tz;
+    w.advance();
   }
   stats->steps += std::size_t(i);
   stats->misses += misses;

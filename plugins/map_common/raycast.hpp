@@ -85,45 +85,54 @@ inline bool clipSegment(const VoxelGrid& grid, const Vec3& from_W, const Vec3& t
 }
 
 namespace detail {
-/// walkSegment's loop; kWraps: the grid's indices wrap (a moved window), so each step is taken
-/// modulo the voxel count (VoxelGrid::step()). A fixed grid keeps the plain loop.
-template <bool kWraps, class Visit>
-int walkSegmentImpl(const VoxelGrid& grid, const ClippedSegment& s, bool include_last,
-                    Visit&& visit) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Vec3 d = s.b - s.a;
-  const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};
-  int remaining[3];
+/// The state of one Amanatides-Woo walk over a clipped segment, from its first voxel: the
+/// voxel index, and per axis the steps left, the index step and the ray parameter of the next
+/// boundary (scalars rather than arrays, so that the loop's critical path stays in registers).
+/// kWraps: the grid's indices wrap (a moved window), so each step is taken modulo the voxel
+/// count (VoxelGrid::step()). walkSegment and OccupancyGrid's free-space pass both use it.
+template <bool kWraps>
+struct DdaWalk {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::ptrdiff_t idx, n;
   std::ptrdiff_t step[3];
-  double t_max[3], t_delta[3];
-  for (int k = 0; k < 3; ++k) {
-    remaining[k] = std::abs(s.last[k] - s.first[k]);
-    if (remaining[k] == 0 || d[k] == 0.0) {
-      remaining[k] = 0;
-      step[k] = 0;
-      t_max[k] = t_delta[k] = kInf;
-      continue;
+  double t_delta[3];
+  double tx, ty, tz;
+  int rx, ry, rz;
+  int total;  ///< steps from the first voxel to the last
+
+  DdaWalk(const VoxelGrid& grid, const ClippedSegment& s) {
+    const Vec3 d = s.b - s.a;
+    const std::ptrdiff_t stride[3] = {1, grid.strideY(), grid.strideZ()};
+    int remaining[3];
+    double t_max[3];
+    for (int k = 0; k < 3; ++k) {
+      remaining[k] = std::abs(s.last[k] - s.first[k]);
+      if (remaining[k] == 0 || d[k] == 0.0) {
+        remaining[k] = 0;
+        step[k] = 0;
+        t_max[k] = t_delta[k] = kInf;
+        continue;
+      }
+      const bool up = s.last[k] > s.first[k];
+      step[k] = up ? stride[k] : -stride[k];
+      t_delta[k] = 1.0 / std::abs(d[k]);
+      t_max[k] = (up ? (s.first[k] + 1.0 - s.a[k]) : (s.a[k] - s.first[k])) * t_delta[k];
     }
-    const bool up = s.last[k] > s.first[k];
-    step[k] = up ? stride[k] : -stride[k];
-    t_delta[k] = 1.0 / std::abs(d[k]);
-    t_max[k] = (up ? (s.first[k] + 1.0 - s.a[k]) : (s.a[k] - s.first[k])) * t_delta[k];
+    tx = t_max[0];
+    ty = t_max[1];
+    tz = t_max[2];
+    rx = remaining[0];
+    ry = remaining[1];
+    rz = remaining[2];
+    idx = std::ptrdiff_t(grid.index(s.first));
+    n = std::ptrdiff_t(grid.size());
+    total = rx + ry + rz;
   }
-  // Scalars rather than arrays: the loop's critical path stays in registers.
-  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-  int rx = remaining[0], ry = remaining[1], rz = remaining[2];
-  std::ptrdiff_t idx = std::ptrdiff_t(grid.index(s.first));
-  const std::ptrdiff_t n = std::ptrdiff_t(grid.size());
-  const int total = rx + ry + rz;
-  // An axis whose steps are used up gets t = inf, so it is never chosen again. The
-  // choice of axis is data dependent and mispredicts as a branch: select without one.
-  constexpr bool kCanStop = std::is_same_v<decltype(visit(std::uint32_t{})), bool>;
-  for (int i = 0; i < total; ++i) {
-    if constexpr (kCanStop) {
-      if (!visit(std::uint32_t(idx))) return i + 1;
-    } else {
-      visit(std::uint32_t(idx));
-    }
+
+  /// One step to the next voxel. An axis whose steps are used up gets t = inf, so it is never
+  /// chosen again. The choice of axis is data dependent and mispredicts as a branch: select
+  /// without one.
+  void advance() {
     const bool x = tx <= ty && tx <= tz;
     const bool y = !x && ty <= tz;
     const bool z = !x && !y;
@@ -139,11 +148,27 @@ int walkSegmentImpl(const VoxelGrid& grid, const ClippedSegment& s, bool include
     ty = y ? (ry > 0 ? ty + t_delta[1] : kInf) : ty;
     tz = z ? (rz > 0 ? tz + t_delta[2] : kInf) : tz;
   }
-  if (include_last || !s.ends_inside) {
-    visit(std::uint32_t(idx));
-    return total + 1;
+};
+
+/// walkSegment's loop.
+template <bool kWraps, class Visit>
+int walkSegmentImpl(const VoxelGrid& grid, const ClippedSegment& s, bool include_last,
+                    Visit&& visit) {
+  DdaWalk<kWraps> w(grid, s);
+  constexpr bool kCanStop = std::is_same_v<decltype(visit(std::uint32_t{})), bool>;
+  for (int i = 0; i < w.total; ++i) {
+    if constexpr (kCanStop) {
+      if (!visit(std::uint32_t(w.idx))) return i + 1;
+    } else {
+      visit(std::uint32_t(w.idx));
+    }
+    w.advance();
   }
-  return total;
+  if (include_last || !s.ends_inside) {
+    visit(std::uint32_t(w.idx));
+    return w.total + 1;
+  }
+  return w.total;
 }
 }  // namespace detail
 
