@@ -397,22 +397,31 @@ TEST(Scene, WiresAreContinuous) {
   EXPECT_GT(components(cells), 1u);
 }
 
+namespace {
+/// A dense scene of `generator` keeps four keep-out points 0.75 m clear of every obstacle (the
+/// ground and a ceiling too: they lie at least 1 m away).
+void expectTheQueryKeptFree(const char* generator) {
+  SCOPED_TRACE(generator);
+  SceneOptions o;
+  o.generator = generator;
+  o.density = Density::kHigh;
+  o.resolution = 0.2;
+  o.keep_out = {Vec3(-18, 0, 1.5), Vec3(18, 0, 1.5), Vec3(0, 0, 1.0), Vec3(5, 5, 2.0)};
+  o.keep_out_radius = 0.75;
+  const Scene s = generateScene(o);
+  EXPECT_EQ(s.unplaced, 0u);
+  const GroundTruth truth(s.points);
+  for (const auto& k : o.keep_out) {
+    EXPECT_GE(s.primitiveDistance(k), 0.75) << k.transpose();
+    EXPECT_GE(truth.distance(k), 0.75) << k.transpose();
+  }
+}
+}  // namespace
+
 TEST(Scene, NewGeneratorsKeepTheQueryFree) {
   for (const char* generator : {"poles", "boulders"}) {
     SCOPED_TRACE(generator);
-    SceneOptions o;
-    o.generator = generator;
-    o.density = Density::kHigh;
-    o.resolution = 0.2;
-    o.keep_out = {Vec3(-18, 0, 1.5), Vec3(18, 0, 1.5), Vec3(0, 0, 1.0), Vec3(5, 5, 2.0)};
-    o.keep_out_radius = 0.75;
-    const Scene s = generateScene(o);
-    EXPECT_EQ(s.unplaced, 0u);
-    const GroundTruth truth(s.points);
-    for (const auto& k : o.keep_out) {
-      EXPECT_GE(s.primitiveDistance(k), 0.75) << k.transpose();  // the ground too, from 1 m up
-      EXPECT_GE(truth.distance(k), 0.75) << k.transpose();
-    }
+    expectTheQueryKeptFree(generator);
     // A keep-out point that covers the whole scene leaves every obstacle unplaced, counted;
     // only the ground remains.
     SceneOptions blocked = smallScene(generator, 1);
@@ -536,22 +545,7 @@ TEST(Scene, CanopyBranchesLeaveTheirTrunksAcrossTheFlightHeights) {
 }
 
 TEST(Scene, HallAndCanopyKeepTheQueryFree) {
-  for (const char* generator : {"hall", "canopy"}) {
-    SCOPED_TRACE(generator);
-    SceneOptions o;
-    o.generator = generator;
-    o.density = Density::kHigh;
-    o.resolution = 0.2;
-    o.keep_out = {Vec3(-18, 0, 1.5), Vec3(18, 0, 1.5), Vec3(0, 0, 1.0), Vec3(5, 5, 2.0)};
-    o.keep_out_radius = 0.75;
-    const Scene s = generateScene(o);
-    EXPECT_EQ(s.unplaced, 0u);
-    const GroundTruth truth(s.points);
-    for (const auto& k : o.keep_out) {
-      EXPECT_GE(s.primitiveDistance(k), 0.75) << k.transpose();
-      EXPECT_GE(truth.distance(k), 0.75) << k.transpose();
-    }
-  }
+  for (const char* generator : {"hall", "canopy"}) expectTheQueryKeptFree(generator);
 }
 
 TEST(Scene, RandomQueriesFitAboveTheGround) {
