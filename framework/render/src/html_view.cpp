@@ -354,6 +354,18 @@ DistanceSlice distanceSlice(const Map& map, double z, double cell, double max_di
   return s;
 }
 
+namespace {
+/// The fields every 3-D page starts with: its kind, title, three.js revision and bounds.
+void sceneHeader(Json& j, const char* kind, const std::string& title, const ThreeJsSources& three,
+                 const Box3& bounds) {
+  j.key("kind").text(kind);
+  j.key("title").text(title);
+  j.key("three").text(three.revision);
+  j.key("bounds");
+  box(j, bounds);
+}
+}  // namespace
+
 std::string planViewHtml(const PlanViewData& d, const ThreeJsSources& three) {
   checkBounds(d.bounds, "plan view");
   if (d.poi_beyond_band.size() != d.pois.size())
@@ -361,11 +373,7 @@ std::string planViewHtml(const PlanViewData& d, const ThreeJsSources& three) {
                                 " band flags for " + std::to_string(d.pois.size()) + " POIs");
   Json j;
   j.begin('{');
-  j.key("kind").text("plan");
-  j.key("title").text(d.title);
-  j.key("three").text(three.revision);
-  j.key("bounds");
-  box(j, d.bounds);
+  sceneHeader(j, "plan", d.title, three, d.bounds);
   j.key("points");
   packedPoints(j, d.scene_points);
   j.key("points_total").number(static_cast<double>(d.scene_points_total));
@@ -427,11 +435,7 @@ std::string flightViewHtml(const FlightViewData& d, const ThreeJsSources& three)
   checkBounds(d.bounds, "flight view");
   Json j;
   j.begin('{');
-  j.key("kind").text("fly");
-  j.key("title").text(d.title);
-  j.key("three").text(three.revision);
-  j.key("bounds");
-  box(j, d.bounds);
+  sceneHeader(j, "fly", d.title, three, d.bounds);
   j.key("voxels");
   packedPoints(j, d.map_voxels);
   j.key("voxels_total").number(static_cast<double>(d.map_voxels_total));
