@@ -49,6 +49,7 @@ class ReboundOptimizer final : public Optimizer {
   static ParamSchema schema();
   OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
+  double clearanceTarget() const override { return config_.lbfgs.weights.d_opt; }
 
  private:
   ReboundConfig config_;

@@ -61,6 +61,7 @@ class IpoptOptimizer final : public Optimizer {
   static ParamSchema schema();
   OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
+  double clearanceTarget() const override { return config_.weights.d_opt; }
   /// The same on any obstacle term (used by tests with analytic obstacles).
   /// `workspace` becomes the variables' bounds (x_L, x_U), widened to contain
   /// the fixed boundary control points.

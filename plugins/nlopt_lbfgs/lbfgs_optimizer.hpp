@@ -15,6 +15,7 @@ class LbfgsOptimizer final : public Optimizer {
   static ParamSchema schema();
   OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
+  double clearanceTarget() const override { return config_.weights.d_opt; }
 
  private:
   LbfgsConfig config_;

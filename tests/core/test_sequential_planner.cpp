@@ -148,7 +148,7 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
   c.map->clearPois();
   PlannerOptions only_pois = untimed();
   only_pois.converge_tolerance = 0.0;
-  only_pois.poi_tolerance = 0.0;  // the paper's rule: any new POI loops again
+  only_pois.poi.tolerance = 0.0;  // the paper's rule: any new POI loops again
   SequentialPlanner poi_rule(*c.map, *c.searcher, *c.optimizer, Vehicle{}, only_pois);
   const auto r2 = poi_rule.plan(start, goal);
   ASSERT_EQ(r2.loops.size(), 2u);
@@ -162,7 +162,7 @@ TEST(SequentialPlanner, TheCallersDeadlineEndsTheLoop) {
   const State start{Vec3(-3, 0.05, 1.05)}, goal{Vec3(3, 0.05, 1.05)};
   PlannerOptions o = untimed();
   o.converge_tolerance = 0.0;  // without a deadline: two loops (the test above)
-  o.poi_tolerance = 0.0;
+  o.poi.tolerance = 0.0;
   SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   // Polled by the planner after each loop (the test plugins never poll it): expired at once.
   const auto r = planner.plan(start, goal, Deadline::expiredNow());
@@ -186,8 +186,8 @@ TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
   }
   PoiComponents c(0.85);
   PlannerOptions o = untimed();
-  o.poi_radius = "1.5";
-  o.poi_corridor = 0.0;  // the samples alone (the corridor: the test below)
+  o.poi.parse("1.5");
+  o.poi.corridor = 0.0;  // the samples alone (the corridor: the test below)
   SequentialPlanner extended(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   const auto r = extended.plan(start, goal);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -208,17 +208,67 @@ TEST(SequentialPlanner, PoiRadiusReachesObstaclesBeyondTheBand) {
 }
 
 TEST(SequentialPlanner, PoiRadiusIsReadFromTheConfiguration) {
-  EXPECT_EQ(parsePoiRadius("band", 1.0), 0.0);
-  EXPECT_EQ(parsePoiRadius("d_opt", 1.5), 1.5);
-  EXPECT_EQ(parsePoiRadius("0.75", 1.5), 0.75);
-  for (const char* bad : {"", "far", "-1", "1.5m", "nan", "1000"})
-    EXPECT_THROW(parsePoiRadius(bad, 1.0), ConfigError) << bad;
-  try {
-    parsePoiRadius("d_opt", 0.0);
-    FAIL() << "d_opt without an optimizer d_opt must be refused";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("declares no d_opt"), std::string::npos) << e.what();
+  const auto radius = [](const std::string& text, double target) {
+    PoiPolicy p;
+    p.parse(text);
+    EXPECT_EQ(p.text(), text);
+    return p.radiusFor(target);
+  };
+  EXPECT_EQ(radius("band", 1.0), 0.0);
+  EXPECT_EQ(radius("d_opt", 1.5), 1.5);
+  EXPECT_EQ(radius("0.75", 1.5), 0.75);
+  // An optimizer that declares no clearance target gets the band's rule.
+  EXPECT_EQ(radius("d_opt", 0.0), 0.0);
+  for (const char* bad : {"", "far", "-1", "1.5m", "nan", "1000"}) {
+    PoiPolicy p;
+    EXPECT_THROW(p.parse(bad), ConfigError) << bad;
+    EXPECT_TRUE(PlannerOptions::problemWith("poi_radius", std::string(bad))) << bad;
   }
+  EXPECT_FALSE(PlannerOptions::problemWith("poi_radius", std::string("band")));
+  EXPECT_TRUE(PlannerOptions::problemWith("preferred_z", std::string("high")));
+  EXPECT_FALSE(PlannerOptions::problemWith("preferred_z", std::string("1.5")));
+}
+
+namespace {
+/// The pass-through optimizer with a clearance target, declared through the interface.
+class TargetOptimizer final : public Optimizer {
+ public:
+  explicit TargetOptimizer(double target) : target_(target) {}
+  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
+                          const OptimizeRequest&) override {
+    OptimizeResult r;
+    r.status = OptimizeStatus::kConverged;
+    r.trajectory = initial;
+    return r;
+  }
+  double clearanceTarget() const override { return target_; }
+
+ private:
+  double target_;
+};
+}  // namespace
+
+TEST(SequentialPlanner, TheClearanceTargetComesFromTheOptimizersInterface) {
+  PoiComponents c;
+  PlannerOptions o = untimed();  // poi_radius: d_opt, the default
+  ASSERT_EQ(o.poi.reach, PoiPolicy::Reach::kClearanceTarget);
+  TargetOptimizer with(1.25), without(0.0);
+  EXPECT_EQ(SequentialPlanner(*c.map, *c.searcher, with, Vehicle{}, o).poiRadius(), 1.25);
+  EXPECT_EQ(SequentialPlanner(*c.map, *c.searcher, without, Vehicle{}, o).poiRadius(), 0.0);
+  o.poi.parse("band");
+  EXPECT_EQ(SequentialPlanner(*c.map, *c.searcher, with, Vehicle{}, o).poiRadius(), 0.0);
+  // A target that is no distance is the optimizer's fault, named.
+  TargetOptimizer broken(std::numeric_limits<double>::quiet_NaN());
+  o.poi.parse("d_opt");
+  try {
+    SequentialPlanner p(*c.map, *c.searcher, broken, Vehicle{}, o, ComponentNames{"m", "s", "mine"});
+    FAIL() << "a NaN clearance target was taken";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("optimizer 'mine'"), std::string::npos) << e.what();
+  }
+  // Options out of their declared range are refused as the YAML's would be.
+  o.max_loops = 0;
+  EXPECT_THROW(SequentialPlanner(*c.map, *c.searcher, with, Vehicle{}, o), ConfigError);
 }
 
 TEST(SequentialPlanner, PoiToleranceEndsTheLoopWhenNewPoisTellNothingNew) {
@@ -229,7 +279,7 @@ TEST(SequentialPlanner, PoiToleranceEndsTheLoopWhenNewPoisTellNothingNew) {
   // are the band's own closest voxels: the map's distance already knows them, so one loop.
   PlannerOptions o = untimed();
   o.converge_tolerance = 0.0;
-  o.poi_tolerance = 0.05;
+  o.poi.tolerance = 0.05;
   SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
   const auto r = planner.plan(start, goal);
   ASSERT_EQ(r.loops.size(), 1u);
@@ -244,8 +294,8 @@ TEST(SequentialPlanner, PoiCorridorSeesObstaclesBesideTheTrajectory) {
   const auto run = [&](double corridor) {
     PoiComponents c(1.35);
     PlannerOptions o = untimed();
-    o.poi_radius = "1";
-    o.poi_corridor = corridor;
+    o.poi.parse("1");
+    o.poi.corridor = corridor;
     SequentialPlanner planner(*c.map, *c.searcher, *c.optimizer, Vehicle{}, o);
     const auto r = planner.plan(start, goal);
     EXPECT_TRUE(r.ok()) << r.message;

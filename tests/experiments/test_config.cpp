@@ -174,7 +174,7 @@ TEST(Configuration, MissingFileIsFileError) {
 
 TEST(Configuration, AltitudeLimitsMustLeaveRoom) {
   const std::string msg = errorOf(kGood, {"planner.z_min=3", "planner.z_max=2"});
-  EXPECT_NE(msg.find("planner.z_min: = 3 is not below planner.z_max = 2"), std::string::npos)
+  EXPECT_NE(msg.find("--set planner.z_min=3: planner: z_min = 3 is not below z_max = 2"), std::string::npos)
       << msg;
   EXPECT_EQ(errorOf(kGood, {"planner.z_min=0.5", "planner.z_max=2"}), "(no error)");
 }

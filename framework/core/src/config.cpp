@@ -40,59 +40,7 @@ const ParamSchema& vehicleSchema() {
 }
 
 const ParamSchema& plannerSchema() {
-  static const ParamSchema schema = [] {
-    const PlannerOptions d;
-    return ParamSchema()
-        .addInt("max_loops", d.max_loops, 1, 100, "", "most optimisation loops of POI refinement")
-        .addDouble("converge_tolerance", d.converge_tolerance, 0.0, 10.0, "m",
-                   "the loop also stops when an optimisation moves no control point "
-                   "farther than this (the paper's 'or the trajectory converges'); 0: "
-                   "stop only when no new POI appears")
-        .addDouble("time_budget_ms", d.time_budget_ms, 0.0, 600000.0, "ms",
-                   "wall-clock budget of one plan (search plus all loops); 0: no limit, "
-                   "so that only count limits (nodes, iterations, loops) end the work and "
-                   "the result does not depend on the machine's speed")
-        .addDouble("control_point_spacing", d.control_point_spacing, 0.02, 5.0, "m",
-                   "target spacing of B-spline control points; sets the knot interval")
-        .addInt("safety_retries", d.safety_retries, 0, 10, "",
-                "re-optimisations when the result fails the safety check")
-        .addDouble("obstacle_weight_growth", d.obstacle_weight_growth, 1.0, 100.0, "",
-                   "factor on lambda_o at each safety retry")
-        .addBool("workspace_bounds", d.workspace_bounds,
-                 "keep every control point inside the map's bounds shrunk by vehicle.radius "
-                 "and within z_min..z_max (so the curve stays inside too)")
-        .addDouble("z_min", d.z_min, -10000.0, 10000.0, "m",
-                   "lowest altitude (world z) of the control points; below the map's "
-                   "bottom + vehicle.radius it has no effect")
-        .addDouble("z_max", d.z_max, -10000.0, 10000.0, "m",
-                   "highest altitude (world z) of the control points; above the map's "
-                   "top - vehicle.radius it has no effect")
-        .addString("preferred_z", "none", {},
-                   "altitude (world z, metres) the optimizer is softly pulled toward, e.g. the "
-                   "flight height a drone keeps where its sensor sees; 'none': no preference")
-        .addDouble("height_weight", d.height_weight, 0.0, 1000.0, "1/m^2",
-                   "weight of the pull toward preferred_z (height_weight * sum of squared "
-                   "altitude offsets of the free control points)")
-        .addString("poi_radius", d.poi_radius, {},
-                   "POI rule: 'band' (the paper's: a trajectory sample contributes its "
-                   "closest occupied voxel only inside the map's band d_map), 'd_opt' (out "
-                   "to the optimizer's clearance target, for the search trajectory and "
-                   "every optimised one), or a radius in metres")
-        .addDouble("poi_corridor", d.poi_corridor, 0.0, 10.0, "m",
-                   "with a poi_radius: points this far to the four sides of every third "
-                   "trajectory sample contribute their closest obstacles too, those the "
-                   "optimizer moves toward (fewer loops); 0: the samples only")
-        .addBool("poi_search_samples", d.poi_search_samples,
-                 "with a poi_radius: the search trajectory's samples contribute POIs before "
-                 "the first optimisation, beside the searcher's own (false: for the ablation)")
-        .addDouble("poi_tolerance", d.poi_tolerance, 0.0, 10.0, "m",
-                   "the loop runs again only while a trajectory sample's closest obstacle is "
-                   "nearer than the map's distance there by more than this; 0: while any new "
-                   "POI appears (the paper's rule)")
-        .addBool("check_body", d.safety.check_body,
-                 "also sweep the vehicle's body sphere against occupied voxels (an exact "
-                 "capsule-box test)");
-  }();
+  static const ParamSchema schema = PlannerOptions::schema();
   return schema;
 }
 
@@ -192,12 +140,6 @@ class Locator : public ConfigSource {
   std::vector<ConfigOverride> overrides_;
   YAML::Node root_;
 };
-
-/// The optimizer's clearance target (the common name d_opt), or 0 when it declares none.
-double optimizerDOpt(const ComponentConfig& optimizer) {
-  const ParamSet& p = optimizer.params;
-  return p.has("d_opt") ? p.getDouble("d_opt") : 0.0;
-}
 
 [[noreturn]] void fail(const Locator& loc, const std::string& key, const YAML::Node& node,
                        const std::string& problem) {
@@ -481,27 +423,22 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
     c.searcher_ = resolveComponent(loc, root, "searcher", PluginKind::kSearcher, registry);
     c.optimizer_ = resolveComponent(loc, root, "optimizer", PluginKind::kOptimizer, registry);
 
-    // Cross-key rules of the framework's own sections.
-    if (c.planner_.getDouble("z_min") >= c.planner_.getDouble("z_max")) {
-      const YAML::Node planner = root["planner"];
-      fail(loc, "planner.z_min", planner && planner.IsMap() ? planner["z_min"] : YAML::Node(),
-           "= " + formatValue(c.planner_.getDouble("z_min")) + " is not below planner.z_max = " +
-               formatValue(c.planner_.getDouble("z_max")) + "; lower z_min or raise z_max");
+    // The planner's words and numbers (poi_radius, preferred_z), then its cross-key rules,
+    // as PlannerOptions reads them.
+    const YAML::Node planner = root["planner"];
+    for (const auto& [key, value] : c.planner_.values())
+      if (auto problem = PlannerOptions::problemWith(key, value))
+        fail(loc, "planner." + key, planner && planner.IsMap() ? planner[key] : YAML::Node(),
+             "= " + (std::holds_alternative<std::string>(value) ? "'" + formatValue(value) + "'"
+                                                                : formatValue(value)) +
+                 " " + *problem);
+    try {
+      (void)PlannerOptions::fromParams(c.planner_);
+    } catch (const ParamError& e) {
+      throw ConfigError(loc.where("planner." + e.key(),
+                                  planner && planner.IsMap() ? planner[e.key()] : YAML::Node()) +
+                        ": " + e.what());
     }
-    // The planner's keys that are a word or a number, as fromParams reads them.
-    const auto checkPlannerKey = [&](const char* key, const std::function<void()>& parse) {
-      try {
-        parse();
-      } catch (const ConfigError& e) {
-        const YAML::Node planner = root["planner"];
-        fail(loc, std::string("planner.") + key,
-             planner && planner.IsMap() ? planner[key] : YAML::Node(), e.what());
-      }
-    };
-    checkPlannerKey("poi_radius", [&] {
-      parsePoiRadius(c.planner_.getString("poi_radius"), optimizerDOpt(c.optimizer_));
-    });
-    checkPlannerKey("preferred_z", [&] { parsePreferredZ(c.planner_.getString("preferred_z")); });
     c.section_specs_ = registered;
     for (const auto& spec : registered) {
       ParamSet values =
@@ -517,7 +454,7 @@ Configuration Configuration::parse(const std::string& yaml_text, const std::stri
 }
 
 PlannerOptions Configuration::plannerOptions() const {
-  return PlannerOptions::fromParams(planner_, optimizerDOpt(optimizer_));
+  return PlannerOptions::fromParams(planner_);
 }
 
 Vehicle Configuration::vehicle() const {

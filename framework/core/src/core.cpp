@@ -14,6 +14,7 @@ Error::Error(const std::string& what) : std::runtime_error(what) {}
 Error::~Error() = default;
 InputError::~InputError() = default;
 ConfigError::~ConfigError() = default;
+ParamError::~ParamError() = default;
 PluginError::~PluginError() = default;
 FileError::~FileError() = default;
 PlanningError::~PlanningError() = default;

@@ -13,6 +13,7 @@
 #include "poiplan/cpu_clock.hpp"
 #include "poiplan/deadline.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/plugin_contracts.hpp"
 #include "poiplan/retime.hpp"
 #include "closest_chain.hpp"
@@ -42,67 +43,168 @@ std::optional<double> finiteNumber(const std::string& value) {
     return std::nullopt;
   return x;
 }
-}  // namespace
 
-double parsePoiRadius(const std::string& value, double d_opt) {
-  if (value == "band") return 0.0;
-  if (value == "d_opt") {
-    if (!(d_opt > 0.0))
-      throw ConfigError("= d_opt, but the optimizer declares no d_opt > 0; give the radius in "
-                        "metres, or 'band'");
-    return d_opt;
-  }
-  const std::optional<double> r = finiteNumber(value);
-  if (!r || *r < 0.0 || *r > 100.0)
-    throw ConfigError("= '" + value +
-                      "' is not allowed: one of band (the paper's rule), d_opt (the "
-                      "optimizer's clearance target), or metres in [0, 100]");
-  return *r;
-}
-
+/// planner.preferred_z: "none" -> NaN (no preferred altitude), or metres (world z).
 double parsePreferredZ(const std::string& value) {
   if (value == "none") return std::numeric_limits<double>::quiet_NaN();
   const std::optional<double> metres = finiteNumber(value);
   if (!metres)
-    throw ConfigError("= '" + value +
-                      "' is not allowed: 'none' (no preferred altitude) or metres (world z)");
+    throw ConfigError("is not allowed: 'none' (no preferred altitude) or metres (world z)");
   return *metres;
 }
+}  // namespace
 
-PlannerOptions PlannerOptions::fromParams(const ParamSet& p, double d_opt) {
-  PlannerOptions o;
-  o.poi_radius = p.getString("poi_radius");
-  o.d_opt = d_opt;
-  try {
-    (void)parsePoiRadius(o.poi_radius, d_opt);
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string("planner.poi_radius: ") + e.what());
+double PoiPolicy::radiusFor(double clearance_target) const {
+  switch (reach) {
+    case Reach::kBand:
+      return 0.0;
+    case Reach::kClearanceTarget:
+      return clearance_target > 0.0 ? clearance_target : 0.0;
+    case Reach::kRadius:
+      return radius;
   }
-  o.poi_tolerance = p.getDouble("poi_tolerance");
-  o.poi_corridor = p.getDouble("poi_corridor");
-  o.poi_search_samples = p.getBool("poi_search_samples");
-  o.max_loops = static_cast<int>(p.getInt("max_loops"));
-  o.converge_tolerance = p.getDouble("converge_tolerance");
-  o.time_budget_ms = p.getDouble("time_budget_ms");
-  o.control_point_spacing = p.getDouble("control_point_spacing");
-  o.safety_retries = static_cast<int>(p.getInt("safety_retries"));
-  o.obstacle_weight_growth = p.getDouble("obstacle_weight_growth");
-  o.workspace_bounds = p.getBool("workspace_bounds");
-  o.z_min = p.getDouble("z_min");
-  o.z_max = p.getDouble("z_max");
-  try {
-    o.preferred_z = parsePreferredZ(p.getString("preferred_z"));
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string("planner.preferred_z: ") + e.what());
+  return 0.0;
+}
+
+std::string PoiPolicy::text() const {
+  switch (reach) {
+    case Reach::kBand:
+      return "band";
+    case Reach::kClearanceTarget:
+      return "d_opt";
+    case Reach::kRadius:
+      return formatValue(ParamValue(radius));
   }
-  o.height_weight = p.getDouble("height_weight");
-  o.safety.check_body = p.getBool("check_body");
+  return "?";
+}
+
+void PoiPolicy::parse(const std::string& value) {
+  if (value == "band") {
+    reach = Reach::kBand;
+    return;
+  }
+  if (value == "d_opt") {
+    reach = Reach::kClearanceTarget;
+    return;
+  }
+  const std::optional<double> r = finiteNumber(value);
+  if (!r || *r < 0.0 || *r > 100.0)
+    throw ConfigError("is not allowed: one of band (the paper's rule), d_opt (the optimizer's "
+                      "clearance target), or metres in [0, 100]");
+  reach = Reach::kRadius;
+  radius = *r;
+}
+
+namespace {
+ParamTable<PoiPolicy> poiTable() {
+  ParamTable<PoiPolicy> t;
+  ParamSpec radius;
+  radius.name = "poi_radius";
+  radius.type = ParamType::kString;
+  radius.description =
+      "POI rule: 'band' (the paper's: a trajectory sample contributes its closest occupied "
+      "voxel only inside the map's band d_map), 'd_opt' (out to the optimizer's clearance "
+      "target, for the search trajectory and every optimised one; the band's rule for an "
+      "optimizer that declares none), or a radius in metres";
+  t.custom(
+       radius, [](const PoiPolicy& p) { return ParamValue(p.text()); },
+       [](PoiPolicy& p, const ParamValue& v) { p.parse(std::get<std::string>(v)); })
+      .number("poi_corridor", &PoiPolicy::corridor, 0.0, 10.0, "m",
+              "with a poi_radius: points this far to the four sides of every third "
+              "trajectory sample contribute their closest obstacles too, those the "
+              "optimizer moves toward (fewer loops); 0: the samples only")
+      .flag("poi_search_samples", &PoiPolicy::search_samples,
+            "with a poi_radius: the search trajectory's samples contribute POIs before "
+            "the first optimisation, beside the searcher's own (false: for the ablation)")
+      .number("poi_tolerance", &PoiPolicy::tolerance, 0.0, 10.0, "m",
+              "the loop runs again only while a trajectory sample's closest obstacle is "
+              "nearer than the map's distance there by more than this; 0: while any new "
+              "POI appears (the paper's rule)");
+  return t;
+}
+
+ParamTable<SafetyOptions> safetyTable() {
+  ParamTable<SafetyOptions> t;
+  t.flag("check_body", &SafetyOptions::check_body,
+         "also sweep the vehicle's body sphere against occupied voxels (an exact capsule-box "
+         "test)");
+  return t;
+}
+
+/// planner: each option stated once (param_table.hpp).
+const ParamTable<PlannerOptions>& plannerTable() {
+  static const ParamTable<PlannerOptions> table = [] {
+    ParamTable<PlannerOptions> t;
+    ParamSpec preferred;
+    preferred.name = "preferred_z";
+    preferred.type = ParamType::kString;
+    preferred.description =
+        "altitude (world z, metres) the optimizer is softly pulled toward, e.g. the flight "
+        "height a drone keeps where its sensor sees; 'none': no preference";
+    t.integer("max_loops", &PlannerOptions::max_loops, 1, 100, "",
+              "most optimisation loops of POI refinement")
+        .number("converge_tolerance", &PlannerOptions::converge_tolerance, 0.0, 10.0, "m",
+                "the loop also stops when an optimisation moves no control point farther "
+                "than this (the paper's 'or the trajectory converges'); 0: stop only when no "
+                "new POI appears")
+        .number("time_budget_ms", &PlannerOptions::time_budget_ms, 0.0, 600000.0, "ms",
+                "wall-clock budget of one plan (search plus all loops); 0: no limit, so that "
+                "only count limits (nodes, iterations, loops) end the work and the result does "
+                "not depend on the machine's speed")
+        .number("control_point_spacing", &PlannerOptions::control_point_spacing, 0.02, 5.0,
+                "m", "target spacing of B-spline control points; sets the knot interval")
+        .integer("safety_retries", &PlannerOptions::safety_retries, 0, 10, "",
+                 "re-optimisations when the result fails the safety check")
+        .number("obstacle_weight_growth", &PlannerOptions::obstacle_weight_growth, 1.0, 100.0,
+                "", "factor on lambda_o at each safety retry")
+        .flag("workspace_bounds", &PlannerOptions::workspace_bounds,
+              "keep every control point inside the map's bounds shrunk by vehicle.radius and "
+              "within z_min..z_max (so the curve stays inside too)")
+        .number("z_min", &PlannerOptions::z_min, -10000.0, 10000.0, "m",
+                "lowest altitude (world z) of the control points; below the map's bottom + "
+                "vehicle.radius it has no effect")
+        .number("z_max", &PlannerOptions::z_max, -10000.0, 10000.0, "m",
+                "highest altitude (world z) of the control points; above the map's top - "
+                "vehicle.radius it has no effect")
+        .custom(
+            preferred,
+            [](const PlannerOptions& o) {
+              return ParamValue(std::isnan(o.preferred_z) ? std::string("none")
+                                                          : formatValue(o.preferred_z));
+            },
+            [](PlannerOptions& o, const ParamValue& v) {
+              o.preferred_z = parsePreferredZ(std::get<std::string>(v));
+            })
+        .number("height_weight", &PlannerOptions::height_weight, 0.0, 1000.0, "1/m^2",
+                "weight of the pull toward preferred_z (height_weight * sum of squared "
+                "altitude offsets of the free control points)")
+        .include(&PlannerOptions::poi, poiTable())
+        .include(&PlannerOptions::safety, safetyTable());
+    return t;
+  }();
+  return table;
+}
+}  // namespace
+
+ParamSchema PlannerOptions::schema() { return plannerTable().schema(); }
+
+std::optional<std::string> PlannerOptions::problemWith(const std::string& key,
+                                                      const ParamValue& value) {
+  return plannerTable().problem(key, value);
+}
+
+PlannerOptions PlannerOptions::fromParams(const ParamSet& p) {
+  PlannerOptions o = plannerTable().read(p);
+  o.validate();
   return o;
 }
 
-double PlannerOptions::resolvedPoiRadius() const {
-  if (poi_radius == "d_opt" && !(d_opt > 0.0)) return 0.0;
-  return parsePoiRadius(poi_radius, d_opt);
+void PlannerOptions::validate() const {
+  plannerTable().check(*this, "planner");
+  if (!(z_min < z_max))
+    throw ParamError("z_min", "planner: z_min = " + formatValue(z_min) +
+                                  " is not below z_max = " + formatValue(z_max) +
+                                  "; lower z_min or raise z_max");
 }
 
 Box3 SequentialPlanner::workspaceBox(const Box3& map_bounds, const Vehicle& vehicle,
@@ -134,7 +236,20 @@ SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& op
       vehicle_(vehicle),
       options_(std::move(options)),
       names_(std::move(names)),
-      poi_radius_(options_.resolvedPoiRadius()) {}
+      poi_radius_(0.0) {
+  options_.validate();
+  double target = 0.0;
+  try {
+    target = optimizer_.clearanceTarget();
+  } catch (...) {
+    throw PluginError("optimizer '" + names_.optimizer + "' threw in clearanceTarget(): " +
+                      contracts::describeCurrentException());
+  }
+  if (!std::isfinite(target) || target < 0.0)
+    throw PluginError("optimizer '" + names_.optimizer + "' declares the clearance target " +
+                      formatValue(ParamValue(target)) + " m; it must be finite and >= 0 (0: none)");
+  poi_radius_ = options_.poi.radiusFor(target);
+}
 
 namespace {
 /// The map as the searcher sees it when the planner keeps a workspace (planner.workspace_bounds):
@@ -201,39 +316,7 @@ class StageClock {
   double cpu0_ = 0.0;
 };
 
-/// What an exception of any type says, for a message that names the plugin.
-std::string describeCurrentException() {
-  try {
-    throw;
-  } catch (const std::exception& e) {
-    return std::string("an exception: ") + e.what();
-  } catch (...) {
-    return "an exception of a type that is not std::exception";
-  }
-}
 }  // namespace
-
-std::optional<OptimizeResult> SequentialPlanner::optimizeChecked(const BSplineTrajectory& input,
-                                                                 const OptimizeRequest& request,
-                                                                 PlanResult* result) {
-  const std::string who = "optimizer '" + names_.optimizer + "'";
-  const double budget_ms = request.deadline.remainingMs();
-  const Stopwatch sw;
-  std::string broken;
-  std::optional<OptimizeResult> out;
-  try {
-    const contracts::PluginCallScope scope(who + " in optimize()");
-    out = optimizer_.optimize(map_, input, request);
-  } catch (...) {
-    broken = "threw " + describeCurrentException();
-  }
-  if (broken.empty()) broken = contracts::checkOptimizeResult(*out, input);
-  if (broken.empty()) broken = contracts::checkPunctuality(sw.elapsedMs(), budget_ms);
-  if (broken.empty()) return out;
-  result->status = PlanStatus::kPluginContract;
-  result->message = who + " broke its contract: " + broken;
-  return std::nullopt;
-}
 
 namespace {
 /// How much further than asked the chains of exposeObstacles query the map [m]: the next
@@ -374,311 +457,379 @@ double maxDisplacement(const BSplineTrajectory& a, const BSplineTrajectory& b) {
 }
 }  // namespace
 
-PlanResult SequentialPlanner::plan(const State& start, const State& goal, const Deadline& host) {
-  PlanResult result;
-  const StageClock total;
-  const auto finishTiming = [&] {
-    result.timing.total_ms = total.elapsedMs();
-    result.timing.total_cpu_ms = total.elapsedCpuMs();
-  };
-  const Deadline deadline = host.tighten(options_.time_budget_ms);
-  // Every map call the host makes: an exception or an answer that breaks the map's contract
-  // (plugin_contracts.hpp) ends the plan with kPluginContract, naming the map.
-  const auto mapBroke = [&](const std::function<std::string()>& call) {
-    std::string broken;
-    try {
-      const contracts::PluginCallScope scope("map '" + names_.map + "'");
-      broken = call();
-    } catch (...) {
-      broken = "threw " + describeCurrentException();
+/// One plan: its result, clocks and deadline, the POIs offered so far, and one method per stage
+/// of the pipeline (the header's diagram). Every plugin call goes through a checked wrapper
+/// (plugin_contracts.hpp): a breach ends the plan with kPluginContract, naming the plugin.
+/// A stage returns false when the plan has ended; the result then says how.
+class SequentialPlanner::Run {
+ public:
+  Run(SequentialPlanner& planner, const State& start, const State& goal, const Deadline& host)
+      : p_(planner),
+        start_(start),
+        goal_(goal),
+        deadline_(host.tighten(planner.options_.time_budget_ms)),
+        map_(planner.map_, planner.names_.map),
+        searcher_(planner.searcher_, planner.names_.searcher),
+        optimizer_(planner.optimizer_, planner.names_.optimizer),
+        safety_(planner.options_.safety),
+        offered_(planner.map_),
+        // The extended rule: the trajectories' samples learn their closest obstacles out to the
+        // radius, so the first optimisation already sees those beyond the band.
+        extended_(planner.poi_radius_ > 0.0 && planner.map_.keepsPois()),
+        // The paper samples every voxel. Out to a radius, neighbouring samples mostly share
+        // their closest obstacle, and each query costs more: every second voxel (measured in
+        // docs/performance.md, "Planner").
+        poi_spacing_(planner.map_.resolution() * (extended_ ? 2.0 : 1.0)) {}
+
+  PlanResult plan() {
+    keepWorkspace();
+    if (checkEndpoints() && search() && collectSearchPois()) {
+      fitSpline();
+      if (refine()) validate();
     }
-    if (broken.empty()) return false;
-    result.status = PlanStatus::kPluginContract;
-    result.message = "map '" + names_.map + "' broke its contract: " + broken;
     finishTiming();
-    return true;
-  };
-  // The box every trajectory of this plan stays in: the search's (WorkspaceMap), the
-  // optimizer's control points, and the safety check's samples. It is widened to hold the
-  // start and the goal, which the caller chose (a flight's reference may stray a little).
-  std::optional<Box3> workspace;
-  SafetyOptions safety = options_.safety;
-  if (options_.workspace_bounds) {
-    workspace = workspaceBox(map_.bounds(), vehicle_, options_);
-    workspace->extend(start.p);
-    workspace->extend(goal.p);
-    safety.workspace = workspace;
-  }
-  if (mapBroke([&] {
-        std::string broken = contracts::checkDistance(map_.distance(start.p), start.p);
-        return broken.empty() ? contracts::checkDistance(map_.distance(goal.p), goal.p) : broken;
-      }))
-    return result;
-
-  // 1. Search: the initial trajectory and the first POIs. What the searcher returns is
-  //    checked before anything uses it (plugin_contracts.hpp).
-  {
-    const double budget_ms = deadline.remainingMs();
-    std::string broken;
-    try {
-      const contracts::PluginCallScope scope("searcher '" + names_.searcher + "' in search()");
-      if (workspace) {
-        const WorkspaceMap view(map_, *workspace);
-        result.search = searcher_.search(view, start, goal, deadline);
-      } else {
-        result.search = searcher_.search(map_, start, goal, deadline);
-      }
-    } catch (...) {
-      broken = "threw " + describeCurrentException();
-    }
-    if (broken.empty() && result.search.ok())
-      broken = contracts::checkSearchResult(result.search, start, goal);
-    if (broken.empty()) broken = contracts::checkPunctuality(total.elapsedMs(), budget_ms);
-    if (!broken.empty()) {
-      result.search.trajectory = PolyTrajectory();  // not to be drawn or judged
-      result.status = PlanStatus::kPluginContract;
-      result.message = "searcher '" + names_.searcher + "' broke its contract: " + broken;
-      finishTiming();
-      result.timing.search_ms = result.timing.total_ms;
-      result.timing.search_cpu_ms = result.timing.total_cpu_ms;
-      return result;
-    }
-  }
-  result.timing.search_ms = result.search.time_ms > 0.0 ? result.search.time_ms : total.elapsedMs();
-  result.timing.search_cpu_ms = total.elapsedCpuMs();
-  if (!result.search.ok()) {
-    result.status = PlanStatus::kSearchFailed;
-    result.message = std::string("search failed (") + toString(result.search.status) + ")" +
-                     (result.search.message.empty() ? "" : ": " + result.search.message);
-    finishTiming();
-    return result;
-  }
-  StageClock sw;
-  UniqueVoxels offered(map_);
-  offered.add(result.search.pois, &result.pois);
-  if (mapBroke([&] {
-        result.pois_from_search = map_.addPois(result.search.pois);
-        return std::string();
-      }))
-    return result;
-  // The extended rule: the search trajectory's samples also learn their closest obstacles
-  // out to poi_radius, so the first optimisation already sees those beyond the band.
-  const bool extended = poi_radius_ > 0.0 && map_.keepsPois();
-  // The paper samples every voxel. Out to a radius, neighbouring samples mostly share their
-  // closest obstacle, and each query costs more: every second voxel (measured in
-  // docs/performance.md, "Planner").
-  const double poi_spacing = map_.resolution() * (extended ? 2.0 : 1.0);
-  if (extended && options_.poi_search_samples &&
-      mapBroke([&] {
-        const Exposed e = exposeObstacles(map_, result.search.trajectory, poi_spacing,
-                                          poi_radius_, options_.poi_tolerance,
-                                          options_.poi_corridor);
-        if (!e.broken.empty()) return e.broken;
-        offered.add(e.band, &result.pois);
-        offered.add(e.beyond, &result.pois);
-        result.pois_from_search += map_.addPois(e.band);
-        result.pois_from_search_beyond = map_.addPois(e.beyond);
-        result.pois_from_search += result.pois_from_search_beyond;
-        return std::string();
-      }))
-    return result;
-  result.timing.poi_ms += sw.elapsedMs();
-  result.timing.poi_cpu_ms += sw.elapsedCpuMs();
-
-  // 2. Fit the optimizer's B-spline; knots spaced for the target control point spacing.
-  sw.reset();
-  const auto& st = result.search.trajectory;
-  // Its length by chords 0.01 s apart (2 cm at 2 m/s; a chord is shorter than its arc by a
-  // fraction (c / R)^2 / 24, below 10^-4 here).
-  const double length = std::max(1e-3, [&] {
-    double l = 0.0;
-    Vec3 prev = st.sample(0.0).p;
-    const double T = st.duration();
-    const int n = std::max(1, static_cast<int>(std::ceil(T / 0.01)));
-    for (int k = 1; k <= n; ++k) {
-      const Vec3 p = st.sample(T * k / n).p;
-      l += (p - prev).norm();
-      prev = p;
-    }
-    return l;
-  }());
-  const double knot = std::max(0.02, st.duration() * options_.control_point_spacing / length);
-  BSplineTrajectory current = fitBSpline(st, knot);
-  result.initial = std::make_shared<BSplineTrajectory>(current);
-  result.timing.fit_ms = sw.elapsedMs();
-  result.timing.fit_cpu_ms = sw.elapsedCpuMs();
-
-  // 3. Refinement loop: optimise until the result exposes no new POI, or until an
-  //    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs
-  //    are detected or the trajectory converges").
-  const auto request = [&](double obstacle_scale, double feasibility_scale) {
-    OptimizeRequest r{deadline, obstacle_scale, feasibility_scale, workspace};
-    r.preferred_z = options_.preferred_z;
-    r.height_weight = options_.height_weight;
-    return r;
-  };
-  for (int loop = 1; loop <= options_.max_loops; ++loop) {
-    LoopRecord rec;
-    rec.index = loop;
-    sw.reset();
-    std::optional<OptimizeResult> checked = optimizeChecked(current, request(1.0, 1.0), &result);
-    if (!checked) {
-      finishTiming();
-      return result;
-    }
-    OptimizeResult& opt = *checked;
-    rec.optimize_ms = sw.elapsedMs();
-    result.timing.optimize_cpu_ms += sw.elapsedCpuMs();
-    rec.status = opt.status;
-    rec.iterations = opt.iterations;
-    rec.cost = opt.final_cost;
-    rec.max_displacement = maxDisplacement(current, opt.trajectory);
-    current = opt.trajectory;
-    sw.reset();
-    if (mapBroke([&] {
-          const Exposed e = exposeObstacles(map_, current, poi_spacing,
-                                            extended ? poi_radius_ : 0.0,
-                                            options_.poi_tolerance, options_.poi_corridor);
-          if (!e.broken.empty()) return e.broken;
-          rec.new_pois_band = map_.addPois(e.band);
-          rec.new_pois_beyond = map_.addPois(e.beyond);
-          rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
-          rec.informative = e.informative;
-          if (rec.new_pois > 0) {
-            offered.add(e.band, &result.pois);
-            offered.add(e.beyond, &result.pois);
-          }
-          return std::string();
-        })) {
-      result.loops.push_back(rec);
-      return result;
-    }
-    rec.poi_ms = sw.elapsedMs();
-    result.timing.poi_cpu_ms += sw.elapsedCpuMs();
-    result.pois_from_optimization += rec.new_pois;
-    result.timing.optimize_ms += rec.optimize_ms;
-    result.timing.poi_ms += rec.poi_ms;
-    rec.converged = rec.max_displacement < options_.converge_tolerance;
-    result.loops.push_back(rec);
-    const bool nothing_new =
-        rec.new_pois == 0 || (options_.poi_tolerance > 0.0 && rec.informative == 0);
-    if (nothing_new || rec.converged || deadline.expired()) break;
+    return std::move(result_);
   }
 
-  // 4. Safety validation against the inflated long-term occupancy, with retries.
-  sw.reset();
-  const auto checkedSafety = [&](const Trajectory& t, SafetyReport* out) {
-    return !mapBroke([&] {
-      *out = checkSafety(t, map_, vehicle_, safety);
-      return std::string();
+ private:
+  // ---- the stages ------------------------------------------------------------------------
+
+  /// The box every trajectory of this plan stays in: the search's (WorkspaceMap), the
+  /// optimizer's control points, and the safety check's samples. It is widened to hold the
+  /// start and the goal, which the caller chose (a flight's reference may stray a little).
+  void keepWorkspace() {
+    if (!p_.options_.workspace_bounds) return;
+    workspace_ = workspaceBox(p_.map_.bounds(), p_.vehicle_, p_.options_);
+    workspace_->extend(start_.p);
+    workspace_->extend(goal_.p);
+    safety_.workspace = workspace_;
+  }
+
+  bool checkEndpoints() {
+    return mapCall([&] {
+      std::string broken = contracts::checkDistance(map().distance(start_.p), start_.p);
+      return broken.empty() ? contracts::checkDistance(map().distance(goal_.p), goal_.p) : broken;
     });
-  };
-  if (!checkedSafety(current, &result.safety)) return result;
-  result.timing.safety_ms += sw.elapsedMs();
-  result.timing.safety_cpu_ms += sw.elapsedCpuMs();
-  // Limits broken on a collision-free trajectory from a moving start to rest: slow it down
-  // with a warp that keeps the start state (retime.hpp), instead of rejecting it or trading
-  // clearance for feasibility in another optimisation. The path stays the same.
-  std::shared_ptr<const Trajectory> retimed;
-  const auto tryRetime = [&] {
-    if (!result.safety.collision_free || result.safety.dynamics_ok || atRest(start) ||
-        !atRest(goal))
+  }
+
+  /// 1. Search: the initial trajectory and the first POIs.
+  bool search() {
+    std::string broken;
+    if (workspace_) {
+      const WorkspaceMap view(map(), *workspace_);
+      broken = searcher_.search(view, start_, goal_, deadline_, &result_.search);
+    } else {
+      broken = searcher_.search(map(), start_, goal_, deadline_, &result_.search);
+    }
+    if (!broken.empty()) {
+      end(PlanStatus::kPluginContract, broken);
+      finishTiming();
+      result_.timing.search_ms = result_.timing.total_ms;
+      result_.timing.search_cpu_ms = result_.timing.total_cpu_ms;
+      return false;
+    }
+    result_.timing.search_ms =
+        result_.search.time_ms > 0.0 ? result_.search.time_ms : total_.elapsedMs();
+    result_.timing.search_cpu_ms = total_.elapsedCpuMs();
+    if (result_.search.ok()) return true;
+    return end(PlanStatus::kSearchFailed,
+               std::string("search failed (") + toString(result_.search.status) + ")" +
+                   (result_.search.message.empty() ? "" : ": " + result_.search.message));
+  }
+
+  /// The searcher's POIs, and with the extended rule those of the search trajectory's samples.
+  bool collectSearchPois() {
+    const StageClock sw;
+    offered_.add(result_.search.pois, &result_.pois);
+    if (!mapCall([&] {
+          result_.pois_from_search = map().addPois(result_.search.pois);
+          return std::string();
+        }))
+      return false;
+    if (extended_ && p_.options_.poi.search_samples &&
+        !mapCall([&] {
+          const Exposed e = expose(result_.search.trajectory, p_.poi_radius_);
+          if (!e.broken.empty()) return e.broken;
+          offer(e);
+          result_.pois_from_search += map().addPois(e.band);
+          result_.pois_from_search_beyond = map().addPois(e.beyond);
+          result_.pois_from_search += result_.pois_from_search_beyond;
+          return std::string();
+        }))
+      return false;
+    result_.timing.poi_ms += sw.elapsedMs();
+    result_.timing.poi_cpu_ms += sw.elapsedCpuMs();
+    return true;
+  }
+
+  /// 2. The optimizer's B-spline, knots spaced for the target control point spacing.
+  void fitSpline() {
+    const StageClock sw;
+    const PolyTrajectory& st = result_.search.trajectory;
+    const double knot =
+        std::max(0.02, st.duration() * p_.options_.control_point_spacing / chordLength(st));
+    current_ = fitBSpline(st, knot);
+    result_.initial = std::make_shared<BSplineTrajectory>(current_);
+    result_.timing.fit_ms = sw.elapsedMs();
+    result_.timing.fit_cpu_ms = sw.elapsedCpuMs();
+  }
+
+  /// 3. Refinement loop: optimise until the result exposes no new POI, or until an
+  ///    optimisation leaves the trajectory where it was (paper §3.1: "until no new POIs are
+  ///    detected or the trajectory converges").
+  bool refine() {
+    const PoiPolicy& poi = p_.options_.poi;
+    for (int loop = 1; loop <= p_.options_.max_loops; ++loop) {
+      LoopRecord rec;
+      rec.index = loop;
+      StageClock sw;
+      OptimizeResult opt;
+      if (!optimize(request(1.0, 1.0), &opt)) return false;
+      rec.optimize_ms = sw.elapsedMs();
+      result_.timing.optimize_cpu_ms += sw.elapsedCpuMs();
+      rec.status = opt.status;
+      rec.iterations = opt.iterations;
+      rec.cost = opt.final_cost;
+      rec.max_displacement = maxDisplacement(current_, opt.trajectory);
+      current_ = opt.trajectory;
+      sw.reset();
+      if (!mapCall([&] {
+            const Exposed e = expose(current_, extended_ ? p_.poi_radius_ : 0.0);
+            if (!e.broken.empty()) return e.broken;
+            rec.new_pois_band = map().addPois(e.band);
+            rec.new_pois_beyond = map().addPois(e.beyond);
+            rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
+            rec.informative = e.informative;
+            if (rec.new_pois > 0) offer(e);
+            return std::string();
+          })) {
+        result_.loops.push_back(rec);
+        return false;
+      }
+      rec.poi_ms = sw.elapsedMs();
+      result_.timing.poi_cpu_ms += sw.elapsedCpuMs();
+      result_.pois_from_optimization += rec.new_pois;
+      result_.timing.optimize_ms += rec.optimize_ms;
+      result_.timing.poi_ms += rec.poi_ms;
+      rec.converged = rec.max_displacement < p_.options_.converge_tolerance;
+      result_.loops.push_back(rec);
+      const bool nothing_new =
+          rec.new_pois == 0 || (poi.tolerance > 0.0 && rec.informative == 0);
+      if (nothing_new || rec.converged || deadline_.expired()) break;
+    }
+    return true;
+  }
+
+  /// 4. Safety validation against the inflated long-term occupancy, with retries; 5. the
+  ///    search trajectory when the optimised one stays unsafe and it is safe itself.
+  bool validate() {
+    StageClock sw;
+    if (!checkSafety(current_, &result_.safety)) return false;
+    result_.timing.safety_ms += sw.elapsedMs();
+    result_.timing.safety_cpu_ms += sw.elapsedCpuMs();
+    if (!retime()) return false;
+    if (!retryUnsafe()) return false;
+    if (result_.safety.collision_free && !result_.safety.dynamics_ok && atRest(start_) &&
+        atRest(goal_)) {
+      current_ = stretchTime(current_, result_.safety, p_.vehicle_);
+      result_.time_rescaled = true;
+      if (!checkSafety(current_, &result_.safety)) return false;
+    }
+    if (!result_.safety.safe() && !retime()) return false;
+    if (result_.safety.safe()) {
+      result_.status = PlanStatus::kSuccess;
+      if (retimed_)
+        result_.trajectory = std::move(retimed_);
+      else
+        result_.trajectory = std::make_shared<BSplineTrajectory>(std::move(current_));
       return true;
-    sw.reset();
-    auto warped = retimeKeepingStart(std::make_shared<BSplineTrajectory>(current),
-                                     vehicle_.max_vel, vehicle_.max_acc);
+    }
+    return fallBackToSearch();
+  }
+
+  // ---- the parts of the stages ------------------------------------------------------------
+
+  /// Limits broken on a collision-free trajectory from a moving start to rest: slow it down
+  /// with a warp that keeps the start state (retime.hpp), instead of rejecting it or trading
+  /// clearance for feasibility in another optimisation. The path stays the same.
+  bool retime() {
+    if (!result_.safety.collision_free || result_.safety.dynamics_ok || atRest(start_) ||
+        !atRest(goal_))
+      return true;
+    const StageClock sw;
+    auto warped = retimeKeepingStart(std::make_shared<BSplineTrajectory>(current_),
+                                     p_.vehicle_.max_vel, p_.vehicle_.max_acc);
     if (warped) {
       auto w = std::make_shared<WarpedTrajectory>(std::move(*warped));
       SafetyReport report;
-      if (!checkedSafety(*w, &report)) return false;
+      if (!checkSafety(*w, &report)) return false;
       if (report.safe()) {
-        result.safety = report;
-        result.time_rescaled = true;
-        retimed = std::move(w);
+        result_.safety = report;
+        result_.time_rescaled = true;
+        retimed_ = std::move(w);
       }
     }
-    result.timing.safety_ms += sw.elapsedMs();
-    result.timing.safety_cpu_ms += sw.elapsedCpuMs();
+    result_.timing.safety_ms += sw.elapsedMs();
+    result_.timing.safety_cpu_ms += sw.elapsedCpuMs();
     return true;
-  };
-  if (!tryRetime()) return result;
-  double obstacle_scale = 1.0;
-  // The retries honour the plan's deadline too.
-  for (int retry = 0;
-       retry < options_.safety_retries && !result.safety.safe() && !deadline.expired(); ++retry) {
-    ++result.safety_retries;
-    if (result.safety.collision_free && atRest(start) && atRest(goal)) {
-      current = stretchTime(current, result.safety, vehicle_);
-      result.time_rescaled = true;
-    } else {
-      // A collision: teach the map the obstacle it hit, then push harder. Limits broken
-      // between non-resting states: weigh feasibility more.
-      double feasibility_scale = 10.0;
-      if (!result.safety.collision_free) {
-        if (mapBroke([&] {
-              const Vec3 p = result.safety.first_unsafe_p;
-              const auto c = map_.closestObstacle(p);
-              std::string broken = contracts::checkClosestObstacle(
-                  c, p, std::numeric_limits<double>::infinity(), 0.87 * map_.resolution() + 1e-9,
-                  map_.bounds());
-              if (!broken.empty() || !c) return broken;
-              offered.add({*c}, &result.pois);
-              result.pois_from_optimization += map_.addPois({*c});
-              return std::string();
-            }))
-          return result;
-        obstacle_scale *= options_.obstacle_weight_growth;
-        feasibility_scale = 1.0;
-      }
-      sw.reset();
-      auto retried = optimizeChecked(current, request(obstacle_scale, feasibility_scale), &result);
-      if (!retried) {
-        finishTiming();
-        return result;
-      }
-      current = retried->trajectory;
-      result.timing.optimize_ms += sw.elapsedMs();
-      result.timing.optimize_cpu_ms += sw.elapsedCpuMs();
-    }
-    sw.reset();
-    if (!checkedSafety(current, &result.safety)) return result;
-    result.timing.safety_ms += sw.elapsedMs();
-    result.timing.safety_cpu_ms += sw.elapsedCpuMs();
   }
-  if (result.safety.collision_free && !result.safety.dynamics_ok && atRest(start) && atRest(goal)) {
-    current = stretchTime(current, result.safety, vehicle_);
-    result.time_rescaled = true;
-    if (!checkedSafety(current, &result.safety)) return result;
-  }
-  if (!result.safety.safe() && !tryRetime()) return result;
 
-  if (result.safety.safe()) {
-    result.status = PlanStatus::kSuccess;
-    if (retimed)
-      result.trajectory = std::move(retimed);
-    else
-      result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
-  } else {
-    // 5. Fall back to the search trajectory when it is safe itself.
-    const SafetyReport optimized = result.safety;
-    SafetyReport fallback;
-    if (!checkedSafety(result.search.trajectory, &fallback)) return result;
-    if (fallback.safe()) {
-      result.status = PlanStatus::kSuccess;
-      result.used_search_fallback = true;
-      result.safety = fallback;
-      result.trajectory = std::make_shared<PolyTrajectory>(result.search.trajectory);
-      result.message = "the optimised trajectory failed validation (" + optimized.reason +
-                       "); returned the search trajectory";
-    } else {
-      result.status = PlanStatus::kUnsafe;
-      result.message =
-          "no safe trajectory: optimised: " + optimized.reason + "; search: " + fallback.reason;
-      result.trajectory = std::make_shared<BSplineTrajectory>(std::move(current));
+  /// Up to safety_retries re-optimisations of an unsafe result, within the plan's deadline.
+  bool retryUnsafe() {
+    double obstacle_scale = 1.0;
+    for (int retry = 0; retry < p_.options_.safety_retries && !result_.safety.safe() &&
+                        !deadline_.expired();
+         ++retry) {
+      ++result_.safety_retries;
+      if (result_.safety.collision_free && atRest(start_) && atRest(goal_)) {
+        current_ = stretchTime(current_, result_.safety, p_.vehicle_);
+        result_.time_rescaled = true;
+      } else {
+        // A collision: teach the map the obstacle it hit, then push harder. Limits broken
+        // between non-resting states: weigh feasibility more.
+        double feasibility_scale = 10.0;
+        if (!result_.safety.collision_free) {
+          if (!learnObstacleAt(result_.safety.first_unsafe_p)) return false;
+          obstacle_scale *= p_.options_.obstacle_weight_growth;
+          feasibility_scale = 1.0;
+        }
+        const StageClock sw;
+        OptimizeResult retried;
+        if (!optimize(request(obstacle_scale, feasibility_scale), &retried)) return false;
+        current_ = retried.trajectory;
+        result_.timing.optimize_ms += sw.elapsedMs();
+        result_.timing.optimize_cpu_ms += sw.elapsedCpuMs();
+      }
+      const StageClock sw;
+      if (!checkSafety(current_, &result_.safety)) return false;
+      result_.timing.safety_ms += sw.elapsedMs();
+      result_.timing.safety_cpu_ms += sw.elapsedCpuMs();
     }
+    return true;
   }
-  finishTiming();
-  return result;
+
+  /// The closest obstacle to where the trajectory hit one, as a POI.
+  bool learnObstacleAt(const Vec3& p) {
+    return mapCall([&] {
+      const auto c = map().closestObstacle(p);
+      std::string broken = contracts::checkClosestObstacle(
+          c, p, std::numeric_limits<double>::infinity(), slack(), map().bounds());
+      if (!broken.empty() || !c) return broken;
+      offered_.add({*c}, &result_.pois);
+      result_.pois_from_optimization += map().addPois({*c});
+      return std::string();
+    });
+  }
+
+  bool fallBackToSearch() {
+    const SafetyReport optimized = result_.safety;
+    SafetyReport fallback;
+    if (!checkSafety(result_.search.trajectory, &fallback)) return false;
+    if (fallback.safe()) {
+      result_.status = PlanStatus::kSuccess;
+      result_.used_search_fallback = true;
+      result_.safety = fallback;
+      result_.trajectory = std::make_shared<PolyTrajectory>(result_.search.trajectory);
+      result_.message = "the optimised trajectory failed validation (" + optimized.reason +
+                        "); returned the search trajectory";
+      return true;
+    }
+    result_.status = PlanStatus::kUnsafe;
+    result_.message =
+        "no safe trajectory: optimised: " + optimized.reason + "; search: " + fallback.reason;
+    result_.trajectory = std::make_shared<BSplineTrajectory>(std::move(current_));
+    return false;
+  }
+
+  // ---- helpers ----------------------------------------------------------------------------
+
+  Map& map() { return p_.map_; }
+  double slack() const { return 0.87 * p_.map_.resolution() + 1e-9; }
+
+  /// The closest obstacles along `traj` (exposeObstacles) with the policy's spacing,
+  /// tolerance and corridor.
+  Exposed expose(const Trajectory& traj, double radius) const {
+    const PoiPolicy& poi = p_.options_.poi;
+    return exposeObstacles(p_.map_, traj, poi_spacing_, radius, poi.tolerance, poi.corridor);
+  }
+  /// Keeps the voxels of `e` in the result's list of POIs offered to the map.
+  void offer(const Exposed& e) {
+    offered_.add(e.band, &result_.pois);
+    offered_.add(e.beyond, &result_.pois);
+  }
+
+  OptimizeRequest request(double obstacle_scale, double feasibility_scale) const {
+    OptimizeRequest r{deadline_, obstacle_scale, feasibility_scale, workspace_};
+    r.preferred_z = p_.options_.preferred_z;
+    r.height_weight = p_.options_.height_weight;
+    return r;
+  }
+
+  bool optimize(const OptimizeRequest& r, OptimizeResult* out) {
+    const std::string broken = optimizer_.optimize(map(), current_, r, out);
+    return broken.empty() || end(PlanStatus::kPluginContract, broken);
+  }
+
+  bool checkSafety(const Trajectory& t, SafetyReport* out) {
+    return mapCall([&] {
+      *out = poiplan::checkSafety(t, map(), p_.vehicle_, safety_);
+      return std::string();
+    });
+  }
+
+  /// Map calls, checked; false (the plan ended, naming the map) on a breach.
+  bool mapCall(const std::function<std::string()>& calls) {
+    const std::string broken = map_.run(calls);
+    return broken.empty() || end(PlanStatus::kPluginContract, broken);
+  }
+
+  /// Ends the plan with `status`; always false, for `return end(...)`.
+  bool end(PlanStatus status, std::string message) {
+    result_.status = status;
+    result_.message = std::move(message);
+    return false;
+  }
+
+  void finishTiming() {
+    result_.timing.total_ms = total_.elapsedMs();
+    result_.timing.total_cpu_ms = total_.elapsedCpuMs();
+  }
+
+  /// A trajectory's length by chords 0.01 s apart (2 cm at 2 m/s; a chord is shorter than its
+  /// arc by a fraction (c / R)^2 / 24, below 10^-4 here); at least 1 mm.
+  static double chordLength(const PolyTrajectory& t) {
+    double l = 0.0;
+    Vec3 prev = t.sample(0.0).p;
+    const double T = t.duration();
+    const int n = std::max(1, static_cast<int>(std::ceil(T / 0.01)));
+    for (int k = 1; k <= n; ++k) {
+      const Vec3 q = t.sample(T * k / n).p;
+      l += (q - prev).norm();
+      prev = q;
+    }
+    return std::max(1e-3, l);
+  }
+
+  SequentialPlanner& p_;
+  const State& start_;
+  const State& goal_;
+  const Deadline deadline_;
+  const StageClock total_;
+  PlanResult result_;
+  const contracts::CheckedMap map_;
+  const contracts::CheckedSearcher searcher_;
+  const contracts::CheckedOptimizer optimizer_;
+  std::optional<Box3> workspace_;
+  SafetyOptions safety_;
+  UniqueVoxels offered_;
+  const bool extended_;
+  const double poi_spacing_;
+  BSplineTrajectory current_;                  ///< the trajectory being refined
+  std::shared_ptr<const Trajectory> retimed_;  ///< its warp that keeps the start (retime())
+};
+
+PlanResult SequentialPlanner::plan(const State& start, const State& goal, const Deadline& host) {
+  return Run(*this, start, goal, host).plan();
 }
 
 }  // namespace poiplan

@@ -109,7 +109,7 @@ class Configuration {
 
   Vehicle vehicle() const;
   PluginContext context() const;
-  /// The planner section as options, poi_radius resolved against the optimizer's d_opt.
+  /// The planner section as options (PlannerOptions::fromParams).
   PlannerOptions plannerOptions() const;
 
   /// The fully resolved configuration (defaults filled in) as YAML, loadable again.

@@ -31,6 +31,19 @@ class ConfigError : public InputError {
   ~ConfigError() override;
 };
 
+/// A ConfigError about one parameter of a section or plugin, whose name it keeps so that the
+/// configuration loader can point at the line that set it (param_table.hpp throws these).
+class ParamError : public ConfigError {
+ public:
+  ParamError(std::string key, const std::string& what) : ConfigError(what), key_(std::move(key)) {}
+  ~ParamError() override;
+  /// The parameter's name within its section ("z_min").
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
 /// A plugin could not be found, loaded, or refused the host's interface.
 class PluginError : public InputError {
  public:

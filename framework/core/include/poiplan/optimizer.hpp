@@ -75,6 +75,10 @@ class Optimizer : public Component {
   ~Optimizer() override;
   virtual OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
                                   const OptimizeRequest& request) = 0;
+  /// The clearance [m] the optimizer's obstacle term aims for (the paper's d_opt): the planner
+  /// collects POIs out to it (`planner.poi_radius: d_opt`, PoiPolicy). 0: it declares none, and
+  /// that rule falls back to the band's.
+  virtual double clearanceTarget() const { return 0.0; }
 };
 
 }  // namespace poiplan

@@ -53,6 +53,10 @@ class ParamSchema {
   ParamSchema& addVec3(std::string name, const Vec3& def, std::optional<double> min,
                        std::optional<double> max, std::string unit, std::string description);
 
+  /// Adds a whole declaration (param_table.hpp builds them). @throw std::logic_error for a
+  /// name declared twice or a default outside its own range (a bug in the plugin).
+  ParamSchema& add(ParamSpec spec);
+
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& name) const;
   std::vector<std::string> names() const;
@@ -62,7 +66,6 @@ class ParamSchema {
   static std::optional<std::string> checkValue(const ParamSpec& spec, const ParamValue& value);
 
  private:
-  ParamSchema& add(ParamSpec spec);
   std::vector<ParamSpec> specs_;
 };
 

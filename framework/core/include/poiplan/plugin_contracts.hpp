@@ -6,9 +6,9 @@
 // Thread safety: pure functions.
 #pragma once
 
-#include <string>
-
+#include <functional>
 #include <optional>
+#include <string>
 
 #include "poiplan/map.hpp"
 #include "poiplan/optimizer.hpp"
@@ -78,5 +78,57 @@ class PluginCallScope {
 /// The innermost PluginCallScope's text on this thread, or "" outside any. Safe to call from a
 /// signal handler (it reads a thread-local buffer).
 const char* currentPluginCall();
+
+// ---- The host's side of each call -------------------------------------------------------
+// Each wrapper makes the call inside a PluginCallScope, turns an exception of any type into a
+// breach and checks the answer with the rules above. A call returns "" when the plugin kept its
+// contract, else "KIND 'NAME' broke its contract: RULE", ready for a message.
+
+/// What an exception of any type says: "an exception: WHAT", or that its type is not
+/// std::exception. Call it inside a catch block.
+std::string describeCurrentException();
+
+class CheckedSearcher {
+ public:
+  CheckedSearcher(Searcher& searcher, std::string name)
+      : searcher_(searcher), name_(std::move(name)) {}
+  /// search(), checked: no exception, checkSearchResult on a success, checkPunctuality.
+  /// On a breach `*out` holds no trajectory (not to be drawn or judged).
+  std::string search(const Map& map, const State& start, const State& goal,
+                     const Deadline& deadline, SearchResult* out) const;
+  const std::string& name() const { return name_; }
+
+ private:
+  Searcher& searcher_;
+  std::string name_;
+};
+
+class CheckedOptimizer {
+ public:
+  CheckedOptimizer(Optimizer& optimizer, std::string name)
+      : optimizer_(optimizer), name_(std::move(name)) {}
+  /// optimize(), checked: no exception, checkOptimizeResult against `input`, checkPunctuality.
+  std::string optimize(const Map& map, const BSplineTrajectory& input,
+                       const OptimizeRequest& request, OptimizeResult* out) const;
+  const std::string& name() const { return name_; }
+
+ private:
+  Optimizer& optimizer_;
+  std::string name_;
+};
+
+class CheckedMap {
+ public:
+  CheckedMap(Map& map, std::string name) : map_(map), name_(std::move(name)) {}
+  /// Runs `calls` (map calls that return the first broken rule of their answers, or "") inside
+  /// the map's scope; an exception is a breach too.
+  std::string run(const std::function<std::string()>& calls) const;
+  Map& map() const { return map_; }
+  const std::string& name() const { return name_; }
+
+ private:
+  Map& map_;
+  std::string name_;
+};
 
 }  // namespace poiplan::contracts

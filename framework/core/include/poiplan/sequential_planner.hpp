@@ -26,6 +26,41 @@
 
 namespace poiplan {
 
+/// Which obstacles become points of interest, and when the refinement loop runs again
+/// (paper §3.2 and §3.1; the extension beyond the band is measured in docs/results-poi.md).
+struct PoiPolicy {
+  /// How far from a trajectory sample its closest obstacle is sought.
+  enum class Reach {
+    kBand,             ///< the paper's rule: only where the map's band knows it (within d_map)
+    kClearanceTarget,  ///< out to the optimizer's clearance target (Optimizer::clearanceTarget());
+                       ///< the band's rule for an optimizer that declares none
+    kRadius,           ///< out to `radius`
+  };
+  Reach reach = Reach::kClearanceTarget;
+  double radius = 0.0;  ///< [m], with kRadius; at least the band's width is searched
+  /// Loop rule [m]. 0: the paper's: loop again while any new POI appears. > 0: loop again only
+  /// while some trajectory sample's closest obstacle is nearer, by more than this, than the
+  /// map's distance there (a POI that tells the optimizer something new); POIs that only
+  /// repeat what the map knows (neighbouring voxels of known obstacles) are still added.
+  double tolerance = 0.1;
+  /// Beyond the band: points this far [m] to the four sides of every third trajectory sample
+  /// contribute their closest obstacles too, so that an optimisation already knows the
+  /// obstacles it moves the trajectory toward (fewer loops). 0: only the samples themselves.
+  double corridor = 0.5;
+  /// Beyond the band: the search trajectory's samples (and corridor) contribute POIs before the
+  /// first optimisation, beside the searcher's own. false: only the optimised trajectories'
+  /// samples do (for the ablation).
+  bool search_samples = true;
+
+  /// The radius [m] the planner searches with an optimizer whose clearance target is
+  /// `clearance_target` (0: it declares none); 0 stands for the band's rule.
+  double radiusFor(double clearance_target) const;
+  /// As `planner.poi_radius` is written: "band", "d_opt" or metres ("1.5").
+  std::string text() const;
+  /// Reads `planner.poi_radius`. @throw ConfigError "is not allowed: ..." naming the choices.
+  void parse(const std::string& text);
+};
+
 struct PlannerOptions {
   int max_loops = 8;  ///< most optimisations in the refinement loop
   /// The loop also stops when an optimisation moves no control point farther than this
@@ -51,47 +86,20 @@ struct PlannerOptions {
   double preferred_z = std::numeric_limits<double>::quiet_NaN();
   double height_weight = 0.05;  ///< [1/m^2] weight of that pull
   SafetyOptions safety;
-  /// POI rule, as `planner.poi_radius` is written. "band": the paper's (§3.2), a trajectory
-  /// sample contributes its closest occupied voxel only when the map's band knows it (within
-  /// d_map). "d_opt" (out to d_opt below) or a radius in metres ("1.5"): every sample of the
-  /// search trajectory and of each optimised one contributes its closest occupied voxel when
-  /// that is within the radius (and the band's, whichever is larger), so that obstacles just
-  /// outside the band reach the optimizer too (issue 12). Maps that keep no POIs ignore it.
-  std::string poi_radius = "d_opt";
-  /// The optimizer's clearance target [m] that poi_radius "d_opt" stands for (fromParams takes
-  /// it from optimizer.params.d_opt); 0: the optimizer declares none, and "d_opt" is "band".
-  double d_opt = 0.0;
-  /// Loop rule [m]. 0: the paper's: loop again while any new POI appears. > 0: loop again only
-  /// while some trajectory sample's closest obstacle is nearer, by more than this, than the
-  /// map's distance there (a POI that tells the optimizer something new); POIs that only
-  /// repeat what the map knows (neighbouring voxels of known obstacles) are still added.
-  double poi_tolerance = 0.1;
-  /// With a radius [m]: points this far to the four sides of every third trajectory
-  /// sample contribute their closest obstacles too, so that an optimisation already knows the
-  /// obstacles it moves the trajectory toward (fewer loops). 0: only the samples themselves.
-  double poi_corridor = 0.5;
-  /// With a radius: the search trajectory's samples (and corridor) contribute POIs
-  /// before the first optimisation, beside the searcher's own (those of its primitives inside
-  /// the band). false: only the optimised trajectories' samples do (for the ablation).
-  bool poi_search_samples = true;
+  PoiPolicy poi;
 
-  /// From the configuration's `planner` section (plannerSchema()). `d_opt` is the optimizer's
-  /// clearance target, for `poi_radius: d_opt`. @throw ConfigError for a bad poi_radius.
-  static PlannerOptions fromParams(const ParamSet& params, double d_opt = 0.0);
-  /// poi_radius in metres: 0 for the band's rule. @throw ConfigError for a value that is none of
-  /// band, d_opt and metres in [0, 100].
-  double resolvedPoiRadius() const;
+  /// The `planner` section's declarations, each default the member's above.
+  static ParamSchema schema();
+  /// What is wrong with `value` for the planner key `key` beyond its schema type (a
+  /// poi_radius or preferred_z that is no allowed word or number), or nothing.
+  static std::optional<std::string> problemWith(const std::string& key, const ParamValue& value);
+  /// From the configuration's `planner` section (schema()).
+  /// @throw ConfigError naming the key, the value and the allowed range.
+  static PlannerOptions fromParams(const ParamSet& params);
+  /// Every option inside the range schema() declares, and z_min below z_max.
+  /// @throw ConfigError "planner: KEY = VALUE ..." (options built in C++ take this path).
+  void validate() const;
 };
-
-/// planner.poi_radius: "band" -> 0, "d_opt" -> d_opt, or metres in [0, 100].
-/// @throw ConfigError "= VALUE ..." naming the value and the choices (and a missing d_opt);
-/// the caller puts the key in front.
-double parsePoiRadius(const std::string& value, double d_opt);
-
-/// planner.preferred_z: "none" -> NaN (no preferred altitude), or metres (world z).
-/// @throw ConfigError "= VALUE ..." naming the value and the choices; the caller puts the key in
-/// front.
-double parsePreferredZ(const std::string& value);
 
 enum class PlanStatus {
   kSuccess,       ///< a validated trajectory (possibly the search fallback)
@@ -170,6 +178,9 @@ class SequentialPlanner {
   /// `time_budget_ms` from now.
   PlanResult plan(const State& start, const State& goal, const Deadline& host = Deadline());
 
+  /// The radius the POI collection uses [m] (PoiPolicy::radiusFor the optimizer's clearance
+  /// target); 0: the band's rule.
+  double poiRadius() const { return poi_radius_; }
 
   /// Closest obstacles of a trajectory's samples, split by where they come from.
   struct Exposed {
@@ -184,7 +195,7 @@ class SequentialPlanner {
   /// Every `spacing` along `traj`: the closest occupied voxel within `radius` (0: the band's,
   /// closestObstacle; else closestObstacleWithin, at least out to the band), judged against
   /// the map's distance before the POIs are added; with a radius, also those of the points
-  /// `corridor` to the sides (PlannerOptions::poi_corridor; not counted as informative).
+  /// `corridor` to the sides (PoiPolicy::corridor; not counted as informative).
   static Exposed exposeObstacles(const Map& map, const Trajectory& traj, double spacing,
                                  double radius, double tolerance, double corridor = 0.0);
 
@@ -196,10 +207,7 @@ class SequentialPlanner {
                            const PlannerOptions& options);
 
  private:
-  /// The optimizer's result for `input`, checked (plugin_contracts.hpp); nothing, with the
-  /// result's status and message set, when the optimizer threw or broke its contract.
-  std::optional<OptimizeResult> optimizeChecked(const BSplineTrajectory& input,
-                                                const OptimizeRequest& request, PlanResult* result);
+  class Run;  // one plan's state and its stages (sequential_planner.cpp)
 
   Map& map_;
   Searcher& searcher_;
@@ -207,7 +215,7 @@ class SequentialPlanner {
   Vehicle vehicle_;
   PlannerOptions options_;
   ComponentNames names_;
-  double poi_radius_;  ///< options_.resolvedPoiRadius()
+  double poi_radius_;  ///< options_.poi.radiusFor(optimizer's clearance target)
 };
 
 }  // namespace poiplan
