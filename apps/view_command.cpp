@@ -170,7 +170,7 @@ void writeFlightView(const std::string& dir, const Configuration& config, const 
     v.t = rec.t;
     v.p = rec.start.p;
     v.success = rec.success;
-    v.event = rec.event.empty() ? std::string(sim::toString(rec.reason)) : rec.event;
+    v.event = rec.event.empty() ? std::string(toString(rec.reason)) : rec.event;
     v.message = rec.message;
     d.replans.push_back(v);
   }

@@ -8,7 +8,7 @@
 #   render       libpoiplan_render       the cairo toolkit: top views, bar and line charts
 #   experiments  libpoiplan_experiments  the plan, fly and bench jobs and their sections
 #
-# Each library depends only on those above it; every third-party dependency but Eigen is
+# Each library depends only on those above it (render needs neither sim nor experiments); every third-party dependency but Eigen is
 # private to the one library that uses it. Plugins link the core only.
 
 # poiplan_add_library(NAME <folder> EXPORT <component> [PUBLIC libs...] [PRIVATE libs...])
@@ -49,7 +49,7 @@ poiplan_add_library(sim
   PUBLIC poiplan_core poiplan_io
   PRIVATE spdlog::spdlog nanoflann::nanoflann)
 poiplan_add_library(render
-  PUBLIC poiplan_core poiplan_sim
+  PUBLIC poiplan_core
   PRIVATE poiplan_io PkgConfig::CAIRO spdlog::spdlog)
 poiplan_add_library(experiments
   PUBLIC poiplan_core poiplan_sim

@@ -27,7 +27,7 @@ add_dependencies(optimizer_contract_test test_components)
 # (and what it needs) only.
 set(io_test_libraries poiplan_io)
 set(sim_test_libraries poiplan_sim fcl)
-set(render_test_libraries poiplan_render PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+set(render_test_libraries poiplan_render poiplan_sim PkgConfig::CAIRO nlohmann_json::nlohmann_json)  # sim: the tests draw against ground truth
 set(experiments_test_libraries poiplan_experiments PkgConfig::CAIRO)
 set(core_test_libraries fcl)  # the reference of the exact capsule-box test
 foreach(library core io sim render experiments)

@@ -3,7 +3,7 @@
 // It maps from a depth camera (sensor_msgs/Image 16UC1 or 32FC1 with its CameraInfo) or a
 // point cloud (sensor_msgs/PointCloud2), follows the vehicle's odometry (nav_msgs/Odometry),
 // plans to a goal (geometry_msgs/PoseStamped, RViz's 2D Nav Goal) with the configuration's
-// map, searcher and optimizer, and replans after every frame by the rules of sim::RecedingHorizon
+// map, searcher and optimizer, and replans after every frame by the rules of RecedingHorizon
 // (the code `poiplan fly` runs). It publishes the trajectory (trajectory_msgs/
 // MultiDOFJointTrajectory), a setpoint stream for a tracking controller (one-point
 // MultiDOFJointTrajectory: position, velocity, acceleration, as RotorS' command/trajectory),
@@ -69,7 +69,7 @@
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/sim/flight.hpp"
-#include "poiplan/sim/receding_horizon.hpp"
+#include "poiplan/receding_horizon.hpp"
 #include "poiplan/sim/scene.hpp"
 
 namespace {
@@ -253,8 +253,8 @@ class PlannerNode {
   }
 
  private:
-  std::unique_ptr<poiplan::sim::RecedingHorizon> makeLoop(const poiplan::Configuration& config) {
-    return std::make_unique<poiplan::sim::RecedingHorizon>(
+  std::unique_ptr<poiplan::RecedingHorizon> makeLoop(const poiplan::Configuration& config) {
+    return std::make_unique<poiplan::RecedingHorizon>(
         *components_.map, *components_.searcher, *components_.optimizer, vehicle_,
         config.plannerOptions(), fly_.recedingHorizon(), components_.names);
   }
@@ -513,7 +513,7 @@ class PlannerNode {
       // Frames are back: plan on from the hover at once.
       frames_stale_ = false;
       ROS_INFO("poiplan_node: sensor frames are back; replanning");
-      finishAttempt(loop_->replan(t, poiplan::sim::ReplanReason::kTimer, *ref));
+      finishAttempt(loop_->replan(t, poiplan::ReplanReason::kTimer, *ref));
       return;
     }
     bool safe = true;
@@ -588,10 +588,10 @@ class PlannerNode {
     goal_received_ = received;
     awaiting_first_trajectory_ = true;
     const double t = now();
-    finishAttempt(loop_->replan(t, poiplan::sim::ReplanReason::kNewGoal, *reference(t)));
+    finishAttempt(loop_->replan(t, poiplan::ReplanReason::kNewGoal, *reference(t)));
   }
 
-  void finishAttempt(const poiplan::sim::ReplanRecord& rec) {
+  void finishAttempt(const poiplan::ReplanRecord& rec) {
     last_attempt_ = rec;
     ++attempts_;
     if (rec.success) ++replans_;
@@ -788,7 +788,7 @@ class PlannerNode {
   poiplan::Components components_;
   poiplan::sim::FlightOptions fly_;  ///< after components_: its clearance needs the map
   poiplan::Box3 bounds_;
-  std::unique_ptr<poiplan::sim::RecedingHorizon> loop_;
+  std::unique_ptr<poiplan::RecedingHorizon> loop_;
   ros::Time t_base_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
@@ -805,7 +805,7 @@ class PlannerNode {
   ros::WallTime pending_goal_received_, goal_received_;
   bool goal_active_ = false, awaiting_first_trajectory_ = false;
   std::shared_ptr<const poiplan::Trajectory> published_;
-  std::optional<poiplan::sim::ReplanRecord> last_attempt_;
+  std::optional<poiplan::ReplanRecord> last_attempt_;
   std::string status_ = "waiting_for_goal";
   std::size_t frames_ = 0, attempts_ = 0, replans_ = 0;
   double last_map_ms_ = 0.0, goal_to_trajectory_ms_ = -1.0;

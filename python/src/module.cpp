@@ -104,16 +104,7 @@ py::object jsonToPython(const std::string& text) {
 
 py::dict mapStatsDict(const MapStats& s) {
   py::dict d;
-  d["voxels"] = s.voxels;
-  d["occupied_voxels"] = s.occupied_voxels;
-  d["pois"] = s.pois;
-  d["memory_bytes"] = s.memory_bytes;
-  d["last_update_ms"] = s.last_update_ms;
-  d["last_occupancy_ms"] = s.last_occupancy_ms;
-  d["last_distance_ms"] = s.last_distance_ms;
-  d["last_changed_voxels"] = s.last_changed_voxels;
-  d["last_move_ms"] = s.last_move_ms;
-  d["window_moves"] = s.window_moves;
+  forEachField(s, [&](const char* key, auto value) { d[key] = value; });
   return d;
 }
 

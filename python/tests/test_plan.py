@@ -107,8 +107,12 @@ def test_run_plan_reports_as_report_json(forest, cli_plan):
     plan = poiplan.run_plan(config)
     mine = plan.report
     assert set(mine) == set(report)
-    for key in ("status", "loops", "pois", "query", "map", "scene", "plugins", "config", "search"):
+    for key in ("status", "loops", "pois", "query", "scene", "plugins", "config", "search"):
         assert mine[key] == report[key], key
+    # The map's statistics, but for the times of its last update, which two runs never share.
+    untimed = lambda m: {k: v for k, v in m.items() if not k.endswith("_ms")}
+    assert set(mine["map"]) == set(report["map"])
+    assert untimed(mine["map"]) == untimed(report["map"])
     assert mine["metrics"]["path_length"] == pytest.approx(report["metrics"]["path_length"], abs=1e-9)
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # layering.sh SOURCE_DIR: the framework's libraries depend only downward (docs/architecture.md):
-#   core <- io <- sim <- render <- experiments, and plugins see the core only.
+#   core <- io <- {sim, render} <- experiments (sim and render are siblings: render draws
+#   what it is given, a distance or error function included), and plugins see the core only.
 # Fails naming the file and the include that breaks the order, or a cycle among the framework's
 # headers and sources (A includes B includes ... A).
 set -euo pipefail
@@ -20,7 +21,7 @@ allowed() {  # may library $1 include from library $2?
   [ "$a" = "$b" ] && return 0
   # render and experiments reach io privately; sim needs io for scene files.
   case "$a:$b" in
-    io:core|sim:core|sim:io|render:core|render:io|render:sim) return 0 ;;
+    io:core|sim:core|sim:io|render:core|render:io) return 0 ;;
     experiments:core|experiments:io|experiments:sim|experiments:render) return 0 ;;
   esac
   return 1

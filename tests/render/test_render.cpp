@@ -159,8 +159,10 @@ TEST_F(Render, ErrorHeatMapsAndBarChartHaveContent) {
   const BandedMap map(truth, scene.bounds, 0.5);
   TopView ed(scene.bounds, "e_d", 20.0), eg(scene.bounds, "e_g", 20.0);
   const double z = 1.55;  // a layer of lattice centres
-  ed.drawDistanceError(map, truth, z);
-  eg.drawGradientError(map, truth, z);
+  ed.drawDistanceError([&](const Vec3& p) { return sim::fieldError(map, truth, p).e_d; },
+                       map.resolution(), z);
+  eg.drawGradientError([&](const Vec3& p) { return sim::fieldError(map, truth, p).e_g; },
+                       map.resolution(), z);
   // An exact map inside its band: no distance error on an obstacle cell (the ramp's light
   // end), and grey where the band ends.
   std::size_t checked = 0;
@@ -371,13 +373,15 @@ TEST(DocImages, Write) {
   plan.save((dir / "plan_topview.png").string());
 
   TopView ed(strip, "distance error e_d (Eq. 14) of the same map", 25.0);
-  ed.drawDistanceError(map, truth, z, 5.0);
+  ed.drawDistanceError([&](const Vec3& p) { return sim::fieldError(map, truth, p).e_d; },
+                       map.resolution(), z, 5.0);
   ed.drawObstacles(s.points, z, 0.0, s.resolution);
   ed.drawSearchPath(search);
   ed.drawTrajectory(trajectory);
   ed.save((dir / "error_distance.png").string());
   TopView eg(strip, "gradient error e_g (Eq. 15) of the same map", 25.0);
-  eg.drawGradientError(map, truth, z);
+  eg.drawGradientError([&](const Vec3& p) { return sim::fieldError(map, truth, p).e_g; },
+                       map.resolution(), z);
   eg.drawObstacles(s.points, z, 0.0, s.resolution);
   eg.drawSearchPath(search);
   eg.drawTrajectory(trajectory);

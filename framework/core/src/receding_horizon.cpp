@@ -1,4 +1,4 @@
-#include "poiplan/sim/receding_horizon.hpp"
+#include "poiplan/receding_horizon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "poiplan/retime.hpp"
 #include "poiplan/safety.hpp"
 
-namespace poiplan::sim {
+namespace poiplan {
 
 namespace {
 
@@ -434,4 +434,4 @@ ReplanRecord RecedingHorizon::replan(double t, ReplanReason reason, const State&
   return rec;
 }
 
-}  // namespace poiplan::sim
+}  // namespace poiplan

@@ -107,10 +107,13 @@ void drawTrialPictures(const std::string& dir, const std::string& stem, const Pl
   const double z = run.start.p.z();
   for (int which = 0; which < 2; ++which) {
     TopView view(map.bounds(), run.prepared.scene.description + (which == 0 ? " | e_d" : " | e_g"));
+    const GroundTruth& truth = *run.prepared.truth;
     if (which == 0)
-      view.drawDistanceError(map, *run.prepared.truth, z, 5.0);
+      view.drawDistanceError([&](const Vec3& p) { return fieldError(map, truth, p).e_d; },
+                             map.resolution(), z, 5.0);
     else
-      view.drawGradientError(map, *run.prepared.truth, z);
+      view.drawGradientError([&](const Vec3& p) { return fieldError(map, truth, p).e_g; },
+                             map.resolution(), z);
     view.drawObstacles(run.prepared.scene.points, z, 0.0, map.resolution());
     if (run.result.search.ok())
       view.drawSearchPath(run.result.search.trajectory.samplePositionsByArcLength(0.05));

@@ -49,7 +49,7 @@ nlohmann::json toJson(const TimingStats& s) {
 }
 
 /// Every replan attempt's stages (failed attempts included), wall and CPU time (docs/flight.md).
-nlohmann::json replanStagesJson(const std::vector<sim::ReplanRecord>& log) {
+nlohmann::json replanStagesJson(const std::vector<ReplanRecord>& log) {
   struct Stage {
     const char* name;
     double PlanTiming::*wall;
@@ -265,13 +265,10 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
   j["goal"] = toJson(r.goal);
   j["scene"] = {{"description", run.world->scene.description},
                 {"raycast", run.world->raycast.usesPrimitives() ? "primitives" : "voxels"}};
-  const MapStats ms = run.map->stats();
-  j["map"] = {{"voxels", ms.voxels},
-              {"occupied_voxels", ms.occupied_voxels},
-              {"memory_bytes", ms.memory_bytes},
-              {"window_moves", ms.window_moves},
-              {"bounds_min", toJson(Vec3(run.map->bounds().min()))},
-              {"bounds_max", toJson(Vec3(run.map->bounds().max()))}};
+  nlohmann::json& map = j["map"];
+  forEachField(run.map->stats(), [&](const char* key, auto value) { map[key] = value; });
+  map["bounds_min"] = toJson(Vec3(run.map->bounds().min()));
+  map["bounds_max"] = toJson(Vec3(run.map->bounds().max()));
   j["plugins"] = {{"map", config.map().plugin},
                   {"searcher", config.searcher().plugin},
                   {"optimizer", config.optimizer().plugin}};

@@ -237,11 +237,8 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
   j["search_metrics"] = run.search_metrics ? toJson(*run.search_metrics) : nlohmann::json(nullptr);
   j["query"] = {{"start", {run.start.p.x(), run.start.p.y(), run.start.p.z()}},
                 {"goal", {run.goal.p.x(), run.goal.p.y(), run.goal.p.z()}}};
-  const MapStats ms = run.prepared.map->stats();
-  j["map"] = {{"voxels", ms.voxels},
-              {"occupied_voxels", ms.occupied_voxels},
-              {"pois", ms.pois},
-              {"memory_bytes", ms.memory_bytes}};
+  nlohmann::json& map = j["map"];
+  forEachField(run.prepared.map->stats(), [&](const char* key, auto value) { map[key] = value; });
   j["scene"] = {{"description", run.prepared.scene.description},
                 {"points", run.prepared.scene.points.size()}};
   j["plugins"] = {{"map", config.map().plugin},

@@ -27,7 +27,6 @@ namespace poiplan::render {
 using namespace canvas;
 
 using namespace poiplan::io;
-using namespace poiplan::sim;
 
 namespace {
 

@@ -12,7 +12,6 @@
 #include <unordered_set>
 
 #include "poiplan/error.hpp"
-#include "poiplan/sim/ground_truth.hpp"
 #include "poiplan/map.hpp"
 #include "poiplan/io/trajectory_io.hpp"
 
@@ -21,7 +20,6 @@ namespace poiplan::render {
 using namespace canvas;
 
 using namespace poiplan::io;
-using namespace poiplan::sim;
 
 namespace {
 
@@ -249,15 +247,14 @@ void TopView::drawDistanceSlice(const Map& map, double z, double max_distance) {
       ColourRamp::kDistance);
 }
 
-void TopView::drawDistanceError(const Map& map, const GroundTruth& truth, double z,
+void TopView::drawDistanceError(const ErrorField& e_d, double cell_size, double z,
                                 double max_error) {
-  drawField([&](const Vec3& p) { return fieldError(map, truth, p).e_d; }, z, 0.0, max_error,
-            map.resolution(), fmt::format("e_d [m] at z = {:g} m", z), ColourRamp::kError);
+  drawField(e_d, z, 0.0, max_error, cell_size, fmt::format("e_d [m] at z = {:g} m", z),
+            ColourRamp::kError);
 }
 
-void TopView::drawGradientError(const Map& map, const GroundTruth& truth, double z) {
-  drawField([&](const Vec3& p) { return fieldError(map, truth, p).e_g; }, z, 0.0, 2.0,
-            map.resolution(), fmt::format("e_g at z = {:g} m", z), ColourRamp::kError);
+void TopView::drawGradientError(const ErrorField& e_g, double cell_size, double z) {
+  drawField(e_g, z, 0.0, 2.0, cell_size, fmt::format("e_g at z = {:g} m", z), ColourRamp::kError);
 }
 
 void TopView::drawObstacles(const PointList& points, double z, double band, double cell_size) {

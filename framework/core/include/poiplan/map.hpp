@@ -66,6 +66,23 @@ struct MapStats {
   std::size_t window_moves = 0;
 };
 
+/// Calls `visit(name, value)` for each field of `s` in the order above: the one list every
+/// writer of map statistics uses (the plan and fly summaries, the Python module), so that a new
+/// field reaches all of them.
+template <class Visitor>
+void forEachField(const MapStats& s, Visitor&& visit) {
+  visit("voxels", s.voxels);
+  visit("occupied_voxels", s.occupied_voxels);
+  visit("pois", s.pois);
+  visit("memory_bytes", s.memory_bytes);
+  visit("last_update_ms", s.last_update_ms);
+  visit("last_occupancy_ms", s.last_occupancy_ms);
+  visit("last_distance_ms", s.last_distance_ms);
+  visit("last_changed_voxels", s.last_changed_voxels);
+  visit("last_move_ms", s.last_move_ms);
+  visit("window_moves", s.window_moves);
+}
+
 class Map : public Component {
  public:
   ~Map() override;

@@ -1,5 +1,6 @@
 // The receding-horizon replanning decisions of a flight, shared by the flight simulator
-// (flight.hpp, `poiplan fly`) and the ROS node (apps/ros/): neither copies them.
+// (sim/flight.hpp, `poiplan fly`) and the ROS node (apps/ros/): neither copies them. It is
+// planning, not simulation, so it lives in the core beside SequentialPlanner.
 //
 // A host drives it with its own clock t [s] and its own frames:
 //   begin(bounds, goal)           the map's box (the planner's workspace), the goal
@@ -36,7 +37,7 @@
 #include "poiplan/searcher.hpp"
 #include "poiplan/sequential_planner.hpp"
 
-namespace poiplan::sim {
+namespace poiplan {
 
 enum class ReplanReason { kInitial, kTimer, kHorizonEnd, kCollisionAhead, kNewGoal };
 const char* toString(ReplanReason reason);
@@ -164,4 +165,4 @@ class RecedingHorizon {
   std::optional<PlanResult> last_plan_;
 };
 
-}  // namespace poiplan::sim
+}  // namespace poiplan

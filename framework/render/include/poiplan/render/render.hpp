@@ -27,7 +27,6 @@
 #include <vector>
 
 #include "poiplan/map.hpp"
-#include "poiplan/sim/ground_truth.hpp"
 #include "poiplan/types.hpp"
 
 namespace poiplan::render {
@@ -64,11 +63,15 @@ class TopView {
   /// (farther saturates), invalid answers grey. One query per cell of
   /// max(map.resolution(), 1 pixel).
   void drawDistanceSlice(const Map& map, double z, double max_distance = 2.0);
-  /// Eq. (14) e_d of map.distance() against the truth on a slice, over [0, max_error] m.
-  void drawDistanceError(const Map& map, const sim::GroundTruth& truth, double z,
+  /// A field's error against the truth at one point (Eq. 14's e_d or Eq. 15's e_g, as
+  /// sim::fieldError computes them); nothing where it is undefined.
+  using ErrorField = std::function<std::optional<double>(const Vec3&)>;
+  /// Eq. (14) e_d on a slice at cells of `cell_size`, over [0, max_error] m.
+  void drawDistanceError(const ErrorField& e_d, double cell_size, double z,
                          double max_error = 5.0);
-  /// Eq. (15) e_g on a slice, over [0, 2]; grey where a gradient is zero or the map is invalid.
-  void drawGradientError(const Map& map, const sim::GroundTruth& truth, double z);
+  /// Eq. (15) e_g on a slice, over [0, 2]; grey where undefined (a zero gradient, an invalid
+  /// distance).
+  void drawGradientError(const ErrorField& e_g, double cell_size, double z);
   /// Any scalar field on a slice at cells of `cell_size` [m]; `field` returns nothing where
   /// it is undefined (grey). `label` titles the colour bar ("distance [m]").
   void drawField(const std::function<std::optional<double>(const Vec3&)>& field, double z,

@@ -51,7 +51,7 @@
 #include "poiplan/map.hpp"
 #include "poiplan/optimizer.hpp"
 #include "poiplan/params.hpp"
-#include "poiplan/sim/receding_horizon.hpp"
+#include "poiplan/receding_horizon.hpp"
 #include "poiplan/sim/scene.hpp"
 #include "poiplan/searcher.hpp"
 #include "poiplan/sim/sensors.hpp"
