@@ -9,6 +9,10 @@
 #include "raycast.hpp"
 #include "storage.hpp"
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace poiplan::map_common {
 
 namespace {
@@ -17,6 +21,133 @@ double logit(double p) {
 }
 int quantise(double log_odds) {
   return int(std::lround(log_odds * OccupancyGrid::kLogOddsScale));
+}
+
+/// End codes of endVoxels(): a voxel index (below 2^27) or kEndOutside, with kHitBit for a
+/// hit; or kEndJunk.
+constexpr std::uint32_t kHitBit = 0x80000000u;
+constexpr std::uint32_t kEndOutside = 0x7ffffffeu;  ///< the ray ends beyond the grid
+constexpr std::uint32_t kEndJunk = 0x7fffffffu;     ///< not finite, or at the sensor itself
+static_assert(VoxelGrid::kMaxVoxels < kEndOutside);
+
+/// What endVoxels() needs of the frame and the grid.
+struct EndFrame {
+  double ox, oy, oz;     ///< sensor [m]
+  double gx, gy, gz;     ///< grid origin [m]
+  double inv;            ///< 1 / resolution
+  double range, range2;  ///< [m], [m^2]
+  double nx, ny, nz;     ///< dims
+  std::int32_t sy, sz, ring, size;  ///< strides, ring offset, voxel count (all below 2^28)
+};
+
+/// The first half of insertFrame's pass over the points, without a branch: for each point,
+/// the voxel where its ray ends (the point itself when within range, else the point at the
+/// range on the ray: origin + ray * (range / |ray|)), then VoxelGrid::indexOf's arithmetic.
+/// endVoxelsAvx2() computes the same, bit for bit, four points at a time.
+void endVoxelsScalar(const double* __restrict p, std::size_t n, const EndFrame& e,
+                     std::uint32_t* __restrict code) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double px = p[3 * k], py = p[3 * k + 1], pz = p[3 * k + 2];
+    const double dx = px - e.ox, dy = py - e.oy, dz = pz - e.oz;
+    const double l2 = dx * dx + dy * dy + dz * dz;
+    // Not finite: a NaN or an infinity in the ray makes this NaN (inf * 0).
+    const bool finite = dx * 0.0 + dy * 0.0 + dz * 0.0 == 0.0;
+    const bool valid = finite & (l2 > 0.0);
+    const bool hit = l2 <= e.range2;
+    const double f = e.range / std::sqrt(l2);
+    const double ex = hit ? px : e.ox + dx * f, ey = hit ? py : e.oy + dy * f,
+                 ez = hit ? pz : e.oz + dz * f;
+    const double ux = (ex - e.gx) * e.inv, uy = (ey - e.gy) * e.inv, uz = (ez - e.gz) * e.inv;
+    const bool inside = (ux >= 0.0) & (uy >= 0.0) & (uz >= 0.0) & (ux < e.nx) & (uy < e.ny) &
+                        (uz < e.nz);
+    // Inside the grid truncation is floor; elsewhere the coordinates are not used.
+    const std::int32_t ix = std::int32_t(inside ? ux : 0.0), iy = std::int32_t(inside ? uy : 0.0),
+                       iz = std::int32_t(inside ? uz : 0.0);
+    std::int32_t i = ix + iy * e.sy + iz * e.sz + e.ring;
+    i -= i >= e.size ? e.size : 0;
+    const std::uint32_t voxel = (inside ? std::uint32_t(i) : kEndOutside) | (hit ? kHitBit : 0u);
+    code[k] = valid ? voxel : kEndJunk;
+  }
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define POIPLAN_HAVE_AVX2_PATH 1
+/// endVoxelsScalar() four points per register: the same operations in the same order (no
+/// fused multiply-add), so the same codes. The points are read as three registers of
+/// x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3 and regrouped by coordinate.
+/// Four 64-bit masks as four 32-bit lanes (their even halves).
+__attribute__((target("avx2"))) inline __m128i narrowMask(__m256d m) {
+  const __m256i even = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
+  return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(m), even));
+}
+
+__attribute__((target("avx2"))) void endVoxelsAvx2(const double* __restrict p, std::size_t n,
+                                                    const EndFrame& e,
+                                                    std::uint32_t* __restrict code) {
+  const __m256d ox = _mm256_set1_pd(e.ox), oy = _mm256_set1_pd(e.oy), oz = _mm256_set1_pd(e.oz);
+  const __m256d gx = _mm256_set1_pd(e.gx), gy = _mm256_set1_pd(e.gy), gz = _mm256_set1_pd(e.gz);
+  const __m256d inv = _mm256_set1_pd(e.inv), range = _mm256_set1_pd(e.range),
+                range2 = _mm256_set1_pd(e.range2), zero = _mm256_setzero_pd();
+  const __m256d nx = _mm256_set1_pd(e.nx), ny = _mm256_set1_pd(e.ny), nz = _mm256_set1_pd(e.nz);
+  const __m128i sy = _mm_set1_epi32(e.sy), sz = _mm_set1_epi32(e.sz), ring = _mm_set1_epi32(e.ring),
+                size = _mm_set1_epi32(e.size), size_minus_1 = _mm_set1_epi32(e.size - 1);
+  const __m128i outside = _mm_set1_epi32(std::int32_t(kEndOutside)),
+                hit_bit = _mm_set1_epi32(std::int32_t(kHitBit)),
+                junk = _mm_set1_epi32(std::int32_t(kEndJunk));
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    const double* q = p + 3 * k;
+    const __m256d a = _mm256_loadu_pd(q), b = _mm256_loadu_pd(q + 4), c = _mm256_loadu_pd(q + 8);
+    const __m256d u = _mm256_blend_pd(a, b, 0xC);           // x0 y0 | x2 y2
+    const __m256d v = _mm256_permute2f128_pd(a, c, 0x21);   // z0 x1 | z2 x3
+    const __m256d w = _mm256_blend_pd(b, c, 0xC);           // y1 z1 | y3 z3
+    const __m256d px = _mm256_shuffle_pd(u, v, 0xA), py = _mm256_shuffle_pd(u, w, 0x5),
+                  pz = _mm256_shuffle_pd(v, w, 0xA);
+    const __m256d dx = _mm256_sub_pd(px, ox), dy = _mm256_sub_pd(py, oy),
+                  dz = _mm256_sub_pd(pz, oz);
+    const __m256d l2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const __m256d finite = _mm256_cmp_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, zero), _mm256_mul_pd(dy, zero)),
+                      _mm256_mul_pd(dz, zero)),
+        zero, _CMP_EQ_OQ);
+    const __m256d valid = _mm256_and_pd(finite, _mm256_cmp_pd(l2, zero, _CMP_GT_OQ));
+    const __m256d hit = _mm256_cmp_pd(l2, range2, _CMP_LE_OQ);
+    const __m256d f = _mm256_div_pd(range, _mm256_sqrt_pd(l2));
+    const __m256d ex = _mm256_blendv_pd(_mm256_add_pd(ox, _mm256_mul_pd(dx, f)), px, hit);
+    const __m256d ey = _mm256_blendv_pd(_mm256_add_pd(oy, _mm256_mul_pd(dy, f)), py, hit);
+    const __m256d ez = _mm256_blendv_pd(_mm256_add_pd(oz, _mm256_mul_pd(dz, f)), pz, hit);
+    const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(ex, gx), inv),
+                  uy = _mm256_mul_pd(_mm256_sub_pd(ey, gy), inv),
+                  uz = _mm256_mul_pd(_mm256_sub_pd(ez, gz), inv);
+    const __m256d inside = _mm256_and_pd(
+        _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(ux, zero, _CMP_GE_OQ),
+                                    _mm256_cmp_pd(uy, zero, _CMP_GE_OQ)),
+                      _mm256_and_pd(_mm256_cmp_pd(uz, zero, _CMP_GE_OQ),
+                                    _mm256_cmp_pd(ux, nx, _CMP_LT_OQ))),
+        _mm256_and_pd(_mm256_cmp_pd(uy, ny, _CMP_LT_OQ), _mm256_cmp_pd(uz, nz, _CMP_LT_OQ)));
+    const __m128i ix = _mm256_cvttpd_epi32(_mm256_and_pd(ux, inside)),
+                  iy = _mm256_cvttpd_epi32(_mm256_and_pd(uy, inside)),
+                  iz = _mm256_cvttpd_epi32(_mm256_and_pd(uz, inside));
+    __m128i i = _mm_add_epi32(_mm_add_epi32(ix, _mm_mullo_epi32(iy, sy)),
+                              _mm_add_epi32(_mm_mullo_epi32(iz, sz), ring));
+    i = _mm_sub_epi32(i, _mm_and_si128(_mm_cmpgt_epi32(i, size_minus_1), size));
+    const __m128i voxel =
+        _mm_or_si128(_mm_blendv_epi8(outside, i, narrowMask(inside)), _mm_and_si128(narrowMask(hit), hit_bit));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(code + k),
+                     _mm_blendv_epi8(junk, voxel, narrowMask(valid)));
+  }
+  endVoxelsScalar(p + 3 * k, n - k, e, code + k);
+}
+#endif
+
+/// endVoxelsScalar(), four points at a time where the CPU has AVX2.
+void endVoxels(const double* p, std::size_t n, const EndFrame& e, std::uint32_t* code) {
+#if defined(POIPLAN_HAVE_AVX2_PATH)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return endVoxelsAvx2(p, n, e, code);
+#endif
+  endVoxelsScalar(p, n, e, code);
 }
 }  // namespace
 
@@ -63,8 +194,10 @@ void OccupancyGrid::reset(const Box3& bounds_W) {
   releaseStorage(cells_);
   grid_ = grid;
   cells_.assign(grid_.size(), Cell{});
+  releaseStorage(frame_);
+  frame_.assign((grid_.size() + 63) / 64, FrameBits{});
   occupied_count_ = 0;
-  frame_touched_.clear();
+  frame_words_.clear();
 }
 
 Occupancy OccupancyGrid::occupancyAt(std::uint32_t index) const {
@@ -79,7 +212,8 @@ Occupancy OccupancyGrid::occupancy(const Vec3& p_W) const {
 }
 
 std::size_t OccupancyGrid::memoryBytes() const {
-  return cells_.capacity() * sizeof(Cell) + frame_touched_.capacity() * sizeof(std::uint32_t);
+  return cells_.capacity() * sizeof(Cell) + frame_.capacity() * sizeof(FrameBits) +
+         (frame_words_.capacity() + end_codes_.capacity()) * sizeof(std::uint32_t);
 }
 
 void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges* changes) {
@@ -133,13 +267,14 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
   const int stop_after = config_.stop_after_traversed > 0 ? config_.stop_after_traversed
                                                           : std::numeric_limits<int>::max();
   Cell* const cells = cells_.data();
+  FrameBits* const frame = frame_.data();
   int run = 0, i = 0;
   std::size_t misses = 0;
   for (;; ++i) {
     const std::ptrdiff_t idx = w.idx;
-    Cell& c = cells[idx];
-    const std::uint8_t f = c.flags;
-    if (f & kFrameMiss) {
+    FrameBits& fw = frame[idx >> 6];
+    const std::uint64_t bit = frameBit(std::uint32_t(idx));
+    if (fw.miss & bit) {
       // Traversed by an earlier ray of this frame: a long enough run of these ends the walk
       // (OccupancyConfig::stop_after_traversed); the sensor's voxel is visited regardless.
       if (++run >= stop_after && i < total) {
@@ -148,16 +283,24 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
       }
     } else {
       run = 0;
-      if (!(f & kFrameHit)) {  // another ray's end voxel keeps its hit
-        if (!(f & kFrameAny)) frame_touched_.push_back(std::uint32_t(idx));
-        const int l = std::max(c.log_odds + miss_, min_);
-        c.log_odds = std::int16_t(l);
-        c.flags = std::uint8_t(f | kFrameMiss | kObserved);
-        // A miss can only turn an occupied voxel free.
-        if ((f & kOccupied) && l <= occupied_above_) {
-          c.flags ^= kOccupied;
-          --occupied_count_;
-          changes->freed.push_back(std::uint32_t(idx));
+      if (!(fw.hit & bit)) {  // another ray's end voxel keeps its hit
+        if (!fw.any()) frame_words_.push_back(std::uint32_t(idx >> 6));
+        fw.miss |= bit;
+        Cell& c = cells[idx];
+        const int l0 = c.log_odds;
+        // A voxel at the lower clamp stays as it is (and is observed and free: an unknown
+        // voxel holds 0), so its cell is not written: most of a flight's free space.
+        if (l0 != min_) {
+          const std::uint8_t f = c.flags;
+          const int l = std::max(l0 + miss_, min_);
+          c.log_odds = std::int16_t(l);
+          c.flags = std::uint8_t(f | kObserved);
+          // A miss can only turn an occupied voxel free.
+          if ((f & kOccupied) && l <= occupied_above_) {
+            c.flags ^= kOccupied;
+            --occupied_count_;
+            changes->freed.push_back(std::uint32_t(idx));
+          }
         }
         ++misses;
       }
@@ -185,48 +328,70 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   const double range2 = range * range;
   ray_ends_.clear();
   outside_ends_.clear();
+  // The end voxel of every point first (endVoxels: branch-free, vectorised), then the hits
+  // and the rays in point order.
+  const std::size_t n = frame.points_W.size();
+  end_codes_.resize(n);
+  {
+    const Vec3& g = grid_.origin();
+    const Vec3i& d = grid_.dims();
+    const EndFrame e{origin.x(), origin.y(), origin.z(),     g.x(),  g.y(),  g.z(),
+                     1.0 / grid_.resolution(), range,        range2, double(d.x()),
+                     double(d.y()),          double(d.z()),  std::int32_t(grid_.strideY()),
+                     std::int32_t(grid_.strideZ()), std::int32_t(grid_.ring()),
+                     std::int32_t(grid_.size())};
+    if (n > 0) endVoxels(frame.points_W.data()->data(), n, e, end_codes_.data());
+  }
+  // The end point itself, for the points that cast a ray (as endVoxels computes it).
+  const auto endOf = [&](std::size_t k, bool hit) {
+    const Vec3& p = frame.points_W[k];
+    if (hit) return p;
+    const double dx = p.x() - origin.x(), dy = p.y() - origin.y(), dz = p.z() - origin.z();
+    const double f = range / std::sqrt(dx * dx + dy * dy + dz * dz);
+    return Vec3(origin.x() + dx * f, origin.y() + dy * f, origin.z() + dz * f);
+  };
   // Neighbouring points of an image or a scan often end in the same voxel: a point that ends
   // where the previous one did has nothing to add unless it is a hit and the previous was not.
   std::uint32_t previous = kNoVoxel;
   bool previous_hit = false;
-  for (const Vec3& p : frame.points_W) {
-    if (!p.allFinite()) continue;
-    const Vec3 ray = p - origin;
-    const double length2 = ray.squaredNorm();
-    if (!(length2 > 0.0)) continue;
-    const bool hit = length2 <= range2;
-    const Vec3 end = hit ? p : Vec3(origin + ray * (range / std::sqrt(length2)));
-    const std::uint32_t i = grid_.indexOf(end);
-    if (i == kNoVoxel) {
-      outside_ends_.push_back(end);  // from beyond the grid: one per entry voxel, found below
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t code = end_codes_[k];
+    if (code == kEndJunk) continue;
+    const bool hit = (code & kHitBit) != 0;
+    const std::uint32_t i = code & ~kHitBit;
+    if (i == kEndOutside) {
+      // From beyond the grid: one per entry voxel, found below.
+      outside_ends_.push_back(endOf(k, hit));
       continue;
     }
     if (i == previous && (previous_hit || !hit)) continue;
     previous = i;
     previous_hit = hit;
-    const std::uint8_t f = cells_[i].flags;
-    if (hit && !(f & kFrameHit)) {
-      markFrame(i, kFrameHit);
+    FrameBits& fw = frameWord(i);
+    const std::uint64_t bit = frameBit(i);
+    if (hit && !(fw.hit & bit)) {
+      fw.hit |= bit;
       update(i, hit_, changes);
     }
-    if (f & kFrameRay) continue;
-    markFrame(i, kFrameRay);
-    ray_ends_.push_back(end);
+    if (fw.ray & bit) continue;
+    fw.ray |= bit;
+    ray_ends_.push_back(endOf(k, hit));
   }
-  // A run of voxels that earlier rays of this frame traversed (kFrameMiss) ends the walk: the
-  // ray has joined their path to the same sensor (OccupancyConfig::stop_after_traversed).
-  // Another ray's end voxel (kFrameHit) keeps its hit and the walk goes through it.
+  // A run of voxels that earlier rays of this frame traversed (FrameBits::miss) ends the walk:
+  // the ray has joined their path to the same sensor (OccupancyConfig::stop_after_traversed).
+  // Another ray's end voxel (FrameBits::hit) keeps its hit and the walk goes through it.
   const auto cast = [&](const Vec3& end, bool from_outside) {
     ClippedSegment s;
     if (!clipSegment(grid_, end, origin, &s)) return;
     if (from_outside) {
       // A ray from beyond the grid: one per voxel where it enters.
       const std::uint32_t e = grid_.index(s.first);
-      if (cells_[e].flags & kFrameRay) return;
-      markFrame(e, kFrameRay);
+      FrameBits& fw = frameWord(e);
+      if (fw.ray & frameBit(e)) return;
+      fw.ray |= frameBit(e);
     }
     ++stats.rays;
-    // Walked from the end to the sensor; the end voxel of a hit is skipped (kFrameHit), the
+    // Walked from the end to the sensor; the end voxel of a hit is skipped (FrameBits::hit), the
     // sensor's own voxel is free space.
     if (grid_.wraps()) {
       castFreeSpace<true>(s, &stats, changes);
@@ -236,8 +401,8 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   };
   for (const Vec3& end : ray_ends_) cast(end, false);
   for (const Vec3& end : outside_ends_) cast(end, true);
-  for (const std::uint32_t i : frame_touched_) cells_[i].flags &= std::uint8_t(~kFrameAny);
-  frame_touched_.clear();
+  for (const std::uint32_t w : frame_words_) frame_[w] = FrameBits{};
+  frame_words_.clear();
   last_frame_ = stats;
 }
 

@@ -120,20 +120,28 @@ class OccupancyGrid {
   enum Flag : std::uint8_t {
     kObserved = 1,
     kOccupied = 2,
-    kFrameHit = 4,   ///< updated as a hit in the current frame
-    kFrameMiss = 8,  ///< updated as a miss in the current frame
-    kFrameRay = 16,  ///< a ray ending in this voxel was cast in the current frame
-    kFrameAny = kFrameHit | kFrameMiss | kFrameRay,
   };
+  /// The current frame's state of 64 consecutive voxel indices, one bit per voxel in each
+  /// word, kept out of the cells: a step of the walk reads one bit of a small array instead
+  /// of a cell of the large one, and the frame's end clears these words, not the cells.
+  struct FrameBits {
+    std::uint64_t miss = 0;  ///< updated as a miss in the current frame
+    std::uint64_t hit = 0;   ///< updated as a hit in the current frame
+    std::uint64_t ray = 0;   ///< a ray ending in this voxel was cast in the current frame
+    bool any() const { return (miss | hit | ray) != 0; }
+  };
+  static std::uint64_t frameBit(std::uint32_t index) { return std::uint64_t(1) << (index & 63); }
+  /// The frame word of `index`, listed for clearing when it is about to get its first bit.
+  FrameBits& frameWord(std::uint32_t index) {
+    FrameBits& w = frame_[index >> 6];
+    if (!w.any()) frame_words_.push_back(index >> 6);
+    return w;
+  }
   void update(std::uint32_t index, int delta, OccupancyChanges* changes);
   /// Walks one ray of free space of insertFrame (from its end to the sensor).
   template <bool kWraps>
   void castFreeSpace(const ClippedSegment& s, FrameStats* stats, OccupancyChanges* changes);
   void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
-  void markFrame(std::uint32_t index, std::uint8_t flag) {
-    if ((cells_[index].flags & kFrameAny) == 0) frame_touched_.push_back(index);
-    cells_[index].flags |= flag;
-  }
 
   OccupancyConfig config_;
   VoxelGrid grid_;
@@ -145,8 +153,11 @@ class OccupancyGrid {
   static_assert(sizeof(Cell) == kBytesPerVoxel);
   VoxelVector<Cell> cells_;
   std::size_t occupied_count_ = 0;
-  std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
+  VoxelVector<FrameBits> frame_;  ///< one per 64 voxel indices, all zero between frames
+  std::vector<std::uint32_t> frame_words_;  ///< entries of frame_ with a bit set, to clear them
   FrameStats last_frame_;
+  /// insertFrame(): per point, its end voxel and whether it is a hit (endVoxels() in the .cpp)
+  std::vector<std::uint32_t> end_codes_;
   PointList ray_ends_;      ///< the frame's rays, one per end voxel (kept for the allocation)
   PointList outside_ends_;  ///< the frame's rays that end beyond the grid
 };
