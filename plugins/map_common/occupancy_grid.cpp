@@ -220,6 +220,7 @@ void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges
   Cell& c = cells_[index];
   c.log_odds = std::int16_t(log_odds);
   c.flags |= kObserved;
+  setAtMin(index, log_odds == min_);
   const bool occupied = log_odds > occupied_above_;
   if (occupied == ((c.flags & kOccupied) != 0)) return;
   c.flags ^= kOccupied;
@@ -250,6 +251,13 @@ std::size_t OccupancyGrid::clearLeaving(const Vec3i& shift) {
       Cell* c = cells_.data() + first;
       for (std::size_t k = 0; k < count; ++k) occupied += (c[k].flags & kOccupied) != 0;
       std::fill(c, c + count, Cell{});
+      // Unknown now: not at the lower clamp (whole words at once where they are whole).
+      for (std::size_t i = first, end = first + count; i < end;) {
+        const std::size_t b = i % 64, n = std::min<std::size_t>(64 - b, end - i);
+        const std::uint64_t mask = n == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << n) - 1) << b;
+        frame_[i / 64].at_min &= ~mask;
+        i += n;
+      }
     });
   });
   occupied_count_ -= occupied;
@@ -286,15 +294,15 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
       if (!(fw.hit & bit)) {  // another ray's end voxel keeps its hit
         if (!fw.any()) frame_words_.push_back(std::uint32_t(idx >> 6));
         fw.miss |= bit;
-        Cell& c = cells[idx];
-        const int l0 = c.log_odds;
-        // A voxel at the lower clamp stays as it is (and is observed and free: an unknown
-        // voxel holds 0), so its cell is not written: most of a flight's free space.
-        if (l0 != min_) {
+        // A voxel at the lower clamp (observed and free) stays as it is: its cell is neither
+        // read nor written. That is most of a flight's free space after a few frames.
+        if (!(fw.at_min & bit)) {
+          Cell& c = cells[idx];
           const std::uint8_t f = c.flags;
-          const int l = std::max(l0 + miss_, min_);
+          const int l = std::max(c.log_odds + miss_, min_);
           c.log_odds = std::int16_t(l);
           c.flags = std::uint8_t(f | kObserved);
+          if (l == min_) fw.at_min |= bit;
           // A miss can only turn an occupied voxel free.
           if ((f & kOccupied) && l <= occupied_above_) {
             c.flags ^= kOccupied;
@@ -401,7 +409,10 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   };
   for (const Vec3& end : ray_ends_) cast(end, false);
   for (const Vec3& end : outside_ends_) cast(end, true);
-  for (const std::uint32_t w : frame_words_) frame_[w] = FrameBits{};
+  for (const std::uint32_t w : frame_words_) {
+    FrameBits& b = frame_[w];
+    b.miss = b.hit = b.ray = 0;
+  }
   frame_words_.clear();
   last_frame_ = stats;
 }

@@ -121,13 +121,17 @@ class OccupancyGrid {
     kObserved = 1,
     kOccupied = 2,
   };
-  /// The current frame's state of 64 consecutive voxel indices, one bit per voxel in each
-  /// word, kept out of the cells: a step of the walk reads one bit of a small array instead
-  /// of a cell of the large one, and the frame's end clears these words, not the cells.
+  /// Per-voxel state of 64 consecutive voxel indices, one bit per voxel in each word, kept out
+  /// of the cells (half a byte per voxel): a step of the walk reads one word of this small
+  /// array, and reads a cell of the large one only when the voxel's log-odds change.
   struct FrameBits {
     std::uint64_t miss = 0;  ///< updated as a miss in the current frame
     std::uint64_t hit = 0;   ///< updated as a hit in the current frame
     std::uint64_t ray = 0;   ///< a ray ending in this voxel was cast in the current frame
+    /// The voxel's log-odds are at the lower clamp (it is observed and free), so a miss leaves
+    /// it as it is. Kept across frames (the three above are cleared at the frame's end);
+    /// every write of a cell's log-odds keeps it (setState, castFreeSpace, clearLeaving).
+    std::uint64_t at_min = 0;
     bool any() const { return (miss | hit | ray) != 0; }
   };
   static std::uint64_t frameBit(std::uint32_t index) { return std::uint64_t(1) << (index & 63); }
@@ -142,6 +146,10 @@ class OccupancyGrid {
   template <bool kWraps>
   void castFreeSpace(const ClippedSegment& s, FrameStats* stats, OccupancyChanges* changes);
   void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
+  void setAtMin(std::uint32_t index, bool at_min) {
+    std::uint64_t& w = frame_[index >> 6].at_min;
+    w = at_min ? (w | frameBit(index)) : (w & ~frameBit(index));
+  }
 
   OccupancyConfig config_;
   VoxelGrid grid_;
@@ -153,7 +161,7 @@ class OccupancyGrid {
   static_assert(sizeof(Cell) == kBytesPerVoxel);
   VoxelVector<Cell> cells_;
   std::size_t occupied_count_ = 0;
-  VoxelVector<FrameBits> frame_;  ///< one per 64 voxel indices, all zero between frames
+  VoxelVector<FrameBits> frame_;  ///< one per 64 voxel indices; only at_min is set between frames
   std::vector<std::uint32_t> frame_words_;  ///< entries of frame_ with a bit set, to clear them
   FrameStats last_frame_;
   /// insertFrame(): per point, its end voxel and whether it is a hit (endVoxels() in the .cpp)

@@ -158,6 +158,11 @@ class PlainRaycaster {
     const auto it = l_.find(i);
     return it == l_.end() ? 0 : it->second;
   }
+  /// The window moves by `shift` from `before`: the voxels that leave it are forgotten.
+  void moveWindow(const VoxelGrid& before, const Vec3i& shift) {
+    for (auto it = l_.begin(); it != l_.end();)
+      it = before.contains(before.coord(it->first) - shift) ? std::next(it) : l_.erase(it);
+  }
 
  private:
   void add(std::uint32_t i, int delta) { l_[i] = std::clamp(logOdds(i) + delta, min_, max_); }
@@ -204,6 +209,14 @@ TEST(OccupancyGridRaycasting, AgreesWithAPlainImplementationOnRandomFrames) {
                                  0.004 * Vec3(u(rng), u(rng), u(rng)));
           if (rng() % 97 == 0) f.points_W.push_back(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
           if (rng() % 89 == 0) f.points_W.push_back(f.T_W_S.translation());
+        }
+        if (moved && frame == 6) {
+          // Half way, the window moves again: what leaves is forgotten, and what stays keeps
+          // its state (the grid's per-voxel bits included, occupancy_grid.hpp FrameBits).
+          const VoxelGrid before = g;
+          grid.clearLeaving(Vec3i(8, -8, 0));
+          grid.moveWindow(Vec3i(8, -8, 0));
+          plain.moveWindow(before, Vec3i(8, -8, 0));
         }
         grid.insertFrame(f, &changes);
         plain.insertFrame(g, f);
