@@ -3,7 +3,9 @@
 // Each voxel holds a 16-bit quantised log-odds value and one byte of flags,
 // packed together: 3 bytes per voxel, and one cache line per voxel a ray visits. A voxel is unknown
 // until it is first updated; then it is occupied while its log-odds exceeds logit(p_occupied), free
-// otherwise.
+// otherwise. Beside the cells, half a byte per voxel of bit words (FrameBits) holds the current
+// frame's per-voxel state and whether a voxel sits at the lower clamp, so that a ray's step
+// through settled free space reads one word of that small array and no cell.
 //
 // insertFrame() raycasts every point of a frame from the sensor origin
 // (raycast.hpp) with at most one update per voxel per frame: all hits are
