@@ -3,7 +3,9 @@
 // Each voxel holds a 16-bit quantised log-odds value and one byte of flags,
 // packed together: 3 bytes per voxel, and one cache line per voxel a ray visits. A voxel is unknown
 // until it is first updated; then it is occupied while its log-odds exceeds logit(p_occupied), free
-// otherwise.
+// otherwise. Beside the cells, half a byte per voxel of bit words (FrameBits) holds the current
+// frame's per-voxel state and whether a voxel sits at the lower clamp, so that a ray's step
+// through settled free space reads one word of that small array and no cell.
 //
 // insertFrame() raycasts every point of a frame from the sensor origin
 // (raycast.hpp) with at most one update per voxel per frame: all hits are
@@ -120,19 +122,35 @@ class OccupancyGrid {
   enum Flag : std::uint8_t {
     kObserved = 1,
     kOccupied = 2,
-    kFrameHit = 4,   ///< updated as a hit in the current frame
-    kFrameMiss = 8,  ///< updated as a miss in the current frame
-    kFrameRay = 16,  ///< a ray ending in this voxel was cast in the current frame
-    kFrameAny = kFrameHit | kFrameMiss | kFrameRay,
   };
+  /// Per-voxel state of 64 consecutive voxel indices, one bit per voxel in each word, kept out
+  /// of the cells (half a byte per voxel): a step of the walk reads one word of this small
+  /// array, and reads a cell of the large one only when the voxel's log-odds change.
+  struct FrameBits {
+    std::uint64_t miss = 0;  ///< updated as a miss in the current frame
+    std::uint64_t hit = 0;   ///< updated as a hit in the current frame
+    std::uint64_t ray = 0;   ///< a ray ending in this voxel was cast in the current frame
+    /// The voxel's log-odds are at the lower clamp (it is observed and free), so a miss leaves
+    /// it as it is. Kept across frames (the three above are cleared at the frame's end);
+    /// every write of a cell's log-odds keeps it (setState, castFreeSpace, clearLeaving).
+    std::uint64_t at_min = 0;
+    bool any() const { return (miss | hit | ray) != 0; }
+  };
+  static std::uint64_t frameBit(std::uint32_t index) { return std::uint64_t(1) << (index & 63); }
+  /// The frame word of `index`, listed for clearing when it is about to get its first bit.
+  FrameBits& frameWord(std::uint32_t index) {
+    FrameBits& w = frame_[index >> 6];
+    if (!w.any()) frame_words_.push_back(index >> 6);
+    return w;
+  }
   void update(std::uint32_t index, int delta, OccupancyChanges* changes);
   /// Walks one ray of free space of insertFrame (from its end to the sensor).
   template <bool kWraps>
   void castFreeSpace(const ClippedSegment& s, FrameStats* stats, OccupancyChanges* changes);
   void setState(std::uint32_t index, int log_odds, OccupancyChanges* changes);
-  void markFrame(std::uint32_t index, std::uint8_t flag) {
-    if ((cells_[index].flags & kFrameAny) == 0) frame_touched_.push_back(index);
-    cells_[index].flags |= flag;
+  void setAtMin(std::uint32_t index, bool at_min) {
+    std::uint64_t& w = frame_[index >> 6].at_min;
+    w = at_min ? (w | frameBit(index)) : (w & ~frameBit(index));
   }
 
   OccupancyConfig config_;
@@ -145,8 +163,11 @@ class OccupancyGrid {
   static_assert(sizeof(Cell) == kBytesPerVoxel);
   VoxelVector<Cell> cells_;
   std::size_t occupied_count_ = 0;
-  std::vector<std::uint32_t> frame_touched_;  ///< voxels with frame flags set, to clear them
+  VoxelVector<FrameBits> frame_;  ///< one per 64 voxel indices; only at_min is set between frames
+  std::vector<std::uint32_t> frame_words_;  ///< entries of frame_ with a bit set, to clear them
   FrameStats last_frame_;
+  /// insertFrame(): per point, its end voxel and whether it is a hit (endVoxels() in the .cpp)
+  std::vector<std::uint32_t> end_codes_;
   PointList ray_ends_;      ///< the frame's rays, one per end voxel (kept for the allocation)
   PointList outside_ends_;  ///< the frame's rays that end beyond the grid
 };
