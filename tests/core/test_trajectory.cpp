@@ -140,3 +140,54 @@ TEST(Trajectory, ArcLengthSamplesOfACurveLieOnItAtTheirArcLength) {
     EXPECT_NEAR(arc.back() / ds, static_cast<double>(pts.size() - 1), 1.0) << "ds " << ds;
   }
 }
+
+namespace {
+/// A trajectory of no kind samplePositionsByArcLength() knows: it samples through sample().
+class Forwarding final : public Trajectory {
+ public:
+  explicit Forwarding(const Trajectory& inner) : inner_(inner) {}
+  double duration() const override { return inner_.duration(); }
+  TrajectorySample sample(double t) const override { return inner_.sample(t); }
+
+ private:
+  const Trajectory& inner_;
+};
+
+void expectSameArcLengthSamples(const Trajectory& t, double ds) {
+  const PointList fast = t.samplePositionsByArcLength(ds);
+  const PointList plain = Forwarding(t).samplePositionsByArcLength(ds);
+  ASSERT_EQ(fast.size(), plain.size()) << "ds " << ds;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(fast[i][k], plain[i][k]) << "ds " << ds << " sample " << i;
+    }
+  }
+}
+}  // namespace
+
+TEST(Trajectory, ArcLengthSamplesOfTheKnownKindsAreThoseOfSampleBitForBit) {
+  // The position-only paths of PolyTrajectory and BSplineTrajectory against sample(t).p.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), dur(0.2, 1.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    PolyTrajectory poly;
+    State s;
+    for (int k = 0; k < 6; ++k) {
+      State e;
+      e.p = s.p + Vec3(u(rng), u(rng), 0.3 * u(rng));
+      e.v = Vec3(u(rng), u(rng), 0.0);
+      // Zero-length segments inside and at the end, which sample() skips back over.
+      const double T = (k == 2 || (trial % 2 == 0 && k == 5)) ? 0.0 : dur(rng);
+      poly.append(k % 2 ? PolySegment::minimumJerk(s, e, T)
+                        : PolySegment::constantJerk(s, Vec3(u(rng), u(rng), u(rng)), T));
+      s = poly.segments().back().sample(T).state();
+    }
+    PointList q;
+    for (int k = 0; k < 9; ++k) q.push_back(Vec3(u(rng) + k, u(rng), u(rng)));
+    const BSplineTrajectory spline(q, dur(rng));
+    for (const double ds : {0.02, 0.05, 0.3}) {
+      expectSameArcLengthSamples(poly, ds);
+      expectSameArcLengthSamples(spline, ds);
+    }
+  }
+}

@@ -6,34 +6,92 @@
 
 namespace poiplan {
 
-std::vector<TrajectorySample> Trajectory::sampleEvery(double dt) const {
-  std::vector<TrajectorySample> out;
-  const double T = duration();
-  if (!(dt > 0.0) || !(T >= 0.0)) return out;
-  const auto n = static_cast<std::size_t>(std::floor(T / dt + 1e-9));
-  out.reserve(n + 2);
-  for (std::size_t i = 0; i <= n; ++i) out.push_back(sample(static_cast<double>(i) * dt));
-  if (T - static_cast<double>(n) * dt > 1e-9) out.push_back(sample(T));
-  return out;
+namespace {
+/// p(t) of a polynomial segment: the expression PolySegment::sample() uses, so that a
+/// position-only caller gets the same bits.
+inline Vec3 polyPosition(const std::array<Vec3, 6>& c, double t) {
+  return ((((c[5] * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
 }
 
-PointList Trajectory::samplePositionsByArcLength(double ds) const {
+/// p(u) of a uniform cubic B-spline segment: the expression BSplineTrajectory::sample() uses.
+inline Vec3 bsplinePosition(const Vec3& q0, const Vec3& q1, const Vec3& q2, const Vec3& q3,
+                            double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return ((1 - u) * (1 - u) * (1 - u) * q0 + (3 * u3 - 6 * u2 + 4) * q1 +
+          (-3 * u3 + 3 * u2 + 3 * u + 1) * q2 + u3 * q3) / 6.0;
+}
+
+/// Positions of a piecewise polynomial at non-decreasing times, equal bit for bit to
+/// PolyTrajectory::sample(t).p, without its binary search (a cursor follows t) and without
+/// velocity, acceleration and jerk.
+class PolyPositions {
+ public:
+  explicit PolyPositions(const PolyTrajectory& trajectory)
+      : segments_(trajectory.segments()), duration_(trajectory.duration()) {
+    // The start times as PolyTrajectory::append() sums them.
+    starts_.reserve(segments_.size());
+    double start = 0.0;
+    for (const PolySegment& s : segments_) {
+      starts_.push_back(start);
+      start += std::max(0.0, s.duration);
+    }
+  }
+  Vec3 operator()(double t) {
+    t = std::clamp(t, 0.0, duration_);
+    // The last segment starting at or before t (upper_bound - 1 in sample()).
+    while (i_ + 1 < segments_.size() && starts_[i_ + 1] <= t) ++i_;
+    std::size_t i = i_;
+    while (i > 0 && segments_[i].duration <= 0.0) --i;
+    return polyPosition(segments_[i].coeffs, std::min(t - starts_[i], segments_[i].duration));
+  }
+
+ private:
+  const std::vector<PolySegment>& segments_;
+  double duration_;
+  std::vector<double> starts_;
+  std::size_t i_ = 0;
+};
+
+/// Positions of a uniform cubic B-spline, equal bit for bit to BSplineTrajectory::sample(t).p.
+class BSplinePositions {
+ public:
+  explicit BSplinePositions(const BSplineTrajectory& trajectory)
+      : q_(trajectory.controlPoints()),
+        dt_(trajectory.knotInterval()),
+        duration_(trajectory.duration()) {}
+  Vec3 operator()(double t) const {
+    t = std::clamp(t, 0.0, duration_);
+    const std::size_t segments = q_.size() - 3;
+    const std::size_t i = std::min(static_cast<std::size_t>(t / dt_), segments - 1);
+    const double u = t / dt_ - static_cast<double>(i);
+    return bsplinePosition(q_[i], q_[i + 1], q_[i + 2], q_[i + 3], u);
+  }
+
+ private:
+  const PointList& q_;
+  double dt_, duration_;
+};
+
+/// The arc-length sampling of samplePositionsByArcLength() with the dense positions from
+/// `position` (non-decreasing times).
+template <class Position>
+PointList arcLengthSamples(const Trajectory& trajectory, double ds, Position&& position) {
   PointList out;
-  const double T = duration();
-  if (!(ds > 0.0) || !(T > 0.0)) return out;
+  const double T = trajectory.duration();
   // Time steps that cover at most ds / 8 of path at the trajectory's top speed (from 65 coarse
   // samples), and at most T / 64; each crossing of the next multiple of ds is placed by linear
   // interpolation inside the step (its chord error is below a millimetre for any curve a
   // vehicle flies). A fixed 2 ms step cost a fifth of a replan (docs/performance.md).
   double top_speed = 0.0;
-  for (int k = 0; k <= 64; ++k) top_speed = std::max(top_speed, sample(T * k / 64.0).v.norm());
+  for (int k = 0; k <= 64; ++k)
+    top_speed = std::max(top_speed, trajectory.sample(T * k / 64.0).v.norm());
   double dt = T / 64.0;
   if (top_speed > 0.0) dt = std::min(dt, ds / (8.0 * top_speed));
-  Vec3 last = sample(0.0).p;
+  Vec3 last = position(0.0);
   out.push_back(last);
   double since_last_point = 0.0;
   for (double t = dt; t < T + dt; t += dt) {
-    const Vec3 p = sample(std::min(t, T)).p;
+    const Vec3 p = position(std::min(t, T));
     double step = (p - last).norm();
     Vec3 from = last;
     while (since_last_point + step >= ds && step > 0.0) {
@@ -48,6 +106,29 @@ PointList Trajectory::samplePositionsByArcLength(double ds) const {
   }
   if ((out.back() - last).norm() > 1e-6) out.push_back(last);
   return out;
+}
+}  // namespace
+
+std::vector<TrajectorySample> Trajectory::sampleEvery(double dt) const {
+  std::vector<TrajectorySample> out;
+  const double T = duration();
+  if (!(dt > 0.0) || !(T >= 0.0)) return out;
+  const auto n = static_cast<std::size_t>(std::floor(T / dt + 1e-9));
+  out.reserve(n + 2);
+  for (std::size_t i = 0; i <= n; ++i) out.push_back(sample(static_cast<double>(i) * dt));
+  if (T - static_cast<double>(n) * dt > 1e-9) out.push_back(sample(T));
+  return out;
+}
+
+PointList Trajectory::samplePositionsByArcLength(double ds) const {
+  if (!(ds > 0.0) || !(duration() > 0.0)) return {};
+  // The two kinds the planner samples (the search's and the optimiser's trajectories) read
+  // their positions directly: the same points, a quarter of the arithmetic (issue 23).
+  if (const auto* poly = dynamic_cast<const PolyTrajectory*>(this))
+    return arcLengthSamples(*this, ds, PolyPositions(*poly));
+  if (const auto* spline = dynamic_cast<const BSplineTrajectory*>(this))
+    return arcLengthSamples(*this, ds, BSplinePositions(*spline));
+  return arcLengthSamples(*this, ds, [this](double t) { return sample(t).p; });
 }
 
 PolySegment PolySegment::constantJerk(const State& s0, const Vec3& j, double duration) {
@@ -84,7 +165,7 @@ TrajectorySample PolySegment::sample(double t) const {
   out.t = t;
   const auto& c = coeffs;
   // Horner for each derivative.
-  out.p = ((((c[5] * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+  out.p = polyPosition(c, t);
   out.v = (((5.0 * c[5] * t + 4.0 * c[4]) * t + 3.0 * c[3]) * t + 2.0 * c[2]) * t + c[1];
   out.a = ((20.0 * c[5] * t + 12.0 * c[4]) * t + 6.0 * c[3]) * t + 2.0 * c[2];
   out.j = (60.0 * c[5] * t + 24.0 * c[4]) * t + 6.0 * c[3];
@@ -137,10 +218,9 @@ TrajectorySample BSplineTrajectory::sample(double t) const {
   const Vec3& q1 = q_[i + 1];
   const Vec3& q2 = q_[i + 2];
   const Vec3& q3 = q_[i + 3];
-  const double u2 = u * u, u3 = u2 * u;
+  const double u2 = u * u;
   // Uniform cubic B-spline basis (matrix form), and its derivatives in u.
-  out.p = ((1 - u) * (1 - u) * (1 - u) * q0 + (3 * u3 - 6 * u2 + 4) * q1 +
-           (-3 * u3 + 3 * u2 + 3 * u + 1) * q2 + u3 * q3) / 6.0;
+  out.p = bsplinePosition(q0, q1, q2, q3, u);
   out.v = (-(1 - u) * (1 - u) * q0 + (3 * u2 - 4 * u) * q1 + (-3 * u2 + 2 * u + 1) * q2 + u2 * q3) /
           (2.0 * dt_);
   out.a = ((1 - u) * q0 + (3 * u - 2) * q1 + (1 - 3 * u) * q2 + u * q3) / (dt_ * dt_);
