@@ -103,19 +103,28 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   struct Candidate {
     double gap2;
     int bx, by, bz;
+    std::size_t brick;
   };
   thread_local std::vector<Candidate> candidates;
   candidates.clear();
+  // The x gaps once per query instead of once per brick row (most queries span 3 or 4).
+  constexpr int kGapTable = 16;
+  double gap_x[kGapTable];
+  const int span_x = hi[0] - lo[0] + 1;
+  for (int k = 0; k < std::min(span_x, kGapTable); ++k) gap_x[k] = axisGap2(0, lo[0] + k);
+  const std::size_t n_bricks = bricks_.size();
   for (int bz = lo[2]; bz <= hi[2]; ++bz) {
     const double gz = axisGap2(2, bz);
     if (gz >= best2) continue;
     for (int by = lo[1]; by <= hi[1]; ++by) {
       const double gyz = gz + axisGap2(1, by);
       if (gyz >= best2) continue;
-      for (int bx = lo[0]; bx <= hi[0]; ++bx) {
-        if (bricks_[brickIndex(bx, by, bz)].count == 0) continue;
-        const double g = gyz + axisGap2(0, bx);
-        if (g < best2) candidates.push_back({g, bx, by, bz});
+      // Consecutive bx are consecutive bricks, but for the ring's one wrap.
+      std::size_t b = brickIndex(lo[0], by, bz);
+      for (int k = 0; k < span_x; ++k, b = b + 1 == n_bricks ? 0 : b + 1) {
+        if (bricks_[b].count == 0) continue;
+        const double g = gyz + (k < kGapTable ? gap_x[k] : axisGap2(0, lo[0] + k));
+        if (g < best2) candidates.push_back({g, lo[0] + k, by, bz, b});
       }
     }
   }
@@ -124,24 +133,46 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   std::uint32_t best = kNoVoxel;
   for (const Candidate& c : candidates) {
     if (c.gap2 >= best2) break;
-    const Brick& brick = bricks_[brickIndex(c.bx, c.by, c.bz)];
+    const Brick& brick = bricks_[c.brick];
     const int x0 = c.bx * kEdge, y0 = c.by * kEdge, z0 = c.bz * kEdge;
+    // Row by row (8 bits of x each) instead of bit by bit: along a row the centres' distance
+    // from p falls up to p's x and rises after it, so only two bits of a row can be its
+    // nearest: the last one at or before `split` (centres with x + 0.5 <= u.x) and the first
+    // one after it. They are measured in that order, as the bit-by-bit scan met them, so the
+    // answer and its ties are the same (test_occupied_bricks.cpp).
+    int split = static_cast<int>(std::floor(u.x() - 0.5)) - x0;
+    split = std::clamp(split, -1, kEdge - 1);
+    while (split + 1 < kEdge && x0 + (split + 1) + 0.5 <= u.x()) ++split;
+    while (split >= 0 && !(x0 + split + 0.5 <= u.x())) --split;
+    const unsigned at_or_before = split < 0 ? 0u : (2u << split) - 1u;
     for (int layer = 0; layer < kEdge; ++layer) {
-      std::uint64_t word = brick.layers[static_cast<std::size_t>(layer)];
+      const std::uint64_t word = brick.layers[static_cast<std::size_t>(layer)];
       if (!word) continue;
       const double dz = z0 + layer + 0.5 - u.z();
       const double dz2 = dz * dz;
       if (dz2 >= best2) continue;
-      while (word) {
-        const int bit = __builtin_ctzll(word);
-        word &= word - 1;
-        const double dx = x0 + (bit & (kEdge - 1)) + 0.5 - u.x();
-        const double dy = y0 + (bit >> 3) + 0.5 - u.y();
-        const double d2 = dx * dx + dy * dy + dz2;
-        if (d2 < best2) {
-          best2 = d2;
-          best = grid_.index(x0 + (bit & (kEdge - 1)), y0 + (bit >> 3), z0 + layer);
-        }
+      // Bit 8 row of `rows` marks a row with a voxel set: the empty rows cost nothing.
+      std::uint64_t rows = word | (word >> 4);
+      rows |= rows >> 2;
+      rows |= rows >> 1;
+      rows &= 0x0101010101010101ull;
+      for (; rows; rows &= rows - 1) {
+        const int row = __builtin_ctzll(rows) / kEdge;
+        const unsigned bits = static_cast<unsigned>(word >> (kEdge * row)) & 0xFFu;
+        const double dy = y0 + row + 0.5 - u.y();
+        const double dy2 = dy * dy;
+        if (dy2 + dz2 >= best2) continue;  // no centre of the row can be nearer
+        const unsigned low = bits & at_or_before, high = bits & ~at_or_before;
+        const auto measure = [&](int x) {
+          const double dx = x0 + x + 0.5 - u.x();
+          const double d2 = dx * dx + dy * dy + dz2;
+          if (d2 < best2) {
+            best2 = d2;
+            best = grid_.index(x0 + x, y0 + row, z0 + layer);
+          }
+        };
+        if (low) measure(31 - __builtin_clz(low));
+        if (high) measure(__builtin_ctz(high));
       }
     }
   }

@@ -70,6 +70,41 @@ TEST(OccupiedBricks, ClosestWithinMatchesBruteForceOnRandomGrids) {
   EXPECT_GT(none, 200);
 }
 
+TEST(OccupiedBricks, ClosestWithinMatchesBruteForceOnTheLatticeWhereRowsTie) {
+  // Queries on voxel centres, faces and edges (x exactly at a centre, or halfway between two
+  // of a row, where the row search's split and its two candidates decide), in a dense grid
+  // whose origin is not a multiple of the resolution; also x beyond both ends of a brick.
+  std::mt19937 rng(8);
+  const VoxelGrid grid(Box3(Vec3(-0.73, 0.31, 0.0), Vec3(1.67, 2.71, 1.6)), 0.1);
+  OccupiedBricks bricks;
+  bricks.reset(grid);
+  std::set<std::uint32_t> truth;
+  std::uniform_int_distribution<std::uint32_t> voxel(0, std::uint32_t(grid.size() - 1));
+  for (int i = 0; i < 900; ++i) {
+    const std::uint32_t v = voxel(rng);
+    bricks.set(v);
+    truth.insert(v);
+  }
+  const Vec3 lo = grid.bounds().min();
+  std::uniform_int_distribution<int> half(-4, 2 * 24 + 4), halfz(0, 2 * 16);
+  std::uniform_real_distribution<double> ur(0.0, 0.6);
+  int found = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const Vec3 p = lo + 0.05 * Vec3(half(rng), half(rng), halfz(rng));
+    // (Radii off the lattice distances: at exactly r the map keeps a rounding tolerance.)
+    const double r = q % 3 == 0 ? 0.1 * (1 + q % 5) + 0.013 : ur(rng);
+    const auto expected = bruteForce(grid, truth, p, r);
+    const auto got = bricks.closestWithin(p, r);
+    ASSERT_EQ(expected.has_value(), got.has_value()) << p.transpose() << " r " << r;
+    if (!got) continue;
+    ++found;
+    EXPECT_NEAR(got->distance, *expected, 1e-9) << p.transpose() << " r " << r;
+    EXPECT_NEAR((grid.centre(got->voxel) - p).norm(), *expected, 1e-9);
+    EXPECT_TRUE(truth.count(got->voxel));
+  }
+  EXPECT_GT(found, 1000);
+}
+
 TEST(OccupiedBricks, SettingTwiceCountsOnceAndBadQueriesFindNothing) {
   const VoxelGrid grid(Box3(Vec3(0, 0, 0), Vec3(1, 1, 1)), 0.1);
   OccupiedBricks bricks;
