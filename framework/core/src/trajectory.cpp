@@ -14,13 +14,11 @@ inline Vec3 polyPosition(const std::array<Vec3, 6>& c, double t) {
 }
 
 /// p(u) of a uniform cubic B-spline segment: the expression BSplineTrajectory::sample() uses.
-/// The basis weights carry the 1/6, so that the point costs no division.
 inline Vec3 bsplinePosition(const Vec3& q0, const Vec3& q1, const Vec3& q2, const Vec3& q3,
                             double u) {
-  constexpr double k = 1.0 / 6.0;
-  const double u2 = u * u, u3 = u2 * u, w = 1 - u;
-  return (k * (w * w * w)) * q0 + (k * (3 * u3 - 6 * u2 + 4)) * q1 +
-         (k * (-3 * u3 + 3 * u2 + 3 * u + 1)) * q2 + (k * u3) * q3;
+  const double u2 = u * u, u3 = u2 * u;
+  return ((1 - u) * (1 - u) * (1 - u) * q0 + (3 * u3 - 6 * u2 + 4) * q1 +
+          (-3 * u3 + 3 * u2 + 3 * u + 1) * q2 + u3 * q3) / 6.0;
 }
 
 /// Positions of a piecewise polynomial at non-decreasing times, equal bit for bit to
@@ -220,16 +218,13 @@ TrajectorySample BSplineTrajectory::sample(double t) const {
   const Vec3& q1 = q_[i + 1];
   const Vec3& q2 = q_[i + 2];
   const Vec3& q3 = q_[i + 3];
-  const double u2 = u * u, w = 1 - u;
-  // Uniform cubic B-spline basis (matrix form), and its derivatives in u. The scales 1/6,
-  // 1/(2 dt), 1/dt^2 and 1/dt^3 go into the scalar weights: one division per sample instead
-  // of thirteen (a division costs the divider 4 to 5 cycles a component; issue 23).
-  const double inv = 1.0 / dt_, h1 = 0.5 * inv, h2 = inv * inv, h3 = h2 * inv;
+  const double u2 = u * u;
+  // Uniform cubic B-spline basis (matrix form), and its derivatives in u.
   out.p = bsplinePosition(q0, q1, q2, q3, u);
-  out.v = (h1 * -(w * w)) * q0 + (h1 * (3 * u2 - 4 * u)) * q1 + (h1 * (-3 * u2 + 2 * u + 1)) * q2 +
-          (h1 * u2) * q3;
-  out.a = (h2 * w) * q0 + (h2 * (3 * u - 2)) * q1 + (h2 * (1 - 3 * u)) * q2 + (h2 * u) * q3;
-  out.j = h3 * (-q0 + 3 * q1 - 3 * q2 + q3);
+  out.v = (-(1 - u) * (1 - u) * q0 + (3 * u2 - 4 * u) * q1 + (-3 * u2 + 2 * u + 1) * q2 + u2 * q3) /
+          (2.0 * dt_);
+  out.a = ((1 - u) * q0 + (3 * u - 2) * q1 + (1 - 3 * u) * q2 + u * q3) / (dt_ * dt_);
+  out.j = (-q0 + 3 * q1 - 3 * q2 + q3) / (dt_ * dt_ * dt_);
   return out;
 }
 
