@@ -10,10 +10,29 @@
 // known, a d_sear larger than the band is clamped to the band width.
 // Unknown voxels are free (optimistic search, as the paper's long-term map).
 //
-// Paths are checked at samples no farther apart than half a voxel in travel. Without a POI
-// recorder the samples are read ends first, then coarse to fine (the verdict is the same; a
-// colliding segment is rejected after fewer reads); with one, from start to end, stopping at
-// the first sample that is not free (its POI still recorded).
+// Paths are checked at samples no farther apart than half a voxel in travel. With a POI
+// recorder every sample is read from start to end, stopping at the first that is not free (its
+// POI still recorded). Without one, a segment's distance reads certify blocks of samples:
+//
+// Premise M (what the certificate assumes of the map; r = resolution): there is a 1-Lipschitz
+// function D (the Euclidean distance to the obstacles the map stands for) and e_lo, e_hi >= 0
+// with e_lo + e_hi <= sqrt(3) r such that wherever longTermDistance(x) is valid,
+// D(x) - e_lo <= d(x) <= D(x) + e_hi, and wherever it is invalid (beyond the band),
+// D(x) >= bandWidth() - e_hi. The bundled maps meet it:
+//  - heuristic_map: d(x) = |x - o| for an obstacle centre o, so d >= D (e_lo = 0); o is the
+//    closest obstacle of the nearest of the 8 surrounding voxel centres v, |x - v| <= sqrt(3)/2 r,
+//    so d(x) <= |x - v| + D(v) <= D(x) + 2 |x - v| (e_hi = sqrt(3) r); invalid means every v is
+//    beyond d_map or d(x) > d_map, either way D(x) >= d_map - sqrt(3) r;
+//  - the test ReferenceMap and voxel ESDFs answer D at the voxel centre (e_lo = e_hi =
+//    sqrt(3)/2 r); esdf_map interpolates the centres' D trilinearly, whose weighted mean of
+//    |v_k - x| is at most sqrt(sum_axis t (1 - t)) r <= sqrt(3)/2 r (e_lo = e_hi = sqrt(3)/2 r);
+//  - point_map: the exact distance to its points (e_lo = e_hi = 0).
+// Then a sample p that reads dhat (its distance, or the band width when invalid) makes every
+// q with |q - p| <= rho = dhat - sqrt(3) r - d_sear pass the distance test:
+// D(q) >= D(p) - |q - p| >= dhat - e_hi - rho = d_sear + sqrt(3) r - e_hi >= d_sear + e_lo, and
+// a valid d(q) >= D(q) - e_lo >= d_sear. Such q get only the cheap tests (bounds, inflated
+// occupancy). The verdict is that of reading every sample
+// (ClearanceChecker.SegmentVerdictsEqualReadingEverySampleInOrder); the ends are read first.
 #pragma once
 
 #include "poiplan/map.hpp"
@@ -43,10 +62,18 @@ class ClearanceChecker {
   bool inBounds(const Vec3& p) const { return bounds_.contains(p); }
 
  private:
+  /// One sample read in full: -infinity when it is not free, else the radius (>= 0) around it
+  /// within which every position passes the distance test (premise M).
+  double readCertifying(const Vec3& p) const;
+  /// Samples at(0..n), at most `step` apart in travel: every one is free.
+  template <class At>
+  bool allFreeCertified(int n, double step, At at) const;
+
   const Map& map_;
   double d_sear_;
   double spacing_;
   double band_;
+  double slack_;  ///< sqrt(3) r: e_lo + e_hi of premise M
   Box3 bounds_;
 };
 
