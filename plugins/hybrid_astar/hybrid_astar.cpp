@@ -226,6 +226,11 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
     const double T0 = std::max(0.05, n.one_shot_T);
     for (double T = T0; T <= 3.0 * T0; T *= 1.1) {
       const PolySegment seg = PolySegment::minimumJerk(n.state, goal, T);
+      // Samples bound the maxima from below: a duration they show too fast is skipped without
+      // the exact (root-finding) maxima, with the same outcome.
+      if (search::sampledMaxNorm(seg, 2, 4) > limits_.max_acc * (1 + 1e-9) ||
+          search::sampledMaxNorm(seg, 1, 4) > limits_.max_vel * (1 + 1e-9))
+        continue;
       if (search::maxAcceleration(seg) > limits_.max_acc * (1 + 1e-9)) continue;
       const double vmax = search::maxSpeed(seg);
       if (vmax > limits_.max_vel * (1 + 1e-9)) continue;

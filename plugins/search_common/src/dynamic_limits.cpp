@@ -37,8 +37,28 @@ Vec3 evalVec(const std::array<Vec3, 6>& c, double t) {
   return v;
 }
 
+// max |v(t)| of a segment of degree <= 3 in position (a constant-jerk primitive): v is
+// quadratic and v.a a cubic, written out directly instead of through the general products.
+double maxSpeedCubic(const PolySegment& s) {
+  const Vec3 f0 = s.coeffs[1], f1 = 2.0 * s.coeffs[2], f2 = 3.0 * s.coeffs[3];  // v
+  const Vec3 g0 = f1, g1 = 6.0 * s.coeffs[3];                                      // a = v'
+  const double T = std::max(0.0, s.duration);
+  auto speedSq = [&](double t) { return (f0 + t * (f1 + t * f2)).squaredNorm(); };
+  double best = std::max(speedSq(0.0), speedSq(T));
+  Polynomial fg;
+  fg.degree = 3;
+  fg.c[0] = f0.dot(g0);
+  fg.c[1] = f0.dot(g1) + f1.dot(g0);
+  fg.c[2] = f1.dot(g1) + f2.dot(g0);
+  fg.c[3] = f2.dot(g1);
+  fg.trim();
+  for (double r : realRoots(fg, 0.0, T)) best = std::max(best, speedSq(r));
+  return std::sqrt(best);
+}
+
 // max |f(t)| where f' = g: the ends and the roots of f.g.
 double maxNorm(const PolySegment& s, int k) {
+  if (k == 1 && s.coeffs[4].isZero() && s.coeffs[5].isZero()) return maxSpeedCubic(s);
   const auto f = derivativeCoeffs(s, k);
   const auto g = derivativeCoeffs(s, k + 1);
   const double T = std::max(0.0, s.duration);
@@ -52,6 +72,17 @@ double maxNorm(const PolySegment& s, int k) {
 
 double maxSpeed(const PolySegment& segment) { return maxNorm(segment, 1); }
 double maxAcceleration(const PolySegment& segment) { return maxNorm(segment, 2); }
+
+double sampledMaxNorm(const PolySegment& segment, int derivative, int samples) {
+  const double T = std::max(0.0, segment.duration);
+  const int n = std::max(1, samples);
+  double best = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const TrajectorySample x = segment.sample(T * static_cast<double>(i) / n);
+    best = std::max(best, (derivative == 1 ? x.v : x.a).squaredNorm());
+  }
+  return std::sqrt(best);
+}
 
 bool withinLimits(const PolySegment& segment, const DynamicLimits& limits) {
   constexpr double kSlack = 1.0 + 1e-9;

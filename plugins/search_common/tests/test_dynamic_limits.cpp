@@ -44,6 +44,30 @@ TEST(DynamicLimits, ExactMaximaMatchDenseSamplingOnRandomSegments) {
   }
 }
 
+/// The constant-jerk fast path of maxSpeed (a cubic v.a written out) against dense sampling,
+/// with interior maxima (v0 against a strong jerk); sampledMaxNorm is a lower bound of both maxima.
+TEST(DynamicLimits, ConstantJerkSpeedAndSampledBoundsMatchDenseSampling) {
+  std::mt19937 rng(12);
+  int interior = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const State s0{randomVec(rng, 5), randomVec(rng, 3), randomVec(rng, 2)};
+    const PolySegment seg = PolySegment::constantJerk(s0, randomVec(rng, 6), 0.2 + 0.001 * trial);
+    const auto [v_ref, a_ref] = sampledMax(seg);
+    const double v = maxSpeed(seg);
+    EXPECT_GE(v, v_ref - 1e-9) << trial;
+    EXPECT_LE(v, v_ref * (1 + 1e-4) + 1e-9) << trial;
+    const double ends = std::max(seg.sample(0.0).v.norm(), seg.sample(seg.duration).v.norm());
+    if (v > ends + 1e-3) ++interior;
+    EXPECT_LE(sampledMaxNorm(seg, 1, 4), v + 1e-12) << trial;
+    EXPECT_LE(sampledMaxNorm(seg, 2, 4), maxAcceleration(seg) + 1e-12) << trial;
+    const PolySegment q = PolySegment::minimumJerk(s0, State{randomVec(rng, 5), randomVec(rng, 3),
+                                                             randomVec(rng, 2)}, 0.5 + 0.002 * trial);
+    EXPECT_LE(sampledMaxNorm(q, 1, 4), maxSpeed(q) + 1e-12) << trial;
+    EXPECT_LE(sampledMaxNorm(q, 2, 4), maxAcceleration(q) + 1e-12) << trial;
+  }
+  EXPECT_GT(interior, 50);  // the roots of v.a are exercised, not only the ends
+}
+
 TEST(DynamicLimits, RestToRestDurationIsTheTightFeasibleOne) {
   const DynamicLimits lim{3.0, 2.0};
   for (double L : {0.05, 0.5, 2.0, 10.0, 40.0}) {

@@ -20,6 +20,10 @@ struct DynamicLimits {
 double maxSpeed(const PolySegment& segment);
 /// max |a(t)| over [0, duration]: the ends and every root of a.j.
 double maxAcceleration(const PolySegment& segment);
+/// max |v| (derivative 1) or |a| (2) over samples + 1 instants evenly spaced in time, ends
+/// included: a lower bound of maxSpeed() / maxAcceleration() without root finding, to reject a
+/// segment cheaply (a value above a limit means the exact maximum is above it too).
+double sampledMaxNorm(const PolySegment& segment, int derivative, int samples);
 /// Both limits hold on the whole segment (a relative slack of 1e-9 absorbs rounding).
 bool withinLimits(const PolySegment& segment, const DynamicLimits& limits);
 
