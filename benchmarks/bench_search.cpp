@@ -15,13 +15,20 @@
 //
 // BM_SearchDenseLong goes beyond Table 1: the high-density forest (120
 // cylinders, 90 rings) and 30 queries of 30 m, same parameters otherwise.
-// BM_Search3D: the medium hall and canopy (3-D structure), 30 queries of 15 m, each searcher
-// with its defaults (100 ms hybrid A* budget); cpu_us_per_expansion = CPU time / expansions.
+// BM_Search3D: the medium hall and canopy (3-D structure), 40 queries of 15 m, each searcher
+// with its defaults (100 ms hybrid A* budget); cpu_us_per_expansion = CPU time / expansions,
+// cpu_p99_ms, planned_pct, and (untimed) the least distance of a planned trajectory to the
+// scene's points and the trajectories closer than the searchers' promise (collisions). The
+// third argument 1 drops the time budgets (the node budgets stay), so that a loaded machine's
+// wall clock does not decide what is planned; planned_in_budget_pct then counts the plans whose
+// CPU time is within the default budget; 2 is that with the obstacle-aware heuristic on.
 //
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -47,9 +54,11 @@ struct Table1 {
   Scene scene;
   std::unique_ptr<heuristic_map::HeuristicMap> map;
   std::vector<QueryPair> queries;
+  std::unique_ptr<GroundTruth> truth;
 };
 
-Table1 makeSetting(Density density, double distance, const char* generator = "forest") {
+Table1 makeSetting(Density density, double distance, const char* generator = "forest",
+                   std::size_t count = 30) {
   Table1 s;
   SceneOptions o;
   o.generator = generator;
@@ -64,9 +73,10 @@ Table1 makeSetting(Density density, double distance, const char* generator = "fo
   s.map = std::make_unique<heuristic_map::HeuristicMap>(config);
   s.map->reset(s.scene.bounds);
   s.map->insertObstacles(s.scene.points);
-  const GroundTruth truth(s.scene.points);
+  s.truth = std::make_unique<GroundTruth>(s.scene.points);
+  const GroundTruth& truth = *s.truth;
   QueryOptions q;
-  q.count = 30;
+  q.count = count;
   q.distance = distance;
   q.min_clearance = 0.5;
   q.seed = 1;
@@ -95,16 +105,36 @@ double mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+/// The least distance from the trajectory (every 0.01 s) to the scene's points, untimed.
+double trajectoryClearance(const SearchResult& r, const GroundTruth& truth) {
+  double least = std::numeric_limits<double>::infinity();
+  const double T = r.trajectory.duration();
+  for (double t = 0.0; t <= T; t += 0.01) least = std::min(least, truth.distance(r.trajectory.sample(t).p));
+  return least;
+}
+
+/// cpu_budget_ms > 0: also count the plans whose CPU time is within it (planned_in_budget_pct).
 template <class Search>
-void runQueries(benchmark::State& state, Search& search, const Table1& t) {
+void runQueries(benchmark::State& state, Search& search, const Table1& t, bool clearance = false,
+                double cpu_budget_ms = 0.0) {
   std::vector<double> times, cpu;
-  double expanded = 0, pois = 0, successes = 0, runs = 0;
+  double expanded = 0, pois = 0, successes = 0, runs = 0, collisions = 0, in_budget = 0;
+  double least_clearance = std::numeric_limits<double>::infinity();
+  // A searcher promises d_sear - (sqrt(3)/2 + 1/4) r of clearance (docs/searchers.md): a
+  // trajectory that comes closer to the scene than that counts as a collision.
+  const double promised = 0.2 - (0.5 * std::sqrt(3.0) + 0.25) * 0.1;
   for (auto _ : state) {
     for (const QueryPair& q : t.queries) {
       const double c0 = threadCpuMs();
       const SearchResult r = search.search(*t.map, rest(q.start), rest(q.goal), Deadline());
       cpu.push_back(threadCpuMs() - c0);
       benchmark::DoNotOptimize(r.trajectory.duration());
+      if (r.ok() && cpu.back() <= cpu_budget_ms) in_budget += 1.0;
+      if (clearance && r.ok() && t.truth) {
+        const double c = trajectoryClearance(r, *t.truth);
+        least_clearance = std::min(least_clearance, c);
+        if (c < promised) collisions += 1.0;
+      }
       times.push_back(r.time_ms);
       expanded += static_cast<double>(r.expanded_nodes);
       pois += static_cast<double>(r.pois.size());
@@ -117,9 +147,16 @@ void runQueries(benchmark::State& state, Search& search, const Table1& t) {
   state.counters["mean_ms"] = mean(times);
   state.counters["cpu_median_ms"] = quantile(cpu, 0.5);
   state.counters["cpu_mean_ms"] = mean(cpu);
+  state.counters["cpu_p99_ms"] = quantile(cpu, 0.99);
+  if (clearance) {
+    state.counters["collisions"] = collisions;
+    state.counters["min_clearance_m"] = least_clearance;
+  }
   state.counters["expanded"] = expanded / runs;
   state.counters["pois"] = pois / runs;
   state.counters["success_of_30"] = 30.0 * successes / runs;
+  state.counters["planned_pct"] = 100.0 * successes / runs;
+  if (cpu_budget_ms > 0.0) state.counters["planned_in_budget_pct"] = 100.0 * in_budget / runs;
   state.counters["cpu_us_per_expansion"] =
       expanded > 0.0 ? 1e3 * mean(cpu) * runs / expanded : 0.0;
 }
@@ -158,29 +195,43 @@ BENCHMARK_CAPTURE(BM_SearchGrid, jps, grid_search::Algorithm::kJps)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// 3-D structure (issue 24): the medium hall (walls with windows between a floor and a ceiling)
-/// and the medium canopy (trunks with level branches), 30 queries of 15 m each.
+/// and the medium canopy (trunks with level branches), 40 queries of 15 m each (issue 24's count).
 const Table1& structure(int kind) {
-  static const Table1 hall = makeSetting(Density::kMedium, 15.0, "hall");
-  static const Table1 canopy = makeSetting(Density::kMedium, 15.0, "canopy");
+  static const Table1 hall = makeSetting(Density::kMedium, 15.0, "hall", 40);
+  static const Table1 canopy = makeSetting(Density::kMedium, 15.0, "canopy", 40);
   return kind == 0 ? hall : canopy;
 }
 
 void BM_Search3D(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0)), which = static_cast<int>(state.range(1));
+  const bool unbudgeted = state.range(2) >= 1;
+  const bool field = state.range(2) == 2;  // and the obstacle-aware heuristic
   const Table1& t = structure(kind);
   state.SetLabel(std::string(kind == 0 ? "hall " : "canopy ") +
-                 (which == 0 ? "hybrid_astar" : which == 1 ? "astar" : "jps"));
+                 (which == 0 ? "hybrid_astar" : which == 1 ? "astar" : "jps") +
+                 (unbudgeted ? " unbudgeted" : "") + (field ? " obstacle_heuristic" : ""));
   if (which == 0) {
-    hybrid_astar::HybridAStar search(hybrid_astar::HybridAStarConfig{}, Vehicle{});
-    runQueries(state, search, t);
+    hybrid_astar::HybridAStarConfig config;
+    const double budget = config.common.time_budget_ms;
+    if (unbudgeted) config.common.time_budget_ms = 0.0;
+    config.obstacle_heuristic = field;
+    hybrid_astar::HybridAStar search(config, Vehicle{});
+    runQueries(state, search, t, true, unbudgeted ? budget : 0.0);
   } else {
+    grid_search::GridSearchConfig config;
+    const double budget = config.common.time_budget_ms;
+    if (unbudgeted) config.common.time_budget_ms = 0.0;
+    config.obstacle_heuristic = field;
     grid_search::GridSearch search(which == 1 ? grid_search::Algorithm::kAStar
                                               : grid_search::Algorithm::kJps,
-                                   grid_search::GridSearchConfig{}, Vehicle{});
-    runQueries(state, search, t);
+                                   config, Vehicle{});
+    runQueries(state, search, t, true, unbudgeted ? budget : 0.0);
   }
 }
-BENCHMARK(BM_Search3D)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Search3D)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 #ifdef POIPLAN_BENCH_WITH_OMPL
 void BM_SearchOmpl(benchmark::State& state, const char* planner) {
