@@ -27,6 +27,9 @@
 //    sqrt(3)/2 r); esdf_map interpolates the centres' D trilinearly, whose weighted mean of
 //    |v_k - x| is at most sqrt(sum_axis t (1 - t)) r <= sqrt(3)/2 r (e_lo = e_hi = sqrt(3)/2 r);
 //  - point_map: the exact distance to its points (e_lo = e_hi = 0).
+// (esdf_map within half a voxel of the map's border, where it extends the outer centres
+// unchanged, is off by up to sqrt(3) r each way; there the certificate still keeps the true
+// distance D(q) >= d_sear, but a certified sample may be one that reading would reject.)
 // Then a sample p that reads dhat (its distance, or the band width when invalid) makes every
 // q with |q - p| <= rho = dhat - sqrt(3) r - d_sear pass the distance test:
 // D(q) >= D(p) - |q - p| >= dhat - e_hi - rho = d_sear + sqrt(3) r - e_hi >= d_sear + e_lo, and
