@@ -26,6 +26,7 @@
 #include "poiplan/experiments/plugin_listing.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/error.hpp"
+#include "poiplan/log.hpp"
 #include "poiplan/plugin_contracts.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/io/pointcloud_io.hpp"
@@ -246,6 +247,14 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (g.verbose) spdlog::set_level(spdlog::level::debug);
+  // Plugins log through the core (poiplan/log.hpp); their messages go to this logger.
+  poiplan::log::setSink(
+      [](poiplan::log::Level level, const std::string& source, const std::string& text) {
+        static constexpr spdlog::level::level_enum kLevels[] = {
+            spdlog::level::debug, spdlog::level::info, spdlog::level::warn, spdlog::level::err};
+        spdlog::log(kLevels[static_cast<int>(level)], "{}: {}", source, text);
+      },
+      g.verbose ? poiplan::log::Level::kDebug : poiplan::log::Level::kInfo);
 
   try {
     if (*plugins && markdown) {

@@ -12,7 +12,7 @@ target_include_directories(poiplan_ompl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(poiplan_ompl_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(poiplan_ompl_core
   PUBLIC poiplan_search_common ${OMPL_LIBRARIES}
-  PRIVATE poiplan_warnings spdlog::spdlog)
+  PRIVATE poiplan_warnings)
 
 poiplan_add_plugin(ompl_planners SOURCES plugin.cpp LIBRARIES poiplan_ompl_core)
 

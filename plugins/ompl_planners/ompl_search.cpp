@@ -1,6 +1,5 @@
 #include "ompl_search.hpp"
 
-#include <spdlog/spdlog.h>
 
 #include <mutex>
 #include <ompl/base/MotionValidator.h>
@@ -17,6 +16,7 @@
 #include <sstream>
 
 #include "poiplan/error.hpp"
+#include "poiplan/log.hpp"
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/poi_recorder.hpp"
 
@@ -25,21 +25,24 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace {
 
-// OMPL's messages to spdlog at debug level; installed while any searcher lives, then the
-// previous handler is put back (the handler is code in this shared object).
-class SpdlogHandler final : public ompl::msg::OutputHandler {
+// OMPL's messages to the host's logger (poiplan/log.hpp) at debug level; installed while any
+// searcher lives, then the previous handler is put back (the handler is code in this shared
+// object).
+class HostLogHandler final : public ompl::msg::OutputHandler {
  public:
   void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    if (!poiplan::log::enabled(poiplan::log::Level::kDebug)) return;
     static const char* kNames[] = {"dev2", "dev1", "debug", "info", "warn", "error", "none"};
     const int i = static_cast<int>(level) + 2;
-    spdlog::debug("ompl {}: {}", i >= 0 && i < 7 ? kNames[i] : "?", text);
+    poiplan::log::debug("searcher 'ompl'",
+                        std::string("ompl ") + (i >= 0 && i < 7 ? kNames[i] : "?") + ": " + text);
   }
 };
 
 std::mutex g_handler_mutex;
 int g_handler_users = 0;
 ompl::msg::OutputHandler* g_previous_handler = nullptr;
-SpdlogHandler g_handler;
+HostLogHandler g_handler;
 
 void acquireHandler() {
   std::lock_guard<std::mutex> lock(g_handler_mutex);

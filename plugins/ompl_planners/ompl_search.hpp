@@ -17,7 +17,8 @@
 // setup, planner and simplifier, so the same seed gives the same result when
 // the iteration limit, not the clock, ends planning. Two threads planning with
 // OMPL at the same time break this (the seed generator is global).
-// Logging: OMPL's messages go to spdlog at debug level while a searcher lives.
+// Logging: OMPL's messages go to the host's logger (poiplan/log.hpp) at debug level while a
+// searcher lives.
 #pragma once
 
 #include <cstdint>
