@@ -82,6 +82,9 @@ TEST(PluginContracts, PunctualityAllowsTheBudgetTwiceOrTheGrace) {
   EXPECT_NE(checkPunctuality(10.0 + kLateGraceMs + 1.0, 10.0), "");
   EXPECT_EQ(checkPunctuality(4000.0, 2000.0), "");
   EXPECT_NE(checkPunctuality(4001.0, 2000.0).find("left on its deadline"), std::string::npos);
+  // Measured times to a tenth of a millisecond (issue 25: "5004.621079 ms").
+  EXPECT_EQ(checkPunctuality(5004.621079, 2000.0),
+            "it took 5004.6 ms with 2000 ms left on its deadline (allowed 4000 ms)");
 }
 
 TEST(MapContractChecks, DistanceAnswers) {

@@ -3,15 +3,31 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
+#include <sstream>
 
 #include "poiplan/params.hpp"
 
 namespace poiplan::contracts {
 namespace {
 
-// The configuration's own number format (params.hpp), so messages read like the YAML.
-std::string fmt(double v) { return formatValue(ParamValue(v)); }
-std::string fmt(const Vec3& v) { return formatValue(ParamValue(v)); }
+// Numbers in messages: six significant digits ("0.7", "1.00012", "-4.3"), not the ten of the
+// configuration's own format, which printed a measured 5004.621079 ms.
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+std::string fmt(const Vec3& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; }
+/// A duration to a tenth of a millisecond ("5004.6", "2000").
+std::string fmtMs(double ms) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1) << ms;
+  std::string s = os.str();
+  if (s.size() > 2 && s.compare(s.size() - 2, 2, ".0") == 0) s.resize(s.size() - 2);
+  return s;
+}
 
 bool finite(const TrajectorySample& s) {
   return s.p.allFinite() && s.v.allFinite() && s.a.allFinite();
@@ -117,8 +133,8 @@ std::string checkPunctuality(double elapsed_ms, double budget_ms) {
   if (!std::isfinite(budget_ms)) return "";
   const double allowed = budget_ms + std::max(kLateGraceMs, budget_ms);
   if (elapsed_ms <= allowed) return "";
-  return "it took " + fmt(elapsed_ms) + " ms with " + fmt(budget_ms) +
-         " ms left on its deadline (allowed " + fmt(allowed) + " ms)";
+  return "it took " + fmtMs(elapsed_ms) + " ms with " + fmtMs(budget_ms) +
+         " ms left on its deadline (allowed " + fmtMs(allowed) + " ms)";
 }
 
 namespace {
