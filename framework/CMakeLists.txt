@@ -55,14 +55,12 @@ poiplan_add_library(experiments
   PUBLIC poiplan_core poiplan_sim
   PRIVATE poiplan_io poiplan_render spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
-# The host's interface fingerprint: the same function every plugin's build runs on the headers
-# it is compiled against (cmake/poiplanPlugin.cmake).
+# The host's interface fingerprint: computed at build time by the same code every plugin's build
+# runs, on what the core's compiler sees of the interface headers (cmake/poiplanPlugin.cmake).
 set(POIPLAN_INTERFACE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/core/include CACHE INTERNAL "")
-poiplan_interface_fingerprint(POIPLAN_HOST_FINGERPRINT ${POIPLAN_INTERFACE_INCLUDE_DIR})
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${CMAKE_CURRENT_SOURCE_DIR}/core/include/poiplan/plugin.hpp)
+poiplan_target_fingerprint(poiplan_core)
+poiplan_fingerprint_depends(poiplan_core ${POIPLAN_INTERFACE_INCLUDE_DIR})
 target_compile_definitions(poiplan_core PRIVATE
-  POIPLAN_INTERFACE_FINGERPRINT="${POIPLAN_HOST_FINGERPRINT}"
   POIPLAN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_PLUGIN_SUBDIR="${POIPLAN_PLUGIN_SUBDIR}"
   POIPLAN_VERSION="${PROJECT_VERSION}")

@@ -3,6 +3,11 @@
 # plugins, added first so that their targets exist for the plugins using them.
 # -DPOIPLAN_SKIP_PLUGINS="ompl_planners;ipopt" leaves folders out (e.g. on a
 # machine without one of their dependencies).
+# Everything here is compiled with hidden visibility, the static libraries too: a plugin
+# exports its entry point alone (poiplan_add_plugin adds a version script for the rest;
+# tests/cli/plugin_symbols.sh checks it).
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 set(POIPLAN_SKIP_PLUGINS "" CACHE STRING "plugin folders not to build (;-separated)")
 file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)

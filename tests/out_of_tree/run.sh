@@ -4,7 +4,8 @@
 # installed Optimizer contract suite on it (poiplan_add_contract_tests, ctest),
 # and checks that the installed `poiplan` lists the bundled plugins and the new
 # one and can describe it, and that a plugin built against other interface
-# headers is refused by its fingerprint. POIPLAN_OOT_JOBS: build jobs (2).
+# headers is refused by its fingerprint, and one built against headers with only comments
+# changed is not. POIPLAN_OOT_JOBS: build jobs (2).
 set -euo pipefail
 build=$1; src=$2
 jobs=${POIPLAN_OOT_JOBS:-2}
@@ -97,10 +98,27 @@ grep -q "iterations" <<<"$desc" || { echo "FAIL: describe did not print the sche
 cmake --install "$work/build" >/dev/null
 "$prefix/bin/poiplan" plugins | grep -q "example_smoother.*$prefix/lib/poiplan/plugins" \
   || { echo "FAIL: the plugin installed into the prefix is not found"; exit 1; }
-# A plugin compiled against other interface headers (here: a changed map.hpp in a copy of the
-# installed headers) is refused by its fingerprint, although every type size is the same.
+# The interface fingerprint hashes what the compiler sees of the interface headers (issue 25):
+# - a comment-only edit of an installed header changes nothing: the plugin still loads;
+cp -r "$prefix" "$work/commented"
+sed -i '1i // A comment added to the installed header: it changes nothing the compiler sees.' \
+  "$work/commented/include/poiplan/map.hpp"
+printf '/* and a block comment\n   at the end */\n' >>"$work/commented/include/poiplan/types.hpp"
+cmake -S "$src" -B "$work/build-commented" -DCMAKE_PREFIX_PATH="$work/commented" \
+      -DCMAKE_BUILD_TYPE=Release -DEXAMPLE_CONTRACT_TESTS=OFF >"$work/configure-commented.log" \
+  || { cat "$work/configure-commented.log"; exit 1; }
+cmake --build "$work/build-commented" -j"$jobs" >"$work/build-commented.log" \
+  || { cat "$work/build-commented.log"; exit 1; }
+commented=$("$prefix/bin/poiplan" --plugin-path "$work/build-commented" plugins 2>&1)
+grep -q "example_smoother.*$work/build-commented/libpoiplan_example_optimizer.so" <<<"$commented" \
+  || { echo "$commented"; echo "FAIL: a plugin built against headers with only comments changed was refused"; exit 1; }
+echo "a comment-only header edit: the plugin loads"
+# - a header whose code changed (a new inline member of Map: every size stays the same) in a copy
+#   of the installed headers is refused;
 cp -r "$prefix" "$work/other"
-echo "// changed: a new virtual would go here" >>"$work/other/include/poiplan/map.hpp"
+sed -i 's|^\( *\)virtual void reset(const Box3& bounds_W) = 0;|&\n\1bool changedInterface() const { return true; }|' \
+  "$work/other/include/poiplan/map.hpp"
+grep -q changedInterface "$work/other/include/poiplan/map.hpp" || { echo "FAIL: map.hpp was not changed"; exit 1; }
 cmake -S "$src" -B "$work/build-other" -DCMAKE_PREFIX_PATH="$work/other" -DCMAKE_BUILD_TYPE=Release \
       >"$work/configure-other.log" || { cat "$work/configure-other.log"; exit 1; }
 cmake --build "$work/build-other" -j"$jobs" >"$work/build-other.log" || { cat "$work/build-other.log"; exit 1; }
@@ -108,6 +126,24 @@ refused=$("$prefix/bin/poiplan" --plugin-path "$work/build-other" plugins 2>&1)
 echo "$refused"
 grep -q "interface fingerprint [0-9a-f]* of the plugin does not match the host's [0-9a-f]*" <<<"$refused" \
   || { echo "FAIL: a plugin built against other headers was not refused by fingerprint"; exit 1; }
+# - a changed header that the plugin's compiler finds first (an include directory put BEFORE the
+#   installed one) is refused, although the installed headers are the host's.
+mkdir -p "$work/inject/include/poiplan" "$work/inject/project"
+cp "$work/other/include/poiplan/map.hpp" "$work/inject/include/poiplan/map.hpp"
+cat >"$work/inject/project/CMakeLists.txt" <<EOF2
+cmake_minimum_required(VERSION 3.16)
+project(injected_header LANGUAGES CXX)
+find_package(poiplan REQUIRED)
+poiplan_add_plugin(example_optimizer SOURCES $src/example_optimizer.cpp NO_INSTALL)
+target_include_directories(example_optimizer BEFORE PRIVATE $work/inject/include)
+EOF2
+cmake -S "$work/inject/project" -B "$work/build-inject" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release >"$work/configure-inject.log" || { cat "$work/configure-inject.log"; exit 1; }
+cmake --build "$work/build-inject" -j"$jobs" >"$work/build-inject.log" || { cat "$work/build-inject.log"; exit 1; }
+injected=$("$prefix/bin/poiplan" --plugin-path "$work/build-inject" plugins 2>&1)
+grep -q "interface fingerprint [0-9a-f]* of the plugin does not match the host's [0-9a-f]*" <<<"$injected" \
+  || { echo "$injected"; echo "FAIL: a plugin compiled with an injected changed header loaded"; exit 1; }
+echo "an injected changed header (target_include_directories BEFORE): refused by its fingerprint"
 # The contract suite refuses it too, naming the fingerprint.
 if (cd "$work/build-other" && ctest -R KeepsTheContractOnAnEmptyMap --output-on-failure \
       >"$work/ctest-other.log" 2>&1); then
