@@ -4,7 +4,10 @@
 # Runs poiplan's contract suite for KIND on a plugin this project builds with
 # poiplan_add_plugin(): builds the installed suite (share/poiplan/contracts) with GoogleTest
 # against the installed poiplan, with the plugin's name, its build folder and PARAMS compiled
-# in, and adds each of the suite's checks as a ctest named contract.<KIND>.<check>. NAME is the
+# in, and adds each of the suite's checks as a ctest named after the plugin,
+# contract.<KIND>.<Suite>.<check>/<NAME>; a failure is one line naming the plugin and the rule it
+# broke, and a call into the plugin that has not returned after 20 s (the suites' hang guard,
+# POIPLAN_CONTRACT_HANG_GUARD_S) fails its check. NAME is the
 # name in the plugin's manifest (default: the target's name); PARAMS override the plugin's
 # defaults for every check (the suites' scenes use 0.1 m voxels and d_sear 0.2 m; the map and
 # searcher suites a 0.5 m band, the optimizer suite a 1 m band).
@@ -71,6 +74,12 @@ function(poiplan_add_contract_tests target)
     POIPLAN_CONTRACT_DEFAULT_PLUGIN_PATH="$<TARGET_FILE_DIR:${target}>"
     POIPLAN_CONTRACT_DEFAULT_PARAMS="${params}")
   add_dependencies(${exe} ${target})
-  gtest_discover_tests(${exe} TEST_PREFIX "contract.${ARG_KIND}." DISCOVERY_TIMEOUT 60
+  # NO_PRETTY_VALUES (CMake 3.18): the names are the suites' own (.../<NAME>), without gtest's
+  # "# GetParam() = ..." comment, which older CMake keeps in the name.
+  set(pretty "")
+  if(NOT CMAKE_VERSION VERSION_LESS 3.18)
+    set(pretty NO_PRETTY_VALUES)
+  endif()
+  gtest_discover_tests(${exe} TEST_PREFIX "contract.${ARG_KIND}." DISCOVERY_TIMEOUT 60 ${pretty}
                        PROPERTIES TIMEOUT 300)
 endfunction()

@@ -107,6 +107,11 @@ add_test(NAME install.out_of_tree_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
 set_tests_properties(install.out_of_tree_plugin PROPERTIES TIMEOUT 600)
+# Faulty plugins built out of tree fail the installed suites with the rule and their name.
+add_test(NAME install.faulty_plugins_fail_the_suites
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/faulty.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.faulty_plugins_fail_the_suites PROPERTIES TIMEOUT 900
+                     PASS_REGULAR_EXPRESSION "PASS")
 include(cli/scene_tests.cmake)
 
 # The docs' configuration reference is generated from the schemas; keep it equal.

@@ -58,33 +58,60 @@ add_test(NAME contract.report_written
 set_tests_properties(contract.report_written PROPERTIES DEPENDS contract.optimizer_moved_ends
                      PASS_REGULAR_EXPRESSION "PASS")
 
-# The installed searcher suite catches what a third party's searcher gets wrong (issue 25), run
-# on the test plugin test_line:
-# - it returns its straight line without a look at the deadline: the deadline rule fails, both
-#   ways it is checked, naming the plugin;
-# - with fault=throw_int it throws a type that is not std::exception: the failure names the
-#   plugin, the rule and what was thrown, not gtest's "Unknown C++ exception".
-set(SUITE_FAILS_WITH bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_fails_with.sh $<TARGET_FILE:searcher_contract_test>)
-add_test(NAME contract.suite_catches_a_searcher_that_never_polls
-         COMMAND ${SUITE_FAILS_WITH} "*PollsItsDeadline*"
-                 "searcher 'test_line' never polled its deadline"
-                 "searcher 'test_line' given an expired deadline returned success.*must poll Deadline::expired\\(\\) and return kBudgetExceeded")
-add_test(NAME contract.suite_names_a_searcher_that_throws
-         COMMAND ${SUITE_FAILS_WITH} "*EmptyMapGivesAStraight*"
-                 "searcher 'test_line' threw an exception of a type that is not std::exception; a searcher reports failure through SearchResult"
-                 --not "Unknown C\\+\\+ exception")
+# The installed suites catch what a third party's plugin gets wrong (issue 25), run on the test
+# plugins; each failure is one line naming the plugin and the rule it broke
+# ("searcher 'test_line' broke the rule "...": how"):
+# - test_line returns its straight line without a look at the deadline: the deadline rule fails,
+#   both ways it is checked;
+# - with fault=throw_int it throws a type that is not std::exception: the line names the call
+#   and the type, not gtest's "Unknown C++ exception";
+# - with fault=late it sleeps 1.1 s: under a hang guard of 0.2 s (POIPLAN_CONTRACT_HANG_GUARD_S;
+#   20 s by default) the check fails naming the rule, instead of waiting;
 # - with fault=wrong_start its trajectory starts 0.7 m off: each broken rule is one line with
-#   the count of samples that break it, not one line per sample.
-add_test(NAME contract.suite_reports_a_broken_rule_once
-         COMMAND ${SUITE_FAILS_WITH} "*EmptyMapGivesAStraight*"
-                 --once "in an empty map the trajectory keeps to the straight line \\(1 mm\\): broken at [0-9]+ sample\\(s\\); the first: t = 0"
-                 --not "off the straight line at t")
-set_tests_properties(contract.suite_catches_a_searcher_that_never_polls
-                     contract.suite_names_a_searcher_that_throws
-                     contract.suite_reports_a_broken_rule_once PROPERTIES TIMEOUT 300)
-set_tests_properties(contract.suite_reports_a_broken_rule_once PROPERTIES
-  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR};POIPLAN_CONTRACT_PARAMS=fault=wrong_start")
-set_tests_properties(contract.suite_catches_a_searcher_that_never_polls PROPERTIES
+#   the count of samples that break it, not one line per sample;
+# - test_pass with fault=throw_int and test_map with fault=throw: the optimizer and map suites
+#   name them too.
+# tests/out_of_tree/faulty.sh runs the same on plugins built out of tree against the install.
+set(SUITE_FAILS_WITH bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_fails_with.sh)
+set(NO_THROW_RULE "broke the rule \"no exception escapes a call into the plugin \\(report failure in the result\\)\"")
+function(suite_fails_with name suite plugin params)
+  add_test(NAME contract.${name} COMMAND ${SUITE_FAILS_WITH} $<TARGET_FILE:${suite}> ${ARGN})
+  set_tests_properties(contract.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "POIPLAN_CONTRACT_PLUGIN=${plugin};POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR};POIPLAN_CONTRACT_PARAMS=${params}")
+endfunction()
+suite_fails_with(suite_catches_a_searcher_that_never_polls searcher_contract_test test_line ""
+  "*PollsItsDeadline*"
+  --once "searcher 'test_line' broke the rule \"a searcher polls its deadline while it works\": it never called Deadline::expired\\(\\)"
+  --once "searcher 'test_line' broke the rule \"a deadline that has expired ends the search with kBudgetExceeded\": given Deadline::expiredNow\\(\\) it returned success")
+suite_fails_with(suite_names_a_searcher_that_throws searcher_contract_test test_line fault=throw_int
+  "*EmptyMapGivesAStraight*"
+  --once "searcher 'test_line' ${NO_THROW_RULE}: search\\(\\) threw a non-standard exception \\(int\\), not derived from std::exception"
+  --not "Unknown C\\+\\+ exception")
+suite_fails_with(suite_ends_a_searcher_that_does_not_return searcher_contract_test test_line fault=late
+  "*EmptyMapGivesAStraight*"
+  --once "searcher 'test_line' broke the rule \"a call into the plugin returns\": search\\(\\) did not return within 0.2 s")
+set_property(TEST contract.suite_ends_a_searcher_that_does_not_return APPEND PROPERTY ENVIRONMENT
+             "POIPLAN_CONTRACT_HANG_GUARD_S=0.2")
+suite_fails_with(suite_reports_a_broken_rule_once searcher_contract_test test_line fault=wrong_start
+  "*EmptyMapGivesAStraight*"
+  --once "searcher 'test_line' broke the rule \"in an empty map the trajectory keeps to the straight line \\(1 mm\\)\": broken at [0-9]+ sample\\(s\\); the first: t = 0 s"
+  --not "off the straight line at t")
+suite_fails_with(suite_names_an_optimizer_that_throws optimizer_contract_test test_pass fault=throw_int
+  "*KeepsTheContractOnAnEmptyMap*"
+  --once "optimizer 'test_pass' ${NO_THROW_RULE}: a call into it threw a non-standard exception \\(int\\), not derived from std::exception"
+  --not "Unknown C\\+\\+ exception")
+suite_fails_with(suite_names_a_map_that_throws map_contract_test test_map fault=throw
+  "*DistanceMatchesBruteForce*"
+  --once "map 'test_map' ${NO_THROW_RULE}: a call into it threw std::logic_error: \"test_map failed on purpose\""
+  --not "C\\+\\+ exception with description")
+# The test names carry the plugin's own name, and no instantiation prefix such as "Bundled/".
+add_test(NAME contract.suite_test_names_carry_the_plugin
+         COMMAND bash -c "$<TARGET_FILE:searcher_contract_test> --gtest_list_tests | grep -q 'EmptyMapGivesAStraightFeasibleTrajectory/test_line ' && ! $<TARGET_FILE:searcher_contract_test> --gtest_list_tests | grep -q Bundled && echo PASS")
+set_tests_properties(contract.suite_test_names_carry_the_plugin PROPERTIES PASS_REGULAR_EXPRESSION "PASS"
   ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR}")
-set_tests_properties(contract.suite_names_a_searcher_that_throws PROPERTIES
-  ENVIRONMENT "POIPLAN_CONTRACT_PLUGIN=test_line;POIPLAN_CONTRACT_PLUGIN_PATH=${TEST_PLUGIN_DIR};POIPLAN_CONTRACT_PARAMS=fault=throw_int")
+
+# Every plugin exports its entry point alone (poiplan_add_plugin's version script; issue 25).
+add_test(NAME contract.plugins_export_only_their_entry_point
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_symbols.sh ${POIPLAN_PLUGIN_BUILD_DIR}
+                 ${TEST_PLUGIN_DIR} ${TEST_BAD_PLUGIN_DIR})
+set_tests_properties(contract.plugins_export_only_their_entry_point PROPERTIES PASS_REGULAR_EXPRESSION "PASS")

@@ -265,6 +265,10 @@ std::vector<std::string> optimizersToTest() {
   return contract::pluginsToTest({"nlopt_lbfgs", "ipopt", "ego_rebound"});
 }
 
+/// A check of the suite (its rule, what the optimizer broke or "") as one failure line that names
+/// the optimizer, the rule and what it broke; `...` may add a context.
+#define EXPECT_KEPT(rule, ...) expectKept(__FILE__, __LINE__, rule, __VA_ARGS__)
+
 class OptimizerContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
@@ -272,6 +276,14 @@ class OptimizerContract : public ::testing::TestWithParam<std::string> {
     if (contract::bundledRun())
       GTEST_SKIP() << "optimizer plugin '" << GetParam() << "' is not built";
     FAIL() << contract::whyMissing(registry(), PluginKind::kOptimizer, GetParam());
+  }
+  /// "optimizer 'NAME'", for failure lines.
+  std::string who() const { return "optimizer '" + GetParam() + "'"; }
+  void expectKept(const char* file, int line, const std::string& rule, const std::string& broken,
+                  const std::string& context = "") const {
+    if (broken.empty()) return;
+    ADD_FAILURE_AT(file, line) << contract::breach(
+        who(), rule, context.empty() ? broken : context + ": " + broken);
   }
 
   /// The plugin at its defaults and the overrides of POIPLAN_CONTRACT_PARAMS.
@@ -289,79 +301,112 @@ class OptimizerContract : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(OptimizerContract, KeepsTheContractOnAnEmptyMap) {
-  const Scene scene = emptyScene();
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, straightLine(0.0, 1.5)), "");
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = emptyScene();
+    EXPECT_KEPT("a result keeps the contract on an empty map",
+                checkUnlimited(maker(), *scene.map, straightLine(0.0, 1.5)));
+    EXPECT_KEPT("a result keeps the contract on an empty map",
+                checkUnlimited(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, KeepsTheContractNearAnObstacle) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.0, 1.5);  // 0.25 m from the pillar
-  ASSERT_LT(groundTruthClearance(input, scene.obstacles), 0.3);
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input), "");
-  OptimizeRequest strong;
-  strong.obstacle_weight_scale = kStrongPush;
-  strong.feasibility_weight_scale = kStrongPush;
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input, strong), "") << "with weight scales 10";
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.0, 1.5);  // 0.25 m from the pillar
+    ASSERT_LT(groundTruthClearance(input, scene.obstacles), 0.3);
+    EXPECT_KEPT("a result keeps the contract near an obstacle",
+                checkUnlimited(maker(), *scene.map, input));
+    OptimizeRequest strong;
+    strong.obstacle_weight_scale = kStrongPush;
+    strong.feasibility_weight_scale = kStrongPush;
+    EXPECT_KEPT("a result keeps the contract near an obstacle",
+                checkUnlimited(maker(), *scene.map, input, strong), "with weight scales 10");
+  });
 }
 
 TEST_P(OptimizerContract, KeepsTheContractWhenTheInputCollides) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.3, 1.5);  // through the pillar
-  ASSERT_LT(groundTruthClearance(input, scene.obstacles), kRes);
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input), "");
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.3, 1.5);  // through the pillar
+    ASSERT_LT(groundTruthClearance(input, scene.obstacles), kRes);
+    EXPECT_KEPT("a result keeps the contract when the input collides",
+                checkUnlimited(maker(), *scene.map, input));
+    EXPECT_KEPT("a result keeps the contract when the input collides",
+                checkUnlimited(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, StopsOnceItsDeadlineHasExpiredAndSaysSo) {
-  const Scene scene = pillarScene();
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 0), "");
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 3), "");
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, fromAMovingStart(), 1), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 0));
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 3));
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, fromAMovingStart(), 1));
+  });
 }
 
 TEST_P(OptimizerContract, EqualInputsGiveEqualResults) {
-  const Scene scene = pillarScene();
-  EXPECT_EQ(checkDeterministic(maker(), *scene.map, straightLine(0.3, 1.5)), "");
-  EXPECT_EQ(checkDeterministic(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    EXPECT_KEPT("equal inputs give equal results",
+                checkDeterministic(maker(), *scene.map, straightLine(0.3, 1.5)));
+    EXPECT_KEPT("equal inputs give equal results",
+                checkDeterministic(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, KeepsFreeControlPointsInTheWorkspace) {
-  // The slab pushes a line 0.5 m under it towards the floor of the workspace (z = 0.15).
-  const Scene scene = slabScene();
-  const auto input = straightLine(0.0, 0.5);
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, input, kWorkspace, 1.0), "");
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, input, kWorkspace, kStrongPush), "");
-  // A start outside the workspace widens it to the fixed control points; no failure for that.
-  const auto low = connection(rest(Vec3(0, 0, 0.05)), rest(Vec3(10, 0, 0.5)), 7.0);
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, low, kWorkspace, kStrongPush), "");
+  contract::guarded(who(), [&] {
+    // The slab pushes a line 0.5 m under it towards the floor of the workspace (z = 0.15).
+    const Scene scene = slabScene();
+    const auto input = straightLine(0.0, 0.5);
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, input, kWorkspace, 1.0));
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, input, kWorkspace, kStrongPush));
+    // A start outside the workspace widens it to the fixed control points; no failure for that.
+    const auto low = connection(rest(Vec3(0, 0, 0.05)), rest(Vec3(10, 0, 0.5)), 7.0);
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, low, kWorkspace, kStrongPush));
+  });
 }
 
-INSTANTIATE_TEST_SUITE_P(Optimizers, OptimizerContract, ::testing::ValuesIn(optimizersToTest()),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+// No prefix: a check is OptimizerContract.<check>/<optimizer>.
+INSTANTIATE_TEST_SUITE_P(, OptimizerContract, ::testing::ValuesIn(optimizersToTest()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           return contract::testName(param_info.param);
+                         });
 
 // --- quality of the bundled optimizers (not part of the contract) ------------------------
 
 class OptimizerQuality : public OptimizerContract {};
 
 TEST_P(OptimizerQuality, DoesNotReduceTheGroundTruthClearanceNearAnObstacle) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.0, 1.5);
-  const double before = groundTruthClearance(input, scene.obstacles);
-  const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
-  ASSERT_EQ(checkResult(r, input), "");
-  EXPECT_GE(groundTruthClearance(r.trajectory, scene.obstacles), before - 1e-6) << r.stop_reason;
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.0, 1.5);
+    const double before = groundTruthClearance(input, scene.obstacles);
+    const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
+    ASSERT_EQ(checkResult(r, input), "");
+    EXPECT_GE(groundTruthClearance(r.trajectory, scene.obstacles), before - 1e-6) << r.stop_reason;
+  });
 }
 
 TEST_P(OptimizerQuality, LeavesAStraightLineInAnEmptyMapOnIt) {
-  const Scene scene = emptyScene();
-  const auto input = straightLine(0.5, 1.5);
-  const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
-  ASSERT_EQ(checkResult(r, input), "");
-  for (const auto& s : r.trajectory.sampleEvery(0.05)) {
-    EXPECT_NEAR(s.p.y(), 0.5, 1e-3) << "t = " << s.t;
-    EXPECT_NEAR(s.p.z(), 1.5, 1e-3) << "t = " << s.t;
-  }
+  contract::guarded(who(), [&] {
+    const Scene scene = emptyScene();
+    const auto input = straightLine(0.5, 1.5);
+    const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
+    ASSERT_EQ(checkResult(r, input), "");
+    for (const auto& s : r.trajectory.sampleEvery(0.05)) {
+      EXPECT_NEAR(s.p.y(), 0.5, 1e-3) << "t = " << s.t;
+      EXPECT_NEAR(s.p.z(), 1.5, 1e-3) << "t = " << s.t;
+    }
+  });
 }
 
 std::vector<std::string> bundledForQuality() {

@@ -3,6 +3,13 @@
 // over one third-party searcher (contract_support.hpp: POIPLAN_CONTRACT_PLUGIN),
 // which gets d_sear = 0.2 m and no time budget of its own when it declares them.
 //
+// The suite names no plugin: what it expects of one follows from what the plugin declares (a
+// searcher that declares `poi_source` = path records its POIs along its trajectory). Checks of
+// one plugin's own rules live in that plugin's tests (plugins/*/tests). Every failure is one
+// line that names the searcher and the rule it broke (contract::breach); whatever a searcher
+// throws is named with its type, and a call that does not return within the hang guard
+// (contract::hangGuard, 20 s) is a failure, not a hang.
+//
 // Maps: the header-only reference map (tests/support/reference_map.hpp) and, in
 // the poiplan tree, each bundled map plugin (heuristic_map, esdf_map, point_map;
 // skipped when not built). Scenes are small and their obstacles sit on voxel centres, so the
@@ -17,10 +24,8 @@
 // dense sample must be at least d_sear - (sqrt(3)/2 + 1/4) voxel.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <future>
 #include <functional>
 #include <limits>
 #include <map>
@@ -55,23 +60,27 @@ struct SearcherCase {
 
 std::vector<SearcherCase> searcherCases() {
   if (const auto one = contract::pluginUnderTest()) return {{*one, *one, {}}};
-  std::vector<SearcherCase> cases{{"hybrid_astar", "hybrid_astar", {}},
-                                  {"astar", "astar", {}},
-                                  {"jps", "jps", {}}};
+  std::vector<SearcherCase> cases{
+      {"hybrid_astar", "hybrid_astar", {}}, {"astar", "astar", {}}, {"jps", "jps", {}}};
   // Anytime planners stop at the iteration limit (deterministic). No searcher gets a
   // wall-clock budget here (makeSearcher): counts end every search, so no verdict depends on
   // the machine's speed.
   for (const char* planner : {"RRTConnect", "RRTstar", "InformedRRTstar", "BITstar"})
-    cases.push_back({std::string("ompl_") + planner, "ompl",
+    cases.push_back({std::string("ompl_") + planner,
+                     "ompl",
                      {{"planner", std::string(planner)},
                       {"max_iterations", std::int64_t{600}},
                       {"range", 1.5}}});
   return cases;
 }
 
-void PrintTo(const SearcherCase& c, std::ostream* os) { *os << c.label; }
+void PrintTo(const SearcherCase& c, std::ostream* os) {
+  *os << c.label;
+}
 
-State rest(const Vec3& p) { return State{p, Vec3::Zero(), Vec3::Zero()}; }
+State rest(const Vec3& p) {
+  return State{p, Vec3::Zero(), Vec3::Zero()};
+}
 
 /// A scene: the map under test and the ground-truth obstacle points.
 struct Scene {
@@ -83,40 +92,29 @@ struct Scene {
 
 using ContractParam = std::tuple<SearcherCase, std::string /*map*/>;
 
-/// One failure line per broken rule, not one per sample: counts the samples that break the
-/// rule and reports how many, with the first, when it goes out of scope (a start 0.5 m off
-/// used to print the same line for each of 360 samples).
-class RuleTally {
- public:
-  explicit RuleTally(std::string rule) : rule_(std::move(rule)) {}
-  RuleTally(const RuleTally&) = delete;
-  RuleTally& operator=(const RuleTally&) = delete;
-  /// `describe()` names the sample; called only for the first that breaks the rule.
-  template <class Describe>
-  void check(bool ok, Describe describe) {
-    if (!ok && broken_++ == 0) first_ = describe();
-  }
-  ~RuleTally() {
-    if (broken_ > 0)
-      ADD_FAILURE() << rule_ << ": broken at " << broken_ << " sample(s); the first: " << first_;
-  }
+using contract::RuleTally;
 
- private:
-  std::string rule_;
-  std::size_t broken_ = 0;
-  std::string first_;
-};
-
+/// A position to the millimetre.
 std::string str(const Vec3& p) {
-  std::ostringstream os;
-  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return os.str();
+  return "(" + contract::rounded(p.x()) + ", " + contract::rounded(p.y()) + ", " +
+         contract::rounded(p.z()) + ")";
 }
 
 class SearcherContract : public ::testing::TestWithParam<ContractParam> {
  protected:
   const SearcherCase& searcherCase() const { return std::get<0>(GetParam()); }
   const std::string& mapName() const { return std::get<1>(GetParam()); }
+  /// "searcher 'NAME'", for failure lines.
+  std::string who() const { return "searcher '" + searcherCase().plugin + "'"; }
+  /// "it returned STATUS (message)", for failure lines.
+  static std::string returned(const SearchResult& r) {
+    return std::string("it returned ") + toString(r.status) +
+           (r.message.empty() ? std::string() : " (" + r.message + ")");
+  }
+  /// A failure line: this searcher broke `rule`, and how.
+  std::string broke(const std::string& rule, const std::string& how = "") const {
+    return contract::breach(who(), rule, how);
+  }
 
   void SetUp() override {
     if (!contract::hasPlugin(registry(), PluginKind::kSearcher, searcherCase().plugin)) {
@@ -132,49 +130,49 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     }
   }
 
-  PluginPtr<Searcher> makeSearcher(std::uint64_t seed = 7,
-                                   const std::map<std::string, ParamValue>& extra = {}) const {
+  /// The searcher's parameters: its defaults, the suite's scene settings where it declares
+  /// them, the case's and POIPLAN_CONTRACT_PARAMS.
+  ParamSet params() const {
     const PluginInfo& info = registry().find(PluginKind::kSearcher, searcherCase().plugin);
     const ParamSchema& schema = info.descriptor.schema;
     ParamSet p = ParamSet::defaults(schema, "searcher '" + searcherCase().plugin + "'");
     contract::setIfDeclared(schema, &p, "d_sear", kDSear);
     contract::setIfDeclared(schema, &p, "time_budget_ms", 0.0);
     for (const auto& [k, v] : searcherCase().params) p.set(k, v);
-    for (const auto& [k, v] : extra) p.set(k, v);
     contract::applyOverrides(schema, &p);
-    PluginContext ctx;
-    ctx.seed = seed;
-    return registry().makeSearcher(searcherCase().plugin, p, ctx);
+    return p;
   }
 
-  /// searcher.search(), with whatever it throws reported as a breach of the rule that a
-  /// searcher reports failure in its result, naming the plugin and what was thrown (gtest alone
-  /// says "Unknown C++ exception" for a thrown int). The result is then a failure (kNoPath, the
-  /// message says why), so the test's own checks go on.
+  PluginPtr<Searcher> makeSearcher(std::uint64_t seed = 7) const {
+    PluginContext ctx;
+    ctx.seed = seed;
+    return registry().makeSearcher(searcherCase().plugin, params(), ctx);
+  }
+
+  /// Whether the searcher declares that it records its POIs along its trajectory
+  /// (`poi_source` = path): then the POIs give the distance along it (checkPois).
+  bool recordsAlongItsPath() const {
+    const PluginInfo& info = registry().find(PluginKind::kSearcher, searcherCase().plugin);
+    const ParamSpec* spec = info.descriptor.schema.find("poi_source");
+    return spec && spec->type == poiplan::ParamType::kString &&
+           params().getString("poi_source") == "path";
+  }
+
+  /// searcher.search() under the suite's guard (contract::withinGuard): what it throws is one
+  /// failure line naming the searcher, the rule and the thrown type, and ends the test; a call
+  /// that does not return within the hang guard fails the check with the rule named.
   SearchResult search(Searcher& searcher, const Map& map, const State& start, const State& goal,
                       const Deadline& deadline) const {
-    std::string what;
-    try {
-      return searcher.search(map, start, goal, deadline);
-    } catch (const std::exception& e) {
-      what = std::string("a std::exception: ") + e.what();
-    } catch (...) {
-      what = "an exception of a type that is not std::exception";
-    }
-    ADD_FAILURE() << "searcher '" << searcherCase().plugin << "' threw " << what
-                  << "; a searcher reports failure through SearchResult's status and message, "
-                     "and never throws out of search()";
-    SearchResult r;
-    r.status = SearchStatus::kNoPath;
-    r.message = "threw " + what;
-    return r;
+    return contract::withinGuard(who(), "search()",
+                                 [&] { return searcher.search(map, start, goal, deadline); });
   }
 
   Scene makeScene(const PointList& obstacles, const Box3& bounds = kBounds) const {
     Scene s;
     s.obstacles = obstacles;
     if (mapName() == "reference") {
-      s.reference = std::make_unique<test::ReferenceMap>(test::ReferenceMap::Config{kRes, kDMap, 0.0});
+      s.reference =
+          std::make_unique<test::ReferenceMap>(test::ReferenceMap::Config{kRes, kDMap, 0.0});
       s.reference->reset(bounds);
       s.reference->insertObstacles(obstacles);
     } else {
@@ -190,7 +188,8 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   }
 
   /// Voxel centres of the grid (kRes over kBounds) inside `box`, minus those `keep_out` holds.
-  static PointList boxPoints(const Box3& box, const std::function<bool(const Vec3&)>& hole = nullptr) {
+  static PointList boxPoints(const Box3& box,
+                             const std::function<bool(const Vec3&)>& hole = nullptr) {
     PointList pts;
     auto first = [](double lo) { return (std::ceil(lo / kRes - 0.5 - 1e-9) + 0.5) * kRes; };
     for (double z = first(box.min().z()); z <= box.max().z() + 1e-9; z += kRes)
@@ -216,20 +215,27 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   /// Everything a successful result must satisfy.
   void checkSuccess(const SearchResult& r, const Scene& scene, const State& start,
                     const State& goal) const {
-    ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+    ASSERT_TRUE(r.ok()) << broke("a free query with a path is solved",
+                                 std::string(toString(r.status)) + ": " + r.message);
     const Vehicle vehicle;
     const auto& traj = r.trajectory;
-    ASSERT_FALSE(traj.empty());
+    ASSERT_FALSE(traj.empty()) << broke("a successful search returns a trajectory", "it is empty");
     const auto s0 = traj.sample(0.0), s1 = traj.sample(traj.duration());
-    EXPECT_LT((s0.p - start.p).norm(), 1e-9);
-    EXPECT_LT((s0.v - start.v).norm(), 1e-9);
-    EXPECT_LT((s0.a - start.a).norm(), 1e-9);
-    EXPECT_LT((s1.p - goal.p).norm(), 1e-6);
-    EXPECT_LT((s1.v - goal.v).norm(), 1e-6);
-    EXPECT_LT((s1.a - goal.a).norm(), 1e-6);
+    const auto off = [](const Vec3& got, const Vec3& want) {
+      return str(got) + ", " + contract::rounded((got - want).norm(), 6) + " from " + str(want);
+    };
+    const char* kStarts = "the trajectory starts at the start state (1e-9)";
+    const char* kEnds = "the trajectory ends at the goal state (1e-6)";
+    EXPECT_LT((s0.p - start.p).norm(), 1e-9) << broke(kStarts, "position " + off(s0.p, start.p));
+    EXPECT_LT((s0.v - start.v).norm(), 1e-9) << broke(kStarts, "velocity " + off(s0.v, start.v));
+    EXPECT_LT((s0.a - start.a).norm(), 1e-9)
+        << broke(kStarts, "acceleration " + off(s0.a, start.a));
+    EXPECT_LT((s1.p - goal.p).norm(), 1e-6) << broke(kEnds, "position " + off(s1.p, goal.p));
+    EXPECT_LT((s1.v - goal.v).norm(), 1e-6) << broke(kEnds, "velocity " + off(s1.v, goal.v));
+    EXPECT_LT((s1.a - goal.a).norm(), 1e-6) << broke(kEnds, "acceleration " + off(s1.a, goal.a));
     double worst_v = 0, worst_a = 0, clearance = std::numeric_limits<double>::infinity();
     {
-      RuleTally inside("the trajectory stays inside the map bounds");
+      RuleTally inside(broke("the trajectory stays inside the map bounds"));
       for (const auto& s : traj.sampleEvery(0.01)) {
         worst_v = std::max(worst_v, s.v.norm());
         worst_a = std::max(worst_a, s.a.norm());
@@ -238,14 +244,30 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
         inside.check(kBounds.contains(s.p), [&] { return str(s.p); });
       }
     }
-    EXPECT_LE(worst_v, vehicle.max_vel + 1e-6);
-    EXPECT_LE(worst_a, vehicle.max_acc + 1e-6);
-    EXPECT_GE(clearance, kDSear - kClearanceTol);
-    ASSERT_GE(r.waypoints.size(), 2u);
-    EXPECT_LT((r.waypoints.front() - start.p).norm(), 1e-9);
-    EXPECT_LT((r.waypoints.back() - goal.p).norm(), 1e-9);
-    EXPECT_GT(r.generated_nodes + r.expanded_nodes, 0u);
-    EXPECT_GE(r.time_ms, 0.0);
+    EXPECT_LE(worst_v, vehicle.max_vel + 1e-6)
+        << broke("the trajectory keeps vehicle.max_vel",
+                 "speed " + contract::rounded(worst_v) + " m/s, max_vel " +
+                     contract::rounded(vehicle.max_vel) + " m/s");
+    EXPECT_LE(worst_a, vehicle.max_acc + 1e-6)
+        << broke("the trajectory keeps vehicle.max_acc",
+                 "acceleration " + contract::rounded(worst_a) + " m/s^2, max_acc " +
+                     contract::rounded(vehicle.max_acc) + " m/s^2");
+    EXPECT_GE(clearance, kDSear - kClearanceTol)
+        << broke("the trajectory keeps d_sear from the obstacles",
+                 "true clearance " + contract::rounded(clearance) + " m, d_sear " +
+                     contract::rounded(kDSear) + " m less " + contract::rounded(kClearanceTol) +
+                     " m of sampling tolerance");
+    const char* kWaypoints = "the waypoints run from the start to the goal";
+    ASSERT_GE(r.waypoints.size(), 2u)
+        << broke(kWaypoints, std::to_string(r.waypoints.size()) + " waypoint(s)");
+    EXPECT_LT((r.waypoints.front() - start.p).norm(), 1e-9)
+        << broke(kWaypoints, "the first is " + off(r.waypoints.front(), start.p));
+    EXPECT_LT((r.waypoints.back() - goal.p).norm(), 1e-9)
+        << broke(kWaypoints, "the last is " + off(r.waypoints.back(), goal.p));
+    EXPECT_GT(r.generated_nodes + r.expanded_nodes, 0u)
+        << broke("a search counts its nodes", "generated_nodes and expanded_nodes are 0");
+    EXPECT_GE(r.time_ms, 0.0) << broke("time_ms is not negative",
+                                       contract::rounded(r.time_ms) + " ms");
     checkPois(r, scene);
   }
 
@@ -253,13 +275,14 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     const Map& map = scene.map();
     std::set<std::tuple<long, long, long>> seen;
     {
-      RuleTally occupied("a POI is an occupied voxel"), centre("a POI is a voxel centre"),
-          unique("POIs are unique");
+      RuleTally occupied(broke("a POI is an occupied voxel")),
+          centre(broke("a POI is a voxel centre")), unique(broke("POIs are unique"));
       for (const auto& p : r.pois) {
         occupied.check(map.occupancy(p) == Occupancy::kOccupied, [&] { return str(p); });
         centre.check(isVoxelCentre(p, map), [&] { return str(p); });
         unique.check(seen.insert({std::lround(p.x() / kRes * 2), std::lround(p.y() / kRes * 2),
-                                  std::lround(p.z() / kRes * 2)}).second,
+                                  std::lround(p.z() / kRes * 2)})
+                         .second,
                      [&] { return str(p); });
       }
     }
@@ -269,41 +292,50 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
       return false;
     };
     // The searched path's own positions inside the band contributed their closest voxel.
-    RuleTally waypoint_pois("every waypoint inside the band contributed its closest voxel");
+    RuleTally waypoint_pois(broke(
+        "every waypoint inside the band adds its closest obstacle (closestObstacle) to the POIs"));
     for (const auto& w : r.waypoints) {
       const DistanceResult d = map.longTermDistance(w);
       if (!d.valid || !(d.distance < map.bandWidth())) continue;  // not inside the band
       if (const auto c = map.closestObstacle(w))
         waypoint_pois.check(isPoi(*c), [&] { return "waypoint " + str(w); });
     }
-    // Searchers that record along their final trajectory (hybrid A*: every primitive sample;
-    // OMPL: the final path) approximate the distance along it: d_S ~ d_O inside the band.
-    const bool along_path = searcherCase().plugin == "hybrid_astar" || searcherCase().plugin == "ompl";
-    if (!along_path || scene.obstacles.empty()) return;
+    // A searcher that declares it records along its trajectory (poi_source = path) approximates
+    // the distance along it: d_S ~ d_O inside the band, and its POIs lie near the path.
+    if (!recordsAlongItsPath() || scene.obstacles.empty()) return;
     const double slack = (std::sqrt(3.0) + 0.25) * kRes;
-    RuleTally near("the POIs give the distance along the trajectory inside the band (d_S ~ d_O)");
+    RuleTally near(broke(
+        "with poi_source = path, the POIs give the distance along the trajectory inside the band "
+        "(d_S ~ d_O)"));
     for (const auto& s : r.trajectory.sampleEvery(0.01)) {
       const double d = groundTruthDistance(s.p, scene.obstacles);
       if (d > kDMap - 2 * kRes) continue;
       double d_s = std::numeric_limits<double>::infinity();
       for (const auto& p : r.pois) d_s = std::min(d_s, (p - s.p).norm());
       near.check(d_s <= d + slack, [&] {
-        return "at " + str(s.p) + ": nearest POI " + std::to_string(d_s) + " m, true " +
-               std::to_string(d) + " m";
+        return "at " + str(s.p) + ": nearest POI " + contract::rounded(d_s) + " m, true " +
+               contract::rounded(d) + " m";
       });
     }
-    if (searcherCase().plugin == "ompl") {
-      // Its POIs come from the final path only: each lies within the band of it.
-      for (const auto& p : r.pois) {
-        double d = std::numeric_limits<double>::infinity();
-        for (const auto& s : r.trajectory.samplePositionsByArcLength(0.5 * kRes)) d = std::min(d, (p - s).norm());
-        for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
-          const Vec3 a = r.waypoints[i], b = r.waypoints[i + 1];
-          const double t = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
-          d = std::min(d, (p - (a + t * (b - a))).norm());
-        }
-        EXPECT_LE(d, map.bandWidth() + 0.5 * std::sqrt(3.0) * kRes + 0.25 * kRes) << p.transpose();
+    // Its POIs come from the path: each lies within the band of the trajectory or of the
+    // polyline through its waypoints.
+    const double reach = map.bandWidth() + 0.5 * std::sqrt(3.0) * kRes + 0.25 * kRes;
+    RuleTally from_path(
+        broke("with poi_source = path, every POI lies within the band of the path"));
+    for (const auto& p : r.pois) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& s : r.trajectory.samplePositionsByArcLength(0.5 * kRes))
+        d = std::min(d, (p - s).norm());
+      for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+        const Vec3 a = r.waypoints[i], b = r.waypoints[i + 1];
+        const double t =
+            std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
+        d = std::min(d, (p - (a + t * (b - a))).norm());
       }
+      from_path.check(d <= reach, [&] {
+        return "POI " + str(p) + " is " + contract::rounded(d) + " m from the path (allowed " +
+               contract::rounded(reach) + " m)";
+      });
     }
   }
 
@@ -326,214 +358,200 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
 };
 
 TEST_P(SearcherContract, EmptyMapGivesAStraightFeasibleTrajectory) {
-  const Scene scene = makeScene({});
-  const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.5, 1.2));
-  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
-  checkSuccess(r, scene, start, goal);
-  const Vec3 u = (goal.p - start.p).normalized();
-  RuleTally straight("in an empty map the trajectory keeps to the straight line (1 mm)");
-  for (const auto& s : r.trajectory.sampleEvery(0.01)) {
-    const Vec3 rel = s.p - start.p;
-    straight.check((rel - rel.dot(u) * u).norm() < 1e-3,
-                   [&] { return "t = " + std::to_string(s.t) + " s at " + str(s.p); });
-  }
-  EXPECT_TRUE(r.pois.empty());
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene({});
+    const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.5, 1.2));
+    const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
+    checkSuccess(r, scene, start, goal);
+    const Vec3 u = (goal.p - start.p).normalized();
+    {
+      RuleTally straight(broke("in an empty map the trajectory keeps to the straight line (1 mm)"));
+      for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+        const Vec3 rel = s.p - start.p;
+        straight.check((rel - rel.dot(u) * u).norm() < 1e-3,
+                       [&] { return "t = " + contract::rounded(s.t, 2) + " s at " + str(s.p); });
+      }
+    }
+    EXPECT_TRUE(r.pois.empty()) << broke("an empty map gives no POIs",
+                                         std::to_string(r.pois.size()) + " POI(s)");
+  });
 }
 
 TEST_P(SearcherContract, SingleWallGoesAround) {
-  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
-  const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.0, 1.0));
-  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
-  checkSuccess(r, scene, start, goal);
-  bool crossed = false;
-  for (const auto& s : r.trajectory.sampleEvery(0.005))
-    if (std::abs(s.p.x() - 3.0) < 0.02) {
-      crossed = true;
-      EXPECT_GT(std::abs(s.p.y() - 2.0), 1.0 + kDSear - kClearanceTol) << s.p.transpose();
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
+    const State start = rest(Vec3(1.0, 2.0, 1.0)), goal = rest(Vec3(5.0, 2.0, 1.0));
+    const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
+    checkSuccess(r, scene, start, goal);
+    bool crossed = false;
+    {
+      RuleTally around(broke("a path around a wall passes its ends at d_sear"));
+      for (const auto& s : r.trajectory.sampleEvery(0.005))
+        if (std::abs(s.p.x() - 3.0) < 0.02) {
+          crossed = true;
+          around.check(std::abs(s.p.y() - 2.0) > 1.0 + kDSear - kClearanceTol,
+                       [&] { return "it crosses at " + str(s.p); });
+        }
     }
-  EXPECT_TRUE(crossed);
-  // A path that comes inside the band has POIs (which ones: checkPois). Recording along the
-  // path (poi_source: path), one that keeps beyond the band has none, rightly.
-  bool near = false;
-  for (const auto& s : r.trajectory.sampleEvery(0.01)) {
-    const DistanceResult d = scene.map().longTermDistance(s.p);
-    near |= d.valid && d.distance < scene.map().bandWidth();
-  }
-  if (near) EXPECT_FALSE(r.pois.empty());
+    EXPECT_TRUE(crossed) << broke("a path to a goal behind a wall passes the wall's plane");
+    // A path that comes inside the band has POIs (which ones: checkPois). Recording along the
+    // path (poi_source: path), one that keeps beyond the band has none, rightly.
+    bool near = false;
+    for (const auto& s : r.trajectory.sampleEvery(0.01)) {
+      const DistanceResult d = scene.map().longTermDistance(s.p);
+      near |= d.valid && d.distance < scene.map().bandWidth();
+    }
+    if (near) {
+      EXPECT_FALSE(r.pois.empty()) << broke("a path that comes inside the band has POIs");
+    }
+  });
 }
 
 TEST_P(SearcherContract, DoorInAWallGoesThroughIt) {
-  const Scene scene = makeScene(wallWithDoor());
-  const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
-  const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
-  checkSuccess(r, scene, start, goal);
-  for (const auto& s : r.trajectory.sampleEvery(0.005))
-    if (std::abs(s.p.x() - 3.0) < 0.02) {
-      EXPECT_LT(std::abs(s.p.y() - 2.0), 0.4) << s.p.transpose();
-      EXPECT_LT(std::abs(s.p.z() - 1.0), 0.4) << s.p.transpose();
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene(wallWithDoor());
+    const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
+    const SearchResult r = search(*makeSearcher(), scene.map(), start, goal, Deadline());
+    checkSuccess(r, scene, start, goal);
+    {
+      RuleTally door(broke("the only way through a wall is its door"));
+      for (const auto& s : r.trajectory.sampleEvery(0.005))
+        if (std::abs(s.p.x() - 3.0) < 0.02)
+          door.check(std::abs(s.p.y() - 2.0) < 0.4 && std::abs(s.p.z() - 1.0) < 0.4,
+                     [&] { return "it crosses at " + str(s.p); });
     }
-  EXPECT_FALSE(r.pois.empty());
+    EXPECT_FALSE(r.pois.empty()) << broke("a path through a door inside the band has POIs");
+  });
 }
 
 TEST_P(SearcherContract, StartsFromAMovingState) {
-  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
-  const State start{Vec3(1.0, 2.0, 1.0), Vec3(1.2, 0.4, 0.1), Vec3(0.4, -0.3, 0.0)};
-  const State goal = rest(Vec3(5.0, 2.0, 1.0));
-  checkSuccess(search(*makeSearcher(), scene.map(), start, goal, Deadline()), scene, start, goal);
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
+    const State start{Vec3(1.0, 2.0, 1.0), Vec3(1.2, 0.4, 0.1), Vec3(0.4, -0.3, 0.0)};
+    const State goal = rest(Vec3(5.0, 2.0, 1.0));
+    checkSuccess(search(*makeSearcher(), scene.map(), start, goal, Deadline()), scene, start, goal);
+  });
 }
 
 TEST_P(SearcherContract, InfeasibleEndpointsGetTheirStatus) {
-  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.55, 1.55, 0.55), Vec3(3.45, 2.45, 1.45))));
-  auto searcher = makeSearcher();
-  const State free = rest(Vec3(1.0, 1.0, 1.0));
-  struct Case {
-    State start, goal;
-    SearchStatus expected;
-    const char* what;
-  };
-  const Case cases[] = {
-      {rest(Vec3(3.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible, "start inside an obstacle"},
-      {free, rest(Vec3(3.0, 2.0, 1.0)), SearchStatus::kGoalInfeasible, "goal inside an obstacle"},
-      {rest(Vec3(3.0, 2.0, 1.55)), free, SearchStatus::kStartInfeasible, "start closer than d_sear"},
-      {free, rest(Vec3(3.58, 2.0, 1.0)), SearchStatus::kGoalInfeasible, "goal closer than d_sear"},
-      {rest(Vec3(-1.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible, "start out of bounds"},
-      {free, rest(Vec3(5.0, 2.0, 2.5)), SearchStatus::kGoalInfeasible, "goal out of bounds"},
-      {State{free.p, Vec3(4.0, 0, 0), Vec3::Zero()}, rest(Vec3(5, 3, 1)), SearchStatus::kStartInfeasible,
-       "start faster than max_vel"},
-  };
-  for (const auto& c : cases) {
-    const SearchResult r = search(*searcher, scene.map(), c.start, c.goal, Deadline());
-    EXPECT_EQ(r.status, c.expected) << c.what << ": " << toString(r.status) << " " << r.message;
-    EXPECT_FALSE(r.message.empty()) << c.what;
-  }
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene(boxPoints(Box3(Vec3(2.55, 1.55, 0.55), Vec3(3.45, 2.45, 1.45))));
+    auto searcher = makeSearcher();
+    const State free = rest(Vec3(1.0, 1.0, 1.0));
+    struct Case {
+      State start, goal;
+      SearchStatus expected;
+      const char* what;
+    };
+    const Case cases[] = {
+        {rest(Vec3(3.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible,
+         "start inside an obstacle"},
+        {free, rest(Vec3(3.0, 2.0, 1.0)), SearchStatus::kGoalInfeasible, "goal inside an obstacle"},
+        {rest(Vec3(3.0, 2.0, 1.55)), free, SearchStatus::kStartInfeasible,
+         "start closer than d_sear"},
+        {free, rest(Vec3(3.58, 2.0, 1.0)), SearchStatus::kGoalInfeasible,
+         "goal closer than d_sear"},
+        {rest(Vec3(-1.0, 2.0, 1.0)), free, SearchStatus::kStartInfeasible, "start out of bounds"},
+        {free, rest(Vec3(5.0, 2.0, 2.5)), SearchStatus::kGoalInfeasible, "goal out of bounds"},
+        {State{free.p, Vec3(4.0, 0, 0), Vec3::Zero()}, rest(Vec3(5, 3, 1)),
+         SearchStatus::kStartInfeasible, "start faster than max_vel"},
+    };
+    for (const auto& c : cases) {
+      const SearchResult r = search(*searcher, scene.map(), c.start, c.goal, Deadline());
+      EXPECT_EQ(r.status, c.expected)
+          << broke(std::string("a ") + c.what + " is " + toString(c.expected), returned(r));
+      EXPECT_FALSE(r.message.empty()) << broke("a failure carries a message", c.what);
+    }
+  });
 }
 
 TEST_P(SearcherContract, UnreachableGoalEndsAtTheDeadline) {
-  const Box3 outer = shutBox();
-  const Scene scene = goalShutInABox();
-  const bool grid = searcherCase().plugin == "astar" || searcherCase().plugin == "jps";
-  const bool sampling = searcherCase().plugin == "ompl";
-  // The grid searchers must prove there is no path (no deadline). The others must stop at the
-  // deadline: one that expires after a number of polls, so that the verdict does not depend on
-  // the machine's speed. The sampling planners get no iteration limit, so only the deadline
-  // can end them.
-  constexpr std::int64_t kPolls = 2000;
-  std::int64_t polls = 0;
-  const Deadline deadline = grid ? Deadline() : Deadline::when([&] { return ++polls > kPolls; });
-  std::map<std::string, ParamValue> extra;
-  if (sampling) extra["max_iterations"] = std::int64_t{1000000000};
-  auto searcher = makeSearcher(7, extra);
-  const SearchResult r =
-      search(*searcher, scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), deadline);
-  if (grid) {
-    EXPECT_EQ(r.status, SearchStatus::kNoPath) << r.message;  // the grid is exhausted
-  } else {
+  contract::guarded(who(), [&] {
+    const Box3 outer = shutBox();
+    const Scene scene = goalShutInABox();
+    // A searcher either proves there is no path (kNoPath) or stops at the deadline
+    // (kBudgetExceeded): one that expires after a number of polls, so that the verdict does not
+    // depend on the machine's speed. Whether a plugin must prove it (a complete grid search) is
+    // its own tests' business.
+    constexpr std::int64_t kPolls = 2000;
+    std::int64_t polls = 0;
+    const Deadline deadline = Deadline::when([&] { return ++polls > kPolls; });
+    auto searcher = makeSearcher(7);
+    const SearchResult r =
+        search(*searcher, scene.map(), rest(Vec3(0.5, 0.5, 0.8)), rest(outer.center()), deadline);
     EXPECT_TRUE(r.status == SearchStatus::kNoPath || r.status == SearchStatus::kBudgetExceeded)
-        << toString(r.status) << ": " << r.message;
-    // Once expired() says so, the searcher stops: a few more polls at most (its message).
-    EXPECT_LE(polls, kPolls + 5);
-    if (sampling) {
-      EXPECT_GT(polls, kPolls) << "the planner stopped before its deadline";
-    }
-  }
-  EXPECT_FALSE(r.message.empty());
+        << broke("an unreachable goal ends in kNoPath or, at the deadline, kBudgetExceeded",
+                 returned(r));
+    // Once expired() says so, the searcher stops: a few more polls at most.
+    EXPECT_LE(polls, kPolls + 5) << broke(
+        "a searcher stops at the first poll that finds its deadline expired",
+        "it polled " + std::to_string(polls - kPolls - 1) +
+            " more times after the deadline expired (allowed 4)");
+    EXPECT_FALSE(r.message.empty()) << broke("a failure carries a message");
+  });
 }
 
 // A searcher must poll its deadline while it works (issue 25: one that never polled, and slept,
 // passed every check above, because they count polls only when there are some). On a query that
 // takes real work (a goal shut in a box), a deadline that never expires counts the polls: there
-// must be some. One that expired before the call must end the search with kBudgetExceeded: a
-// searcher that polls stops at its first poll, one that never polls completes its search and
-// returns something else. Neither verdict reads a clock; the wall-clock guard below only ends a
-// searcher that hangs, and names the rule.
+// must be some. One that expired before the call (Deadline::expiredNow(), which needs no poll
+// count and no clock) must end the search with kBudgetExceeded and no result claimed as a
+// success: a searcher that polls stops at its first poll, one that never polls completes its
+// search and returns something else. Neither verdict reads a clock; the hang guard of every
+// call (contract::withinGuard, 20 s) ends a searcher that never returns, naming the rule.
 TEST_P(SearcherContract, PollsItsDeadlineAndStopsWhenItHasExpired) {
-  const Scene scene = goalShutInABox();
-  const State start = rest(Vec3(0.5, 0.5, 0.8)), goal = rest(shutBox().center());
-  std::int64_t polls = 0;
-  const Deadline counting = Deadline::when([&] {
-    ++polls;
-    return false;
+  contract::guarded(who(), [&] {
+    const Scene scene = goalShutInABox();
+    const State start = rest(Vec3(0.5, 0.5, 0.8)), goal = rest(shutBox().center());
+    std::int64_t polls = 0;
+    const Deadline counting = Deadline::when([&] {
+      ++polls;
+      return false;
+    });
+    // A search that cannot succeed; the searcher's own limits (nodes, iterations) end it.
+    (void)search(*makeSearcher(7), scene.map(), start, goal, counting);
+    EXPECT_GT(polls, 0) << broke("a searcher polls its deadline while it works",
+                                 "it never called Deadline::expired() during a search that could "
+                                 "not reach its goal; poll it in the main loop");
+    const SearchResult r =
+        search(*makeSearcher(7), scene.map(), start, goal, Deadline::expiredNow());
+    EXPECT_EQ(r.status, SearchStatus::kBudgetExceeded)
+        << broke("a deadline that has expired ends the search with kBudgetExceeded",
+                 "given Deadline::expiredNow() " + returned(r) +
+                     "; poll Deadline::expired() and return kBudgetExceeded");
   });
-  // The sampling planners' own iteration limit ends this search.
-  (void)search(*makeSearcher(7), scene.map(), start, goal, counting);
-  EXPECT_GT(polls, 0) << "searcher '" << searcherCase().plugin
-                      << "' never polled its deadline (Deadline::expired()) during a search "
-                         "that could not reach its goal; poll it in the main loop";
-  auto searcher = makeSearcher(7);
-  auto pending = std::async(std::launch::async, [&] {
-    return search(*searcher, scene.map(), start, goal, Deadline::expiredNow());
-  });
-  constexpr int kHangGuardSeconds = 120;  // a hang guard only, never a verdict on speed
-  if (pending.wait_for(std::chrono::seconds(kHangGuardSeconds)) != std::future_status::ready) {
-    ADD_FAILURE() << "searcher '" << searcherCase().plugin << "' did not return within "
-                  << kHangGuardSeconds << " s of a deadline that had expired before the call";
-    std::abort();  // the searcher still runs on another thread; nothing else can be checked
-  }
-  const SearchResult r = pending.get();
-  EXPECT_EQ(r.status, SearchStatus::kBudgetExceeded)
-      << "searcher '" << searcherCase().plugin << "' given an expired deadline returned "
-      << toString(r.status) << " (" << r.message
-      << "); a searcher must poll Deadline::expired() and return kBudgetExceeded";
 }
 
 TEST_P(SearcherContract, SameSeedGivesTheSameResult) {
-  const Scene scene = makeScene(wallWithDoor());
-  const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
-  const SearchResult a = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
-  const SearchResult b = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
-  ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
-  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
-  {
-    RuleTally same("the same query gives the same waypoints");
-    for (std::size_t i = 0; i < a.waypoints.size(); ++i)
-      same.check(a.waypoints[i] == b.waypoints[i], [&] { return "waypoint " + std::to_string(i); });
-  }
-  EXPECT_EQ(a.trajectory.duration(), b.trajectory.duration());
-  const auto sa = a.trajectory.sampleEvery(0.05), sb = b.trajectory.sampleEvery(0.05);
-  ASSERT_EQ(sa.size(), sb.size());
-  {
-    RuleTally same("the same query gives the same trajectory");
-    for (std::size_t i = 0; i < sa.size(); ++i)
-      same.check(sa[i].p == sb[i].p, [&] { return "sample " + std::to_string(i); });
-  }
-  EXPECT_EQ(a.pois, b.pois);
-  EXPECT_EQ(a.expanded_nodes, b.expanded_nodes);
-  EXPECT_EQ(a.cost, b.cost);
-}
-
-// Hybrid A* only: its cost is the jerk energy plus rho times the duration, and never below the
-// cost of the best unconstrained connection, found here by brute force over durations.
-TEST_P(SearcherContract, HybridAStarCostIsBoundedBelowByTheOptimalConnection) {
-  if (searcherCase().plugin != "hybrid_astar") GTEST_SKIP() << "hybrid_astar only";
-  const PluginInfo& info = registry().find(PluginKind::kSearcher, "hybrid_astar");
-  const double rho = std::get<double>(info.descriptor.schema.find("time_weight")->default_value);
-  auto energy = [](const PolySegment& s) {  // Gauss-Legendre, exact for |j|^2 of a quintic
-    constexpr double kX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
-    constexpr double kW[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
-    double e = 0;
-    for (int i = 0; i < 3; ++i) e += kW[i] * s.sample(0.5 * s.duration * (kX[i] + 1)).j.squaredNorm();
-    return 0.5 * s.duration * e;
-  };
-  const Scene scene = makeScene(boxPoints(Box3(Vec3(2.95, 1.0, 0.0), Vec3(3.05, 3.0, 2.0))));
-  auto searcher = makeSearcher();
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> ux(0.5, 2.5), uy(0.5, 3.5), uz(0.5, 1.5), uv(-1, 1);
-  int checked = 0;
-  for (int k = 0; k < 8; ++k) {
-    const State start{Vec3(ux(rng), uy(rng), uz(rng)), Vec3(uv(rng), uv(rng), 0), Vec3::Zero()};
-    const State goal = rest(Vec3(ux(rng) + 3.0, uy(rng), uz(rng)));
-    const SearchResult r = search(*searcher, scene.map(), start, goal, Deadline());
-    if (!r.ok()) continue;
-    ++checked;
-    double traj_cost = rho * r.trajectory.duration();
-    for (const auto& s : r.trajectory.segments()) traj_cost += energy(s);
-    EXPECT_NEAR(r.cost, traj_cost, 1e-6 * traj_cost);
-    double best = std::numeric_limits<double>::infinity();
-    for (double T = 0.1; T < 60; T *= 1.01)
-      best = std::min(best, energy(PolySegment::minimumJerk(start, goal, T)) + rho * T);
-    EXPECT_GE(r.cost, best * (1 - 1e-6)) << "query " << k;
-  }
-  EXPECT_GE(checked, 6);
+  contract::guarded(who(), [&] {
+    const Scene scene = makeScene(wallWithDoor());
+    const State start = rest(Vec3(1.0, 1.0, 0.5)), goal = rest(Vec3(5.0, 3.0, 1.5));
+    const SearchResult a = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
+    const SearchResult b = search(*makeSearcher(11), scene.map(), start, goal, Deadline());
+    const char* kSame = "the same seed and query give the same result";
+    ASSERT_TRUE(a.ok() && b.ok()) << broke("a free query through a door is solved",
+                                           a.message + " / " + b.message);
+    ASSERT_EQ(a.waypoints.size(), b.waypoints.size()) << broke(kSame, "the waypoint counts differ");
+    {
+      RuleTally same(broke(kSame, "the waypoints differ"));
+      for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+        same.check(a.waypoints[i] == b.waypoints[i],
+                   [&] { return "waypoint " + std::to_string(i); });
+    }
+    EXPECT_EQ(a.trajectory.duration(), b.trajectory.duration())
+        << broke(kSame, "the durations differ");
+    const auto sa = a.trajectory.sampleEvery(0.05), sb = b.trajectory.sampleEvery(0.05);
+    ASSERT_EQ(sa.size(), sb.size()) << broke(kSame, "the trajectories differ");
+    {
+      RuleTally same(broke(kSame, "the trajectories differ"));
+      for (std::size_t i = 0; i < sa.size(); ++i)
+        same.check(sa[i].p == sb[i].p, [&] { return "sample " + std::to_string(i); });
+    }
+    EXPECT_EQ(a.pois, b.pois) << broke(kSame, "the POIs differ");
+    EXPECT_EQ(a.expanded_nodes, b.expanded_nodes)
+        << broke(kSame, "the expanded node counts differ");
+    EXPECT_EQ(a.cost, b.cost) << broke(kSame, "the costs differ");
+  });
 }
 
 std::vector<ContractParam> contractParams() {
@@ -544,9 +562,13 @@ std::vector<ContractParam> contractParams() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, SearcherContract, ::testing::ValuesIn(contractParams()),
-                         [](const ::testing::TestParamInfo<ContractParam>& p) {
-                           return std::get<0>(p.param).label + "_" + std::get<1>(p.param);
+// No prefix: a check is SearcherContract.<check>/<searcher>, and in the poiplan tree
+// SearcherContract.<check>/<searcher>_<map> (each bundled map as well as the reference map).
+INSTANTIATE_TEST_SUITE_P(, SearcherContract, ::testing::ValuesIn(contractParams()),
+                         [](const ::testing::TestParamInfo<ContractParam>& param_info) {
+                           const std::string& label = std::get<0>(param_info.param).label;
+                           if (!contract::bundledRun()) return contract::testName(label);
+                           return contract::testName(label + "_" + std::get<1>(param_info.param));
                          });
 
 }  // namespace

@@ -18,16 +18,29 @@
 // Header-only and free of build-tree paths, so that it installs as it is.
 #pragma once
 
+#include <cxxabi.h>
+
+#include <cctype>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
 #include "poiplan/error.hpp"
 #include "poiplan/plugin_registry.hpp"
+
+// The failure lines below use GoogleTest's ADD_FAILURE(); the suites include gtest first.
+#ifndef ADD_FAILURE
+#include <gtest/gtest.h>
+#endif
 
 namespace poiplan::contract {
 
@@ -69,6 +82,14 @@ inline bool bundledRun() {
 #else
   return false;
 #endif
+}
+
+/// `name` as a GoogleTest parameter name (letters, digits and '_'): a plugin's name in the
+/// suites' test names, e.g. SearcherContract.EmptyMapGivesAStraightFeasibleTrajectory/my_searcher.
+inline std::string testName(std::string name) {
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
 }
 
 /// The folders the suites load plugins from (see the header comment).
@@ -203,6 +224,135 @@ inline void applyOverrides(const ParamSchema& schema, ParamSet* params) {
 inline void setIfDeclared(const ParamSchema& schema, ParamSet* params, const std::string& key,
                           ParamValue value) {
   if (schema.find(key)) params->set(key, std::move(value));
+}
+
+// --- breaches: one line naming the plugin and the rule ------------------------------------
+
+/// The rule that nothing escapes a call into a plugin (the host's own rule, plugin_contracts.hpp).
+inline constexpr const char* kNoThrowRule =
+    "no exception escapes a call into the plugin (report failure in the result)";
+/// The rule the hang guard enforces (hangGuard()).
+inline constexpr const char* kReturnsRule = "a call into the plugin returns";
+
+/// One failure line: `who` (e.g. "searcher 'my_searcher'") broke `rule`, and how.
+inline std::string breach(const std::string& who, const std::string& rule,
+                          const std::string& how = "") {
+  return who + " broke the rule \"" + rule + "\"" + (how.empty() ? "" : ": " + how);
+}
+
+/// `v` with at most `decimals` decimals and no trailing zeros ("5004.6", "20"), for messages.
+inline std::string rounded(double v, int decimals = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string s = buf;
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  return s == "-0" ? "0" : s;
+}
+
+/// The demangled name of a type, e.g. "int", "std::runtime_error".
+inline std::string typeName(const std::type_info& type) {
+  int status = 0;
+  char* name = abi::__cxa_demangle(type.name(), nullptr, nullptr, &status);
+  std::string out = status == 0 && name ? name : type.name();
+  std::free(name);
+  return out;
+}
+
+/// What the exception being handled is, for a failure line; call it in a catch block:
+/// "std::runtime_error: <what>", or "a non-standard exception (int), not derived from
+/// std::exception".
+inline std::string describeCurrentException() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return typeName(typeid(e)) + ": \"" + e.what() + "\"";
+  } catch (...) {
+    const std::type_info* type = abi::__cxa_current_exception_type();
+    return std::string("a non-standard exception (") +
+           (type ? typeName(*type) : "of unknown type") + "), not derived from std::exception";
+  }
+}
+
+/// One failure line per broken rule, not one per sample: counts the samples that break the
+/// rule and reports how many, with the first, when it goes out of scope (a start 0.5 m off
+/// used to print the same line for each of 360 samples). `rule` is the line's start, usually
+/// breach(who, rule).
+class RuleTally {
+ public:
+  explicit RuleTally(std::string rule) : rule_(std::move(rule)) {}
+  RuleTally(const RuleTally&) = delete;
+  RuleTally& operator=(const RuleTally&) = delete;
+  /// `describe()` names the sample; called only for the first that breaks the rule.
+  template <class Describe>
+  void check(bool ok, Describe describe) {
+    if (!ok && broken_++ == 0) first_ = describe();
+  }
+  std::size_t broken() const { return broken_; }
+  ~RuleTally() {
+    if (broken_ > 0)
+      ADD_FAILURE() << rule_ << ": broken at " << broken_ << " sample(s); the first: " << first_;
+  }
+
+ private:
+  std::string rule_;
+  std::size_t broken_ = 0;
+  std::string first_;
+};
+
+/// Thrown by the suites' wrappers of a plugin call once its breach is reported: guarded() ends
+/// the test without another line. Not a std::exception, so that nothing else catches it.
+struct Reported {};
+
+/// Runs a test's `body`: an exception that escapes it (from a call into the plugin, or from
+/// making it) is one failure line naming `who`, the rule and what was thrown, instead of
+/// GoogleTest's "Unknown C++ exception thrown in the test body".
+template <class Body>
+void guarded(const std::string& who, Body&& body) {
+  try {
+    body();
+  } catch (const Reported&) {
+  } catch (...) {
+    ADD_FAILURE() << breach(who, kNoThrowRule,
+                            "a call into it threw " + describeCurrentException());
+  }
+}
+
+/// How long a call into a plugin may take before the suite gives up on it: 20 s, or
+/// POIPLAN_CONTRACT_HANG_GUARD_S. A guard against a hang only, never a verdict on speed: the
+/// suites' scenes take milliseconds, and their deadline rules count polls, not time.
+inline std::chrono::milliseconds hangGuard() {
+  const auto text = setting("POIPLAN_CONTRACT_HANG_GUARD_S", "20");
+  const double s = std::strtod(text->c_str(), nullptr);
+  return std::chrono::milliseconds(static_cast<long long>(1000.0 * (s > 0.0 ? s : 20.0)));
+}
+
+/// `call()` (one call into the plugin, named `what`, e.g. "search()") on a thread of its own:
+/// - what it throws is one failure line (kNoThrowRule), then Reported ends the test;
+/// - if it has not returned after hangGuard(), one failure line (kReturnsRule) and the process
+///   ends with status 1, since the call still runs and nothing else can be checked (ctest runs
+///   each check in a process of its own).
+template <class Call>
+auto withinGuard(const std::string& who, const std::string& what, Call&& call) -> decltype(call()) {
+  auto pending = std::async(std::launch::async, std::forward<Call>(call));
+  const auto guard = hangGuard();
+  if (pending.wait_for(guard) != std::future_status::ready) {
+    ADD_FAILURE() << breach(who, kReturnsRule,
+                            what + " did not return within " + rounded(guard.count() / 1000.0, 1) +
+                                " s (the suite's hang guard; the scenes take milliseconds): it "
+                                "ignores its deadline or hangs");
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+  try {
+    return pending.get();
+  } catch (...) {
+    ADD_FAILURE() << breach(who, kNoThrowRule, what + " threw " + describeCurrentException());
+    throw Reported{};
+  }
 }
 
 }  // namespace poiplan::contract

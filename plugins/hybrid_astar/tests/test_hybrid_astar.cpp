@@ -172,6 +172,47 @@ TEST(HybridAStar, BudgetsEndTheSearch) {
   EXPECT_EQ(r.expanded_nodes, 41u);
 }
 
+// Its cost is the jerk energy plus rho times the duration, and never below the cost of the
+// best unconstrained connection, found here by brute force over durations. (Moved from the
+// universal searcher contract suite, which holds no plugin's own rules: issue 25.)
+TEST(HybridAStar, CostIsTheJerkEnergyPlusTimeAndBoundedBelowByTheOptimalConnection) {
+  auto energy = [](const PolySegment& s) {  // Gauss-Legendre, exact for |j|^2 of a quintic
+    constexpr double kX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+    constexpr double kW[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e += kW[i] * s.sample(0.5 * s.duration * (kX[i] + 1)).j.squaredNorm();
+    return 0.5 * s.duration * e;
+  };
+  auto map = makeMap(Box3(Vec3(0, 0, 0), Vec3(6, 4, 2)));
+  PointList wall;  // two voxels thick at x = 3, y 1..3, the full height, on voxel centres
+  for (int iz = 0; iz < 20; ++iz)
+    for (int iy = 10; iy < 30; ++iy)
+      for (const double x : {2.95, 3.05}) wall.push_back(Vec3(x, (iy + 0.5) * kRes, (iz + 0.5) * kRes));
+  map->insertObstacles(wall);
+  HybridAStarConfig config = untimed();
+  config.common.d_sear = 0.2;
+  const double rho = config.time_weight;
+  HybridAStar searcher(config, Vehicle{});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.5, 2.5), uy(0.5, 3.5), uz(0.5, 1.5), uv(-1, 1);
+  int checked = 0;
+  for (int k = 0; k < 8; ++k) {
+    const State start{Vec3(ux(rng), uy(rng), uz(rng)), Vec3(uv(rng), uv(rng), 0), Vec3::Zero()};
+    const State goal = rest(Vec3(ux(rng) + 3.0, uy(rng), uz(rng)));
+    const SearchResult r = searcher.search(*map, start, goal, Deadline());
+    if (!r.ok()) continue;
+    ++checked;
+    double traj_cost = rho * r.trajectory.duration();
+    for (const auto& s : r.trajectory.segments()) traj_cost += energy(s);
+    EXPECT_NEAR(r.cost, traj_cost, 1e-6 * traj_cost);
+    double best = std::numeric_limits<double>::infinity();
+    for (double T = 0.1; T < 60; T *= 1.01)
+      best = std::min(best, energy(PolySegment::minimumJerk(start, goal, T)) + rho * T);
+    EXPECT_GE(r.cost, best * (1 - 1e-6)) << "query " << k;
+  }
+  EXPECT_GE(checked, 6);
+}
+
 TEST(HybridAStar, RejectsBadConfiguration) {
   HybridAStarConfig c;
   c.time_weight = 0.0;
