@@ -98,7 +98,7 @@ suite_fails_with(suite_reports_a_broken_rule_once searcher_contract_test test_li
   --not "off the straight line at t")
 suite_fails_with(suite_names_an_optimizer_that_throws optimizer_contract_test test_pass fault=throw_int
   "*KeepsTheContractOnAnEmptyMap*"
-  --once "optimizer 'test_pass' ${NO_THROW_RULE}: a call into it threw a non-standard exception \\(int\\), not derived from std::exception"
+  --once "optimizer 'test_pass' ${NO_THROW_RULE}: optimize\\(\\) threw a non-standard exception \\(int\\), not derived from std::exception"
   --not "Unknown C\\+\\+ exception")
 suite_fails_with(suite_names_a_map_that_throws map_contract_test test_map fault=throw
   "*DistanceMatchesBruteForce*"

@@ -120,6 +120,21 @@ double groundTruthClearance(const Trajectory& t, const PointList& obstacles) {
 
 // --- the rules ----------------------------------------------------------------------------
 
+/// The optimizer under test, for the failure lines of the rules below (set by the fixture).
+std::string& testedOptimizer() {
+  static std::string who = "optimizer";
+  return who;
+}
+
+/// optimizer.optimize() under the suite's guard (contract::withinGuard): what it throws is one
+/// failure line naming the type, and ends the check; a call that has not returned within the
+/// hang guard fails the check with the rule named.
+OptimizeResult guardedOptimize(Optimizer& optimizer, const Map& map, const BSplineTrajectory& input,
+                               const OptimizeRequest& request) {
+  return contract::withinGuard(testedOptimizer(), "optimize()",
+                               [&] { return optimizer.optimize(map, input, request); });
+}
+
 using MakeOptimizer = std::function<PluginPtr<Optimizer>()>;
 
 OptimizeRequest unlimited() {
@@ -158,7 +173,7 @@ std::string checkResult(const OptimizeResult& r, const BSplineTrajectory& input)
 std::string checkUnlimited(const MakeOptimizer& make, const Map& map,
                            const BSplineTrajectory& input,
                            const OptimizeRequest& request = unlimited()) {
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   if (std::string broken = checkResult(r, input); !broken.empty()) return broken;
   if (r.status == OptimizeStatus::kBudgetExceeded)
     return "it reported kBudgetExceeded without a deadline (" + r.stop_reason + ")";
@@ -175,11 +190,11 @@ bool sameResult(const OptimizeResult& a, const OptimizeResult& b) {
 std::string checkDeterministic(const MakeOptimizer& make, const Map& map,
                                const BSplineTrajectory& input) {
   auto first = make();
-  const OptimizeResult a = first->optimize(map, input, unlimited());
-  const OptimizeResult b = make()->optimize(map, input, unlimited());
+  const OptimizeResult a = guardedOptimize(*first, map, input, unlimited());
+  const OptimizeResult b = guardedOptimize(*make(), map, input, unlimited());
   if (!sameResult(a, b))
     return "two optimizers made alike returned different results for the same input";
-  const OptimizeResult c = first->optimize(map, input, unlimited());
+  const OptimizeResult c = guardedOptimize(*first, map, input, unlimited());
   if (!sameResult(a, c))
     return "a second call with the same input returned a different result (state kept "
            "between calls)";
@@ -202,7 +217,7 @@ struct CountingDeadline {
 /// (it finished before it had to look).
 std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSplineTrajectory& input,
                           int polls) {
-  const OptimizeResult full = make()->optimize(map, input, unlimited());
+  const OptimizeResult full = guardedOptimize(*make(), map, input, unlimited());
   const auto judge = [&](const OptimizeResult& r, const std::string& which) -> std::string {
     if (std::string broken = checkResult(r, input); !broken.empty()) return which + ": " + broken;
     if (r.status != OptimizeStatus::kBudgetExceeded && !sameResult(r, full))
@@ -214,7 +229,8 @@ std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSpli
   if (polls == 0) {
     OptimizeRequest request;
     request.deadline = Deadline::expiredNow();
-    if (std::string broken = judge(make()->optimize(map, input, request), "Deadline::expiredNow()");
+    if (std::string broken =
+            judge(guardedOptimize(*make(), map, input, request), "Deadline::expiredNow()");
         !broken.empty())
       return broken;
   }
@@ -222,7 +238,7 @@ std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSpli
   counter.allowed = polls;
   OptimizeRequest request;
   request.deadline = counter.deadline();
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   const std::string which = "a deadline expiring after " + std::to_string(polls) + " polls";
   if (std::string broken = judge(r, which); !broken.empty()) return broken;
   if (counter.pollsAfterExpiry() > kPollsAfterExpiry)
@@ -240,7 +256,7 @@ std::string checkWorkspace(const MakeOptimizer& make, const Map& map,
   OptimizeRequest request;
   request.workspace = workspace;
   request.obstacle_weight_scale = obstacle_weight_scale;
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   if (std::string broken = checkResult(r, input); !broken.empty()) return broken;
   const PointList& q = r.trajectory.controlPoints();
   const PointList& q0 = input.controlPoints();
@@ -272,6 +288,7 @@ std::vector<std::string> optimizersToTest() {
 class OptimizerContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
+    testedOptimizer() = who();
     if (contract::hasPlugin(registry(), PluginKind::kOptimizer, GetParam())) return;
     if (contract::bundledRun())
       GTEST_SKIP() << "optimizer plugin '" << GetParam() << "' is not built";
@@ -390,7 +407,7 @@ TEST_P(OptimizerQuality, DoesNotReduceTheGroundTruthClearanceNearAnObstacle) {
     const Scene scene = pillarScene();
     const auto input = straightLine(0.0, 1.5);
     const double before = groundTruthClearance(input, scene.obstacles);
-    const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
+    const OptimizeResult r = guardedOptimize(*maker()(), *scene.map, input, unlimited());
     ASSERT_EQ(checkResult(r, input), "");
     EXPECT_GE(groundTruthClearance(r.trajectory, scene.obstacles), before - 1e-6) << r.stop_reason;
   });
@@ -400,7 +417,7 @@ TEST_P(OptimizerQuality, LeavesAStraightLineInAnEmptyMapOnIt) {
   contract::guarded(who(), [&] {
     const Scene scene = emptyScene();
     const auto input = straightLine(0.5, 1.5);
-    const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
+    const OptimizeResult r = guardedOptimize(*maker()(), *scene.map, input, unlimited());
     ASSERT_EQ(checkResult(r, input), "");
     for (const auto& s : r.trajectory.sampleEvery(0.05)) {
       EXPECT_NEAR(s.p.y(), 0.5, 1e-3) << "t = " << s.t;

@@ -63,5 +63,5 @@ expect_failing "contract.searcher.*/throwing_searcher" "$n" \
 n=$(ctest -N -R "contract.optimizer.*/throwing_optimizer" | grep -Ec "Test +#" || true)
 [ "$n" -ge 6 ] || fail "only $n optimizer checks"
 expect_failing "contract.optimizer.*/throwing_optimizer" "$n" \
-  "optimizer 'throwing_optimizer' $no_throw: a call into it threw a non-standard exception \(int\), not derived from std::exception"
+  "optimizer 'throwing_optimizer' $no_throw: optimize\(\) threw a non-standard exception \(int\), not derived from std::exception"
 echo PASS
