@@ -22,6 +22,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 
 #include "contract_support.hpp"
 #include "poiplan/bspline_fit.hpp"
@@ -52,11 +53,15 @@ const PluginRegistry& registry() {
   return *r;
 }
 
-std::string fmt(const Vec3& v) {
-  return formatValue(ParamValue(v));
-}
+/// Numbers in messages: six significant digits (0.0123457, 1.2, 2e-07).
 std::string fmt(double v) {
-  return formatValue(ParamValue(v));
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+std::string fmt(const Vec3& v) {
+  return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
 }
 
 // --- scenes and inputs -------------------------------------------------------------------
