@@ -22,6 +22,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 
 #include "contract_support.hpp"
 #include "poiplan/bspline_fit.hpp"
@@ -52,11 +53,15 @@ const PluginRegistry& registry() {
   return *r;
 }
 
-std::string fmt(const Vec3& v) {
-  return formatValue(ParamValue(v));
-}
+/// Numbers in messages: six significant digits (0.0123457, 1.2, 2e-07).
 std::string fmt(double v) {
-  return formatValue(ParamValue(v));
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+std::string fmt(const Vec3& v) {
+  return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
 }
 
 // --- scenes and inputs -------------------------------------------------------------------
@@ -120,6 +125,21 @@ double groundTruthClearance(const Trajectory& t, const PointList& obstacles) {
 
 // --- the rules ----------------------------------------------------------------------------
 
+/// The optimizer under test, for the failure lines of the rules below (set by the fixture).
+std::string& testedOptimizer() {
+  static std::string who = "optimizer";
+  return who;
+}
+
+/// optimizer.optimize() under the suite's guard (contract::withinGuard): what it throws is one
+/// failure line naming the type, and ends the check; a call that has not returned within the
+/// hang guard fails the check with the rule named.
+OptimizeResult guardedOptimize(Optimizer& optimizer, const Map& map, const BSplineTrajectory& input,
+                               const OptimizeRequest& request) {
+  return contract::withinGuard(testedOptimizer(), "optimize()",
+                               [&] { return optimizer.optimize(map, input, request); });
+}
+
 using MakeOptimizer = std::function<PluginPtr<Optimizer>()>;
 
 OptimizeRequest unlimited() {
@@ -158,7 +178,7 @@ std::string checkResult(const OptimizeResult& r, const BSplineTrajectory& input)
 std::string checkUnlimited(const MakeOptimizer& make, const Map& map,
                            const BSplineTrajectory& input,
                            const OptimizeRequest& request = unlimited()) {
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   if (std::string broken = checkResult(r, input); !broken.empty()) return broken;
   if (r.status == OptimizeStatus::kBudgetExceeded)
     return "it reported kBudgetExceeded without a deadline (" + r.stop_reason + ")";
@@ -175,11 +195,11 @@ bool sameResult(const OptimizeResult& a, const OptimizeResult& b) {
 std::string checkDeterministic(const MakeOptimizer& make, const Map& map,
                                const BSplineTrajectory& input) {
   auto first = make();
-  const OptimizeResult a = first->optimize(map, input, unlimited());
-  const OptimizeResult b = make()->optimize(map, input, unlimited());
+  const OptimizeResult a = guardedOptimize(*first, map, input, unlimited());
+  const OptimizeResult b = guardedOptimize(*make(), map, input, unlimited());
   if (!sameResult(a, b))
     return "two optimizers made alike returned different results for the same input";
-  const OptimizeResult c = first->optimize(map, input, unlimited());
+  const OptimizeResult c = guardedOptimize(*first, map, input, unlimited());
   if (!sameResult(a, c))
     return "a second call with the same input returned a different result (state kept "
            "between calls)";
@@ -202,7 +222,7 @@ struct CountingDeadline {
 /// (it finished before it had to look).
 std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSplineTrajectory& input,
                           int polls) {
-  const OptimizeResult full = make()->optimize(map, input, unlimited());
+  const OptimizeResult full = guardedOptimize(*make(), map, input, unlimited());
   const auto judge = [&](const OptimizeResult& r, const std::string& which) -> std::string {
     if (std::string broken = checkResult(r, input); !broken.empty()) return which + ": " + broken;
     if (r.status != OptimizeStatus::kBudgetExceeded && !sameResult(r, full))
@@ -214,7 +234,8 @@ std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSpli
   if (polls == 0) {
     OptimizeRequest request;
     request.deadline = Deadline::expiredNow();
-    if (std::string broken = judge(make()->optimize(map, input, request), "Deadline::expiredNow()");
+    if (std::string broken =
+            judge(guardedOptimize(*make(), map, input, request), "Deadline::expiredNow()");
         !broken.empty())
       return broken;
   }
@@ -222,7 +243,7 @@ std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSpli
   counter.allowed = polls;
   OptimizeRequest request;
   request.deadline = counter.deadline();
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   const std::string which = "a deadline expiring after " + std::to_string(polls) + " polls";
   if (std::string broken = judge(r, which); !broken.empty()) return broken;
   if (counter.pollsAfterExpiry() > kPollsAfterExpiry)
@@ -240,7 +261,7 @@ std::string checkWorkspace(const MakeOptimizer& make, const Map& map,
   OptimizeRequest request;
   request.workspace = workspace;
   request.obstacle_weight_scale = obstacle_weight_scale;
-  const OptimizeResult r = make()->optimize(map, input, request);
+  const OptimizeResult r = guardedOptimize(*make(), map, input, request);
   if (std::string broken = checkResult(r, input); !broken.empty()) return broken;
   const PointList& q = r.trajectory.controlPoints();
   const PointList& q0 = input.controlPoints();
@@ -265,13 +286,26 @@ std::vector<std::string> optimizersToTest() {
   return contract::pluginsToTest({"nlopt_lbfgs", "ipopt", "ego_rebound"});
 }
 
+/// A check of the suite (its rule, what the optimizer broke or "") as one failure line that names
+/// the optimizer, the rule and what it broke; `...` may add a context.
+#define EXPECT_KEPT(rule, ...) expectKept(__FILE__, __LINE__, rule, __VA_ARGS__)
+
 class OptimizerContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
+    testedOptimizer() = who();
     if (contract::hasPlugin(registry(), PluginKind::kOptimizer, GetParam())) return;
     if (contract::bundledRun())
       GTEST_SKIP() << "optimizer plugin '" << GetParam() << "' is not built";
     FAIL() << contract::whyMissing(registry(), PluginKind::kOptimizer, GetParam());
+  }
+  /// "optimizer 'NAME'", for failure lines.
+  std::string who() const { return "optimizer '" + GetParam() + "'"; }
+  void expectKept(const char* file, int line, const std::string& rule, const std::string& broken,
+                  const std::string& context = "") const {
+    if (broken.empty()) return;
+    ADD_FAILURE_AT(file, line) << contract::breach(
+        who(), rule, context.empty() ? broken : context + ": " + broken);
   }
 
   /// The plugin at its defaults and the overrides of POIPLAN_CONTRACT_PARAMS.
@@ -289,79 +323,112 @@ class OptimizerContract : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(OptimizerContract, KeepsTheContractOnAnEmptyMap) {
-  const Scene scene = emptyScene();
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, straightLine(0.0, 1.5)), "");
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = emptyScene();
+    EXPECT_KEPT("a result keeps the contract on an empty map",
+                checkUnlimited(maker(), *scene.map, straightLine(0.0, 1.5)));
+    EXPECT_KEPT("a result keeps the contract on an empty map",
+                checkUnlimited(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, KeepsTheContractNearAnObstacle) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.0, 1.5);  // 0.25 m from the pillar
-  ASSERT_LT(groundTruthClearance(input, scene.obstacles), 0.3);
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input), "");
-  OptimizeRequest strong;
-  strong.obstacle_weight_scale = kStrongPush;
-  strong.feasibility_weight_scale = kStrongPush;
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input, strong), "") << "with weight scales 10";
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.0, 1.5);  // 0.25 m from the pillar
+    ASSERT_LT(groundTruthClearance(input, scene.obstacles), 0.3);
+    EXPECT_KEPT("a result keeps the contract near an obstacle",
+                checkUnlimited(maker(), *scene.map, input));
+    OptimizeRequest strong;
+    strong.obstacle_weight_scale = kStrongPush;
+    strong.feasibility_weight_scale = kStrongPush;
+    EXPECT_KEPT("a result keeps the contract near an obstacle",
+                checkUnlimited(maker(), *scene.map, input, strong), "with weight scales 10");
+  });
 }
 
 TEST_P(OptimizerContract, KeepsTheContractWhenTheInputCollides) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.3, 1.5);  // through the pillar
-  ASSERT_LT(groundTruthClearance(input, scene.obstacles), kRes);
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, input), "");
-  EXPECT_EQ(checkUnlimited(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.3, 1.5);  // through the pillar
+    ASSERT_LT(groundTruthClearance(input, scene.obstacles), kRes);
+    EXPECT_KEPT("a result keeps the contract when the input collides",
+                checkUnlimited(maker(), *scene.map, input));
+    EXPECT_KEPT("a result keeps the contract when the input collides",
+                checkUnlimited(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, StopsOnceItsDeadlineHasExpiredAndSaysSo) {
-  const Scene scene = pillarScene();
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 0), "");
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 3), "");
-  EXPECT_EQ(checkDeadline(maker(), *scene.map, fromAMovingStart(), 1), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 0));
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, straightLine(0.3, 1.5), 3));
+    EXPECT_KEPT("an optimizer stops once its deadline has expired and says so",
+                checkDeadline(maker(), *scene.map, fromAMovingStart(), 1));
+  });
 }
 
 TEST_P(OptimizerContract, EqualInputsGiveEqualResults) {
-  const Scene scene = pillarScene();
-  EXPECT_EQ(checkDeterministic(maker(), *scene.map, straightLine(0.3, 1.5)), "");
-  EXPECT_EQ(checkDeterministic(maker(), *scene.map, fromAMovingStart()), "");
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    EXPECT_KEPT("equal inputs give equal results",
+                checkDeterministic(maker(), *scene.map, straightLine(0.3, 1.5)));
+    EXPECT_KEPT("equal inputs give equal results",
+                checkDeterministic(maker(), *scene.map, fromAMovingStart()));
+  });
 }
 
 TEST_P(OptimizerContract, KeepsFreeControlPointsInTheWorkspace) {
-  // The slab pushes a line 0.5 m under it towards the floor of the workspace (z = 0.15).
-  const Scene scene = slabScene();
-  const auto input = straightLine(0.0, 0.5);
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, input, kWorkspace, 1.0), "");
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, input, kWorkspace, kStrongPush), "");
-  // A start outside the workspace widens it to the fixed control points; no failure for that.
-  const auto low = connection(rest(Vec3(0, 0, 0.05)), rest(Vec3(10, 0, 0.5)), 7.0);
-  EXPECT_EQ(checkWorkspace(maker(), *scene.map, low, kWorkspace, kStrongPush), "");
+  contract::guarded(who(), [&] {
+    // The slab pushes a line 0.5 m under it towards the floor of the workspace (z = 0.15).
+    const Scene scene = slabScene();
+    const auto input = straightLine(0.0, 0.5);
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, input, kWorkspace, 1.0));
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, input, kWorkspace, kStrongPush));
+    // A start outside the workspace widens it to the fixed control points; no failure for that.
+    const auto low = connection(rest(Vec3(0, 0, 0.05)), rest(Vec3(10, 0, 0.5)), 7.0);
+    EXPECT_KEPT("free control points stay in the workspace",
+                checkWorkspace(maker(), *scene.map, low, kWorkspace, kStrongPush));
+  });
 }
 
-INSTANTIATE_TEST_SUITE_P(Optimizers, OptimizerContract, ::testing::ValuesIn(optimizersToTest()),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+// No prefix: a check is OptimizerContract.<check>/<optimizer>.
+INSTANTIATE_TEST_SUITE_P(, OptimizerContract, ::testing::ValuesIn(optimizersToTest()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           return contract::testName(param_info.param);
+                         });
 
 // --- quality of the bundled optimizers (not part of the contract) ------------------------
 
 class OptimizerQuality : public OptimizerContract {};
 
 TEST_P(OptimizerQuality, DoesNotReduceTheGroundTruthClearanceNearAnObstacle) {
-  const Scene scene = pillarScene();
-  const auto input = straightLine(0.0, 1.5);
-  const double before = groundTruthClearance(input, scene.obstacles);
-  const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
-  ASSERT_EQ(checkResult(r, input), "");
-  EXPECT_GE(groundTruthClearance(r.trajectory, scene.obstacles), before - 1e-6) << r.stop_reason;
+  contract::guarded(who(), [&] {
+    const Scene scene = pillarScene();
+    const auto input = straightLine(0.0, 1.5);
+    const double before = groundTruthClearance(input, scene.obstacles);
+    const OptimizeResult r = guardedOptimize(*maker()(), *scene.map, input, unlimited());
+    ASSERT_EQ(checkResult(r, input), "");
+    EXPECT_GE(groundTruthClearance(r.trajectory, scene.obstacles), before - 1e-6) << r.stop_reason;
+  });
 }
 
 TEST_P(OptimizerQuality, LeavesAStraightLineInAnEmptyMapOnIt) {
-  const Scene scene = emptyScene();
-  const auto input = straightLine(0.5, 1.5);
-  const OptimizeResult r = maker()()->optimize(*scene.map, input, unlimited());
-  ASSERT_EQ(checkResult(r, input), "");
-  for (const auto& s : r.trajectory.sampleEvery(0.05)) {
-    EXPECT_NEAR(s.p.y(), 0.5, 1e-3) << "t = " << s.t;
-    EXPECT_NEAR(s.p.z(), 1.5, 1e-3) << "t = " << s.t;
-  }
+  contract::guarded(who(), [&] {
+    const Scene scene = emptyScene();
+    const auto input = straightLine(0.5, 1.5);
+    const OptimizeResult r = guardedOptimize(*maker()(), *scene.map, input, unlimited());
+    ASSERT_EQ(checkResult(r, input), "");
+    for (const auto& s : r.trajectory.sampleEvery(0.05)) {
+      EXPECT_NEAR(s.p.y(), 0.5, 1e-3) << "t = " << s.t;
+      EXPECT_NEAR(s.p.z(), 1.5, 1e-3) << "t = " << s.t;
+    }
+  });
 }
 
 std::vector<std::string> bundledForQuality() {
