@@ -116,37 +116,39 @@ ObstacleTerm pairTerm(const std::vector<std::vector<ReboundPair>>& pairs, double
   };
 }
 
-ParamSchema ReboundOptimizer::schema() {
-  const ReboundConfig d;  // the defaults, declared once
-  ParamSchema s;
-  addCommonParams(s)
-      .addInt("max_rebounds", d.max_rebounds, 0, 100, "",
-              "extra optimisations when the result uncovers new colliding control points")
-      .addDouble("astar_margin", d.astar.margin, 0.1, 50.0, "m", "growth of the detour search box")
-      .addInt("astar_max_expansions", static_cast<std::int64_t>(d.astar.max_expansions), 100,
-              10000000, "", "budget of one detour search");
-  return s;
+namespace {
+/// ego_rebound: each parameter stated once (param_table.hpp).
+const ParamTable<ReboundConfig>& table() {
+  static const ParamTable<ReboundConfig> t = [] {
+    ParamTable<LbfgsConfig> solver;  // the shared parameters; the solver keeps its defaults
+    includeCommon(solver);
+    ParamTable<LocalAstarConfig> detour;
+    detour.number("astar_margin", &LocalAstarConfig::margin, 0.1, 50.0, "m",
+                  "growth of the detour search box")
+        .integer("astar_max_expansions", &LocalAstarConfig::max_expansions, 100, 10000000, "",
+                 "budget of one detour search");
+    ParamTable<ReboundConfig> t;
+    t.include(&ReboundConfig::lbfgs, solver)
+        .integer("max_rebounds", &ReboundConfig::max_rebounds, 0, 100, "",
+                 "extra optimisations when the result uncovers new colliding control points")
+        .include(&ReboundConfig::astar, detour);
+    return t;
+  }();
+  return t;
 }
+}  // namespace
+
+ParamSchema ReboundOptimizer::schema() { return table().schema(); }
 
 ReboundOptimizer::ReboundOptimizer(const ParamSet& p, const PluginContext& context)
-    : vehicle_(context.vehicle) {
-  config_.lbfgs.weights = weightsFrom(p);
-  config_.lbfgs.max_iterations = static_cast<int>(p.getInt("max_iterations"));
-  config_.max_rebounds = static_cast<int>(p.getInt("max_rebounds"));
-  config_.astar.margin = p.getDouble("astar_margin");
-  config_.astar.max_expansions = static_cast<std::size_t>(p.getInt("astar_max_expansions"));
-}
+    : config_(table().read(p)), vehicle_(context.vehicle) {}
 
 OptimizeResult ReboundOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
                                           const OptimizeRequest& request) {
+  if (auto trivial = withoutFreeControlPoints(initial)) return *trivial;
   const Stopwatch sw;
   OptimizeResult result;
   result.trajectory = initial;
-  if (initial.controlPoints().size() < 7) {
-    result.status = OptimizeStatus::kConverged;
-    result.stop_reason = "no free control point (trajectory too short)";
-    return result;
-  }
   LbfgsConfig lbfgs = config_.lbfgs;
   lbfgs.weights = scaled(lbfgs.weights, request);
   std::vector<std::vector<ReboundPair>> pairs;

@@ -14,33 +14,36 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 }
 
+namespace {
+/// esdf_map: each parameter stated once (param_table.hpp).
+const ParamTable<EsdfMapConfig>& table() {
+  static const ParamTable<EsdfMapConfig> t = [] {
+    ParamTable<EsdfMapConfig> t;
+    map_common::includeOccupancy(t).number(
+        "d_map", &EsdfMapConfig::d_map, std::nullopt, 50.0, "m",
+        "truncation of the distance field; <= 0 computes it untruncated over the whole map");
+    return t;
+  }();
+  return t;
+}
+}  // namespace
+
 void EsdfMapConfig::validate() const {
+  table().check(*this, "map 'esdf_map'");
   occupancy.validate();
-  std::ostringstream s;
-  if (!(inflation >= 0.0)) s << "inflation = " << inflation << " m must be >= 0; ";
   if (truncated() && inflation >= d_map)
-    s << "inflation = " << inflation << " m is not below d_map = " << d_map
-      << " m: collision checks read the inflation from the truncated field, which cannot tell "
-         "d_map from farther; set inflation < d_map, raise d_map, or set d_map <= 0 for an "
-         "untruncated field; ";
-  const std::string text = s.str();
-  if (!text.empty()) throw ConfigError(text.substr(0, text.size() - 2));
+    throw ConfigError(
+        "inflation = " + formatValue(ParamValue(inflation)) + " m is not below d_map = " +
+        formatValue(ParamValue(d_map)) +
+        " m: collision checks read the inflation from the truncated field, which cannot tell "
+        "d_map from farther; set inflation < d_map, raise d_map, or set d_map <= 0 for an "
+        "untruncated field");
 }
 
-ParamSchema esdfMapSchema() {
-  const EsdfMapConfig d;
-  ParamSchema s;
-  map_common::addOccupancyParams(s).addDouble(
-      "d_map", d.d_map, std::nullopt, 50.0, "m",
-      "truncation of the distance field; <= 0 computes it untruncated over the whole map");
-  return s;
-}
+ParamSchema esdfMapSchema() { return table().schema(); }
 
 EsdfMapConfig esdfMapConfig(const ParamSet& params) {
-  EsdfMapConfig c;
-  c.occupancy = map_common::occupancyConfig(params);
-  c.d_map = params.getDouble("d_map");
-  c.inflation = params.getDouble("inflation");
+  EsdfMapConfig c = table().read(params);
   c.validate();
   return c;
 }

@@ -12,12 +12,6 @@
 namespace poiplan::grid_search {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // Heap order: smallest f, then largest g (deeper first), as one integer: the bit patterns of
 // non-negative floats order like their values, so key = bits(f) << 32 | ~bits(g).
 std::uint64_t openKey(float f, float g) {
@@ -37,45 +31,33 @@ constexpr std::size_t kDeadlineCheckEvery = 64;
 
 const char* toString(Algorithm a) { return a == Algorithm::kAStar ? "astar" : "jps"; }
 
-GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) {
-  GridSearchConfig c;
-  c.common.read(p);
-  c.heuristic_weight = p.getDouble("heuristic_weight");
-  c.max_nodes = p.getInt("max_nodes");
-  c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
-  c.obstacle_heuristic = p.getBool("obstacle_heuristic");
-  c.obstacle_field = search::coarseFieldConfig(p);
-  c.poi_source = search::poiSource(p);
-  return c;
+namespace {
+/// astar and jps: each parameter stated once (param_table.hpp).
+const ParamTable<GridSearchConfig>& table() {
+  static const ParamTable<GridSearchConfig> t = [] {
+    using C = GridSearchConfig;
+    ParamTable<C> t;
+    t.include(&C::common, search::commonSearchTable())
+        .number("heuristic_weight", &C::heuristic_weight, 1.0, 100.0, "",
+                "w in f = g + w h with the octile heuristic; 1 finds shortest grid paths")
+        .integer("max_nodes", &C::max_nodes, 16, 1000000000, "", "node budget")
+        .include(&C::timing, search::timingTable())
+        .flag("obstacle_heuristic", &C::obstacle_heuristic,
+              "h = max(octile, a coarse collision-free distance to the goal: Dijkstra per "
+              "query); admissible, not consistent");
+    search::bindPoiSource(t, &C::poi_source);
+    t.include(&C::obstacle_field, search::coarseFieldTable());
+    return t;
+  }();
+  return t;
 }
+}  // namespace
 
-void GridSearchConfig::validate(const std::string& owner) const {
-  common.validate(owner);
-  timing.validate(owner);
-  if (!(heuristic_weight >= 1.0))
-    throw ConfigError(owner + ": heuristic_weight = " + fmt(heuristic_weight) +
-                      " must be >= 1 (1 finds shortest grid paths)");
-  if (max_nodes < 16)
-    throw ConfigError(owner + ": max_nodes = " + std::to_string(max_nodes) + " must be >= 16");
-}
+GridSearchConfig GridSearchConfig::fromParams(const ParamSet& p) { return table().read(p); }
 
-ParamSchema gridSearchSchema() {
-  ParamSchema s;
-  const GridSearchConfig d;
-  search::addCommonSearchParams(s, d.common.time_budget_ms);
-  s
-      .addDouble("heuristic_weight", d.heuristic_weight, 1.0, 100.0, "",
-                 "w in f = g + w h with the octile heuristic; 1 finds shortest grid paths")
-      .addInt("max_nodes", d.max_nodes, 16, 1000000000, "", "node budget")
-      .addDouble("corner_speed_ratio", d.timing.corner_speed_ratio, 0.0, 1.0, "",
-                 "time parameterisation: speed at a straight-through vertex as a fraction of "
-                 "max_vel (0 stops at every vertex)")
-      .addBool("obstacle_heuristic", d.obstacle_heuristic,
-               "h = max(octile, a coarse collision-free distance to the goal: Dijkstra per "
-               "query); admissible, not consistent");
-  search::addPoiSourceParam(s, d.poi_source);
-  return search::addCoarseFieldParams(s, d.obstacle_field);
-}
+void GridSearchConfig::validate(const std::string& owner) const { table().check(*this, owner); }
+
+ParamSchema gridSearchSchema() { return table().schema(); }
 
 GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle)
     : algorithm_(algorithm),

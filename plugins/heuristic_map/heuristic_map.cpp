@@ -14,17 +14,37 @@
 
 namespace poiplan::heuristic_map {
 
+namespace {
+/// heuristic_map: each parameter stated once (param_table.hpp).
+const ParamTable<HeuristicMapConfig>& table() {
+  static const ParamTable<HeuristicMapConfig> t = [] {
+    using C = HeuristicMapConfig;
+    ParamTable<C> t;
+    map_common::includeOccupancy(t)
+        .number("d_map", &C::d_map, 0.0, 12.0, "m",
+                "width of the long-term distance band: exact distances within d_map of an "
+                "obstacle, updated incrementally (at most 126 voxels)")
+        .number("blend_width", &C::blend_width, 0.0, 12.0, "m",
+                "w of Eq. (3): long-term and POI distance are blended over [d_map - w, d_map]; "
+                "0 gives the hard switch of Eq. (2); at most d_map")
+        .integer("poi_scan_max", &C::poi_scan_max, 0, 1e7, "",
+                 "POI counts up to this use the vectorised linear scan, larger ones the k-d "
+                 "tree (the measured crossover, docs/maps.md)");
+    return t;
+  }();
+  return t;
+}
+}  // namespace
+
 void HeuristicMapConfig::validate() const {
+  table().check(*this, "map 'heuristic_map'");
   occupancy.validate();
   std::ostringstream s;
-  if (!(d_map >= 0.0)) s << "d_map = " << d_map << " m must be >= 0; ";
   if (const auto why = DistanceBand::checkRadius(d_map, occupancy.resolution)) s << *why << "; ";
-  if (!(blend_width >= 0.0)) s << "blend_width = " << blend_width << " m must be >= 0; ";
   if (blend_width > d_map)
     s << "blend_width = " << blend_width << " m exceeds d_map = " << d_map
       << " m: the blend of Eq. (3) runs inside the band, from d_map - blend_width to d_map; "
          "set blend_width <= d_map (e.g. one voxel) or raise d_map; ";
-  if (!(inflation >= 0.0)) s << "inflation = " << inflation << " m must be >= 0; ";
   if (inflation > d_map)
     s << "inflation = " << inflation << " m exceeds d_map = " << d_map
       << " m: collision checks read the inflation from the distance band; set inflation <= "
@@ -33,29 +53,10 @@ void HeuristicMapConfig::validate() const {
   if (!text.empty()) throw ConfigError(text.substr(0, text.size() - 2));
 }
 
-ParamSchema heuristicMapSchema() {
-  const HeuristicMapConfig d;
-  ParamSchema s;
-  map_common::addOccupancyParams(s)
-      .addDouble("d_map", d.d_map, 0.0, 12.0, "m",
-                 "width of the long-term distance band: exact distances within d_map of an "
-                 "obstacle, updated incrementally (at most 126 voxels)")
-      .addDouble("blend_width", d.blend_width, 0.0, 12.0, "m",
-                 "w of Eq. (3): long-term and POI distance are blended over [d_map - w, d_map]; "
-                 "0 gives the hard switch of Eq. (2); at most d_map")
-      .addInt("poi_scan_max", std::int64_t(d.poi_scan_max), 0, 1e7, "",
-              "POI counts up to this use the vectorised linear scan, larger ones the k-d tree "
-              "(the measured crossover, docs/maps.md)");
-  return s;
-}
+ParamSchema heuristicMapSchema() { return table().schema(); }
 
 HeuristicMapConfig heuristicMapConfig(const ParamSet& params) {
-  HeuristicMapConfig c;
-  c.occupancy = map_common::occupancyConfig(params);
-  c.d_map = params.getDouble("d_map");
-  c.blend_width = params.getDouble("blend_width");
-  c.inflation = params.getDouble("inflation");
-  c.poi_scan_max = std::size_t(params.getInt("poi_scan_max"));
+  HeuristicMapConfig c = table().read(params);
   c.validate();
   return c;
 }

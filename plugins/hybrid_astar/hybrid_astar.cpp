@@ -13,12 +13,6 @@
 namespace poiplan::hybrid_astar {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // Energy of a segment's jerk, integral of |j(t)|^2: exact 3-point Gauss-Legendre (j is quadratic).
 double jerkEnergy(const PolySegment& s) {
   const double T = s.duration;
@@ -40,79 +34,45 @@ struct HeapLess {
 
 }  // namespace
 
-HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) {
-  HybridAStarConfig c;
-  c.common.read(p);
-  c.max_jerk = p.getDouble("max_jerk");
-  c.jerk_levels = static_cast<int>(p.getInt("jerk_levels"));
-  c.max_duration = p.getDouble("max_duration");
-  c.duration_steps = static_cast<int>(p.getInt("duration_steps"));
-  c.time_weight = p.getDouble("time_weight");
-  c.heuristic_weight = p.getDouble("heuristic_weight");
-  c.one_shot_interval = static_cast<int>(p.getInt("one_shot_interval"));
-  c.max_nodes = p.getInt("max_nodes");
-  c.prune_resolution = p.getDouble("prune_resolution");
-  c.obstacle_heuristic = p.getBool("obstacle_heuristic");
-  c.obstacle_field = search::coarseFieldConfig(p);
-  c.poi_source = search::poiSource(p);
-  return c;
+namespace {
+/// hybrid_astar: each parameter stated once (param_table.hpp).
+const ParamTable<HybridAStarConfig>& table() {
+  static const ParamTable<HybridAStarConfig> t = [] {
+    using C = HybridAStarConfig;
+    ParamTable<C> t;
+    t.include(&C::common, search::commonSearchTable())
+        .number("max_jerk", &C::max_jerk, 0.01, 1000.0, "m/s^3",
+                "cap of the jerk per axis; each duration tau uses min(max_jerk, max_acc / tau)")
+        .integer("jerk_levels", &C::jerk_levels, 1, 4, "",
+                 "jerk values per axis and sign: (2 levels + 1)^3 inputs per duration")
+        .number("max_duration", &C::max_duration, 0.01, 10.0, "s", "longest motion primitive")
+        .integer("duration_steps", &C::duration_steps, 1, 8, "",
+                 "primitive durations max_duration * k / steps, k = 1..steps")
+        .number("time_weight", &C::time_weight, 1e-6, 1e6, "1/s",
+                "rho: cost per second of flight, added to the jerk energy in g and in h")
+        .number("heuristic_weight", &C::heuristic_weight, 1.0, 100.0, "",
+                "epsilon in f = g + epsilon h; 1 keeps A* optimal, larger expands fewer nodes")
+        .integer("one_shot_interval", &C::one_shot_interval, 1, 1000, "",
+                 "expansions between attempts of the analytic connection to the goal")
+        .integer("max_nodes", &C::max_nodes, 16, 100000000, "", "node pool size")
+        .number("prune_resolution", &C::prune_resolution, 0.0, 10.0, "m",
+                "voxel size of pruning (one node per voxel); 0 = the map's resolution")
+        .flag("obstacle_heuristic", &C::obstacle_heuristic,
+              "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
+              "per query; h = least Pontryagin cost over durations >= that distance / max_vel)");
+    search::bindPoiSource(t, &C::poi_source);
+    t.include(&C::obstacle_field, search::coarseFieldTable());
+    return t;
+  }();
+  return t;
 }
+}  // namespace
 
-void HybridAStarConfig::validate(const std::string& owner) const {
-  common.validate(owner);
-  auto positive = [&](const char* name, double v, const char* fix) {
-    if (!(v > 0.0)) throw ConfigError(owner + ": " + name + " = " + fmt(v) + " must be > 0; " + fix);
-  };
-  positive("max_jerk", max_jerk, "try 20 m/s^3");
-  positive("max_duration", max_duration, "try 0.8 s");
-  positive("time_weight", time_weight,
-           "without a time term the heuristic has no finite optimal duration; try 10");
-  if (jerk_levels < 1 || jerk_levels > 4)
-    throw ConfigError(owner + ": jerk_levels = " + std::to_string(jerk_levels) +
-                      " must be in [1, 4] (each level adds (2 levels + 1)^3 primitives)");
-  if (duration_steps < 1 || duration_steps > 8)
-    throw ConfigError(owner + ": duration_steps = " + std::to_string(duration_steps) +
-                      " must be in [1, 8]");
-  if (!(heuristic_weight >= 1.0))
-    throw ConfigError(owner + ": heuristic_weight = " + fmt(heuristic_weight) +
-                      " must be >= 1 (1 is plain A*, larger trades optimality for speed)");
-  if (one_shot_interval < 1)
-    throw ConfigError(owner + ": one_shot_interval = " + std::to_string(one_shot_interval) +
-                      " must be >= 1");
-  if (max_nodes < 16)
-    throw ConfigError(owner + ": max_nodes = " + std::to_string(max_nodes) + " must be >= 16");
-  if (!(prune_resolution >= 0.0))
-    throw ConfigError(owner + ": prune_resolution = " + fmt(prune_resolution) +
-                      " must be >= 0 (0: the map's resolution)");
-}
+HybridAStarConfig HybridAStarConfig::fromParams(const ParamSet& p) { return table().read(p); }
 
-ParamSchema hybridAStarSchema() {
-  ParamSchema s;
-  search::addCommonSearchParams(s, 100.0);
-  const HybridAStarConfig d;
-  s
-      .addDouble("max_jerk", d.max_jerk, 0.01, 1000.0, "m/s^3",
-                 "cap of the jerk per axis; each duration tau uses min(max_jerk, max_acc / tau)")
-      .addInt("jerk_levels", d.jerk_levels, 1, 4, "",
-              "jerk values per axis and sign: (2 levels + 1)^3 inputs per duration")
-      .addDouble("max_duration", d.max_duration, 0.01, 10.0, "s", "longest motion primitive")
-      .addInt("duration_steps", d.duration_steps, 1, 8, "",
-              "primitive durations max_duration * k / steps, k = 1..steps")
-      .addDouble("time_weight", d.time_weight, 1e-6, 1e6, "1/s",
-                 "rho: cost per second of flight, added to the jerk energy in g and in h")
-      .addDouble("heuristic_weight", d.heuristic_weight, 1.0, 100.0, "",
-                 "epsilon in f = g + epsilon h; 1 keeps A* optimal, larger expands fewer nodes")
-      .addInt("one_shot_interval", d.one_shot_interval, 1, 1000, "",
-              "expansions between attempts of the analytic connection to the goal")
-      .addInt("max_nodes", d.max_nodes, 16, 100000000, "", "node pool size")
-      .addDouble("prune_resolution", d.prune_resolution, 0.0, 10.0, "m",
-                 "voxel size of pruning (one node per voxel); 0 = the map's resolution")
-      .addBool("obstacle_heuristic", d.obstacle_heuristic,
-               "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
-               "per query; h = least Pontryagin cost over durations >= that distance / max_vel)");
-  search::addPoiSourceParam(s, d.poi_source);
-  return search::addCoarseFieldParams(s, d.obstacle_field);
-}
+void HybridAStarConfig::validate(const std::string& owner) const { table().check(*this, owner); }
+
+ParamSchema hybridAStarSchema() { return table().schema(); }
 
 HybridAStar::HybridAStar(HybridAStarConfig config, const Vehicle& vehicle)
     : config_(std::move(config)), limits_(search::checkedLimits(vehicle, "searcher 'hybrid_astar'")) {

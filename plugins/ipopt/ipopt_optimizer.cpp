@@ -311,23 +311,26 @@ class SplineNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-ParamSchema IpoptOptimizer::schema() {
-  const IpoptConfig d;  // the defaults, declared once
-  ParamSchema s;
-  addCommonParams(s)
-      .addDouble("tol", d.tol, 1e-12, 1.0, "", "Ipopt's convergence tolerance (scaled NLP error)")
-      .addDouble("acceptable_tol", d.acceptable_tol, 1e-12, 1e6, "",
-                 "Ipopt stops early at this tolerance after 15 acceptable iterations");
-  return s;
+namespace {
+/// ipopt: each parameter stated once (param_table.hpp).
+const ParamTable<IpoptConfig>& table() {
+  static const ParamTable<IpoptConfig> t = [] {
+    ParamTable<IpoptConfig> t;
+    includeCommon(t)
+        .number("tol", &IpoptConfig::tol, 1e-12, 1.0, "",
+                "Ipopt's convergence tolerance (scaled NLP error)")
+        .number("acceptable_tol", &IpoptConfig::acceptable_tol, 1e-12, 1e6, "",
+                "Ipopt stops early at this tolerance after 15 acceptable iterations");
+    return t;
+  }();
+  return t;
 }
+}  // namespace
+
+ParamSchema IpoptOptimizer::schema() { return table().schema(); }
 
 IpoptOptimizer::IpoptOptimizer(const ParamSet& p, const PluginContext& context)
-    : vehicle_(context.vehicle) {
-  config_.weights = weightsFrom(p);
-  config_.max_iterations = static_cast<int>(p.getInt("max_iterations"));
-  config_.tol = p.getDouble("tol");
-  config_.acceptable_tol = p.getDouble("acceptable_tol");
-}
+    : config_(table().read(p)), vehicle_(context.vehicle) {}
 
 OptimizeResult IpoptOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
                                         const OptimizeRequest& request) {
@@ -340,14 +343,10 @@ OptimizeResult IpoptOptimizer::optimizeWith(const BSplineTrajectory& initial,
                                             const ObjectiveWeights& weights, ObstacleTerm obstacle,
                                             const Deadline& deadline,
                                             const std::optional<Box3>& workspace) {
+  if (auto trivial = withoutFreeControlPoints(initial)) return *trivial;
   const Stopwatch sw;
   OptimizeResult result;
   result.trajectory = initial;
-  if (initial.controlPoints().size() < 7) {
-    result.status = OptimizeStatus::kConverged;
-    result.stop_reason = "no free control point (trajectory too short)";
-    return result;
-  }
   const SplineObjective objective(initial, weights, vehicle_, std::move(obstacle), workspace);
   {
     const auto x0 = objective.initialVariables();

@@ -14,12 +14,6 @@ const char* toString(LbfgsBackend backend) {
   return backend == LbfgsBackend::kNative ? "native" : "nlopt";
 }
 
-LbfgsBackend parseLbfgsBackend(const std::string& name) {
-  if (name == "native") return LbfgsBackend::kNative;
-  if (name == "nlopt") return LbfgsBackend::kNlopt;
-  throw std::invalid_argument("L-BFGS backend '" + name + "' is not one of nlopt, native");
-}
-
 namespace {
 struct CallbackData {
   const SplineObjective* objective = nullptr;

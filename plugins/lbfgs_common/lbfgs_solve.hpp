@@ -20,8 +20,6 @@ enum class LbfgsBackend {
   kNative,  ///< lbfgs.hpp
 };
 const char* toString(LbfgsBackend backend);
-/// "nlopt" or "native"; @throw std::invalid_argument naming the value and the choices.
-LbfgsBackend parseLbfgsBackend(const std::string& name);
 
 struct LbfgsConfig {
   ObjectiveWeights weights;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "map_params.hpp"
 #include "poiplan/error.hpp"
 #include "raycast.hpp"
 #include "storage.hpp"
@@ -152,21 +153,13 @@ void endVoxels(const double* p, std::size_t n, const EndFrame& e, std::uint32_t*
 }  // namespace
 
 void OccupancyConfig::validate() const {
+  occupancyTable().check(*this, "map");  // each value inside its declared range
   std::ostringstream s;
-  if (!(p_hit > 0.5 && p_hit < 1.0))
-    s << "p_hit = " << p_hit << " must be in (0.5, 1): a hit has to raise the occupancy; ";
-  if (!(p_miss > 0.0 && p_miss < 0.5))
-    s << "p_miss = " << p_miss << " must be in (0, 0.5): a miss has to lower the occupancy; ";
-  if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0))
-    s << "clamp_min = " << clamp_min << " and clamp_max = " << clamp_max
-      << " must satisfy 0 < clamp_min < 0.5 < clamp_max < 1; ";
   if (!(p_occupied > clamp_min && p_occupied < clamp_max))
     s << "p_occupied = " << p_occupied << " must lie strictly between clamp_min = " << clamp_min
       << " and clamp_max = " << clamp_max << ", or no voxel could ever be "
       << (p_occupied >= clamp_max ? "occupied" : "free") << "; ";
-  if (!(max_range > 0.0)) s << "max_range = " << max_range << " m must be positive; ";
-  if (!(resolution > 0.0)) s << "resolution = " << resolution << " m must be positive; ";
-  if (rolling && resolution > 0.0) {
+  if (rolling) {
     const double brick = 8 * resolution;
     if (!(window_xy >= 2 * brick))
       s << "window_xy = " << window_xy << " m is under two bricks of 8 voxels (" << 2 * brick

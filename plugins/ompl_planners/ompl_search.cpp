@@ -56,12 +56,6 @@ void releaseHandler() {
   if (--g_handler_users == 0) ompl::msg::useOutputHandler(g_previous_handler);
 }
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 std::uint32_t omplSeed(std::uint64_t seed) {
   // OMPL ignores a seed of 0 once sampling has started.
   const auto s = static_cast<std::uint32_t>(seed ^ (seed >> 32));
@@ -111,45 +105,32 @@ const std::vector<std::string>& omplPlannerNames() {
   return names;
 }
 
-OmplConfig OmplConfig::fromParams(const ParamSet& p) {
-  OmplConfig c;
-  c.common.read(p);
-  c.planner = p.getString("planner");
-  c.max_iterations = p.getInt("max_iterations");
-  c.range = p.getDouble("range");
-  c.simplify = p.getBool("simplify");
-  c.timing.corner_speed_ratio = p.getDouble("corner_speed_ratio");
-  return c;
+namespace {
+/// ompl_*: each parameter stated once (param_table.hpp).
+const ParamTable<OmplConfig>& table() {
+  static const ParamTable<OmplConfig> t = [] {
+    using C = OmplConfig;
+    ParamTable<C> t;
+    t.include(&C::common, search::commonSearchTable())
+        .text("planner", &C::planner, omplPlannerNames(), "OMPL geometric planner")
+        .integer("max_iterations", &C::max_iterations, 1, 1e9, "",
+                 "planner iterations (termination-condition evaluations) at most; anytime "
+                 "planners run until this or the time budget")
+        .number("range", &C::range, 0.0, 1000.0, "m",
+                "extension length of RRTConnect/RRTstar/InformedRRTstar; 0 = OMPL's default")
+        .flag("simplify", &C::simplify, "simplify the solution with OMPL's PathSimplifier")
+        .include(&C::timing, search::timingTable());
+    return t;
+  }();
+  return t;
 }
+}  // namespace
 
-void OmplConfig::validate(const std::string& owner) const {
-  common.validate(owner);
-  timing.validate(owner);
-  const auto& names = omplPlannerNames();
-  if (std::find(names.begin(), names.end(), planner) == names.end())
-    throw ConfigError(owner + ": planner = '" + planner +
-                      "' is not offered; use RRTConnect, RRTstar, InformedRRTstar or BITstar");
-  if (max_iterations < 1)
-    throw ConfigError(owner + ": max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
-  if (!(range >= 0.0))
-    throw ConfigError(owner + ": range = " + fmt(range) + " must be >= 0 (0: OMPL's default)");
-}
+OmplConfig OmplConfig::fromParams(const ParamSet& p) { return table().read(p); }
 
-ParamSchema omplSchema() {
-  ParamSchema s;
-  const OmplConfig d;
-  search::addCommonSearchParams(s, d.common.time_budget_ms);
-  return s.addString("planner", d.planner, omplPlannerNames(), "OMPL geometric planner")
-      .addInt("max_iterations", d.max_iterations, 1, 1e9, "",
-              "planner iterations (termination-condition evaluations) at most; anytime planners "
-              "run until this or the time budget")
-      .addDouble("range", d.range, 0.0, 1000.0, "m",
-                 "extension length of RRTConnect/RRTstar/InformedRRTstar; 0 = OMPL's default")
-      .addBool("simplify", d.simplify, "simplify the solution with OMPL's PathSimplifier")
-      .addDouble("corner_speed_ratio", d.timing.corner_speed_ratio, 0.0, 1.0, "",
-                 "time parameterisation: speed at a straight-through vertex as a fraction of "
-                 "max_vel (0 stops at every vertex)");
-}
+void OmplConfig::validate(const std::string& owner) const { table().check(*this, owner); }
+
+ParamSchema omplSchema() { return table().schema(); }
 
 OmplSearch::OmplSearch(OmplConfig config, const PluginContext& context)
     : config_(std::move(config)),

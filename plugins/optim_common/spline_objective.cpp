@@ -27,6 +27,15 @@ ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request) {
   return w;
 }
 
+std::optional<OptimizeResult> withoutFreeControlPoints(const BSplineTrajectory& initial) {
+  if (initial.controlPoints().size() >= 7) return std::nullopt;
+  OptimizeResult r;
+  r.trajectory = initial;
+  r.status = OptimizeStatus::kConverged;
+  r.stop_reason = "no free control point (trajectory too short)";
+  return r;
+}
+
 Box3 widenedToBoundary(const Box3& workspace, const PointList& q) {
   Box3 box = workspace;
   const std::size_t n = q.size();

@@ -107,4 +107,9 @@ Box3 widenedToBoundary(const Box3& workspace, const PointList& q);
 /// workspace weight grows with the obstacle weight, which it has to resist.
 ObjectiveWeights scaled(ObjectiveWeights w, const OptimizeRequest& request);
 
+/// Every optimizer's prologue: a trajectory of fewer than 7 control points has none free (the
+/// first and last three fix the boundary states), so it is returned as it is, converged;
+/// nothing for one that has free points.
+std::optional<OptimizeResult> withoutFreeControlPoints(const BSplineTrajectory& initial);
+
 }  // namespace poiplan::optim

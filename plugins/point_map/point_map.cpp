@@ -9,22 +9,27 @@
 
 namespace poiplan::point_map {
 
+namespace {
+/// point_map: the maps' shared parameters only (param_table.hpp).
+const ParamTable<PointMapConfig>& table() {
+  static const ParamTable<PointMapConfig> t = [] {
+    ParamTable<PointMapConfig> t;
+    map_common::includeOccupancy(t);
+    return t;
+  }();
+  return t;
+}
+}  // namespace
+
 void PointMapConfig::validate() const {
+  table().check(*this, "map 'point_map'");
   occupancy.validate();
-  if (!(inflation >= 0.0))
-    throw ConfigError("inflation = " + std::to_string(inflation) + " m must be >= 0");
 }
 
-ParamSchema pointMapSchema() {
-  ParamSchema s;
-  map_common::addOccupancyParams(s);
-  return s;
-}
+ParamSchema pointMapSchema() { return table().schema(); }
 
 PointMapConfig pointMapConfig(const ParamSet& params) {
-  PointMapConfig c;
-  c.occupancy = map_common::occupancyConfig(params);
-  c.inflation = params.getDouble("inflation");
+  PointMapConfig c = table().read(params);
   c.validate();
   return c;
 }

@@ -63,66 +63,53 @@ ParamSchema& ParamSchema::add(ParamSpec spec) {
   return *this;
 }
 
-ParamSchema& ParamSchema::addBool(std::string name, bool def, std::string description) {
+namespace {
+ParamSpec makeSpec(std::string name, ParamType type, ParamValue def, std::optional<double> min,
+                   std::optional<double> max, std::string unit, std::string description) {
   ParamSpec s;
   s.name = std::move(name);
-  s.type = ParamType::kBool;
-  s.default_value = def;
+  s.type = type;
+  s.default_value = std::move(def);
+  s.min = min;
+  s.max = max;
+  s.unit = std::move(unit);
   s.description = std::move(description);
-  return add(std::move(s));
+  return s;
+}
+}  // namespace
+
+ParamSchema& ParamSchema::addBool(std::string name, bool def, std::string description) {
+  return add(makeSpec(std::move(name), ParamType::kBool, def, std::nullopt, std::nullopt, "",
+                      std::move(description)));
 }
 
 ParamSchema& ParamSchema::addInt(std::string name, std::int64_t def, std::optional<double> min,
                                  std::optional<double> max, std::string unit,
                                  std::string description) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.type = ParamType::kInt;
-  s.default_value = def;
-  s.min = min;
-  s.max = max;
-  s.unit = std::move(unit);
-  s.description = std::move(description);
-  return add(std::move(s));
+  return add(makeSpec(std::move(name), ParamType::kInt, def, min, max, std::move(unit),
+                      std::move(description)));
 }
 
 ParamSchema& ParamSchema::addDouble(std::string name, double def, std::optional<double> min,
                                     std::optional<double> max, std::string unit,
                                     std::string description) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.type = ParamType::kDouble;
-  s.default_value = def;
-  s.min = min;
-  s.max = max;
-  s.unit = std::move(unit);
-  s.description = std::move(description);
-  return add(std::move(s));
+  return add(makeSpec(std::move(name), ParamType::kDouble, def, min, max, std::move(unit),
+                      std::move(description)));
 }
 
 ParamSchema& ParamSchema::addString(std::string name, std::string def,
                                     std::vector<std::string> choices, std::string description) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.type = ParamType::kString;
-  s.default_value = std::move(def);
+  ParamSpec s = makeSpec(std::move(name), ParamType::kString, std::move(def), std::nullopt,
+                         std::nullopt, "", std::move(description));
   s.choices = std::move(choices);
-  s.description = std::move(description);
   return add(std::move(s));
 }
 
 ParamSchema& ParamSchema::addVec3(std::string name, const Vec3& def, std::optional<double> min,
                                   std::optional<double> max, std::string unit,
                                   std::string description) {
-  ParamSpec s;
-  s.name = std::move(name);
-  s.type = ParamType::kVec3;
-  s.default_value = def;
-  s.min = min;
-  s.max = max;
-  s.unit = std::move(unit);
-  s.description = std::move(description);
-  return add(std::move(s));
+  return add(makeSpec(std::move(name), ParamType::kVec3, def, min, max, std::move(unit),
+                      std::move(description)));
 }
 
 const ParamSpec* ParamSchema::find(const std::string& name) const {

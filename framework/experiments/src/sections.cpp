@@ -62,12 +62,11 @@ const std::vector<ConfigSection>& configSections() {
     fly.name = "fly";
     fly.schema = &sim::flySchema();
     fly.summary = "closed-loop flight (`poiplan fly`)";
+    // The words and numbers the schema's types let through but the options cannot take.
     fly.finish = [](ParamSet& values, const ConfigSource& source) {
-      try {
-        (void)sim::parseStartYaw(values.getString("start_yaw"));
-      } catch (const ConfigError& e) {
-        source.fail("fly.start_yaw", e.what());
-      }
+      for (const auto& [key, value] : values.values())
+        if (auto problem = sim::FlightOptions::problemWith(key, value))
+          source.fail("fly." + key, "= '" + formatValue(value) + "' " + *problem);
     };
     return std::vector<ConfigSection>{scene, query, fly};
   }();

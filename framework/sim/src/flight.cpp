@@ -10,6 +10,7 @@
 
 #include "poiplan/cpu_clock.hpp"
 #include "poiplan/deadline.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/safety.hpp"
 
@@ -25,141 +26,166 @@ constexpr double kTimeEpsilon = 1e-9;  // [s] for comparing simulated times
 
 // ------------------------------------------------------------------ schema ---
 
-const ParamSchema& flySchema() {
-  static const ParamSchema schema = [] {
-    const FlightOptions d;
-    const DepthCameraConfig c;
-    const LidarConfig l;
-    return ParamSchema()
-        .addString("sensor", "depth", {"depth", "lidar"},
-                   "simulated sensor: a pinhole depth camera (RealSense D455-like) or a "
-                   "360-degree LiDAR (Livox MID-360-like)")
-        .addDouble("rate", d.sensor_rate_hz, 1.0, 100.0, "Hz", "sensor frames per second")
-        .addInt("seed", static_cast<std::int64_t>(d.seed), 0, std::nullopt, "",
-                "seed of the range noise and of the LiDAR's pattern shifts")
-        .addDouble("camera_fov_horizontal", c.fov_horizontal_deg, 1.0, 179.0, "deg",
-                   "depth camera: horizontal field of view")
-        .addDouble("camera_fov_vertical", c.fov_vertical_deg, 1.0, 179.0, "deg",
-                   "depth camera: vertical field of view")
-        .addInt("camera_width", c.width, 1, 4096, "px", "depth camera: pixels across")
-        .addInt("camera_height", c.height, 1, 4096, "px", "depth camera: pixels down")
-        .addDouble("camera_range", c.max_range, 0.1, 100.0, "m",
-                   "depth camera: range along each ray; farther is no return")
-        .addDouble("lidar_fov_horizontal", l.fov_horizontal_deg, 1.0, 360.0, "deg",
-                   "LiDAR: horizontal field of view, centred ahead")
-        .addDouble("lidar_elevation_min", l.elevation_min_deg, -90.0, 90.0, "deg",
-                   "LiDAR: lowest elevation of its rays")
-        .addDouble("lidar_elevation_max", l.elevation_max_deg, -90.0, 90.0, "deg",
-                   "LiDAR: highest elevation of its rays")
-        .addInt("lidar_rays_horizontal", l.rays_horizontal, 1, 100000, "",
-                "LiDAR: rays per revolution")
-        .addInt("lidar_rays_vertical", l.rays_vertical, 1, 1000, "", "LiDAR: rays per column")
-        .addDouble("lidar_range", l.max_range, 0.1, 200.0, "m", "LiDAR: range")
-        .addBool("lidar_shift_pattern", l.shift_pattern,
-                 "LiDAR: shift the ray grid by a fraction of its spacing every frame "
-                 "(fills the gaps like a non-repetitive scan)")
-        .addDouble("noise_stddev", c.noise.stddev, 0.0, 10.0, "m",
-                   "range noise: constant part of the standard deviation")
-        .addDouble("noise_quadratic", c.noise.quadratic, 0.0, 10.0, "1/m",
-                   "range noise: part growing with range^2 (stereo depth; D455 about 0.005)")
-        .addDouble("horizon", d.horizon, 0.1, 1000.0, "m",
-                   "planning horizon: distance to the local goal")
-        .addDouble("replan_interval", d.replan_interval, 0.01, 1000.0, "s",
-                   "replan on a timer at least this often (unless the trajectory ends at the goal)")
-        .addDouble("replan_distance", d.replan_distance, 0.0, 1000.0, "m",
-                   "replan when less than this path is left on a trajectory that does not end "
-                   "at the goal")
-        .addDouble("goal_tolerance", d.goal_tolerance, 0.001, 100.0, "m",
-                   "the flight ends when the vehicle is this close to the goal")
-        .addDouble("time_limit", d.time_limit, 0.1, 100000.0, "s",
-                   "simulated time after which the flight is given up")
-        .addDouble("step", d.step, 0.0001, 1.0, "s", "control and log step")
-        .addString("tracking", "perfect", {"perfect", "lag", "quadrotor"},
-                   "how the vehicle follows the reference: exactly, with a first-order lag, or "
-                   "as a quadrotor with its controller (rotor and thrust limits, finite attitude "
-                   "bandwidth, yaw coupled in; docs/flight.md)")
-        .addDouble("lag_time_constant", d.lag_time_constant, 0.001, 10.0, "s",
-                   "time constant of the first-order lag")
-        .addDouble("quadrotor_thrust_to_weight", d.quadrotor.thrust_to_weight, 1.05, 10.0, "",
-                   "quadrotor: all rotors' full thrust over the weight")
-        .addDouble("quadrotor_motor_time_constant", d.quadrotor.motor_time_constant, 0.001, 1.0,
-                   "s", "quadrotor: lag of a rotor's thrust behind its command")
-        .addDouble("max_yaw_rate", d.yaw.max_rate, 0.0, 100.0, "rad/s",
-                   "heading reference: fastest turn (EGO-Planner's trajectory server: pi); 0: the "
-                   "velocity's heading at once, unfiltered (steps)")
-        .addDouble("max_yaw_acc", d.yaw.max_acc, 0.01, 1000.0, "rad/s^2",
-                   "heading reference: largest change of the turn rate")
-        .addString("start_yaw", "goal", {},
-                   "the vehicle's heading at the start: 'goal' (facing it) or degrees "
-                   "counter-clockwise from +x")
-        .addBool("keep_pois", d.keep_pois,
-                 "keep POIs from one replan to the next (default: clear them before each)")
-        .addDouble("local_goal_search", d.local_goal_search, 0.0, 100.0, "m",
-                   "farthest a blocked local goal is moved to free space")
-        .addDouble("stall_time", d.stall_time, 0.0, 100000.0, "s",
-                   "the flight ends as 'stalled' when for this long the vehicle has not come "
-                   "stall_progress nearer the goal than ever before; 0: never")
-        .addDouble("stall_progress", d.stall_progress, 0.001, 100.0, "m",
-                   "what counts as progress toward the goal for stall_time");
-  }();
-  return schema;
-}
-
-double parseStartYaw(const std::string& value) {
+namespace {
+/// fly.start_yaw: "goal" -> NaN (facing the goal), or degrees in [-360, 360] -> radians.
+double parseStartYawText(const std::string& value) {
   if (value == "goal") return std::numeric_limits<double>::quiet_NaN();
   char* end = nullptr;
   const double deg = std::strtod(value.c_str(), &end);
   if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(deg) ||
       std::abs(deg) > 360.0)
-    throw ConfigError(fmt::format(
-        "= '{}' is not allowed: 'goal' (facing the goal) or degrees in [-360, 360]", value));
+    throw ConfigError("is not allowed: 'goal' (facing the goal) or degrees in [-360, 360]");
   return deg * 3.14159265358979323846 / 180.0;
 }
 
+ParamSpec spec(const char* name, ParamType type, std::optional<double> min,
+               std::optional<double> max, const char* unit, const char* meaning) {
+  ParamSpec s;
+  s.name = name;
+  s.type = type;
+  s.min = min;
+  s.max = max;
+  s.unit = unit;
+  s.description = meaning;
+  return s;
+}
+
+/// fly: each option stated once (param_table.hpp).
+const ParamTable<FlightOptions>& flyTable() {
+  static const ParamTable<FlightOptions> table = [] {
+    ParamTable<DepthCameraConfig> camera;
+    camera
+        .number("camera_fov_horizontal", &DepthCameraConfig::fov_horizontal_deg, 1.0, 179.0,
+                "deg", "depth camera: horizontal field of view")
+        .number("camera_fov_vertical", &DepthCameraConfig::fov_vertical_deg, 1.0, 179.0, "deg",
+                "depth camera: vertical field of view")
+        .integer("camera_width", &DepthCameraConfig::width, 1, 4096, "px",
+                 "depth camera: pixels across")
+        .integer("camera_height", &DepthCameraConfig::height, 1, 4096, "px",
+                 "depth camera: pixels down")
+        .number("camera_range", &DepthCameraConfig::max_range, 0.1, 100.0, "m",
+                "depth camera: range along each ray; farther is no return");
+    ParamTable<LidarConfig> lidar;
+    lidar
+        .number("lidar_fov_horizontal", &LidarConfig::fov_horizontal_deg, 1.0, 360.0, "deg",
+                "LiDAR: horizontal field of view, centred ahead")
+        .number("lidar_elevation_min", &LidarConfig::elevation_min_deg, -90.0, 90.0, "deg",
+                "LiDAR: lowest elevation of its rays")
+        .number("lidar_elevation_max", &LidarConfig::elevation_max_deg, -90.0, 90.0, "deg",
+                "LiDAR: highest elevation of its rays")
+        .integer("lidar_rays_horizontal", &LidarConfig::rays_horizontal, 1, 100000, "",
+                 "LiDAR: rays per revolution")
+        .integer("lidar_rays_vertical", &LidarConfig::rays_vertical, 1, 1000, "",
+                 "LiDAR: rays per column")
+        .number("lidar_range", &LidarConfig::max_range, 0.1, 200.0, "m", "LiDAR: range")
+        .flag("lidar_shift_pattern", &LidarConfig::shift_pattern,
+              "LiDAR: shift the ray grid by a fraction of its spacing every frame (fills the "
+              "gaps like a non-repetitive scan)");
+    ParamTable<QuadrotorParams> quadrotor;
+    quadrotor
+        .number("quadrotor_thrust_to_weight", &QuadrotorParams::thrust_to_weight, 1.05, 10.0, "",
+                "quadrotor: all rotors' full thrust over the weight")
+        .number("quadrotor_motor_time_constant", &QuadrotorParams::motor_time_constant, 0.001,
+                1.0, "s", "quadrotor: lag of a rotor's thrust behind its command");
+    ParamTable<YawLimits> yaw;
+    yaw.number("max_yaw_rate", &YawLimits::max_rate, 0.0, 100.0, "rad/s",
+               "heading reference: fastest turn (EGO-Planner's trajectory server: pi); 0: the "
+               "velocity's heading at once, unfiltered (steps)")
+        .number("max_yaw_acc", &YawLimits::max_acc, 0.01, 1000.0, "rad/s^2",
+                "heading reference: largest change of the turn rate");
+
+    using O = FlightOptions;
+    ParamTable<O> t;
+    // The range noise is one model for whichever sensor flies: both configs get it.
+    const auto noise = [&t](const char* name, double RangeNoise::*part, const char* unit,
+                            const char* meaning) {
+      t.custom(
+          spec(name, ParamType::kDouble, 0.0, 10.0, unit, meaning),
+          [part](const O& o) { return ParamValue(o.camera.noise.*part); },
+          [part](O& o, const ParamValue& v) {
+            const double x = std::holds_alternative<std::int64_t>(v)
+                                 ? static_cast<double>(std::get<std::int64_t>(v))
+                                 : std::get<double>(v);
+            o.camera.noise.*part = x;
+            o.lidar.noise.*part = x;
+          });
+    };
+    t.choice("sensor", &O::sensor,
+             {{"depth", SensorKind::kDepthCamera}, {"lidar", SensorKind::kLidar}},
+             "simulated sensor: a pinhole depth camera (RealSense D455-like) or a 360-degree "
+             "LiDAR (Livox MID-360-like)")
+        .number("rate", &O::sensor_rate_hz, 1.0, 100.0, "Hz", "sensor frames per second")
+        .integer("seed", &O::seed, 0, std::nullopt, "",
+                 "seed of the range noise and of the LiDAR's pattern shifts")
+        .include(&O::camera, camera)
+        .include(&O::lidar, lidar);
+    noise("noise_stddev", &RangeNoise::stddev, "m",
+          "range noise: constant part of the standard deviation");
+    noise("noise_quadratic", &RangeNoise::quadratic, "1/m",
+          "range noise: part growing with range^2 (stereo depth; D455 about 0.005)");
+    t.number("horizon", &O::horizon, 0.1, 1000.0, "m",
+             "planning horizon: distance to the local goal")
+        .number("replan_interval", &O::replan_interval, 0.01, 1000.0, "s",
+                "replan on a timer at least this often (unless the trajectory ends at the goal)")
+        .number("replan_distance", &O::replan_distance, 0.0, 1000.0, "m",
+                "replan when less than this path is left on a trajectory that does not end at "
+                "the goal")
+        .number("goal_tolerance", &O::goal_tolerance, 0.001, 100.0, "m",
+                "the flight ends when the vehicle is this close to the goal")
+        .number("time_limit", &O::time_limit, 0.1, 100000.0, "s",
+                "simulated time after which the flight is given up")
+        .number("step", &O::step, 0.0001, 1.0, "s", "control and log step")
+        .choice("tracking", &O::tracking,
+                {{"perfect", TrackingMode::kPerfect},
+                 {"lag", TrackingMode::kLag},
+                 {"quadrotor", TrackingMode::kQuadrotor}},
+                "how the vehicle follows the reference: exactly, with a first-order lag, or as a "
+                "quadrotor with its controller (rotor and thrust limits, finite attitude "
+                "bandwidth, yaw coupled in; docs/flight.md)")
+        .number("lag_time_constant", &O::lag_time_constant, 0.001, 10.0, "s",
+                "time constant of the first-order lag")
+        .include(&O::quadrotor, quadrotor)
+        .include(&O::yaw, yaw)
+        .custom(
+            spec("start_yaw", ParamType::kString, std::nullopt, std::nullopt, "",
+                 "the vehicle's heading at the start: 'goal' (facing it) or degrees "
+                 "counter-clockwise from +x"),
+            [](const O& o) {
+              return ParamValue(std::isnan(o.start_yaw)
+                                    ? std::string("goal")
+                                    : formatValue(ParamValue(o.start_yaw * 180.0 /
+                                                             3.14159265358979323846)));
+            },
+            [](O& o, const ParamValue& v) {
+              o.start_yaw = parseStartYawText(std::get<std::string>(v));
+            })
+        .flag("keep_pois", &O::keep_pois,
+              "keep POIs from one replan to the next (default: clear them before each)")
+        .number("local_goal_search", &O::local_goal_search, 0.0, 100.0, "m",
+                "farthest a blocked local goal is moved to free space")
+        .number("stall_time", &O::stall_time, 0.0, 100000.0, "s",
+                "the flight ends as 'stalled' when for this long the vehicle has not come "
+                "stall_progress nearer the goal than ever before; 0: never")
+        .number("stall_progress", &O::stall_progress, 0.001, 100.0, "m",
+                "what counts as progress toward the goal for stall_time");
+    return t;
+  }();
+  return table;
+}
+}  // namespace
+
+const ParamSchema& flySchema() {
+  static const ParamSchema schema = flyTable().schema();
+  return schema;
+}
+
+std::optional<std::string> FlightOptions::problemWith(const std::string& key,
+                                                      const ParamValue& value) {
+  return flyTable().problem(key, value);
+}
+
 FlightOptions FlightOptions::fromParams(const ParamSet& p) {
-  FlightOptions o;
-  o.sensor = p.getString("sensor") == "lidar" ? SensorKind::kLidar : SensorKind::kDepthCamera;
-  o.sensor_rate_hz = p.getDouble("rate");
-  o.seed = static_cast<std::uint64_t>(p.getInt("seed"));
-  o.camera.fov_horizontal_deg = p.getDouble("camera_fov_horizontal");
-  o.camera.fov_vertical_deg = p.getDouble("camera_fov_vertical");
-  o.camera.width = static_cast<int>(p.getInt("camera_width"));
-  o.camera.height = static_cast<int>(p.getInt("camera_height"));
-  o.camera.max_range = p.getDouble("camera_range");
-  o.lidar.fov_horizontal_deg = p.getDouble("lidar_fov_horizontal");
-  o.lidar.elevation_min_deg = p.getDouble("lidar_elevation_min");
-  o.lidar.elevation_max_deg = p.getDouble("lidar_elevation_max");
-  o.lidar.rays_horizontal = static_cast<int>(p.getInt("lidar_rays_horizontal"));
-  o.lidar.rays_vertical = static_cast<int>(p.getInt("lidar_rays_vertical"));
-  o.lidar.max_range = p.getDouble("lidar_range");
-  o.lidar.shift_pattern = p.getBool("lidar_shift_pattern");
-  const RangeNoise noise{p.getDouble("noise_stddev"), p.getDouble("noise_quadratic")};
-  o.camera.noise = noise;
-  o.lidar.noise = noise;
-  o.horizon = p.getDouble("horizon");
-  o.replan_interval = p.getDouble("replan_interval");
-  o.replan_distance = p.getDouble("replan_distance");
-  o.goal_tolerance = p.getDouble("goal_tolerance");
-  o.time_limit = p.getDouble("time_limit");
-  o.step = p.getDouble("step");
-  const std::string tracking = p.getString("tracking");
-  o.tracking = tracking == "lag"         ? TrackingMode::kLag
-               : tracking == "quadrotor" ? TrackingMode::kQuadrotor
-                                         : TrackingMode::kPerfect;
-  o.lag_time_constant = p.getDouble("lag_time_constant");
-  o.quadrotor.thrust_to_weight = p.getDouble("quadrotor_thrust_to_weight");
-  o.quadrotor.motor_time_constant = p.getDouble("quadrotor_motor_time_constant");
-  o.yaw.max_rate = p.getDouble("max_yaw_rate");
-  o.yaw.max_acc = p.getDouble("max_yaw_acc");
-  try {
-    o.start_yaw = parseStartYaw(p.getString("start_yaw"));
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string("fly.start_yaw ") + e.what());
-  }
-  o.keep_pois = p.getBool("keep_pois");
-  o.local_goal_search = p.getDouble("local_goal_search");
-  o.stall_time = p.getDouble("stall_time");
-  o.stall_progress = p.getDouble("stall_progress");
+  FlightOptions o = flyTable().read(p);
   if (o.step * o.sensor_rate_hz > 1.0 + 1e-9)
     throw ConfigError(
         fmt::format("fly.step = {:g} s is longer than a sensor period (fly.rate = "

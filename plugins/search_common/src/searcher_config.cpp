@@ -19,56 +19,40 @@ std::string fmt(const Vec3& v) {
 }
 }  // namespace
 
-void CommonSearchConfig::read(const ParamSet& params) {
-  d_sear = params.getDouble("d_sear");
-  time_budget_ms = params.getDouble("time_budget_ms");
+const ParamTable<CommonSearchConfig>& commonSearchTable() {
+  static const ParamTable<CommonSearchConfig> table = [] {
+    ParamTable<CommonSearchConfig> t;
+    t.number("d_sear", &CommonSearchConfig::d_sear, 0.0, 10.0, "m",
+             "clearance every sample keeps in the long-term map (0: only occupied voxels are "
+             "infeasible); clamped to the map's band width")
+        .number("time_budget_ms", &CommonSearchConfig::time_budget_ms, 0.0, 1e7, "ms",
+                "wall-clock budget of one search (0: no limit besides the host's deadline)");
+    return t;
+  }();
+  return table;
 }
 
-void CommonSearchConfig::validate(const std::string& owner) const {
-  if (!(d_sear >= 0.0))
-    throw ConfigError(owner + ": d_sear = " + fmt(d_sear) +
-                      " must be >= 0 m; use 0 to reject only occupied voxels");
-  if (!(time_budget_ms >= 0.0))
-    throw ConfigError(owner + ": time_budget_ms = " + fmt(time_budget_ms) +
-                      " must be >= 0; use 0 for no limit");
-}
-
-ParamSchema& addCommonSearchParams(ParamSchema& schema, double default_budget_ms) {
-  return schema
-      .addDouble("d_sear", kDefaultDSear, 0.0, 10.0, "m",
-                 "clearance every sample keeps in the long-term map (0: only occupied voxels "
-                 "are infeasible); clamped to the map's band width")
-      .addDouble("time_budget_ms", default_budget_ms, 0.0, 1e7, "ms",
-                 "wall-clock budget of one search (0: no limit besides the host's deadline)");
-}
-
-ParamSchema& addCoarseFieldParams(ParamSchema& schema, const CoarseFieldConfig& d) {
-  return schema
-      .addInt("obstacle_cell_voxels", d.cell_voxels, 1, 16, "",
+const ParamTable<CoarseFieldConfig>& coarseFieldTable() {
+  static const ParamTable<CoarseFieldConfig> table = [] {
+    ParamTable<CoarseFieldConfig> t;
+    t.integer("obstacle_cell_voxels", &CoarseFieldConfig::cell_voxels, 1, 16, "",
               "cell edge of the obstacle heuristic's coarse grid, in map voxels")
-      .addDouble("obstacle_margin", d.margin, 0.0, 1000.0, "m",
-                 "the coarse grid covers the start/goal box grown by this on each side");
+        .number("obstacle_margin", &CoarseFieldConfig::margin, 0.0, 1000.0, "m",
+                "the coarse grid covers the start/goal box grown by this on each side");
+    return t;
+  }();
+  return table;
 }
 
-ParamSchema& addPoiSourceParam(ParamSchema& schema, PoiSource d) {
-  return schema.addString(
-      "poi_source", d == PoiSource::kPath ? "path" : "search", {"path", "search"},
-      "POIs of the search: the closest obstacles along the returned path (path), or of every "
-      "sample examined on the way (search: Algorithm 2 as written)");
-}
-
-PoiSource poiSource(const ParamSet& params) {
-  const std::string& v = params.getString("poi_source");
-  if (v == "path") return PoiSource::kPath;
-  if (v == "search") return PoiSource::kSearch;
-  throw ConfigError("poi_source: '" + v + "' is neither path nor search");
-}
-
-CoarseFieldConfig coarseFieldConfig(const ParamSet& p) {
-  CoarseFieldConfig c;
-  c.cell_voxels = static_cast<int>(p.getInt("obstacle_cell_voxels"));
-  c.margin = p.getDouble("obstacle_margin");
-  return c;
+const ParamTable<TimeParameterizationConfig>& timingTable() {
+  static const ParamTable<TimeParameterizationConfig> table = [] {
+    ParamTable<TimeParameterizationConfig> t;
+    t.number("corner_speed_ratio", &TimeParameterizationConfig::corner_speed_ratio, 0.0, 1.0, "",
+             "time parameterisation: speed at a straight-through vertex as a fraction of "
+             "max_vel (0 stops at every vertex)");
+    return t;
+  }();
+  return table;
 }
 
 DynamicLimits checkedLimits(const Vehicle& vehicle, const std::string& owner) {

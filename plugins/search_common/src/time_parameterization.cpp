@@ -56,12 +56,6 @@ Edge makeEdge(const State& s0, const State& s1, const DynamicLimits& limits,
 
 }  // namespace
 
-void TimeParameterizationConfig::validate(const std::string& owner) const {
-  if (!(corner_speed_ratio >= 0.0 && corner_speed_ratio <= 1.0))
-    throw ConfigError(owner + ": corner_speed_ratio = " + std::to_string(corner_speed_ratio) +
-                      " must be in [0, 1]; use 0 to stop at every vertex");
-}
-
 double restToRestDuration(double length, const DynamicLimits& limits) {
   constexpr double kPeakVelocity = 15.0 / 8.0;          // max s'(tau) of 10t^3 - 15t^4 + 6t^5
   const double kPeakAcceleration = 10.0 / std::sqrt(3.0);  // max s''(tau)

@@ -97,6 +97,9 @@ struct FlightOptions {
 
   /// From the configuration's `fly` section. @throw ConfigError for values that do not fit.
   static FlightOptions fromParams(const ParamSet& params);
+  /// What is wrong with `value` for the fly key `key` beyond its schema type (a start_yaw that
+  /// is neither 'goal' nor degrees in [-360, 360]), or nothing.
+  static std::optional<std::string> problemWith(const std::string& key, const ParamValue& value);
   /// The sensor these options describe. @throw ConfigError (see SimulatedSensor).
   SimulatedSensor makeSensor() const;
   /// The replanning settings among these (frame_period from sensor_rate_hz).
@@ -121,9 +124,6 @@ struct FlightWorld {
 /// are FlightOptions', DepthCameraConfig's and LidarConfig's.
 const ParamSchema& flySchema();
 
-/// fly.start_yaw: "goal" -> NaN (facing the goal), or degrees in [-360, 360] -> radians.
-/// @throw ConfigError "= 'VALUE' ..." naming the choices; the caller puts the key in front.
-double parseStartYaw(const std::string& value);
 
 /// One sensor frame.
 struct FrameRecord {

@@ -29,8 +29,7 @@ namespace poiplan::search {
 struct TimeParameterizationConfig {
   /// Speed at an interior vertex as a fraction of max_vel for a straight pass, scaled by
   /// (1 + cos(turn angle)) / 2; 0 stops at every vertex.
-  double corner_speed_ratio = 0.6;
-  void validate(const std::string& owner) const;
+  double corner_speed_ratio = 0.6;  ///< [0, 1]: searcher_config.hpp's timingTable()
 };
 
 /// Drops vertices of `path` while the shortcut between the kept ones is clear (sampled by
