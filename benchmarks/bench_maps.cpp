@@ -446,7 +446,8 @@ std::unique_ptr<Map> makeMap(int kind, double d_map) {
 /// `window` metres, moved along x by `bricks` bricks of 8 voxels at a time; after each move
 /// (untimed) the known obstacles of the voxels that entered are inserted, so that every move
 /// has a full band to forget and to recompute. Arguments: map kind, bricks per move, window
-/// [m]. The counter ms_per_m is the figure (target 0.5 ms per metre at 0.1 m).
+/// [m]. The counter ms_per_m is the figure (target 0.5 ms per metre at 0.1 m), in
+/// thread CPU time so that other processes' load does not count (wall_ms_per_m: wall clock).
 void BM_RollingWindowMove(benchmark::State& state) {
   static const Scene strip = mediumForest(Vec3(210, 20, 5), 11);
   const int kind = int(state.range(0));
@@ -491,7 +492,7 @@ void BM_RollingWindowMove(benchmark::State& state) {
     insertColumns(0, columns_in_window);
   };
   start();
-  double metres = 0.0, move_ms = 0.0;
+  double metres = 0.0, move_ms = 0.0, move_cpu_ms = 0.0;
   const int step = bricks * 8;
   for (auto _ : state) {
     const int at = map->occupancyGrid().grid().offset().x();
@@ -502,7 +503,9 @@ void BM_RollingWindowMove(benchmark::State& state) {
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
     map->moveWindow(Vec3i(step, 0, 0));
+    move_cpu_ms += threadCpuMs() - c0;
     move_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                    .count();
     state.PauseTiming();
@@ -512,7 +515,8 @@ void BM_RollingWindowMove(benchmark::State& state) {
   }
   state.counters["voxels"] = double(map->stats().voxels);
   state.counters["metres"] = metres;
-  state.counters["ms_per_m"] = metres > 0.0 ? move_ms / metres : 0.0;
+  state.counters["ms_per_m"] = metres > 0.0 ? move_cpu_ms / metres : 0.0;
+  state.counters["wall_ms_per_m"] = metres > 0.0 ? move_ms / metres : 0.0;
   state.SetLabel(kindName(kind));
 }
 BENCHMARK(BM_RollingWindowMove)
