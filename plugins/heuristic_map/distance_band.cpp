@@ -173,19 +173,28 @@ void DistanceBand::shift(const VoxelGrid& moved, const Vec3i& shift) {
     const int s = shift[a];
     if (s == 0 || std::abs(s) >= n[a]) continue;  // a jump beyond the window keeps nothing
     Vec3i lo = Vec3i::Zero(), hi = n - Vec3i::Ones();
+    // A layer across x is a few voxels thick along the rows of storage: it has its own
+    // rebuild, whose scratch rows run along y (rebuild()'s per-row work over rows of r
+    // voxels was most of a move).
+    const auto layer = [&](const Vec3i& l, const Vec3i& h) {
+      if (a == 0)
+        rebuildThinX(l, h);
+      else
+        rebuild(l, h);
+    };
     // The face left behind, then the face entered by, in the moved window's coordinates.
     if (s > 0) {
       hi[a] = std::min(r - 1, n[a] - 1);
-      rebuild(lo, hi);
+      layer(lo, hi);
       lo[a] = n[a] - s;
       hi[a] = std::min(n[a] - s + r - 1, n[a] - 1);
     } else {
       lo[a] = std::max(n[a] - r, 0);
-      rebuild(lo, hi);
+      layer(lo, hi);
       lo[a] = std::max(-s - r, 0);
       hi[a] = -s - 1;
     }
-    rebuild(lo, hi);
+    layer(lo, hi);
   }
   trimScratch();
 }
@@ -481,6 +490,130 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         std::copy(seam_row_.begin(), seam_row_.begin() + std::ptrdiff_t(head),
                   cells_.begin() + std::ptrdiff_t(first));
         std::copy(seam_row_.begin() + std::ptrdiff_t(head), seam_row_.end(), cells_.begin());
+      }
+    }
+  }
+}
+
+void DistanceBand::rebuildThinX(const Vec3i& lo, const Vec3i& hi) {
+  // rebuild()'s three passes in its order and with its ties (so the cells are the same), on
+  // scratch transposed to rows along y: A[x][y] holds plane z's x pass, the ring B[z][x][y]
+  // the y pass of 2 r + 1 planes.
+  const int r = radius_;
+  const Vec3i last = grid_.dims() - Vec3i::Ones();
+  const Vec3i in_lo = (lo.array() - r).max(0), in_hi = (hi.array() + r).min(last.array());
+  const int bx = hi.x() - lo.x() + 1, by = hi.y() - lo.y() + 1, iy = in_hi.y() - in_lo.y() + 1;
+  const int ring = 2 * r + 1;
+  const std::size_t plane = std::size_t(bx) * by;  // one plane of B
+  sq_x_.resize(std::size_t(bx) * iy);
+  dx_x_.resize(sq_x_.size());
+  sq_y_.resize(plane * ring);
+  dx_y_.resize(sq_y_.size());
+  dy_y_.resize(sq_y_.size());
+  const std::size_t n_grid = grid_.size();
+
+  // The x pass of plane z: for every row y of the grown box, the squared distance along x
+  // from each x of the box to the nearest obstacle within r, from the runs of set bits.
+  const auto passX = [&](int z) {
+    std::fill(sq_x_.begin(), sq_x_.end(), kFar);
+    for (int y = in_lo.y(); y <= in_hi.y(); ++y) {
+      const std::size_t col = std::size_t(y - in_lo.y());
+      const auto run = [&](int a, int b) {  // obstacles a..b
+        const int x0 = std::max(a - r, lo.x()), x1 = std::min(b + r, hi.x());
+        for (int x = x0; x <= x1; ++x) {
+          const int d = x < a ? a - x : (x > b ? b - x : 0);
+          const std::size_t at = std::size_t(x - lo.x()) * iy + col;
+          if (d * d < sq_x_[at]) {
+            sq_x_[at] = std::int16_t(d * d);
+            dx_x_[at] = std::int8_t(d);
+          }
+        }
+      };
+      int start = -1, previous = -2;
+      const auto scan = [&](std::size_t a, std::size_t b, int x_a) {
+        for (std::size_t w = a / 64; w * 64 < b; ++w) {
+          std::uint64_t word = obstacle_bits_[w];
+          if (w * 64 < a) word &= ~std::uint64_t(0) << (a - w * 64);
+          if ((w + 1) * 64 > b) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - b);
+          while (word != 0) {
+            const int x = x_a + int(w * 64 + std::size_t(__builtin_ctzll(word)) - a);
+            word &= word - 1;
+            if (x != previous + 1) {
+              if (start >= 0) run(start, previous);
+              start = x;
+            }
+            previous = x;
+          }
+        }
+      };
+      const std::size_t first = grid_.index(in_lo.x(), y, z);
+      const std::size_t count = std::size_t(in_hi.x() - in_lo.x() + 1);
+      if (first + count <= n_grid) {
+        scan(first, first + count, in_lo.x());
+      } else {
+        scan(first, n_grid, in_lo.x());
+        scan(0, first + count - n_grid, in_lo.x() + int(n_grid - first));
+      }
+      if (start >= 0) run(start, previous);
+    }
+  };
+
+  // The y pass of plane z into ring slot z % ring: taps along the rows, nearer rows first.
+  const auto passXY = [&](int z) {
+    passX(z);
+    const std::size_t slot = std::size_t(z % ring) * plane;
+    for (int xx = 0; xx < bx; ++xx) {
+      std::int16_t* best = sq_y_.data() + slot + std::size_t(xx) * by;
+      std::int8_t* bdx = dx_y_.data() + slot + std::size_t(xx) * by;
+      std::int8_t* bdy = dy_y_.data() + slot + std::size_t(xx) * by;
+      const std::int16_t* in_sq = sq_x_.data() + std::size_t(xx) * iy;
+      const std::int8_t* in_dx = dx_x_.data() + std::size_t(xx) * iy;
+      std::fill(best, best + by, kFar);
+      for (int k = 0; k <= 2 * r; ++k) {
+        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+        // The rows y of the box whose y + d lies in the grown box.
+        const int y0 = std::max(lo.y(), in_lo.y() - d), y1 = std::min(hi.y(), in_hi.y() - d);
+        if (y0 > y1) continue;
+        const std::size_t src = std::size_t(y0 + d - in_lo.y()), dst = std::size_t(y0 - lo.y());
+        minTap(y1 - y0 + 1, in_sq + src, std::int16_t(d * d), in_dx + src, best + dst, bdx + dst,
+               bdy + dst, std::int8_t(d));
+      }
+      for (int y = 0; y < by; ++y) best[y] = best[y] > band_sq_ ? kFar : best[y];
+    }
+  };
+
+  // The z pass of plane z for every x of the box, then the cells, row by row.
+  std::vector<std::int16_t> best_z(plane);
+  std::vector<std::int8_t> offset_z(plane);
+  std::vector<std::size_t> slot_base(static_cast<std::size_t>(ring));
+  int computed = in_lo.z() - 1;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (; computed < std::min(z + r, in_hi.z());) passXY(++computed);
+    for (int d = -r; d <= r; ++d)
+      slot_base[std::size_t(d + r)] = std::size_t((z + d + ring) % ring) * plane;
+    std::fill(best_z.begin(), best_z.end(), kFar);
+    std::fill(offset_z.begin(), offset_z.end(), std::int8_t(0));
+    for (int k = 0; k <= 2 * r; ++k) {
+      const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+      const int zz = z + d;
+      if (zz < in_lo.z() || zz > in_hi.z()) continue;
+      minTap(int(plane), sq_y_.data() + std::size_t(zz % ring) * plane, std::int16_t(d * d),
+             nullptr, best_z.data(), nullptr, offset_z.data(), std::int8_t(d));
+    }
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const std::size_t yy = std::size_t(y - lo.y());
+      std::uint32_t i = grid_.index(lo.x(), y, z);
+      for (int xx = 0; xx < bx; ++xx, i = grid_.next(i)) {
+        const std::size_t v = std::size_t(xx) * by + yy;
+        const std::int16_t b = best_z[v];
+        const bool in = b <= band_sq_;
+        const std::size_t at = slot_base[std::size_t(offset_z[v] + r)] + v;
+        Cell cell;
+        cell.dx = in ? dx_y_[at] : Cell::kNone;
+        cell.dy = in ? dy_y_[at] : std::int8_t(0);
+        cell.dz = in ? offset_z[v] : std::int8_t(0);
+        cell.flags = b == 0 ? std::uint8_t(kObstacle) : std::uint8_t(0);
+        cells_[i] = cell;
       }
     }
   }

@@ -100,6 +100,10 @@ class DistanceBand {
   void trimScratch();
   /// Recomputes every cell in [lo, hi] from the obstacles within the radius of the box.
   void rebuild(const Vec3i& lo, const Vec3i& hi);
+  /// The same for a box a few voxels thick along x (a layer of a window move along x), with
+  /// the same result cell for cell: its scratch rows run along y, so that the y and z passes
+  /// work on rows of the box's length instead of rows a few voxels long.
+  void rebuildThinX(const Vec3i& lo, const Vec3i& hi);
   void lower(const Entry& e, std::uint32_t index);
   void raise(const Entry& e, std::uint32_t index);
   bool closestIsObstacle(std::uint32_t index, const Cell& c) const {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "heuristic_map.hpp"
 #include "poiplan/error.hpp"
@@ -307,6 +309,162 @@ TEST(HeuristicMap, BandQueryAgreesWithABruteForceOverTheEightCorners) {
   }
   EXPECT_EQ(compared, 20000);
   EXPECT_GT(valid, 2000);
+}
+
+TEST(HeuristicMap, AMovedWindowEqualsAWindowBuiltAfreshWithTheSameFrames) {
+  // A rolling window (32 x 32 x 16 voxels, rolling on all three axes) gets obstacles and
+  // frames, moves, gets more, moves again; after each move every voxel's log-odds, band cell
+  // and brick-index answer must equal those of a fixed map built from scratch over the new
+  // window with the same inserts (the obstacles of voxels that have left a window since
+  // dropped, as the window forgot them), and the band must equal a brute force over the
+  // occupied voxels. Frames stay inside every window they will be compared in, so that their
+  // rays are the same in both maps. Moves along x, y and z, both ways, diagonal, back over
+  // the ground just left, and a jump beyond the window; the first window has already moved
+  // (its indices wrap).
+  struct Case {
+    Vec3i start, s1, s2;
+  };
+  const std::vector<Case> cases = {
+      {{16, 8, 0}, {8, 0, 0}, {-8, 0, 0}},      {{8, 8, 0}, {16, 0, 0}, {0, 8, 0}},
+      {{32, 16, 8}, {-8, 8, 0}, {-16, -16, 0}}, {{0, 0, 0}, {0, 0, 8}, {8, 8, -8}},
+      {{24, 8, 0}, {24, 0, 0}, {8, 0, 8}},      {{40, 16, 8}, {-40, 0, 0}, {8, 0, -8}}};
+  HeuristicMapConfig c = config(0.5, 0.1);
+  c.occupancy.rolling = true;
+  c.occupancy.window_xy = 3.2;
+  c.occupancy.window_z = 1.6;
+  const Box3 world(Vec3(0, 0, 0), Vec3(9.6, 6.4, 3.2));
+  std::mt19937 rng(41);
+  int case_no = 0;
+  for (const Case& k : cases) {
+    const std::string where = "case " + std::to_string(case_no++);
+    HeuristicMap rolling(c);
+    rolling.reset(world);
+    ASSERT_EQ(rolling.occupancyGrid().grid().dims(), Vec3i(32, 32, 16)) << where;
+    rolling.moveWindow(k.start - rolling.occupancyGrid().grid().offset());
+    ASSERT_TRUE(rolling.occupancyGrid().grid().wraps() || k.start == Vec3i::Zero()) << where;
+    std::vector<Box3> windows = {rolling.bounds()};
+    for (const Vec3i& s : {k.s1, k.s2}) {
+      const Vec3 step = s.cast<double>() * 0.1;
+      windows.push_back(Box3(windows.back().min() + step, windows.back().max() + step));
+    }
+    // One batch of inserts per window, replayed into the fresh maps.
+    struct Batch {
+      PointList obstacles;
+      std::vector<SensorFrame> frames;
+    };
+    std::vector<Batch> batches;
+    const auto randomBatch = [&](std::size_t w) {
+      Batch b;
+      const Box3& box = windows[w];
+      std::uniform_real_distribution<double> u01(0.0, 1.0), ext(0.0, 0.3);
+      for (int n = 0; n < 40; ++n) {
+        const Vec3 lo = box.min() + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(box.sizes());
+        const Vec3 e(ext(rng), ext(rng), ext(rng));
+        for (double z = 0.0; z <= e.z(); z += 0.1)
+          for (double y = 0.0; y <= e.y(); y += 0.1)
+            for (double x = 0.0; x <= e.x(); x += 0.1) b.obstacles.push_back(lo + Vec3(x, y, z));
+      }
+      // Frames inside every window from this one to the last.
+      Box3 common = box;
+      for (std::size_t v = w; v < windows.size(); ++v) common = common.intersection(windows[v]);
+      if (!common.isEmpty() && common.sizes().minCoeff() > 0.2) {
+        const Box3 in(common.min() + Vec3::Constant(0.01), common.max() - Vec3::Constant(0.01));
+        for (int f = 0; f < 3; ++f) {
+          SensorFrame frame;
+          frame.T_W_S.translation() = in.center();
+          frame.max_range = f == 2 ? 0.6 : 10.0;
+          for (int n = 0; n < 300; ++n)
+            frame.points_W.push_back(in.min() +
+                                     Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(in.sizes()));
+          b.frames.push_back(frame);
+        }
+      }
+      return b;
+    };
+    const auto insert = [](HeuristicMap& m, const Batch& b) {
+      m.insertObstacles(b.obstacles);
+      for (const SensorFrame& f : b.frames) m.insertFrame(f);
+    };
+    int framed = 0;
+    for (std::size_t move = 1; move <= 2; ++move) {
+      batches.push_back(randomBatch(move - 1));
+      framed += int(batches.back().frames.size());
+      insert(rolling, batches.back());
+      rolling.moveWindow(move == 1 ? k.s1 : k.s2);
+      const std::string at = where + ", move " + std::to_string(move);
+      ASSERT_TRUE(rolling.bounds().isApprox(windows[move], 1e-9)) << at;
+      const auto& g = rolling.occupancyGrid().grid();
+      // The fresh map: a fixed grid over the window, the batches' obstacles that stayed in
+      // every window since their insert, and the same frames.
+      HeuristicMap fresh(config(0.5, 0.1));
+      fresh.reset(rolling.bounds());
+      const auto& fg = fresh.occupancyGrid().grid();
+      ASSERT_EQ(fg.dims(), g.dims()) << at;
+      for (std::size_t b = 0; b < batches.size(); ++b) {
+        Batch kept;
+        for (const Vec3& p : batches[b].obstacles) {
+          bool stayed = true;
+          for (std::size_t v = b; v <= move; ++v) stayed = stayed && windows[v].contains(p);
+          if (stayed) kept.obstacles.push_back(p);
+        }
+        kept.frames = batches[b].frames;
+        insert(fresh, kept);
+      }
+      std::vector<Vec3i> occupied;
+      for (std::uint32_t i = 0; i < fg.size(); ++i)
+        if (fresh.occupancyGrid().isOccupied(i)) occupied.push_back(fg.coord(i));
+      // After the jump beyond the window nothing stays (and the counts below must say so).
+      const Box3 overlap = windows[move].intersection(windows[move - 1]);
+      const bool kept = !overlap.isEmpty() && overlap.sizes().minCoeff() > 0.0;
+      if (kept) {
+        ASSERT_GT(occupied.size(), 50u) << at;
+      }
+      EXPECT_EQ(rolling.stats().occupied_voxels, occupied.size()) << at;
+      const auto& band = rolling.band();
+      int wrong_voxels = 0, wrong_band = 0, wrong_brute = 0, wrong_bricks = 0, in_band = 0;
+      std::uniform_real_distribution<double> radius(0.0, 2.0);
+      for (int z = 0; z < g.dims().z(); ++z)
+        for (int y = 0; y < g.dims().y(); ++y)
+          for (int x = 0; x < g.dims().x(); ++x) {
+            const Vec3i cv(x, y, z);
+            const std::uint32_t i = g.index(cv), fi = fg.index(cv);
+            ASSERT_LT((g.centre(i) - fg.centre(fi)).norm(), 1e-9) << at;
+            const auto& ro = rolling.occupancyGrid();
+            const auto& fo = fresh.occupancyGrid();
+            wrong_voxels += ro.logOdds(i) != fo.logOdds(fi) || ro.occupancyAt(i) != fo.occupancyAt(fi);
+            const auto& a = band.cell(i);
+            const auto& f = fresh.band().cell(fi);
+            wrong_band += a.known() != f.known() ||
+                          (a.known() && a.sqDistance() != f.sqDistance()) ||
+                          band.isObstacle(i) != fresh.band().isObstacle(fi);
+            int best = INT_MAX;
+            for (const Vec3i& o : occupied) best = std::min(best, (o - cv).squaredNorm());
+            const bool expect_in = best <= band.bandSq();
+            in_band += expect_in;
+            bool ok = a.known() == expect_in && (!expect_in || a.sqDistance() == best);
+            // The stored offset points at an occupied voxel of the window.
+            if (ok && a.known()) {
+              const Vec3i o = cv + Vec3i(a.dx, a.dy, a.dz);
+              ok = g.contains(o) && ro.isOccupied(g.index(o));
+            }
+            wrong_brute += !ok;
+            const Vec3 p = g.centre(i) + Vec3(0.013, -0.021, 0.017);
+            const double r = radius(rng);
+            const auto w0 = rolling.closestObstacleWithin(p, r);
+            const auto w1 = fresh.closestObstacleWithin(p, r);
+            wrong_bricks += bool(w0) != bool(w1) ||
+                            (w0 && std::abs((*w0 - p).norm() - (*w1 - p).norm()) > 1e-9);
+          }
+      EXPECT_EQ(wrong_voxels, 0) << at;
+      EXPECT_EQ(wrong_band, 0) << at;
+      EXPECT_EQ(wrong_brute, 0) << at;
+      EXPECT_EQ(wrong_bricks, 0) << at;
+      if (kept) {
+        EXPECT_GT(in_band, 500) << at;
+      }
+    }
+    EXPECT_GT(framed, 0) << where;
+  }
 }
 
 }  // namespace
