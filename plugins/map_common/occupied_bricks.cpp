@@ -141,7 +141,8 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   // The same for the whole of brick index b.
   const auto axisGap2 = [&](int k, int b) { return boxGap2(k, b * kEdge, b * kEdge + kEdge - 1); };
   struct Candidate {
-    double gap2;
+    double gap2;      ///< to the brick's box: the order of the visits
+    double voxels2;   ///< to the box of its set voxels (>= gap2)
     int bx, by, bz;
     std::size_t brick;
   };
@@ -162,15 +163,15 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
       // Consecutive bx are consecutive bricks, but for the ring's one wrap.
       std::size_t b = brickIndex(lo[0], by, bz);
       for (int k = 0; k < span_x; ++k, b = b + 1 == n_bricks ? 0 : b + 1) {
-        // The brick's own line is read only if the box of its voxels is in reach.
         const Summary& s = summaries_[b];
         if (s.count == 0) continue;
-        if (gyz + (k < kGapTable ? gap_x[k] : axisGap2(0, lo[0] + k)) >= best2) continue;
+        const double g = gyz + (k < kGapTable ? gap_x[k] : axisGap2(0, lo[0] + k));
+        if (g >= best2) continue;
         const int bx = lo[0] + k;
-        const double g = boxGap2(0, bx * kEdge + s.lo[0], bx * kEdge + s.hi[0]) +
-                         boxGap2(1, by * kEdge + s.lo[1], by * kEdge + s.hi[1]) +
-                         boxGap2(2, bz * kEdge + s.lo[2], bz * kEdge + s.hi[2]);
-        if (g < best2) candidates.push_back({g, bx, by, bz, b});
+        const double box = boxGap2(0, bx * kEdge + s.lo[0], bx * kEdge + s.hi[0]) +
+                           boxGap2(1, by * kEdge + s.lo[1], by * kEdge + s.hi[1]) +
+                           boxGap2(2, bz * kEdge + s.lo[2], bz * kEdge + s.hi[2]);
+        candidates.push_back({g, box, bx, by, bz, b});
       }
     }
   }
@@ -179,6 +180,11 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   std::uint32_t best = kNoVoxel;
   for (const Candidate& c : candidates) {
     if (c.gap2 >= best2) break;
+    // The brick's own line is read only if the box of its voxels is nearer than the best so
+    // far. The visits keep the order of the bricks' boxes (not of the voxels' boxes), and a
+    // brick skipped here has no voxel nearer than the best, so the answer and which of tied
+    // voxels it is are those of visiting every brick (the flights stay the same bits).
+    if (c.voxels2 >= best2) continue;
     const Brick& brick = bricks_[c.brick];
     const int x0 = c.bx * kEdge, y0 = c.by * kEdge, z0 = c.bz * kEdge;
     // Row by row (8 bits of x each) instead of bit by bit: along a row the centres' distance

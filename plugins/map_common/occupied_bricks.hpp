@@ -6,10 +6,10 @@
 // dense array (8 bricks to a cache line), a summary of each brick: the number of bits set and
 // the bounding box of the set voxels, kept exact by set and clear. An insert hands it the
 // voxels whose occupied state flipped, so keeping it costs a few bit operations per flip.
-// A query visits the bricks that the sphere of radius r touches, nearest first by the gap
-// to their boxes, skips the empty ones and those whose box is farther than the best voxel
-// found so far (or than r) without reading their lines, and measures only the set bits of
-// the others: the answer is exact (brute force over the occupied voxel centres).
+// A query visits the bricks that the sphere of radius r touches, nearest first, skips the
+// empty ones, those farther than the best voxel found so far and those whose voxels' box is,
+// without reading their lines, and measures only the set bits of the others: the answer is
+// exact (brute force over the occupied voxel centres).
 //
 // Memory: 72 bytes per 512 voxels (0.14 byte per voxel).
 // Thread safety: const queries may run concurrently; set/clear/reset need exclusive access.
