@@ -189,5 +189,17 @@ TEST(Trajectory, ArcLengthSamplesOfTheKnownKindsAreThoseOfSampleBitForBit) {
       expectSameArcLengthSamples(poly, ds);
       expectSameArcLengthSamples(spline, ds);
     }
+    // chordLength: the same sum over sample(t).p, bit for bit.
+    for (const double max_dt : {0.01, 0.07, 10.0}) {
+      for (const Trajectory* t : {static_cast<const Trajectory*>(&poly),
+                                  static_cast<const Trajectory*>(&spline)}) {
+        const double T = t->duration();
+        const int n = std::max(1, static_cast<int>(std::ceil(T / max_dt)));
+        double plain = 0.0;
+        for (int k = 1; k <= n; ++k)
+          plain += (t->sample(T * k / n).p - t->sample(T * (k - 1) / n).p).norm();
+        EXPECT_EQ(t->chordLength(max_dt), plain) << "trial " << trial << " max_dt " << max_dt;
+      }
+    }
   }
 }

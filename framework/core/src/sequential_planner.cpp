@@ -566,8 +566,10 @@ class SequentialPlanner::Run {
   void fitSpline() {
     const StageClock sw;
     const PolyTrajectory& st = result_.search.trajectory;
-    const double knot =
-        std::max(0.02, st.duration() * p_.options_.control_point_spacing / chordLength(st));
+    // Its length by chords 0.01 s apart (2 cm at 2 m/s; a chord is shorter than its arc by a
+    // fraction (c / R)^2 / 24, below 10^-4 here), at least 1 mm.
+    const double length = std::max(1e-3, st.chordLength(0.01));
+    const double knot = std::max(0.02, st.duration() * p_.options_.control_point_spacing / length);
     current_ = fitBSpline(st, knot);
     result_.initial = std::make_shared<BSplineTrajectory>(current_);
     result_.timing.fit_ms = sw.elapsedMs();
@@ -793,21 +795,6 @@ class SequentialPlanner::Run {
   void finishTiming() {
     result_.timing.total_ms = total_.elapsedMs();
     result_.timing.total_cpu_ms = total_.elapsedCpuMs();
-  }
-
-  /// A trajectory's length by chords 0.01 s apart (2 cm at 2 m/s; a chord is shorter than its
-  /// arc by a fraction (c / R)^2 / 24, below 10^-4 here); at least 1 mm.
-  static double chordLength(const PolyTrajectory& t) {
-    double l = 0.0;
-    Vec3 prev = t.sample(0.0).p;
-    const double T = t.duration();
-    const int n = std::max(1, static_cast<int>(std::ceil(T / 0.01)));
-    for (int k = 1; k <= n; ++k) {
-      const Vec3 q = t.sample(T * k / n).p;
-      l += (q - prev).norm();
-      prev = q;
-    }
-    return std::max(1e-3, l);
   }
 
   SequentialPlanner& p_;

@@ -131,6 +131,30 @@ PointList Trajectory::samplePositionsByArcLength(double ds) const {
   return arcLengthSamples(*this, ds, [this](double t) { return sample(t).p; });
 }
 
+namespace {
+template <class Position>
+double chordSum(double T, int n, Position&& position) {
+  double l = 0.0;
+  Vec3 prev = position(0.0);
+  for (int k = 1; k <= n; ++k) {
+    const Vec3 q = position(T * k / n);
+    l += (q - prev).norm();
+    prev = q;
+  }
+  return l;
+}
+}  // namespace
+
+double Trajectory::chordLength(double max_dt) const {
+  const double T = duration();
+  const int n = std::max(1, static_cast<int>(std::ceil(T / max_dt)));
+  if (const auto* poly = dynamic_cast<const PolyTrajectory*>(this))
+    return chordSum(T, n, PolyPositions(*poly));
+  if (const auto* spline = dynamic_cast<const BSplineTrajectory*>(this))
+    return chordSum(T, n, BSplinePositions(*spline));
+  return chordSum(T, n, [this](double t) { return sample(t).p; });
+}
+
 PolySegment PolySegment::constantJerk(const State& s0, const Vec3& j, double duration) {
   PolySegment s;
   s.coeffs[0] = s0.p;

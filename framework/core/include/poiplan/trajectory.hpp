@@ -36,6 +36,10 @@ class Trajectory {
   std::vector<TrajectorySample> sampleEvery(double dt) const;
   /// Positions spaced about `ds` apart in arc length (dense time sampling underneath).
   PointList samplePositionsByArcLength(double ds) const;
+  /// Length of the polyline through the positions at n + 1 equally spaced times, n the
+  /// smallest count whose step is at most `max_dt` [s] (at least 1): the same sum as over
+  /// sample(t).p, read faster for the two kinds the planner fits and optimises.
+  double chordLength(double max_dt) const;
 };
 
 /// A polynomial segment: p(t) = sum_k coeffs[k] t^k for t in [0, duration], degree <= 5.
