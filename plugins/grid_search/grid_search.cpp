@@ -26,10 +26,6 @@ std::uint64_t openKey(float f, float g) {
   std::memcpy(&gb, &g, sizeof gb);
   return (static_cast<std::uint64_t>(fb) << 32) | static_cast<std::uint64_t>(~gb);
 }
-struct HeapLess {
-  template <class E>
-  bool operator()(const E& a, const E& b) const { return a.key > b.key; }
-};
 
 constexpr std::size_t kDeadlineCheckEvery = 64;
 
@@ -196,31 +192,39 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
       if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) return false;
       slot = static_cast<std::int32_t>(nodes_.size());
       nodes_.push_back(Node{cell, static_cast<float>(std::numeric_limits<float>::infinity()), -1,
-                            -1, false});
+                            -1, false, heuristic(cell)});
     }
     Node& n = nodes_[static_cast<std::size_t>(slot)];
     if (n.closed || !(g < n.g)) return true;
-    const double h = heuristic(cell);
+    const double h = n.h;
     if (std::isinf(h)) return true;  // its coarse cell cannot reach the goal's
     n.g = static_cast<float>(g);
     n.parent = parent;
     n.dir = static_cast<std::int8_t>(dir);
     const float f = static_cast<float>(g + w * h);
-    open_.push_back({openKey(f, n.g), slot});
-    std::push_heap(open_.begin(), open_.end(), HeapLess{});
+    open_.push(openKey(f, n.g), slot);
     return true;
   };
+
+  // The start and goal cells may be expanded although their centres are blocked: their band
+  // membership is read in full (POIs), unlike other blocked cells'.
+  grid_.evaluateFully(start_cell);
+  grid_.evaluateFully(goal_cell_);
+  const std::int64_t goal_lin = grid_.linear(goal_cell_);
+  // The A* loop's step costs: the same doubles as r * dirs.length[d] computed in place.
+  double step_cost[26];
+  for (int d = 0; d < 26; ++d) step_cost[d] = r * dirs.length[d];
 
   SearchResult result;
   push(start_cell, grid_.linear(start_cell), 0.0, -1, -1);
   std::int32_t reached = -1;
   while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), HeapLess{});
-    const std::int32_t idx = open_.back().node;
-    open_.pop_back();
+    const std::int32_t idx = open_.pop().node;
     if (nodes_[static_cast<std::size_t>(idx)].closed) continue;
     nodes_[static_cast<std::size_t>(idx)].closed = true;
     const Node cur = nodes_[static_cast<std::size_t>(idx)];
+    const std::int64_t here = grid_.linear(cur.cell);
+    grid_.close(here);
     ++result.expanded_nodes;
     // Expanded nodes near obstacles contribute their closest occupied voxel.
     if (config_.poi_source == search::PoiSource::kSearch &&
@@ -245,15 +249,45 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     };
     if (algorithm_ == Algorithm::kAStar) {
       // Away from the grid's border every neighbour is inside: its index is an offset of ours.
+      // One state byte per neighbour answers blocked and closed; only an open or new neighbour
+      // goes on to push() (a closed one would leave it unchanged), in the same order as before.
       const bool interior = grid_.interior(cur.cell);
-      const std::int64_t here = grid_.linear(cur.cell);
-      for (int d = 0; d < 26 && !budget; ++d) {
-        const Vec3i n = cur.cell + dirs.offset[d];
-        if (!interior && !grid_.inside(n)) continue;
+      const double g0 = cur.g;
+      for (int d = 0; d < 26; ++d) {
+        if (!interior && !grid_.inside(cur.cell + dirs.offset[d])) continue;
         const std::int64_t lin = here + grid_.delta(d);
-        if (n != goal_cell_ && grid_.blockedAt(lin, n)) continue;
-        if (!push(n, lin, cur.g + r * dirs.length[d], idx, d)) budget = true;
-        ++result.generated_nodes;
+        std::uint8_t s = grid_.rawState(lin);
+        if (!grid_.current(s)) s = grid_.evaluateAt(lin, cur.cell + dirs.offset[d]);
+        if ((s & (SearchGrid::kBlocked | SearchGrid::kClosed)) != 0) {
+          // Blocked cells are skipped (the goal's centre excepted), closed ones counted only.
+          if ((s & SearchGrid::kBlocked) != 0 && lin != goal_lin) continue;
+          ++result.generated_nodes;
+          if ((s & SearchGrid::kClosed) != 0) continue;
+        } else {
+          ++result.generated_nodes;
+        }
+        // push() written out for a cell known to be inside and not closed.
+        std::int32_t slot;
+        if ((s & SearchGrid::kHasNode) != 0) {
+          slot = grid_.slotOf(lin);
+        } else {
+          if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) {
+            budget = true;
+            break;
+          }
+          const Vec3i cell = cur.cell + dirs.offset[d];
+          slot = static_cast<std::int32_t>(nodes_.size());
+          grid_.addNode(lin, slot);
+          nodes_.push_back(Node{cell, std::numeric_limits<float>::infinity(), -1, -1, false,
+                                heuristic(cell)});
+        }
+        Node& n = nodes_[static_cast<std::size_t>(slot)];
+        const double g = g0 + step_cost[d];
+        if (!(g < n.g) || std::isinf(n.h)) continue;
+        n.g = static_cast<float>(g);
+        n.parent = idx;
+        n.dir = static_cast<std::int8_t>(d);
+        open_.push(openKey(static_cast<float>(g + w * n.h), n.g), slot);
       }
     } else {
       auto tryDirection = [&](int d) {

@@ -25,6 +25,7 @@
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/search_common/time_parameterization.hpp"
 #include "poiplan/searcher.hpp"
+#include "open_list.hpp"
 #include "search_grid.hpp"
 
 namespace poiplan::grid_search {
@@ -66,6 +67,7 @@ class GridSearch {
     std::int32_t parent = -1;
     std::int8_t dir = -1;  ///< direction index of the move from the parent (JPS pruning)
     bool closed = false;
+    double h = 0.0;  ///< heuristic(cell), computed once when the node is made
   };
   enum class JumpStop { kFound, kNone, kBudget };
 
@@ -82,11 +84,7 @@ class GridSearch {
   double clearance(const Map& map) const;
   SearchGrid grid_;
   std::vector<Node> nodes_;
-  struct OpenEntry {
-    std::uint64_t key;  ///< f and g, ordered (grid_search.cpp openKey)
-    std::int32_t node;
-  };
-  std::vector<OpenEntry> open_;
+  OpenList open_;  ///< keys: f and g, ordered (grid_search.cpp openKey)
   Vec3i goal_cell_{Vec3i::Zero()};
   search::CoarseDistanceField field_;
   bool use_field_ = false;

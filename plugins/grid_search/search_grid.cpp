@@ -48,6 +48,8 @@ void SearchGrid::reset(const search::ClearanceChecker& checker) {
     const Vec3i& o = Directions::get().offset[d];
     delta_[d] = (static_cast<std::int64_t>(o.z()) * dims_.y() + o.y()) * dims_.x() + o.x();
   }
+  band_ = map.bandWidth();
+  d_sear_ = checker.dSear();
   open_test_ = map.bandWidth() - std::sqrt(3.0) * resolution_ >= checker.dSear() &&
                std::isfinite(map.bandWidth());
   if (++generation_ > kGenerations) {
@@ -67,10 +69,26 @@ Vec3i SearchGrid::cellOf(const Vec3& p) const {
 std::uint8_t SearchGrid::evaluate(const Vec3i& c) const {
   const Vec3 p = centre(c);
   std::uint8_t s = static_cast<std::uint8_t>(generation_ << kGenerationShift);
+  // Blocked by the bounds or the inflated occupancy: the same verdict as isFree() without the
+  // distance read (its band membership is not needed: such a cell is never expanded, except
+  // the start or the goal, which evaluateFully() reads in full).
+  const Map& map = checker_->map();
+  if (!checker_->inBounds(p) || map.isInflatedOccupied(p)) return s | kBlocked;
+  // The rest of ClearanceChecker::isFree: the distance test and the band membership.
+  const DistanceResult d = map.longTermDistance(p);
+  if (d.valid && d.distance < band_) s |= kInBand;
+  if (d_sear_ > 0.0 && d.valid && d.distance < d_sear_) s |= kBlocked;
+  return s;
+}
+
+void SearchGrid::evaluateFully(const Vec3i& c) {
+  if (!inside(c)) return;
+  const Vec3 p = centre(c);
+  std::uint8_t s = static_cast<std::uint8_t>(generation_ << kGenerationShift);
   bool in_band = false;
   if (!checker_->isFree(p, nullptr, &in_band)) s |= kBlocked;
   if (in_band) s |= kInBand;
-  return s;
+  state_[static_cast<std::size_t>(linear(c))] = s;
 }
 
 }  // namespace poiplan::grid_search

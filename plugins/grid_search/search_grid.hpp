@@ -69,7 +69,29 @@ class SearchGrid {
     }
     return node_[static_cast<std::size_t>(lin)];
   }
+
+  /// The state byte of inside cell `lin` as stored, perhaps stale (see current()).
+  std::uint8_t rawState(std::int64_t lin) const { return state_[static_cast<std::size_t>(lin)]; }
+  /// The stored state is this search's.
+  bool current(std::uint8_t s) const { return (s >> kGenerationShift) == generation_; }
+  /// Evaluates inside cell c (linear index `lin`), stores and returns its state.
+  std::uint8_t evaluateAt(std::int64_t lin, const Vec3i& c) {
+    return state_[static_cast<std::size_t>(lin)] = evaluate(c);
+  }
+  /// The node slot of inside cell `lin`, whose current state has kHasNode.
+  std::int32_t slotOf(std::int64_t lin) const { return node_[static_cast<std::size_t>(lin)]; }
+  /// Gives inside cell `lin` (current state, no node yet) the node `slot`.
+  void addNode(std::int64_t lin, std::int32_t slot) {
+    state_[static_cast<std::size_t>(lin)] |= kHasNode;
+    node_[static_cast<std::size_t>(lin)] = slot;
+  }
+  /// Marks inside cell `lin` (which has a node) closed, so that its state tells it.
+  void close(std::int64_t lin) { state_[static_cast<std::size_t>(lin)] |= kClosed; }
+  static constexpr std::uint8_t kBlocked = 1, kInBand = 2, kHasNode = 4, kClosed = 8;
+
   /// The centre lies inside the map's distance band (its closest obstacle is a POI candidate).
+  /// Known exactly for cells that are not blocked by the bounds or the inflated occupancy
+  /// (those are blocked without a distance read) and for the cells passed to evaluateFully().
   bool inBand(const Vec3i& c) { return inside(c) && (lookup(c) & kInBand) != 0; }
   /// True only when all 26 neighbours of c are certainly free: c is not next to the grid's
   /// border and lies beyond the band, so every neighbour centre is farther than
@@ -83,9 +105,8 @@ class SearchGrid {
   }
 
  private:
-  static constexpr std::uint8_t kBlocked = 1, kInBand = 2, kHasNode = 4;
-  static constexpr int kGenerationShift = 3;
-  static constexpr std::uint8_t kGenerations = 31;  ///< 1..31 in the top five bits
+  static constexpr int kGenerationShift = 4;
+  static constexpr std::uint8_t kGenerations = 15;  ///< 1..15 in the top four bits
   std::uint8_t& lookupAt(std::int64_t lin, const Vec3i& c) {
     std::uint8_t& s = state_[static_cast<std::size_t>(lin)];
     if ((s >> kGenerationShift) != generation_) s = evaluate(c);
@@ -94,11 +115,20 @@ class SearchGrid {
   std::uint8_t lookup(const Vec3i& c) { return lookupAt(linear(c), c); }
   std::uint8_t evaluate(const Vec3i& c) const;
 
+ public:
+  /// Evaluates cell c now with its band membership even when it is inflated-occupied (the start
+  /// and goal cells, which may be expanded although blocked).
+  void evaluateFully(const Vec3i& c);
+
+ private:
+
   const search::ClearanceChecker* checker_ = nullptr;
   Vec3 origin_{Vec3::Zero()};
   double resolution_ = 0.1;
+  double band_ = 0.0;    ///< the map's band width (isFree's in-band test)
+  double d_sear_ = 0.0;  ///< the checker's (clamped) clearance
   Vec3i dims_{Vec3i::Zero()};
-  std::vector<std::uint8_t> state_;  ///< generation << 3 | kHasNode | kInBand | kBlocked
+  std::vector<std::uint8_t> state_;  ///< generation << 4 | kClosed | kHasNode | kInBand | kBlocked
   std::vector<std::int32_t> node_;   ///< valid where the state has kHasNode
   std::int64_t delta_[26] = {};
   std::uint8_t generation_ = 0;      ///< 1..kGenerations
