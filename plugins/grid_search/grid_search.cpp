@@ -124,6 +124,23 @@ bool GridSearch::hasForced(const Vec3i& c, int dir) {
   return false;
 }
 
+bool GridSearch::hasForcedInterior(const Vec3i& c, std::int64_t lin, int dir) {
+  // hasForced() with the neighbours' states read by index offsets (all 26 are inside).
+  for (const ForcedCandidate& f : jpsRules()[static_cast<std::size_t>(dir)].forced) {
+    bool all_blocked = true;
+    for (const auto& cells : f.blockers) {
+      const bool blocked_path = grid_.neighbourBlocked(lin, c, cells[0]) ||
+                                (cells[1] >= 0 && grid_.neighbourBlocked(lin, c, cells[1]));
+      if (!blocked_path) {
+        all_blocked = false;
+        break;
+      }
+    }
+    if (all_blocked && !grid_.neighbourBlocked(lin, c, f.direction)) return true;
+  }
+  return false;
+}
+
 GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
                                       const Deadline& deadline) {
   const Directions& dirs = Directions::get();
@@ -133,8 +150,15 @@ GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
   for (;;) {
     c += step;
     if ((++jump_steps_ & 1023) == 0 && deadline.expired()) return JumpStop::kBudget;
-    if (c != goal_cell_ && grid_.blocked(c)) return JumpStop::kNone;
-    if (c == goal_cell_ || (!grid_.surelyOpen(c) && hasForced(c, dir))) {
+    // One state read per step: blocked (outside counts), then the forced-neighbour test.
+    if (!grid_.inside(c)) return JumpStop::kNone;  // the goal cell is inside
+    const std::int64_t lin = grid_.linear(c);
+    const bool is_goal = lin == goal_lin_;
+    const std::uint8_t state = grid_.stateOf(lin, c);
+    if (!is_goal && (state & SearchGrid::kBlocked) != 0) return JumpStop::kNone;
+    if (is_goal ||
+        (!grid_.surelyOpenState(c, state) &&
+         (grid_.interior(c) ? hasForcedInterior(c, lin, dir) : hasForced(c, dir)))) {
       *found = c;
       return JumpStop::kFound;
     }
@@ -211,6 +235,7 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
   grid_.evaluateFully(start_cell);
   grid_.evaluateFully(goal_cell_);
   const std::int64_t goal_lin = grid_.linear(goal_cell_);
+  goal_lin_ = goal_lin;
   // The A* loop's step costs: the same doubles as r * dirs.length[d] computed in place.
   double step_cost[26];
   for (int d = 0; d < 26; ++d) step_cost[d] = r * dirs.length[d];

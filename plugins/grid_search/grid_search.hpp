@@ -74,6 +74,8 @@ class GridSearch {
   double heuristic(const Vec3i& c) const;
   JumpStop jump(const Vec3i& from, int dir, Vec3i* found, const Deadline& deadline);
   bool hasForced(const Vec3i& c, int dir);
+  /// hasForced() for an interior cell c with linear index `lin`.
+  bool hasForcedInterior(const Vec3i& c, std::int64_t lin, int dir);
 
   Algorithm algorithm_;
   GridSearchConfig config_;
@@ -86,6 +88,7 @@ class GridSearch {
   std::vector<Node> nodes_;
   OpenList open_;  ///< keys: f and g, ordered (grid_search.cpp openKey)
   Vec3i goal_cell_{Vec3i::Zero()};
+  std::int64_t goal_lin_ = 0;  ///< grid_.linear(goal_cell_)
   search::CoarseDistanceField field_;
   bool use_field_ = false;
   std::size_t jump_steps_ = 0;

@@ -78,6 +78,22 @@ class SearchGrid {
   std::uint8_t evaluateAt(std::int64_t lin, const Vec3i& c) {
     return state_[static_cast<std::size_t>(lin)] = evaluate(c);
   }
+  /// The current state of inside cell c (linear index `lin`), evaluated if stale.
+  std::uint8_t stateOf(std::int64_t lin, const Vec3i& c) {
+    const std::uint8_t s = rawState(lin);
+    return current(s) ? s : evaluateAt(lin, c);
+  }
+  /// blocked() of the neighbour d of an interior cell c with linear index `lin`.
+  bool neighbourBlocked(std::int64_t lin, const Vec3i& c, int d) {
+    const std::int64_t n = lin + delta_[d];
+    const std::uint8_t s = rawState(n);
+    if (current(s)) return (s & kBlocked) != 0;
+    return (evaluateAt(n, c + Directions::get().offset[d]) & kBlocked) != 0;
+  }
+  /// surelyOpen(c) for an inside cell c whose current state is s.
+  bool surelyOpenState(const Vec3i& c, std::uint8_t s) const {
+    return open_test_ && interior(c) && (s & (kInBand | kBlocked)) == 0;
+  }
   /// The node slot of inside cell `lin`, whose current state has kHasNode.
   std::int32_t slotOf(std::int64_t lin) const { return node_[static_cast<std::size_t>(lin)]; }
   /// Gives inside cell `lin` (current state, no node yet) the node `slot`.
