@@ -25,6 +25,7 @@
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/search_common/time_parameterization.hpp"
 #include "poiplan/searcher.hpp"
+#include "open_list.hpp"
 #include "search_grid.hpp"
 
 namespace poiplan::grid_search {
@@ -66,12 +67,15 @@ class GridSearch {
     std::int32_t parent = -1;
     std::int8_t dir = -1;  ///< direction index of the move from the parent (JPS pruning)
     bool closed = false;
+    double h = 0.0;  ///< heuristic(cell), computed once when the node is made
   };
   enum class JumpStop { kFound, kNone, kBudget };
 
   double heuristic(const Vec3i& c) const;
   JumpStop jump(const Vec3i& from, int dir, Vec3i* found, const Deadline& deadline);
   bool hasForced(const Vec3i& c, int dir);
+  /// hasForced() for an interior cell c with linear index `lin`.
+  bool hasForcedInterior(const Vec3i& c, std::int64_t lin, int dir);
 
   Algorithm algorithm_;
   GridSearchConfig config_;
@@ -82,12 +86,9 @@ class GridSearch {
   double clearance(const Map& map) const;
   SearchGrid grid_;
   std::vector<Node> nodes_;
-  struct OpenEntry {
-    std::uint64_t key;  ///< f and g, ordered (grid_search.cpp openKey)
-    std::int32_t node;
-  };
-  std::vector<OpenEntry> open_;
+  OpenList open_;  ///< keys: f and g, ordered (grid_search.cpp openKey)
   Vec3i goal_cell_{Vec3i::Zero()};
+  std::int64_t goal_lin_ = 0;  ///< grid_.linear(goal_cell_)
   search::CoarseDistanceField field_;
   bool use_field_ = false;
   std::size_t jump_steps_ = 0;
