@@ -12,6 +12,7 @@ void OccupiedBricks::reset(const VoxelGrid& grid) {
   brick_dims_ = Vec3i((d.x() + kEdge - 1) / kEdge, (d.y() + kEdge - 1) / kEdge,
                       (d.z() + kEdge - 1) / kEdge);
   bricks_.assign(static_cast<std::size_t>(brick_dims_.prod()), Brick{});
+  summaries_.assign(bricks_.size(), Summary{});
   ring_ = 0;
   occupied_ = 0;
 }
@@ -30,9 +31,11 @@ void OccupiedBricks::shift(const VoxelGrid& moved, const Vec3i& shift) {
       for (int bx = 0; bx < brick_dims_.x(); ++bx) {
         const Vec3i c = Vec3i(bx, by, bz) - b;
         if ((c.array() >= 0).all() && (c.array() < brick_dims_.array()).all()) continue;
-        Brick& brick = bricks_[brickIndex(bx, by, bz)];
-        occupied_ -= brick.count;
-        brick = Brick{};
+        const std::size_t i = brickIndex(bx, by, bz);
+        if (summaries_[i].count == 0) continue;  // an empty brick's bits are all clear already
+        occupied_ -= summaries_[i].count;
+        summaries_[i] = Summary{};
+        bricks_[i] = Brick{};
       }
   const std::int64_t linear =
       b.x() + std::int64_t(brick_dims_.x()) * (b.y() + std::int64_t(brick_dims_.y()) * b.z());
@@ -55,8 +58,43 @@ void OccupiedBricks::set(std::uint32_t voxel) {
   const std::uint64_t mask = std::uint64_t{1} << bit;
   if (word & mask) return;
   word |= mask;
-  ++bricks_[b].count;
+  Summary& s = summaries_[b];
+  const std::array<std::uint8_t, 3> at = {std::uint8_t(bit % kEdge), std::uint8_t(bit / kEdge),
+                                          std::uint8_t(layer)};
+  if (s.count++ == 0) {
+    s.lo = s.hi = at;
+  } else {
+    for (int k = 0; k < 3; ++k) {
+      s.lo[k] = std::min(s.lo[k], at[k]);
+      s.hi[k] = std::max(s.hi[k], at[k]);
+    }
+  }
   ++occupied_;
+}
+
+void OccupiedBricks::boxOf(const Brick& brick, Summary* s) {
+  std::uint64_t any = 0;  // bit x + 8 y: set in some layer
+  int z_lo = kEdge, z_hi = -1;
+  for (int z = 0; z < kEdge; ++z) {
+    const std::uint64_t w = brick.layers[static_cast<std::size_t>(z)];
+    if (!w) continue;
+    any |= w;
+    z_lo = std::min(z_lo, z);
+    z_hi = z;
+  }
+  // Bit 8 y of `rows`: row y has a bit; the low byte of `columns`: column x has one.
+  std::uint64_t rows = any | (any >> 4);
+  rows |= rows >> 2;
+  rows |= rows >> 1;
+  rows &= 0x0101010101010101ull;
+  std::uint64_t columns = any | (any >> 32);
+  columns |= columns >> 16;
+  columns |= columns >> 8;
+  columns &= 0xFFu;
+  s->lo = {std::uint8_t(__builtin_ctzll(columns)), std::uint8_t(__builtin_ctzll(rows) / kEdge),
+           std::uint8_t(z_lo)};
+  s->hi = {std::uint8_t(63 - __builtin_clzll(columns)),
+           std::uint8_t((63 - __builtin_clzll(rows)) / kEdge), std::uint8_t(z_hi)};
 }
 
 void OccupiedBricks::clear(std::uint32_t voxel) {
@@ -67,7 +105,7 @@ void OccupiedBricks::clear(std::uint32_t voxel) {
   const std::uint64_t mask = std::uint64_t{1} << bit;
   if (!(word & mask)) return;
   word &= ~mask;
-  --bricks_[b].count;
+  if (--summaries_[b].count > 0) boxOf(bricks_[b], &summaries_[b]);
   --occupied_;
 }
 
@@ -94,14 +132,17 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
     brickRange(k, &lo[k], &hi[k]);
     if (lo[k] > hi[k]) return std::nullopt;
   }
-  // Squared distance from u to the centres' box of brick index b along axis k.
-  const auto axisGap2 = [&](int k, int b) {
-    const double first = b * kEdge + 0.5, last = b * kEdge + kEdge - 0.5;
-    const double g = u[k] < first ? first - u[k] : (u[k] > last ? u[k] - last : 0.0);
+  // Squared distance from u to the centres of voxels first..last along axis k.
+  const auto boxGap2 = [&](int k, int first, int last) {
+    const double a = first + 0.5, b = last + 0.5;
+    const double g = u[k] < a ? a - u[k] : (u[k] > b ? u[k] - b : 0.0);
     return g * g;
   };
+  // The same for the whole of brick index b.
+  const auto axisGap2 = [&](int k, int b) { return boxGap2(k, b * kEdge, b * kEdge + kEdge - 1); };
   struct Candidate {
-    double gap2;
+    double gap2;      ///< to the brick's box: the order of the visits
+    double voxels2;   ///< to the box of its set voxels (>= gap2)
     int bx, by, bz;
     std::size_t brick;
   };
@@ -122,9 +163,15 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
       // Consecutive bx are consecutive bricks, but for the ring's one wrap.
       std::size_t b = brickIndex(lo[0], by, bz);
       for (int k = 0; k < span_x; ++k, b = b + 1 == n_bricks ? 0 : b + 1) {
-        if (bricks_[b].count == 0) continue;
+        const Summary& s = summaries_[b];
+        if (s.count == 0) continue;
         const double g = gyz + (k < kGapTable ? gap_x[k] : axisGap2(0, lo[0] + k));
-        if (g < best2) candidates.push_back({g, lo[0] + k, by, bz, b});
+        if (g >= best2) continue;
+        const int bx = lo[0] + k;
+        const double box = boxGap2(0, bx * kEdge + s.lo[0], bx * kEdge + s.hi[0]) +
+                           boxGap2(1, by * kEdge + s.lo[1], by * kEdge + s.hi[1]) +
+                           boxGap2(2, bz * kEdge + s.lo[2], bz * kEdge + s.hi[2]);
+        candidates.push_back({g, box, bx, by, bz, b});
       }
     }
   }
@@ -133,6 +180,11 @@ std::optional<OccupiedBricks::Closest> OccupiedBricks::closestWithin(const Vec3&
   std::uint32_t best = kNoVoxel;
   for (const Candidate& c : candidates) {
     if (c.gap2 >= best2) break;
+    // The brick's own line is read only if the box of its voxels is nearer than the best so
+    // far. The visits keep the order of the bricks' boxes (not of the voxels' boxes), and a
+    // brick skipped here has no voxel nearer than the best, so the answer and which of tied
+    // voxels it is are those of visiting every brick (the flights stay the same bits).
+    if (c.voxels2 >= best2) continue;
     const Brick& brick = bricks_[c.brick];
     const int x0 = c.bx * kEdge, y0 = c.by * kEdge, z0 = c.bz * kEdge;
     // Row by row (8 bits of x each) instead of bit by bit: along a row the centres' distance

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "occupied_bricks.hpp"
 
@@ -103,6 +104,50 @@ TEST(OccupiedBricks, ClosestWithinMatchesBruteForceOnTheLatticeWhereRowsTie) {
     EXPECT_TRUE(truth.count(got->voxel));
   }
   EXPECT_GT(found, 1000);
+}
+
+TEST(OccupiedBricks, ClosestWithinMatchesBruteForceWhileClearsShrinkABricksBox) {
+  // A query reads a brick only if the box of its set voxels is in reach: clear a brick's
+  // voxels one by one, its extreme ones first (corners, edges), and query all around it and
+  // inside it after each clear, so that a box left too small (or too large: no harm, but the
+  // count would tell) by a clear shows as a voxel missed.
+  const VoxelGrid grid(Box3(Vec3(0, 0, 0), Vec3(2.4, 2.4, 2.4)), 0.1);  // 3 x 3 x 3 bricks
+  OccupiedBricks bricks;
+  bricks.reset(grid);
+  std::set<std::uint32_t> truth;
+  std::vector<std::uint32_t> order;
+  for (int x : {8, 15})
+    for (int y : {8, 15})
+      for (int z : {8, 15}) order.push_back(grid.index(x, y, z));  // the middle brick's corners
+  for (int k = 8; k < 16; ++k) order.push_back(grid.index(k, 8 + (k * 3) % 8, 8 + (k * 5) % 8));
+  order.push_back(grid.index(11, 12, 13));
+  for (std::uint32_t v : order) {
+    bricks.set(v);
+    truth.insert(v);
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.3, 2.1), ur(0.05, 0.9);
+  int found = 0, none = 0;
+  for (std::uint32_t v : order) {
+    for (int q = 0; q < 200; ++q) {
+      const Vec3 p(u(rng), u(rng), u(rng));
+      const double r = ur(rng);
+      const auto expected = bruteForce(grid, truth, p, r);
+      const auto got = bricks.closestWithin(p, r);
+      ASSERT_EQ(expected.has_value(), got.has_value()) << p.transpose() << " r " << r;
+      if (!got) {
+        ++none;
+        continue;
+      }
+      ++found;
+      EXPECT_NEAR(got->distance, *expected, 1e-9) << p.transpose() << " r " << r;
+    }
+    bricks.clear(v);
+    truth.erase(v);
+    EXPECT_EQ(bricks.occupiedCount(), truth.size());
+  }
+  EXPECT_GT(found, 500);
+  EXPECT_GT(none, 500);
 }
 
 TEST(OccupiedBricks, SettingTwiceCountsOnceAndBadQueriesFindNothing) {
