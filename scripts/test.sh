@@ -12,6 +12,10 @@ if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   poiplan_build_sanitized "$POIPLAN_ROOT/build-asan"
   # The install test rebuilds a plugin outside the tree, and the browser test drives Chromium on
   # pages the plain build wrote the same way: once, in the plain build, is enough.
-  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
+  # use_tls=0: LeakSanitizer's tracer crashed (signal 11) scanning thread-local storage at the
+  # exit of map_contract_test's heuristic_map cases under ctest (2026-12-21, not understood yet,
+  # see the issue-25 note). Not scanning TLS can only add leak reports (objects held only by a
+  # thread_local look leaked), never hide one.
+  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=use_tls=0 \
      ctest -j "$jobs" --output-on-failure -E '^(install|browser)\.')
 fi
