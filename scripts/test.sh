@@ -15,7 +15,9 @@ if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   # use_tls=0: LeakSanitizer's tracer crashed (signal 11) scanning thread-local storage at the
   # exit of map_contract_test's heuristic_map cases under ctest (2026-12-21, not understood yet,
   # see the issue-25 note). Not scanning TLS can only add leak reports (objects held only by a
-  # thread_local look leaked), never hide one.
-  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=use_tls=0 \
+  # thread_local look leaked), never hide one; tests/lsan.supp names the one such report
+  # (glibc's per-thread dlerror buffer).
+  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
+     LSAN_OPTIONS="use_tls=0:suppressions=$POIPLAN_ROOT/tests/lsan.supp" \
      ctest -j "$jobs" --output-on-failure -E '^(install|browser)\.')
 fi
