@@ -13,6 +13,41 @@
 namespace poiplan::heuristic_map {
 
 namespace {
+/// Calls run(x_first, x_last) for each maximal run of set bits among the `count` voxels of a
+/// row that starts at storage index `first` (voxel x_lo), in increasing x. A moved window's row
+/// may cross the seam where the index wraps at `n`: then it is read as two spans.
+template <class Bits, class Run>
+void forEachRun(const Bits& bits, std::size_t first, std::size_t count, std::size_t n, int x_lo,
+                Run&& run) {
+  int start = -1, previous = -2;  // the open run, and its last voxel
+  // Bits [a, b) of the row, the first being voxel x_a.
+  const auto scan = [&](std::size_t a, std::size_t b, int x_a) {
+    for (std::size_t w = a / 64; w * 64 < b; ++w) {
+      std::uint64_t word = bits[w];
+      if (w * 64 < a) word &= ~std::uint64_t(0) << (a - w * 64);
+      if ((w + 1) * 64 > b) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - b);
+      while (word != 0) {
+        const int x = x_a + int(w * 64 + std::size_t(__builtin_ctzll(word)) - a);
+        word &= word - 1;
+        if (x != previous + 1) {
+          if (start >= 0) run(start, previous);
+          start = x;
+        }
+        previous = x;
+      }
+    }
+  };
+  if (first + count <= n) {
+    scan(first, first + count, x_lo);
+  } else {
+    scan(first, n, x_lo);
+    scan(0, first + count - n, x_lo + int(n - first));
+  }
+  if (start >= 0) run(start, previous);
+}
+}  // namespace
+
+namespace {
 struct Neighbour {
   int dx, dy, dz;
 };
@@ -349,34 +384,8 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         std::fill(live + (x0 - lo.x()) / kChunk, live + (x1 - lo.x()) / kChunk + 1,
                   std::uint8_t(1));
     };
-    int start = -1, previous = -2;  // the open run of obstacles, and its last voxel
-    // Bits [a, b) of the row, the first being voxel x_a. A moved window's row may cross the
-    // seam where the index wraps: then it is two spans.
-    const auto scan = [&](std::size_t a, std::size_t b, int x_a) {
-      for (std::size_t w = a / 64; w * 64 < b; ++w) {
-        std::uint64_t word = obstacle_bits_[w];
-        if (w * 64 < a) word &= ~std::uint64_t(0) << (a - w * 64);
-        if ((w + 1) * 64 > b) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - b);
-        while (word != 0) {
-          const int x = x_a + int(w * 64 + std::size_t(__builtin_ctzll(word)) - a);
-          word &= word - 1;
-          if (x != previous + 1) {
-            if (start >= 0) run(start, previous);
-            start = x;
-          }
-          previous = x;
-        }
-      }
-    };
-    const std::size_t first = grid_.index(in_lo.x(), y, z), n = grid_.size();
-    const std::size_t count = std::size_t(in_hi.x() - in_lo.x() + 1);
-    if (first + count <= n) {
-      scan(first, first + count, in_lo.x());
-    } else {
-      scan(first, n, in_lo.x());
-      scan(0, first + count - n, in_lo.x() + int(n - first));
-    }
-    if (start >= 0) run(start, previous);
+    forEachRun(obstacle_bits_, grid_.index(in_lo.x(), y, z),
+               std::size_t(in_hi.x() - in_lo.x() + 1), grid_.size(), in_lo.x(), run);
   };
 
   // Calls f(x0, n) for each run of consecutive live chunks of `live`.
@@ -529,32 +538,8 @@ void DistanceBand::rebuildThinX(const Vec3i& lo, const Vec3i& hi) {
           }
         }
       };
-      int start = -1, previous = -2;
-      const auto scan = [&](std::size_t a, std::size_t b, int x_a) {
-        for (std::size_t w = a / 64; w * 64 < b; ++w) {
-          std::uint64_t word = obstacle_bits_[w];
-          if (w * 64 < a) word &= ~std::uint64_t(0) << (a - w * 64);
-          if ((w + 1) * 64 > b) word &= ~std::uint64_t(0) >> ((w + 1) * 64 - b);
-          while (word != 0) {
-            const int x = x_a + int(w * 64 + std::size_t(__builtin_ctzll(word)) - a);
-            word &= word - 1;
-            if (x != previous + 1) {
-              if (start >= 0) run(start, previous);
-              start = x;
-            }
-            previous = x;
-          }
-        }
-      };
-      const std::size_t first = grid_.index(in_lo.x(), y, z);
-      const std::size_t count = std::size_t(in_hi.x() - in_lo.x() + 1);
-      if (first + count <= n_grid) {
-        scan(first, first + count, in_lo.x());
-      } else {
-        scan(first, n_grid, in_lo.x());
-        scan(0, first + count - n_grid, in_lo.x() + int(n_grid - first));
-      }
-      if (start >= 0) run(start, previous);
+      forEachRun(obstacle_bits_, grid_.index(in_lo.x(), y, z),
+                 std::size_t(in_hi.x() - in_lo.x() + 1), n_grid, in_lo.x(), run);
     }
   };
 
