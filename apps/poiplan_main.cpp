@@ -92,8 +92,9 @@ int writeScene(const GlobalOptions& g, const std::string& path,
     poiplan::io::writePcd(out_cloud, scene.points);
   if (!out_png.empty()) {
     // The slice at the configured flight height (the start's), else mid-height.
-    const bool fixed_query = config.section("query").getInt("random_pairs") == 0;
-    const poiplan::Vec3 start = config.section("query").getVec3("start"), goal = config.section("query").getVec3("goal");
+    const auto query = poiplan::sim::QuerySection::fromParams(config.section("query"));
+    const bool fixed_query = !query.randomPairs();
+    const poiplan::Vec3 start = query.start, goal = query.goal;
     const bool start_inside = fixed_query && scene.bounds.contains(start);
     const double z = start_inside ? start.z() : scene.bounds.center().z();
     poiplan::render::TopView view(scene.bounds, scene.description);

@@ -79,7 +79,7 @@ std::string plugins(const Configuration& config) {
 
 void writePlanView(const std::string& dir, const Configuration& config, const PlanRun& run) {
   const auto three = render::loadThreeJs();  // first: a missing package fails before any work
-  const Map& map = *run.prepared.map;
+  const MapQueries& map = *run.prepared.map;
   const Scene& scene = run.prepared.scene;
   const PlanResult& r = run.result;
   render::PlanViewData d;

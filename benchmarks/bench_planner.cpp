@@ -73,7 +73,7 @@ void planQueries(benchmark::State& state, const std::string& map_plugin,
   std::size_t i = 0, within_two = 0, failures = 0, max_loops = 0;
   for (auto _ : state) {
     const QueryPair& q = f->pairs[i++ % f->pairs.size()];
-    f->map->clearPois();
+    if (PoiMemory* pois = f->map->pois()) pois->clearPois();
     SequentialPlanner planner(*f->map, *f->searcher, *f->optimizer, f->vehicle, f->options);
     const PlanResult r = planner.plan(State{q.start}, State{q.goal});
     benchmark::DoNotOptimize(r.trajectory);

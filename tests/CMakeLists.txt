@@ -91,7 +91,7 @@ poiplan_cli_test(check_bad_poi_radius 2 "--set planner.poi_radius=far: planner.p
 poiplan_cli_test(check_bad_set_syntax 2 "--set 'd_map': expected KEY=VALUE"
                  ${POIPLAN_EXE} ${TP} check ${CLI_DATA}/good.yaml --set d_map)
 poiplan_cli_test(bad_arguments 2 "" ${POIPLAN_EXE} frobnicate)
-poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 7"
+poiplan_cli_test(bad_plugin_refused_in_listing 0 "refused: .*interface version 999 does not match the host's 8"
                  ${POIPLAN_EXE} --plugin-path ${TEST_BAD_PLUGIN_DIR} plugins)
 
 # The libraries depend only downward and no framework file includes itself round a cycle.

@@ -212,7 +212,7 @@ class PlannerNode {
         vehicle_(config.vehicle()),
         components_(poiplan::buildComponents(config, registry)),
         fly_(poiplan::experiments::flightOptions(config, components_.map->resolution())),
-        bounds_(poiplan::sim::makeScene(config.section("scene"), config.section("query")).bounds),
+        bounds_(poiplan::sim::sceneBounds(config.section("scene"))),
         loop_(makeLoop(config)),
         t_base_(ros::Time::now()),
         yaw_ref_(fly_.yaw) {

@@ -7,7 +7,7 @@
 
 namespace poiplan::optim {
 
-PointList localAstar(const Map& map, const Vec3& from, const Vec3& to,
+PointList localAstar(const MapQueries& map, const Vec3& from, const Vec3& to,
                      const LocalAstarConfig& config) {
   const double res = map.resolution();
   const Vec3 origin = map.voxelCenter(from.cwiseMin(to) - Vec3::Constant(config.margin));

@@ -16,7 +16,7 @@ struct LocalAstarConfig {
 
 /// Voxel-centre path from `from` to `to` avoiding map.isInflatedOccupied, or
 /// an empty list when there is none inside the box or the budget runs out.
-PointList localAstar(const Map& map, const Vec3& from, const Vec3& to,
+PointList localAstar(const MapQueries& map, const Vec3& from, const Vec3& to,
                      const LocalAstarConfig& config = {});
 
 }  // namespace poiplan::optim

@@ -29,7 +29,7 @@ std::optional<Vec3> crossing(const PointList& path, const Vec3& q, const Vec3& R
 
 }  // namespace
 
-std::size_t addReboundPairs(const Map& map, const BSplineTrajectory& traj,
+std::size_t addReboundPairs(const MapQueries& map, const BSplineTrajectory& traj,
                             std::vector<std::vector<ReboundPair>>* pairs,
                             const LocalAstarConfig& astar, double extra_reach) {
   const PointList& q = traj.controlPoints();
@@ -143,7 +143,7 @@ ParamSchema ReboundOptimizer::schema() { return table().schema(); }
 ReboundOptimizer::ReboundOptimizer(const ParamSet& p, const PluginContext& context)
     : config_(table().read(p)), vehicle_(context.vehicle) {}
 
-OptimizeResult ReboundOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
+OptimizeResult ReboundOptimizer::optimize(const MapQueries& map, const BSplineTrajectory& initial,
                                           const OptimizeRequest& request) {
   if (auto trivial = withoutFreeControlPoints(initial)) return *trivial;
   const Stopwatch sw;

@@ -36,7 +36,7 @@ struct ReboundConfig {
 /// themselves) lie in the inflated occupancy and have none yet; returns how
 /// many pairs were added. Anchors lie on the surface of the inflated
 /// occupancy; `extra_reach` lengthens the march out of it beyond the detour.
-std::size_t addReboundPairs(const Map& map, const BSplineTrajectory& traj,
+std::size_t addReboundPairs(const MapQueries& map, const BSplineTrajectory& traj,
                             std::vector<std::vector<ReboundPair>>* pairs,
                             const LocalAstarConfig& astar, double extra_reach);
 
@@ -47,7 +47,7 @@ class ReboundOptimizer final : public Optimizer {
  public:
   ReboundOptimizer(const ParamSet& params, const PluginContext& context);
   static ParamSchema schema();
-  OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
   double clearanceTarget() const override { return config_.lbfgs.weights.d_opt; }
 

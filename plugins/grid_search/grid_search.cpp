@@ -64,7 +64,7 @@ GridSearch::GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehic
   config_.validate(owner_);
 }
 
-double GridSearch::clearance(const Map& map) const {
+double GridSearch::clearance(const MapQueries& map) const {
   // The safety check sweeps the body sphere against the occupied voxels as boxes; a centre
   // this far from every voxel centre keeps the sphere off every box (half a voxel diagonal),
   // so a grid path and its time parameterisation pass the body check by construction. Grid
@@ -158,7 +158,7 @@ GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
   }
 }
 
-SearchResult GridSearch::searchGridPath(const Map& map, const State& start, const State& goal,
+SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& start, const State& goal,
                                         const Deadline& host_deadline) {
   const Stopwatch watch;
   const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
@@ -361,7 +361,7 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
   return done(result);
 }
 
-SearchResult GridSearch::search(const Map& map, const State& start, const State& goal,
+SearchResult GridSearch::search(const MapQueries& map, const State& start, const State& goal,
                                 const Deadline& host_deadline) {
   const Stopwatch watch;
   SearchResult r = searchGridPath(map, start, goal, host_deadline);

@@ -53,11 +53,11 @@ ParamSchema gridSearchSchema();
 class GridSearch {
  public:
   GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle);
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline);
   /// The grid path only (cell centres; first and last replaced by start.p and goal.p), for
   /// tests comparing A* and JPS; `cost` is its length in metres.
-  SearchResult searchGridPath(const Map& map, const State& start, const State& goal,
+  SearchResult searchGridPath(const MapQueries& map, const State& start, const State& goal,
                               const Deadline& deadline);
 
  private:
@@ -83,7 +83,7 @@ class GridSearch {
   search::DynamicLimits limits_;
   double body_radius_ = 0.0;  ///< the vehicle's
   /// The clearance a cell keeps: d_sear, and at least what keeps the body off every voxel.
-  double clearance(const Map& map) const;
+  double clearance(const MapQueries& map) const;
   SearchGrid grid_;
   std::vector<Node> nodes_;
   OpenList open_;  ///< keys: f and g, ordered (grid_search.cpp openKey)

@@ -10,7 +10,7 @@ class GridSearcher final : public Searcher {
  public:
   GridSearcher(const ParamSet& params, const PluginContext& context)
       : search_(kAlgorithm, GridSearchConfig::fromParams(params), context.vehicle) {}
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline) override {
     return search_.search(map, start, goal, deadline);
   }

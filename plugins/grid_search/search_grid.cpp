@@ -31,7 +31,7 @@ const Directions& Directions::get() {
 
 void SearchGrid::reset(const search::ClearanceChecker& checker) {
   checker_ = &checker;
-  const Map& map = checker.map();
+  const MapQueries& map = checker.map();
   origin_ = map.bounds().min();
   resolution_ = map.resolution();
   Vec3i dims;
@@ -72,7 +72,7 @@ std::uint8_t SearchGrid::evaluate(const Vec3i& c) const {
   // Blocked by the bounds or the inflated occupancy: the same verdict as isFree() without the
   // distance read (its band membership is not needed: such a cell is never expanded, except
   // the start or the goal, which evaluateFully() reads in full).
-  const Map& map = checker_->map();
+  const MapQueries& map = checker_->map();
   if (!checker_->inBounds(p) || map.isInflatedOccupied(p)) return s | kBlocked;
   // The rest of ClearanceChecker::isFree: the distance test and the band membership.
   const DistanceResult d = map.longTermDistance(p);

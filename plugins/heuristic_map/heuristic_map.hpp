@@ -52,7 +52,7 @@ ParamSchema heuristicMapSchema();
 /// @throw ConfigError from validate().
 HeuristicMapConfig heuristicMapConfig(const ParamSet& params);
 
-class HeuristicMap final : public map_common::OccupancyMap {
+class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
  public:
   static constexpr double kBandEdgeTolerance = 1e-9;  ///< [m]
 
@@ -67,7 +67,7 @@ class HeuristicMap final : public map_common::OccupancyMap {
 
   std::size_t addPois(const PointList& pois_W) override;
   void clearPois() override { pois_.clear(); }
-  bool keepsPois() const override { return true; }
+  PoiMemory* pois() override { return this; }
 
   double bandWidth() const override { return config_.d_map; }
   MapStats stats() const override;

@@ -129,7 +129,7 @@ SearchResult HybridAStar::finish(std::int32_t node, const PolySegment& last, Sea
   return r;
 }
 
-SearchResult HybridAStar::search(const Map& map, const State& start, const State& goal,
+SearchResult HybridAStar::search(const MapQueries& map, const State& start, const State& goal,
                                  const Deadline& host_deadline) {
   const Stopwatch watch;
   const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);

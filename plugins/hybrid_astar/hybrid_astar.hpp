@@ -69,7 +69,7 @@ ParamSchema hybridAStarSchema();
 class HybridAStar {
  public:
   HybridAStar(HybridAStarConfig config, const Vehicle& vehicle);
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline);
   const HybridAStarConfig& config() const { return config_; }
   /// The cost the search assigns a trajectory: integral of |jerk|^2 plus rho * duration.

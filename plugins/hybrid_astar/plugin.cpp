@@ -9,7 +9,7 @@ class HybridAStarSearcher final : public Searcher {
  public:
   HybridAStarSearcher(const ParamSet& params, const PluginContext& context)
       : search_(HybridAStarConfig::fromParams(params), context.vehicle) {}
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline) override {
     return search_.search(map, start, goal, deadline);
   }

@@ -332,7 +332,7 @@ ParamSchema IpoptOptimizer::schema() { return table().schema(); }
 IpoptOptimizer::IpoptOptimizer(const ParamSet& p, const PluginContext& context)
     : config_(table().read(p)), vehicle_(context.vehicle) {}
 
-OptimizeResult IpoptOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
+OptimizeResult IpoptOptimizer::optimize(const MapQueries& map, const BSplineTrajectory& initial,
                                         const OptimizeRequest& request) {
   const ObjectiveWeights w = scaled(config_.weights, request);
   return optimizeWith(initial, w, distanceFieldTerm(map, w.d_opt), request.deadline,

@@ -59,7 +59,7 @@ class IpoptOptimizer final : public Optimizer {
  public:
   IpoptOptimizer(const ParamSet& params, const PluginContext& context);
   static ParamSchema schema();
-  OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
   double clearanceTarget() const override { return config_.weights.d_opt; }
   /// The same on any obstacle term (used by tests with analytic obstacles).

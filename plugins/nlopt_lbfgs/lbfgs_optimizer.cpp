@@ -36,7 +36,7 @@ ParamSchema LbfgsOptimizer::schema() { return table().schema(pluginDefaults()); 
 LbfgsOptimizer::LbfgsOptimizer(const ParamSet& p, const PluginContext& context)
     : config_(table().read(p, pluginDefaults())), vehicle_(context.vehicle) {}
 
-OptimizeResult LbfgsOptimizer::optimize(const Map& map, const BSplineTrajectory& initial,
+OptimizeResult LbfgsOptimizer::optimize(const MapQueries& map, const BSplineTrajectory& initial,
                                         const OptimizeRequest& request) {
   const ObjectiveWeights w = scaled(config_.weights, request);
   if (auto trivial = withoutFreeControlPoints(initial)) return *trivial;

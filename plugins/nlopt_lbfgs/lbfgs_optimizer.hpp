@@ -13,7 +13,7 @@ class LbfgsOptimizer final : public Optimizer {
  public:
   LbfgsOptimizer(const ParamSet& params, const PluginContext& context);
   static ParamSchema schema();
-  OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries& map, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override;
   double clearanceTarget() const override { return config_.weights.d_opt; }
 

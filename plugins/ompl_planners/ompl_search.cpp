@@ -142,7 +142,7 @@ OmplSearch::OmplSearch(OmplConfig config, const PluginContext& context)
 
 OmplSearch::~OmplSearch() { releaseHandler(); }
 
-SearchResult OmplSearch::search(const Map& map, const State& start, const State& goal,
+SearchResult OmplSearch::search(const MapQueries& map, const State& start, const State& goal,
                                 const Deadline& host_deadline) {
   const Stopwatch watch;
   const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);

@@ -53,7 +53,7 @@ class OmplSearch {
   ~OmplSearch();
   OmplSearch(const OmplSearch&) = delete;
   OmplSearch& operator=(const OmplSearch&) = delete;
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline);
 
  private:

@@ -9,7 +9,7 @@ class OmplSearcher final : public Searcher {
  public:
   OmplSearcher(const ParamSet& params, const PluginContext& context)
       : search_(OmplConfig::fromParams(params), context) {}
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline) override {
     return search_.search(map, start, goal, deadline);
   }

@@ -6,7 +6,7 @@
 
 namespace poiplan::optim {
 
-ObstacleTerm distanceFieldTerm(const Map& map, double d_opt) {
+ObstacleTerm distanceFieldTerm(const MapQueries& map, double d_opt) {
   return [&map, d_opt](std::size_t, const Vec3& q, Vec3* grad) {
     const DistanceResult r = map.distance(q);
     if (!r.valid || r.distance >= d_opt) return 0.0;

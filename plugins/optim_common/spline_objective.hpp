@@ -51,7 +51,7 @@ struct ObjectiveWeights {
 using ObstacleTerm = std::function<double(std::size_t index, const Vec3& q, Vec3* grad)>;
 
 /// phi(d(q)) from a map's fused distance field (heuristic map, ESDF, point map).
-ObstacleTerm distanceFieldTerm(const Map& map, double d_opt);
+ObstacleTerm distanceFieldTerm(const MapQueries& map, double d_opt);
 
 /// Thread safety: evaluate() writes scratch buffers of the object; one evaluation at a time
 /// per object (each optimisation builds its own).

@@ -277,7 +277,8 @@ class BoundPlanner {
     {
       Busy busy(*this);
       py::gil_scoped_release release;
-      if (!keep_pois) parts_.map->clearPois();
+      if (!keep_pois)
+        if (poiplan::PoiMemory* pois = parts_.map->pois()) pois->clearPois();
       SequentialPlanner planner(*parts_.map, *parts_.searcher, *parts_.optimizer,
                                 config_.vehicle(), config_.plannerOptions(), parts_.names);
       out.result = planner.plan(s, g, host);

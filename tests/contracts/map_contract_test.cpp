@@ -83,6 +83,11 @@ PointList centresOf(const std::set<std::tuple<int, int, int>>& voxels) {
 
 constexpr const char* kRollingSuffix = "+rolling";
 
+/// Offers `pois` to the map's POI memory, when it keeps one (Map::pois()).
+void remember(Map& map, const PointList& pois) {
+  if (PoiMemory* memory = map.pois()) memory->addPois(pois);
+}
+
 using contract::RuleTally;
 /// A number to the millimetre (or `decimals`), a position to the millimetre, for messages.
 std::string num(double v, int decimals = 3) {
@@ -136,7 +141,7 @@ class MapContract : public ::testing::TestWithParam<std::string> {
   }
   bool exactEverywhere() const { return std::isinf(make()->bandWidth()); }
   /// Where the map promises its accuracy.
-  bool inBand(const Map& m, double d_true) const {
+  bool inBand(const MapQueries& m, double d_true) const {
     return d_true <= m.bandWidth() - m.resolution();
   }
   double tolerance() const { return exactEverywhere() ? 1e-9 : 0.5 * kRes; }
@@ -536,7 +541,7 @@ TEST_P(MapContract, OutOfBoundsQueriesAnswerUnknownAndNeverCrash) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const PointList outside = {Vec3(-0.01, 1, 1), Vec3(3.2, 1, 1), Vec3(1, 1, 1.6),
                                Vec3(1e12, 0, 0),  Vec3(nan, 1, 1), Vec3(1, inf, 1)};
-    const auto check = [&](const Map& m) {
+    const auto check = [&](const MapQueries& m) {
       for (const Vec3& p : outside) {
         EXPECT_EQ(m.occupancy(p), Occupancy::kOutOfBounds) << p.transpose();
         EXPECT_FALSE(m.distance(p).valid);
@@ -552,7 +557,7 @@ TEST_P(MapContract, OutOfBoundsQueriesAnswerUnknownAndNeverCrash) {
     SensorFrame f;
     f.points_W = {Vec3(1, 1, 1)};
     unset->insertFrame(f);
-    unset->addPois({Vec3(1, 1, 1)});
+    remember(*unset, {Vec3(1, 1, 1)});
     check(*unset);
 
     const auto m = make();
@@ -560,7 +565,7 @@ TEST_P(MapContract, OutOfBoundsQueriesAnswerUnknownAndNeverCrash) {
     f.T_W_S.translation() = Vec3(-2, -2, -2);  // sensor outside the map
     f.points_W = {Vec3(5, 5, 5), Vec3(1, 1, 1), Vec3(nan, 0, 0)};
     m->insertFrame(f);
-    m->addPois(outside);
+    remember(*m, outside);
     check(*m);
     EXPECT_EQ(m->stats().voxels, 32u * 24u * 16u);
     EXPECT_TRUE(m->bounds().isApprox(kBounds));
@@ -736,7 +741,7 @@ TEST_P(RollingWindow, MovedWindowsMatchMapsBuiltAfreshAtTheirPosition) {
         EXPECT_GT(remembered, 1000) << where;
       }
       fresh->insertObstacles(occupied);
-      fresh->addPois(pois);
+      remember(*fresh, pois);
       EXPECT_EQ(rolling->stats().pois, fresh->stats().pois) << where;
       EXPECT_EQ(rolling->stats().occupied_voxels, occupied.size()) << where;
       std::uniform_real_distribution<double> pr(0.0, 2.0);
@@ -809,7 +814,7 @@ TEST_P(RollingWindow, MovedWindowsMatchMapsBuiltAfreshAtTheirPosition) {
         whole->insertFrame(frame);
       }
       for (int q = 0; q < 20; ++q) pois.push_back(Vec3(ux(rng), uy(rng), uz(rng)));
-      rolling->addPois(pois);
+      remember(*rolling, pois);
       ASSERT_TRUE(rolling->bounds().isApprox(b)) << stop << ": a frame at the centre moved it";
       compare(stop + ", inserted", false);
       if (HasFatalFailure()) return;

@@ -134,7 +134,7 @@ std::string& testedOptimizer() {
 /// optimizer.optimize() under the suite's guard (contract::withinGuard): what it throws is one
 /// failure line naming the type, and ends the check; a call that has not returned within the
 /// hang guard fails the check with the rule named.
-OptimizeResult guardedOptimize(Optimizer& optimizer, const Map& map, const BSplineTrajectory& input,
+OptimizeResult guardedOptimize(Optimizer& optimizer, const MapQueries& map, const BSplineTrajectory& input,
                                const OptimizeRequest& request) {
   return contract::withinGuard(testedOptimizer(), "optimize()",
                                [&] { return optimizer.optimize(map, input, request); });
@@ -175,7 +175,7 @@ std::string checkResult(const OptimizeResult& r, const BSplineTrajectory& input)
 
 /// One call with an unlimited deadline: a result that keeps the contract and does not claim
 /// the deadline stopped it.
-std::string checkUnlimited(const MakeOptimizer& make, const Map& map,
+std::string checkUnlimited(const MakeOptimizer& make, const MapQueries& map,
                            const BSplineTrajectory& input,
                            const OptimizeRequest& request = unlimited()) {
   const OptimizeResult r = guardedOptimize(*make(), map, input, request);
@@ -192,7 +192,7 @@ bool sameResult(const OptimizeResult& a, const OptimizeResult& b) {
 }
 
 /// Equal inputs give equal results: two objects made alike, and a second call on the first.
-std::string checkDeterministic(const MakeOptimizer& make, const Map& map,
+std::string checkDeterministic(const MakeOptimizer& make, const MapQueries& map,
                                const BSplineTrajectory& input) {
   auto first = make();
   const OptimizeResult a = guardedOptimize(*first, map, input, unlimited());
@@ -220,7 +220,7 @@ struct CountingDeadline {
 /// returns a result that keeps the contract, polls the expired deadline at most a few more
 /// times, and reports kBudgetExceeded unless it returns what it returns without a deadline
 /// (it finished before it had to look).
-std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSplineTrajectory& input,
+std::string checkDeadline(const MakeOptimizer& make, const MapQueries& map, const BSplineTrajectory& input,
                           int polls) {
   const OptimizeResult full = guardedOptimize(*make(), map, input, unlimited());
   const auto judge = [&](const OptimizeResult& r, const std::string& which) -> std::string {
@@ -255,7 +255,7 @@ std::string checkDeadline(const MakeOptimizer& make, const Map& map, const BSpli
 
 /// With a workspace, every free control point of the result lies in it, widened to contain
 /// the fixed control points (optimizer.hpp), within kWorkspaceTol.
-std::string checkWorkspace(const MakeOptimizer& make, const Map& map,
+std::string checkWorkspace(const MakeOptimizer& make, const MapQueries& map,
                            const BSplineTrajectory& input, const Box3& workspace,
                            double obstacle_weight_scale) {
   OptimizeRequest request;
@@ -445,7 +445,7 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(OptimizerQuality);
 class FaultyOptimizer final : public Optimizer {
  public:
   explicit FaultyOptimizer(std::string fault) : fault_(std::move(fault)) {}
-  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries&, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override {
     OptimizeResult r;
     r.trajectory = initial;

@@ -87,7 +87,7 @@ struct Scene {
   PluginPtr<Map> plugin_map;
   std::unique_ptr<test::ReferenceMap> reference;
   PointList obstacles;
-  const Map& map() const { return reference ? *reference : *plugin_map; }
+  const MapQueries& map() const { return reference ? *reference : *plugin_map; }
 };
 
 using ContractParam = std::tuple<SearcherCase, std::string /*map*/>;
@@ -161,7 +161,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   /// searcher.search() under the suite's guard (contract::withinGuard): what it throws is one
   /// failure line naming the searcher, the rule and the thrown type, and ends the test; a call
   /// that does not return within the hang guard fails the check with the rule named.
-  SearchResult search(Searcher& searcher, const Map& map, const State& start, const State& goal,
+  SearchResult search(Searcher& searcher, const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline) const {
     return contract::withinGuard(who(), "search()",
                                  [&] { return searcher.search(map, start, goal, deadline); });
@@ -207,7 +207,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
     return std::sqrt(best);
   }
 
-  static bool isVoxelCentre(const Vec3& p, const Map& map) {
+  static bool isVoxelCentre(const Vec3& p, const MapQueries& map) {
     const Vec3 rel = (p - map.bounds().min()) / map.resolution() - Vec3::Constant(0.5);
     return (rel - rel.array().round().matrix()).norm() < 1e-6;
   }
@@ -272,7 +272,7 @@ class SearcherContract : public ::testing::TestWithParam<ContractParam> {
   }
 
   void checkPois(const SearchResult& r, const Scene& scene) const {
-    const Map& map = scene.map();
+    const MapQueries& map = scene.map();
     std::set<std::tuple<long, long, long>> seen;
     {
       RuleTally occupied(broke("a POI is an occupied voxel")),

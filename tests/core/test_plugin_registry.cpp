@@ -72,7 +72,7 @@ TEST(PluginRegistry, RefusesWrongInterfaceVersion) {
     FAIL() << "expected PluginError";
   } catch (const PluginError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("interface version 999 does not match the host's 7"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("interface version 999 does not match the host's 8"), std::string::npos) << msg;
     EXPECT_NE(msg.find("rebuild the plugin"), std::string::npos) << msg;
   }
 }

@@ -145,7 +145,7 @@ TEST(SequentialPlanner, LoopStopsWhenTheTrajectoryConverges) {
 
   // Without the rule the loop runs on until no new POI appears: the second pass exposes
   // the same obstacles as the first.
-  c.map->clearPois();
+  c.map->pois()->clearPois();
   PlannerOptions only_pois = untimed();
   only_pois.converge_tolerance = 0.0;
   only_pois.poi.tolerance = 0.0;  // the paper's rule: any new POI loops again
@@ -234,7 +234,7 @@ namespace {
 class TargetOptimizer final : public Optimizer {
  public:
   explicit TargetOptimizer(double target) : target_(target) {}
-  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries&, const BSplineTrajectory& initial,
                           const OptimizeRequest&) override {
     OptimizeResult r;
     r.status = OptimizeStatus::kConverged;

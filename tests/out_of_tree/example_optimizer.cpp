@@ -9,7 +9,7 @@ class LaplacianSmoother final : public poiplan::Optimizer {
   LaplacianSmoother(const poiplan::ParamSet& p, const poiplan::PluginContext&)
       : step_(p.getDouble("step")), iterations_(static_cast<int>(p.getInt("iterations"))) {}
 
-  poiplan::OptimizeResult optimize(const poiplan::Map&, const poiplan::BSplineTrajectory& initial,
+  poiplan::OptimizeResult optimize(const poiplan::MapQueries&, const poiplan::BSplineTrajectory& initial,
                                    const poiplan::OptimizeRequest& request) override {
     poiplan::OptimizeResult r;
     r.trajectory = initial;

@@ -110,7 +110,7 @@ class StraightLineSearcher final : public Searcher {
  public:
   StraightLineSearcher(const ParamSet& p, const PluginContext& ctx)
       : vehicle_(ctx.vehicle), fault_(p.getString("fault")) {}
-  SearchResult search(const Map& map, const State& start, const State& goal,
+  SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline) override {
     SearchResult r;
     if (map.occupancy(start.p) == Occupancy::kOccupied) {
@@ -147,7 +147,7 @@ class StraightLineSearcher final : public Searcher {
 class PassThroughOptimizer final : public Optimizer {
  public:
   PassThroughOptimizer(const ParamSet& p, const PluginContext&) : fault_(p.getString("fault")) {}
-  OptimizeResult optimize(const Map&, const BSplineTrajectory& initial,
+  OptimizeResult optimize(const MapQueries&, const BSplineTrajectory& initial,
                           const OptimizeRequest& request) override {
     if (fault_ == "throw_int") throw 42;
     if (fault_ == "late") overrun(request.deadline);

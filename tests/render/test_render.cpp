@@ -296,7 +296,7 @@ PointList gridAStar(const GroundTruth& truth, const Box3& box, double z, double 
 }
 
 /// Smoothness plus the penalty (d_opt - d)^2 on the map's distance, by gradient descent.
-PointList elasticBand(PointList path, const Map& map, double d_opt) {
+PointList elasticBand(PointList path, const MapQueries& map, double d_opt) {
   for (int iter = 0; iter < 400; ++iter) {
     PointList next = path;
     for (std::size_t i = 1; i + 1 < path.size(); ++i) {

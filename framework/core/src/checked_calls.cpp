@@ -22,7 +22,7 @@ std::string breach(const char* kind, const std::string& name, const std::string&
 }
 }  // namespace
 
-std::string CheckedSearcher::search(const Map& map, const State& start, const State& goal,
+std::string CheckedSearcher::search(const MapQueries& map, const State& start, const State& goal,
                                     const Deadline& deadline, SearchResult* out) const {
   const double budget_ms = deadline.remainingMs();
   const Stopwatch sw;
@@ -39,7 +39,7 @@ std::string CheckedSearcher::search(const Map& map, const State& start, const St
   return breach("searcher", name_, broken);
 }
 
-std::string CheckedOptimizer::optimize(const Map& map, const BSplineTrajectory& input,
+std::string CheckedOptimizer::optimize(const MapQueries& map, const BSplineTrajectory& input,
                                        const OptimizeRequest& request, OptimizeResult* out) const {
   const double budget_ms = request.deadline.remainingMs();
   const Stopwatch sw;

@@ -48,7 +48,7 @@ class ClosestChain {
   /// The centre of the occupied voxel nearest to q among those within r of it, as
   /// map.closestObstacleWithin(q, r) answers, from the chain's bounds where they suffice.
   /// `asked` (may be null) says what the map was asked and answered, for the host's checks.
-  std::optional<Vec3> within(const Map& map, const Vec3& q, double r, Asked* asked = nullptr) {
+  std::optional<Vec3> within(const MapQueries& map, const Vec3& q, double r, Asked* asked = nullptr) {
     Asked a;
     if (known_) {
       const double step = (q - p_).norm();

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "poiplan/error.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/sequential_planner.hpp"
 
@@ -27,15 +28,22 @@ namespace poiplan {
 
 // Each default is the struct's own (Vehicle, PlannerOptions): declared once.
 
-const ParamSchema& vehicleSchema() {
-  static const ParamSchema schema = [] {
-    const Vehicle d;
-    return ParamSchema()
-        .addDouble("max_vel", d.max_vel, 0.01, 100.0, "m/s", "speed limit")
-        .addDouble("max_acc", d.max_acc, 0.01, 100.0, "m/s^2", "acceleration limit")
-        .addDouble("radius", d.radius, 0.0, 5.0, "m",
-                   "body sphere radius: swept by the safety check, kept inside the map's bounds");
+namespace {
+const ParamTable<Vehicle>& vehicleTable() {
+  static const ParamTable<Vehicle> table = [] {
+    ParamTable<Vehicle> t;
+    t.number("max_vel", &Vehicle::max_vel, 0.01, 100.0, "m/s", "speed limit")
+        .number("max_acc", &Vehicle::max_acc, 0.01, 100.0, "m/s^2", "acceleration limit")
+        .number("radius", &Vehicle::radius, 0.0, 5.0, "m",
+                "body sphere radius: swept by the safety check, kept inside the map's bounds");
+    return t;
   }();
+  return table;
+}
+}  // namespace
+
+const ParamSchema& vehicleSchema() {
+  static const ParamSchema schema = vehicleTable().schema();
   return schema;
 }
 
@@ -457,13 +465,7 @@ PlannerOptions Configuration::plannerOptions() const {
   return PlannerOptions::fromParams(planner_);
 }
 
-Vehicle Configuration::vehicle() const {
-  Vehicle v;
-  v.max_vel = vehicle_.getDouble("max_vel");
-  v.max_acc = vehicle_.getDouble("max_acc");
-  v.radius = vehicle_.getDouble("radius");
-  return v;
-}
+Vehicle Configuration::vehicle() const { return vehicleTable().read(vehicle_); }
 
 PluginContext Configuration::context() const {
   PluginContext ctx;

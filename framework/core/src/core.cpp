@@ -20,6 +20,9 @@ FileError::~FileError() = default;
 PlanningError::~PlanningError() = default;
 
 Component::~Component() = default;
+MapQueries::~MapQueries() = default;
+MapUpdates::~MapUpdates() = default;
+PoiMemory::~PoiMemory() = default;
 Map::~Map() = default;
 Searcher::~Searcher() = default;
 Optimizer::~Optimizer() = default;

@@ -184,7 +184,7 @@ std::optional<ReplanRecord> RecedingHorizon::onFrame(double t, const State& refe
   return replan(t, *reason, reference);
 }
 
-Vec3 RecedingHorizon::localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
+Vec3 RecedingHorizon::localGoal(const MapQueries& map, const Vec3& p, const Vec3& goal, double horizon,
                                 double clearance, double search_radius, bool* moved) {
   if (moved) *moved = false;
   const Vec3 to_goal = goal - p;
@@ -256,7 +256,7 @@ double RecedingHorizon::firstUnsafeTime(const Trajectory& traj, double t0) const
   return report.collision_free ? kInf : std::max(0.0, report.first_unsafe_t);
 }
 
-std::optional<PolyTrajectory> RecedingHorizon::escapeTrajectory(const Map& map, const State& s,
+std::optional<PolyTrajectory> RecedingHorizon::escapeTrajectory(const MapQueries& map, const State& s,
                                                                 const Vehicle& vehicle,
                                                                 double clearance) {
   const DistanceResult d = map.longTermDistance(s.p);
@@ -372,7 +372,8 @@ void RecedingHorizon::stop(double t, const State& reference) {
 
 ReplanRecord RecedingHorizon::replan(double t, ReplanReason reason, const State& reference) {
   last_attempt_t_ = t;
-  if (!options_.keep_pois) map_.clearPois();
+  if (!options_.keep_pois)
+    if (PoiMemory* pois = map_.pois()) pois->clearPois();
   ReplanRecord rec;
   rec.t = t;
   rec.reason = reason;

@@ -65,7 +65,7 @@ double segmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& box_min, con
 namespace {
 
 /// A capsule from a to b with radius r touches an occupied voxel (as a box)?
-bool sweptBodyCollides(const Map& map, const Vec3& a, const Vec3& b, double r) {
+bool sweptBodyCollides(const MapQueries& map, const Vec3& a, const Vec3& b, double r) {
   const double res = map.resolution();
   const Vec3 half = Vec3::Constant(0.5 * res);
   // Every voxel whose box can touch the capsule lies in this axis-aligned box.
@@ -100,7 +100,7 @@ bool sweptBodyCollides(const Map& map, const Vec3& a, const Vec3& b, double r) {
 /// they leave it, so a trajectory in the open reads the map once every few samples.
 class BodyClearance {
  public:
-  BodyClearance(const Map& map, double r) : map_(map), reach_(r + 0.87 * map.resolution()) {}
+  BodyClearance(const MapQueries& map, double r) : map_(map), reach_(r + 0.87 * map.resolution()) {}
   /// False when the segment a-b is proven clear.
   bool mayTouch(const Vec3& a, const Vec3& b) {
     if (radius_ > 0.0 && (a - centre_).norm() < radius_ && (b - centre_).norm() < radius_)
@@ -115,7 +115,7 @@ class BodyClearance {
   }
 
  private:
-  const Map& map_;
+  const MapQueries& map_;
   double reach_;
   Vec3 centre_{Vec3::Zero()};
   double radius_ = -1.0;
@@ -123,7 +123,7 @@ class BodyClearance {
 
 }  // namespace
 
-SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Vehicle& vehicle,
+SafetyReport checkSafety(const Trajectory& trajectory, const MapQueries& map, const Vehicle& vehicle,
                          const SafetyOptions& options) {
   SafetyReport report;
   const double dt = std::min(0.01, 0.25 * map.resolution() / std::max(vehicle.max_vel, 0.1));

@@ -238,6 +238,12 @@ SequentialPlanner::SequentialPlanner(Map& map, Searcher& searcher, Optimizer& op
       names_(std::move(names)),
       poi_radius_(0.0) {
   options_.validate();
+  try {
+    poi_memory_ = map_.pois();
+  } catch (...) {
+    throw PluginError("map '" + names_.map + "' threw in pois(): " +
+                      contracts::describeCurrentException());
+  }
   double target = 0.0;
   try {
     target = optimizer_.clearanceTarget();
@@ -257,18 +263,15 @@ namespace {
 /// the inner map's voxel faces, so that a searcher's own grid stays aligned with the map's.
 /// Every searcher honours its map's bounds, so each one, a third party's too, keeps the
 /// workspace without knowing of it.
-class WorkspaceMap final : public Map {
+class WorkspaceMap final : public MapQueries {
  public:
-  WorkspaceMap(const Map& inner, const Box3& box) : inner_(inner), box_(box) {
+  WorkspaceMap(const MapQueries& inner, const Box3& box) : inner_(inner), box_(box) {
     const Box3 b = inner.bounds();
     const double h = 0.5 * inner.resolution();
     const Vec3 lo = inner.voxelCenter(box.min().cwiseMax(b.min())) - Vec3::Constant(h);
     const Vec3 hi = inner.voxelCenter(box.max().cwiseMin(b.max())) + Vec3::Constant(h);
     bounds_ = Box3(lo.cwiseMax(b.min()), hi.cwiseMin(b.max()));
   }
-  void reset(const Box3&) override { blocked(); }
-  void insertFrame(const SensorFrame&) override { blocked(); }
-  void insertObstacles(const PointList&) override { blocked(); }
   Occupancy occupancy(const Vec3& p) const override {
     return box_.contains(p) ? inner_.occupancy(p) : Occupancy::kOutOfBounds;
   }
@@ -285,18 +288,13 @@ class WorkspaceMap final : public Map {
   std::optional<Vec3> closestObstacleWithin(const Vec3& p, double r) const override {
     return inner_.closestObstacleWithin(p, r);
   }
-  bool keepsPois() const override { return inner_.keepsPois(); }
   double resolution() const override { return inner_.resolution(); }
   Box3 bounds() const override { return bounds_; }
   Vec3 voxelCenter(const Vec3& p) const override { return inner_.voxelCenter(p); }
   double bandWidth() const override { return inner_.bandWidth(); }
-  MapStats stats() const override { return inner_.stats(); }
 
  private:
-  [[noreturn]] static void blocked() {
-    throw std::logic_error("a searcher may not change the map it searches");
-  }
-  const Map& inner_;
+  const MapQueries& inner_;
   Box3 box_, bounds_;
 };
 
@@ -325,7 +323,7 @@ namespace {
 constexpr double kChainMargin = 0.0;
 }  // namespace
 
-SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const Map& map,
+SequentialPlanner::Exposed SequentialPlanner::exposeObstacles(const MapQueries& map,
                                                               const Trajectory& traj,
                                                               double spacing, double radius,
                                                               double tolerance, double corridor) {
@@ -410,7 +408,7 @@ namespace {
 /// The voxel centres offered to the map, each once (POIs are voxels).
 class UniqueVoxels {
  public:
-  explicit UniqueVoxels(const Map& map) : map_(map), origin_(map.bounds().min()) {}
+  explicit UniqueVoxels(const MapQueries& map) : map_(map), origin_(map.bounds().min()) {}
   void add(const PointList& points, PointList* out) {
     const double r = map_.resolution();
     for (const Vec3& p : points) {
@@ -425,7 +423,7 @@ class UniqueVoxels {
   }
 
  private:
-  const Map& map_;
+  const MapQueries& map_;
   Vec3 origin_;
   std::unordered_set<std::int64_t> seen_;
 };
@@ -475,7 +473,7 @@ class SequentialPlanner::Run {
         offered_(planner.map_),
         // The extended rule: the trajectories' samples learn their closest obstacles out to the
         // radius, so the first optimisation already sees those beyond the band.
-        extended_(planner.poi_radius_ > 0.0 && planner.map_.keepsPois()),
+        extended_(planner.poi_radius_ > 0.0 && planner.poi_memory_ != nullptr),
         // The paper samples every voxel. Out to a radius, neighbouring samples mostly share
         // their closest obstacle, and each query costs more: every second voxel (measured in
         // docs/performance.md, "Planner").
@@ -542,7 +540,7 @@ class SequentialPlanner::Run {
     const StageClock sw;
     offered_.add(result_.search.pois, &result_.pois);
     if (!mapCall([&] {
-          result_.pois_from_search = map().addPois(result_.search.pois);
+          result_.pois_from_search = remember(result_.search.pois);
           return std::string();
         }))
       return false;
@@ -551,8 +549,8 @@ class SequentialPlanner::Run {
           const Exposed e = expose(result_.search.trajectory, p_.poi_radius_);
           if (!e.broken.empty()) return e.broken;
           offer(e);
-          result_.pois_from_search += map().addPois(e.band);
-          result_.pois_from_search_beyond = map().addPois(e.beyond);
+          result_.pois_from_search += remember(e.band);
+          result_.pois_from_search_beyond = remember(e.beyond);
           result_.pois_from_search += result_.pois_from_search_beyond;
           return std::string();
         }))
@@ -598,8 +596,8 @@ class SequentialPlanner::Run {
       if (!mapCall([&] {
             const Exposed e = expose(current_, extended_ ? p_.poi_radius_ : 0.0);
             if (!e.broken.empty()) return e.broken;
-            rec.new_pois_band = map().addPois(e.band);
-            rec.new_pois_beyond = map().addPois(e.beyond);
+            rec.new_pois_band = remember(e.band);
+            rec.new_pois_beyond = remember(e.beyond);
             rec.new_pois = rec.new_pois_band + rec.new_pois_beyond;
             rec.informative = e.informative;
             if (rec.new_pois > 0) offer(e);
@@ -718,7 +716,7 @@ class SequentialPlanner::Run {
           c, p, std::numeric_limits<double>::infinity(), slack(), map().bounds());
       if (!broken.empty() || !c) return broken;
       offered_.add({*c}, &result_.pois);
-      result_.pois_from_optimization += map().addPois({*c});
+      result_.pois_from_optimization += remember({*c});
       return std::string();
     });
   }
@@ -746,6 +744,10 @@ class SequentialPlanner::Run {
   // ---- helpers ----------------------------------------------------------------------------
 
   Map& map() { return p_.map_; }
+  /// Adds `pois` to the map's POI memory; how many were new (0 for a map that keeps none).
+  std::size_t remember(const PointList& pois) {
+    return p_.poi_memory_ ? p_.poi_memory_->addPois(pois) : 0;
+  }
   double slack() const { return 0.87 * p_.map_.resolution() + 1e-9; }
 
   /// The closest obstacles along `traj` (exposeObstacles) with the policy's spacing,

@@ -59,7 +59,7 @@ std::string trimmed(const std::string& s) {
 }
 
 /// Mean e_d (Eq. 14) of the map's distance along `traj`, where the map answers.
-double meanDistanceError(const Map& map, const GroundTruth& truth, const Trajectory& traj) {
+double meanDistanceError(const MapQueries& map, const GroundTruth& truth, const Trajectory& traj) {
   double sum = 0.0;
   std::size_t n = 0;
   for (const Vec3& p : traj.samplePositionsByArcLength(kPoiErrorStep)) {
@@ -103,7 +103,7 @@ void drawTrialPictures(const std::string& dir, const std::string& stem, const Pl
   fs::create_directories(dir, ec);
   const fs::path d(dir);
   drawPlanPicture((d / (stem + "_plan.png")).string(), run);
-  const Map& map = *run.prepared.map;
+  const MapQueries& map = *run.prepared.map;
   const double z = run.start.p.z();
   for (int which = 0; which < 2; ++which) {
     TopView view(map.bounds(), run.prepared.scene.description + (which == 0 ? " | e_d" : " | e_g"));
@@ -136,9 +136,9 @@ struct CachedScene {
 std::string sceneKey(const Configuration& c) {
   std::ostringstream os;
   for (const auto& [k, v] : c.section("scene").values()) os << k << '=' << formatValue(v) << ';';
-  if (c.section("query").getInt("random_pairs") == 0)
-    os << "start=" << formatValue(c.section("query").values().at("start"))
-       << ";goal=" << formatValue(c.section("query").values().at("goal"));
+  const QuerySection q = QuerySection::fromParams(c.section("query"));
+  if (!q.randomPairs())
+    os << "start=" << formatValue(ParamValue(q.start)) << ";goal=" << formatValue(ParamValue(q.goal));
   return os.str();
 }
 
@@ -214,8 +214,8 @@ void BenchRunner::loadConfigs() {
     base_scene_seed_.push_back(config.section("scene").getInt("seed"));
     base_query_seed_.push_back(config.section("query").getInt("seed"));
     if (configs_.empty()) {
-      const auto pairs = config.section("query").getInt("random_pairs");
-      trials_ = spec_.trials.value_or(pairs > 0 ? static_cast<int>(pairs) : 1);
+      const QuerySection q = QuerySection::fromParams(config.section("query"));
+      trials_ = spec_.trials.value_or(q.randomPairs() ? static_cast<int>(q.random_pairs) : 1);
     }
     configs_.push_back(std::move(bc));
   }
@@ -677,13 +677,13 @@ void fillPlanValues(PlanRun& run, const Vehicle& vehicle, TrialRow& row) {
   v["final_poi_error"] = r.trajectory ? meanDistanceError(map, truth, *r.trajectory) : kNaN;
   v["search_poi_error"] = kNaN;
   if (r.search.ok()) {
-    if (map.keepsPois()) {
+    if (PoiMemory* pois = map.pois()) {
       // The map as the search left it: only the search's POIs.
-      map.clearPois();
-      map.addPois(r.search.pois);
+      pois->clearPois();
+      pois->addPois(r.search.pois);
       v["search_poi_error"] = meanDistanceError(map, truth, r.search.trajectory);
-      map.clearPois();
-      map.addPois(r.pois);
+      pois->clearPois();
+      pois->addPois(r.pois);
     } else {
       v["search_poi_error"] = meanDistanceError(map, truth, r.search.trajectory);
     }

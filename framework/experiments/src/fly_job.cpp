@@ -110,15 +110,16 @@ FlightRun runFlight(const Configuration& config, const PluginRegistry& registry)
 
   run.world = std::make_shared<FlightWorld>(makeScene(config.section("scene"), config.section("query")));
   const FlightWorld& world = *run.world;
-  if (config.section("query").getInt("random_pairs") > 0) {
-    auto q = queryOptions(config.section("query"));
+  const QuerySection query = QuerySection::fromParams(config.section("query"));
+  if (query.randomPairs()) {
+    QueryOptions q = query.pairs;
     q.count = 1;
     const auto pairs = sampleQueryPairs(world.scene, world.truth, q);
     run.start = pairs.front().start;
     run.goal = pairs.front().goal;
   } else {
-    run.start = config.section("query").getVec3("start");
-    run.goal = config.section("query").getVec3("goal");
+    run.start = query.start;
+    run.goal = query.goal;
   }
   checkEndpoint(world, vehicle, resolution, run.start, "query.start");
   checkEndpoint(world, vehicle, resolution, run.goal, "query.goal");
@@ -279,7 +280,7 @@ std::string flightSummaryJson(const Configuration& config, const FlightRun& run)
 }
 
 void drawFlightPicture(const std::string& png_path, const FlightRun& run) {
-  const Map& map = *run.map;
+  const MapQueries& map = *run.map;
   const FlightResult& r = run.result;
   const double z = run.start.z();
   // The scene's description up to its point count (the title must fit the picture).

@@ -33,11 +33,10 @@ nlohmann::json toJson(const TrajectoryMetrics& m) { return nlohmann::json::parse
 
 PreparedScene prepareScene(const Configuration& config, const PluginRegistry& registry,
                            const std::string& scene_file) {
-  Scene scene = !scene_file.empty()
-                    ? loadSceneFile(scene_file, config.section("scene").getDouble("resolution"),
-                                    config.section("scene").getDouble("margin"),
-                                    sceneFileBounds(config.section("scene")))
-                    : makeScene(config.section("scene"), config.section("query"));
+  const SceneSection s = SceneSection::fromParams(config.section("scene"));
+  Scene scene = !scene_file.empty() ? loadSceneFile(scene_file, s.generate.resolution, s.margin,
+                                                    s.fileBounds())
+                                    : makeScene(config.section("scene"), config.section("query"));
   auto truth = std::make_shared<GroundTruth>(scene.points);
   return prepareScene(config, registry, std::move(scene), std::move(truth));
 }
@@ -97,15 +96,16 @@ namespace {
 void planInPreparedScene(const Configuration& config, const PlanInputs& inputs, PlanRun& run) {
   const auto ctx = config.context();
 
-  if (config.section("query").getInt("random_pairs") > 0 && !(inputs.start && inputs.goal)) {
-    auto options = queryOptions(config.section("query"));
+  const QuerySection query = QuerySection::fromParams(config.section("query"));
+  if (query.randomPairs() && !(inputs.start && inputs.goal)) {
+    QueryOptions options = query.pairs;
     options.count = 1;
     const auto pairs = sampleQueryPairs(run.prepared.scene, *run.prepared.truth, options);
     run.start.p = inputs.start.value_or(pairs.front().start);
     run.goal.p = inputs.goal.value_or(pairs.front().goal);
   } else {
-    run.start.p = inputs.start.value_or(config.section("query").getVec3("start"));
-    run.goal.p = inputs.goal.value_or(config.section("query").getVec3("goal"));
+    run.start.p = inputs.start.value_or(query.start);
+    run.goal.p = inputs.goal.value_or(query.goal);
   }
   validateQueryPoint(run.prepared, ctx.vehicle, run.start.p, inputs.start ? "--start" : "query.start");
   validateQueryPoint(run.prepared, ctx.vehicle, run.goal.p, inputs.goal ? "--goal" : "query.goal");
@@ -249,7 +249,7 @@ std::string planReportJson(const Configuration& config, const PlanRun& run) {
 }
 
 void drawPlanPicture(const std::string& png_path, const PlanRun& run) {
-  const Map& map = *run.prepared.map;
+  const MapQueries& map = *run.prepared.map;
   const double z = map.voxelCenter(run.start.p).z();  // one voxel layer, not the boundary of two
   TopView view(map.bounds(), run.prepared.scene.description + " | " +
                                  std::string(toString(run.result.status)));

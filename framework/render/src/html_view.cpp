@@ -279,7 +279,7 @@ struct CellHash {
 
 }  // namespace
 
-PointList occupiedVoxelsNear(const Map& map, const PointList& points_W, const PointList& path_W,
+PointList occupiedVoxelsNear(const MapQueries& map, const PointList& points_W, const PointList& path_W,
                              double radius) {
   const double res = map.resolution();
   // Segments of the path bucketed on a grid of `radius` cells: a voxel near the path has its
@@ -333,7 +333,7 @@ PointList occupiedVoxelsNear(const Map& map, const PointList& points_W, const Po
   return out;
 }
 
-DistanceSlice distanceSlice(const Map& map, double z, double cell, double max_distance) {
+DistanceSlice distanceSlice(const MapQueries& map, double z, double cell, double max_distance) {
   const Box3 b = map.bounds();
   DistanceSlice s;
   s.z = z;

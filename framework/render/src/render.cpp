@@ -236,7 +236,7 @@ void TopView::drawField(const std::function<std::optional<double>(const Vec3&)>&
   if (any_invalid) m.addLegend(Impl::Kind::kSwatch, kInvalidGrey, "no value");
 }
 
-void TopView::drawDistanceSlice(const Map& map, double z, double max_distance) {
+void TopView::drawDistanceSlice(const MapQueries& map, double z, double max_distance) {
   drawField(
       [&map](const Vec3& p) -> std::optional<double> {
         const DistanceResult d = map.distance(p);

@@ -82,7 +82,7 @@ std::optional<double> gradientError(const Vec3& g_hat, const Vec3& g) {
   return 1.0 - std::clamp(g_hat.dot(g) / n, -1.0, 1.0);
 }
 
-FieldError fieldError(const Map& map, const GroundTruth& truth, const Vec3& p) {
+FieldError fieldError(const MapQueries& map, const GroundTruth& truth, const Vec3& p) {
   FieldError e;
   const DistanceResult est = map.distance(p);
   if (!est.valid) return e;

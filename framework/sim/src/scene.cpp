@@ -9,6 +9,7 @@
 
 #include "poiplan/error.hpp"
 #include "poiplan/sim/ground_truth.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/params.hpp"
 #include "poiplan/io/pointcloud_io.hpp"
 #include "scene_random.hpp"
@@ -442,6 +443,15 @@ ObstacleCounts obstacleCounts(const std::string& generator, Density density, con
   return c;
 }
 
+namespace {
+/// A generated scene's box: its size, centred on the origin in x and y, z from 0.
+Box3 generatedBounds(const Vec3& size) {
+  const Vec3 half(0.5 * size.x(), 0.5 * size.y(), 0.0);
+  return Box3(-half, Vec3(half.x(), half.y(), size.z()));
+}
+
+}  // namespace
+
 Scene generateScene(const SceneOptions& o) {
   const ObstacleCounts counts = obstacleCounts(o.generator, o.density, o.size);
   if (!(o.size.minCoeff() > 0.0) || !o.size.allFinite())
@@ -452,8 +462,7 @@ Scene generateScene(const SceneOptions& o) {
 
   Scene scene;
   scene.resolution = o.resolution;
-  const Vec3 half(0.5 * o.size.x(), 0.5 * o.size.y(), 0.0);
-  scene.bounds = Box3(-half, Vec3(half.x(), half.y(), o.size.z()));
+  scene.bounds = generatedBounds(o.size);
   const double sx = o.size.x(), sy = o.size.y(), sz = o.size.z();
   // A centre coordinate with `extent` of the shape kept inside [-s/2, s/2] where it fits.
   const auto inside = [](detail::SceneRandom& rng, double s, double extent) {
@@ -776,68 +785,87 @@ Scene loadSceneFile(const std::string& path, double resolution, double margin,
 
 // ------------------------------------------------------------- sections ---
 
-const ParamSchema& sceneSchema() {
-  static const ParamSchema schema = [] {
-    const SceneOptions d;
-    return ParamSchema()
-        .addString("generator", d.generator,
-                   {"forest", "buildings", "empty", "pillars", "trees", "poles", "boulders",
-                    "hall", "canopy"},
-                   "scene generator; ignored when `file` is given")
-        .addString("file", "", {},
-                   "point cloud (.pcd or .ply) to plan in instead of a generated scene; "
-                   "relative paths are relative to the configuration file")
-        .addString("density", toString(d.density), {"low", "medium", "high"},
-                   "obstacle density; the counts per generator are in docs/scenes.md")
-        .addVec3("size", d.size, 0.5, 1000.0, "m",
-                 "extent of a generated scene, centred on the origin in x and y, z from 0")
-        .addInt("seed", static_cast<std::int64_t>(d.seed), 0, std::nullopt, "",
-                "seed of the scene generator")
-        .addDouble("resolution", d.resolution, 0.01, 2.0, "m",
-                   "spacing of the generated point cloud")
-        .addDouble("margin", 1.0, 0.0, 100.0, "m",
-                   "map bounds = the cloud's bounding box grown by this, for file scenes")
-        .addVec3("bounds_min", Vec3::Zero(), std::nullopt, std::nullopt, "m",
-                 "file scenes: the map's lower corner (a floor at its z), with bounds_max; "
-                 "both [0, 0, 0]: the cloud's box grown by margin")
-        .addVec3("bounds_max", Vec3::Zero(), std::nullopt, std::nullopt, "m",
-                 "file scenes: the map's upper corner (a ceiling at its z), with bounds_min");
+namespace {
+
+const ParamTable<SceneOptions>& generateTable() {
+  static const ParamTable<SceneOptions> table = [] {
+    ParamTable<SceneOptions> t;
+    t.text("generator", &SceneOptions::generator,
+           {"forest", "buildings", "empty", "pillars", "trees", "poles", "boulders", "hall",
+            "canopy"},
+           "scene generator; ignored when `file` is given")
+        .choice("density", &SceneOptions::density,
+                {{"low", Density::kLow}, {"medium", Density::kMedium}, {"high", Density::kHigh}},
+                "obstacle density; the counts per generator are in docs/scenes.md")
+        .vec3("size", &SceneOptions::size, 0.5, 1000.0, "m",
+              "extent of a generated scene, centred on the origin in x and y, z from 0")
+        .integer("seed", &SceneOptions::seed, 0, std::nullopt, "", "seed of the scene generator")
+        .number("resolution", &SceneOptions::resolution, 0.01, 2.0, "m",
+                "spacing of the generated point cloud");
+    return t;
   }();
-  return schema;
+  return table;
 }
 
-const ParamSchema& querySchema() {
-  static const ParamSchema schema = [] {
-    const QueryOptions d;
-    return ParamSchema()
-        .addVec3("start", Vec3(-18.0, 0.0, 1.5), std::nullopt, std::nullopt, "m",
-                 "start position (at rest)")
-        .addVec3("goal", Vec3(18.0, 0.0, 1.5), std::nullopt, std::nullopt, "m",
-                 "goal position (at rest)")
-        .addInt("random_pairs", 0, 0, 100000, "",
-                "when > 0: this many random start/goal pairs instead of start and goal")
-        .addDouble("distance", d.distance, 0.1, 10000.0, "m", "separation of random pairs")
-        .addDouble("min_clearance", d.min_clearance, 0.0, 10.0, "m",
-                   "least true clearance of a random start or goal")
-        .addInt("seed", static_cast<std::int64_t>(d.seed), 0, std::nullopt, "",
-                "seed of the random pairs");
+const ParamTable<SceneSection>& sceneTable() {
+  static const ParamTable<SceneSection> table = [] {
+    ParamTable<SceneSection> t;
+    t.include(&SceneSection::generate, generateTable())
+        .text("file", &SceneSection::file, {},
+              "point cloud (.pcd or .ply) to plan in instead of a generated scene; relative "
+              "paths are relative to the configuration file")
+        .number("margin", &SceneSection::margin, 0.0, 100.0, "m",
+                "map bounds = the cloud's bounding box grown by this, for file scenes")
+        .vec3("bounds_min", &SceneSection::bounds_min, std::nullopt, std::nullopt, "m",
+              "file scenes: the map's lower corner (a floor at its z), with bounds_max; both "
+              "[0, 0, 0]: the cloud's box grown by margin")
+        .vec3("bounds_max", &SceneSection::bounds_max, std::nullopt, std::nullopt, "m",
+              "file scenes: the map's upper corner (a ceiling at its z), with bounds_min");
+    return t;
   }();
-  return schema;
+  return table;
 }
 
-SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query) {
-  SceneOptions o;
-  o.generator = scene.getString("generator");
-  o.density = parseDensity(scene.getString("density"));
-  o.size = scene.getVec3("size");
-  o.seed = static_cast<std::uint64_t>(scene.getInt("seed"));
-  o.resolution = scene.getDouble("resolution");
-  if (query.getInt("random_pairs") == 0) o.keep_out = {query.getVec3("start"), query.getVec3("goal")};
-  return o;
+const ParamTable<QueryOptions>& pairsTable() {
+  static const ParamTable<QueryOptions> table = [] {
+    ParamTable<QueryOptions> t;
+    t.number("distance", &QueryOptions::distance, 0.1, 10000.0, "m", "separation of random pairs")
+        .number("min_clearance", &QueryOptions::min_clearance, 0.0, 10.0, "m",
+                "least true clearance of a random start or goal")
+        .integer("seed", &QueryOptions::seed, 0, std::nullopt, "", "seed of the random pairs");
+    return t;
+  }();
+  return table;
 }
 
-std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
-  const Vec3 lo = scene.getVec3("bounds_min"), hi = scene.getVec3("bounds_max");
+const ParamTable<QuerySection>& queryTable() {
+  static const ParamTable<QuerySection> table = [] {
+    ParamTable<QuerySection> t;
+    t.vec3("start", &QuerySection::start, std::nullopt, std::nullopt, "m",
+           "start position (at rest)")
+        .vec3("goal", &QuerySection::goal, std::nullopt, std::nullopt, "m",
+              "goal position (at rest)")
+        .integer("random_pairs", &QuerySection::random_pairs, 0, 100000, "",
+                 "when > 0: this many random start/goal pairs instead of start and goal")
+        .include(&QuerySection::pairs, pairsTable());
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------- sections ---
+
+SceneSection SceneSection::fromParams(const ParamSet& scene) {
+  SceneSection s = sceneTable().read(scene);
+  (void)s.fileBounds();
+  return s;
+}
+
+std::optional<Box3> SceneSection::fileBounds() const {
+  const Vec3& lo = bounds_min;
+  const Vec3& hi = bounds_max;
   if (lo.isZero(0.0) && hi.isZero(0.0)) return std::nullopt;
   for (int k = 0; k < 3; ++k)
     if (!(hi[k] > lo[k]))
@@ -848,24 +876,49 @@ std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
   return Box3(lo, hi);
 }
 
+QuerySection QuerySection::fromParams(const ParamSet& query) {
+  QuerySection q = queryTable().read(query);
+  q.pairs.count = static_cast<std::size_t>(std::max<std::int64_t>(1, q.random_pairs));
+  return q;
+}
+
+const ParamSchema& sceneSchema() {
+  static const ParamSchema schema = sceneTable().schema();
+  return schema;
+}
+
+const ParamSchema& querySchema() {
+  static const ParamSchema schema = queryTable().schema();
+  return schema;
+}
+
+SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query) {
+  SceneOptions o = SceneSection::fromParams(scene).generate;
+  const QuerySection q = QuerySection::fromParams(query);
+  if (!q.randomPairs()) o.keep_out = {q.start, q.goal};
+  return o;
+}
+
+std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
+  return SceneSection::fromParams(scene).fileBounds();
+}
+
 Scene makeScene(const ParamSet& scene, const ParamSet& query) {
-  const std::string& file = scene.getString("file");
-  if (!file.empty())
-    return loadSceneFile(file, scene.getDouble("resolution"), scene.getDouble("margin"),
-                         sceneFileBounds(scene));
+  const SceneSection s = SceneSection::fromParams(scene);
+  if (!s.file.empty()) return loadSceneFile(s.file, s.generate.resolution, s.margin, s.fileBounds());
   return generateScene(sceneOptions(scene, query));
+}
+
+Box3 sceneBounds(const ParamSet& scene) {
+  const SceneSection s = SceneSection::fromParams(scene);
+  if (s.file.empty()) return generatedBounds(s.generate.size);
+  if (auto box = s.fileBounds()) return *box;
+  return loadSceneFile(s.file, s.generate.resolution, s.margin).bounds;
 }
 
 // -------------------------------------------------------------- queries ---
 
-QueryOptions queryOptions(const ParamSet& query) {
-  QueryOptions o;
-  o.count = static_cast<std::size_t>(std::max<std::int64_t>(1, query.getInt("random_pairs")));
-  o.distance = query.getDouble("distance");
-  o.min_clearance = query.getDouble("min_clearance");
-  o.seed = static_cast<std::uint64_t>(query.getInt("seed"));
-  return o;
-}
+QueryOptions queryOptions(const ParamSet& query) { return QuerySection::fromParams(query).pairs; }
 
 std::vector<QueryPair> sampleQueryPairs(const Scene& scene, const GroundTruth& truth,
                                         const QueryOptions& o) {

@@ -14,7 +14,7 @@ Vec3 positionAt(const PolySegment& s, double t) {
 
 }  // namespace
 
-ClearanceChecker::ClearanceChecker(const Map& map, double d_sear)
+ClearanceChecker::ClearanceChecker(const MapQueries& map, double d_sear)
     : map_(map),
       d_sear_(std::min(std::max(0.0, d_sear), map.bandWidth())),
       spacing_(0.5 * map.resolution()),

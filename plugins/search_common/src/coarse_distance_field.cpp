@@ -8,7 +8,7 @@
 
 namespace poiplan::search {
 
-void CoarseDistanceField::build(const Map& map, const Vec3& start, const Vec3& goal,
+void CoarseDistanceField::build(const MapQueries& map, const Vec3& start, const Vec3& goal,
                                 const CoarseFieldConfig& config) {
   const Stopwatch watch;
   stats_ = {};

@@ -4,7 +4,7 @@
 
 namespace poiplan::search {
 
-PoiRecorder::PoiRecorder(const Map& map)
+PoiRecorder::PoiRecorder(const MapQueries& map)
     : map_(map), origin_(map.bounds().min()), inv_resolution_(1.0 / map.resolution()) {
   seen_.reserve(256);
 }

@@ -14,12 +14,9 @@ namespace {
 using test::ReferenceMap;
 
 /// A map that forwards to another and counts the distance reads.
-class CountingMap final : public Map {
+class CountingMap final : public MapQueries {
  public:
-  explicit CountingMap(const Map& inner) : inner_(inner) {}
-  void reset(const Box3&) override {}
-  void insertFrame(const SensorFrame&) override {}
-  void insertObstacles(const PointList&) override {}
+  explicit CountingMap(const MapQueries& inner) : inner_(inner) {}
   Occupancy occupancy(const Vec3& p) const override { return inner_.occupancy(p); }
   bool isInflatedOccupied(const Vec3& p) const override { return inner_.isInflatedOccupied(p); }
   DistanceResult distance(const Vec3& p) const override {
@@ -32,11 +29,10 @@ class CountingMap final : public Map {
   double resolution() const override { return inner_.resolution(); }
   Box3 bounds() const override { return inner_.bounds(); }
   double bandWidth() const override { return inner_.bandWidth(); }
-  MapStats stats() const override { return inner_.stats(); }
   mutable long reads = 0;
 
  private:
-  const Map& inner_;
+  const MapQueries& inner_;
 };
 
 /// The verdicts of certified blocks (premise M, clearance.hpp) equal those of reading every

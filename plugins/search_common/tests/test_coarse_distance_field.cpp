@@ -28,7 +28,7 @@ struct FineDijkstra {
   }
 };
 
-FineDijkstra fineDijkstra(const Map& map, const Vec3& goal) {
+FineDijkstra fineDijkstra(const MapQueries& map, const Vec3& goal) {
   FineDijkstra f;
   f.r = map.resolution();
   f.origin = map.bounds().min();

@@ -27,7 +27,7 @@ class FaultySearcher final : public poiplan::Searcher {
  public:
   FaultySearcher(const poiplan::ParamSet&, const poiplan::PluginContext& ctx)
       : max_vel_(ctx.vehicle.max_vel) {}
-  poiplan::SearchResult search(const poiplan::Map&, const poiplan::State& start,
+  poiplan::SearchResult search(const poiplan::MapQueries&, const poiplan::State& start,
                                const poiplan::State& goal, const poiplan::Deadline&) override {
 #ifdef THROWING_SEARCHER
     throw 42;
@@ -43,7 +43,7 @@ class FaultySearcher final : public poiplan::Searcher {
 class ThrowingOptimizer final : public poiplan::Optimizer {
  public:
   ThrowingOptimizer(const poiplan::ParamSet&, const poiplan::PluginContext&) {}
-  poiplan::OptimizeResult optimize(const poiplan::Map&, const poiplan::BSplineTrajectory&,
+  poiplan::OptimizeResult optimize(const poiplan::MapQueries&, const poiplan::BSplineTrajectory&,
                                    const poiplan::OptimizeRequest&) override {
     throw 42;
   }

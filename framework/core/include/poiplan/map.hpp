@@ -1,14 +1,18 @@
-// The Map interface (DESIGN.md "The three interfaces"; paper §3.2).
+// The Map interfaces (DESIGN.md "The three interfaces"; paper §3.2).
 //
-// A map is built empty from its parameters, then `reset(bounds)` allocates it
-// over a box of the world. It fuses sensor frames (`insertFrame`, raycasting)
-// or a known scene (`insertObstacles`), and answers occupancy and distance
-// questions. Maps that keep a short-term POI set (the heuristic map) use
-// `addPois`; the others ignore it, which makes the sequential planner run
-// a single pass for them.
+// A map plugin has three faces, each its own interface:
+// - `MapQueries`: the read-only questions (occupancy, inflated occupancy, distance and gradient,
+//   closest obstacle, layout). Searchers, optimizers, the safety check and the renderers take
+//   `const MapQueries&`, so nothing they are given can change the map.
+// - `MapUpdates`: the fusion. A map is built empty from its parameters, then `reset(bounds)`
+//   allocates it over a box of the world; it fuses sensor frames (`insertFrame`, raycasting) or a
+//   known scene (`insertObstacles`).
+// - `PoiMemory`, optional: the short-term POI set of maps that keep one (the heuristic map),
+//   reached through `Map::pois()`, which is nullptr for the others; the sequential planner then
+//   runs a single pass.
+// `Map` is the plugin's type: a Component with the first two faces, its statistics and `pois()`.
 //
-// Thread safety: const queries may run concurrently with each other, never
-// with a mutating call.
+// Thread safety: const queries may run concurrently with each other, never with a mutating call.
 #pragma once
 
 #include <cstddef>
@@ -83,17 +87,10 @@ void forEachField(const MapStats& s, Visitor&& visit) {
   visit("window_moves", s.window_moves);
 }
 
-class Map : public Component {
+/// The read-only questions a map answers. Every answer is in the world frame.
+class MapQueries {
  public:
-  ~Map() override;
-
-  /// Allocates the map over `bounds_W`; everything unknown, no POIs.
-  /// @throw ConfigError when the box is empty or too large for the resolution.
-  virtual void reset(const Box3& bounds_W) = 0;
-  /// Fuses one sensor frame by raycasting from the sensor origin.
-  virtual void insertFrame(const SensorFrame& frame) = 0;
-  /// Marks the voxels containing `points_W` occupied (a known scene); others stay as they are.
-  virtual void insertObstacles(const PointList& points_W) = 0;
+  virtual ~MapQueries();
 
   virtual Occupancy occupancy(const Vec3& p_W) const = 0;
   /// True when p lies in an occupied voxel after inflation (the collision check).
@@ -114,11 +111,6 @@ class Map : public Component {
     return std::nullopt;
   }
 
-  /// Adds obstacle points to the short-term POI set; returns how many were new.
-  virtual std::size_t addPois(const PointList& /*pois_W*/) { return 0; }
-  virtual void clearPois() {}
-  virtual bool keepsPois() const { return false; }
-
   virtual double resolution() const = 0;
   virtual Box3 bounds() const = 0;
   /// Centre of the voxel containing p. The default assumes voxels of size
@@ -130,7 +122,43 @@ class Map : public Component {
   }
   /// Width of the band where distances are known exactly (d_map); infinity for a full field.
   virtual double bandWidth() const = 0;
+};
+
+/// How a map learns the world.
+class MapUpdates {
+ public:
+  virtual ~MapUpdates();
+
+  /// Allocates the map over `bounds_W`; everything unknown, no POIs.
+  /// @throw ConfigError when the box is empty or too large for the resolution.
+  virtual void reset(const Box3& bounds_W) = 0;
+  /// Fuses one sensor frame by raycasting from the sensor origin.
+  virtual void insertFrame(const SensorFrame& frame) = 0;
+  /// Marks the voxels containing `points_W` occupied (a known scene); others stay as they are.
+  virtual void insertObstacles(const PointList& points_W) = 0;
+};
+
+/// The short-term POI set d_S (paper §3.2, Eq. 1-3) of a map that keeps one. Its POIs shape
+/// the map's distance() beyond the band; they are not occupancy.
+class PoiMemory {
+ public:
+  virtual ~PoiMemory();
+
+  /// Adds obstacle points to the set; returns how many were new.
+  virtual std::size_t addPois(const PointList& pois_W) = 0;
+  /// Empties the set.
+  virtual void clearPois() = 0;
+};
+
+/// A map plugin: queries, updates, statistics and, optionally, a POI memory.
+class Map : public Component, public MapQueries, public MapUpdates {
+ public:
+  ~Map() override;
+
   virtual MapStats stats() const = 0;
+  /// The map's POI memory, or nullptr when it keeps none (the default). A map that keeps one
+  /// derives from PoiMemory as well and returns `this`.
+  virtual PoiMemory* pois() { return nullptr; }
 };
 
 }  // namespace poiplan

@@ -73,7 +73,7 @@ struct OptimizeRequest {
 class Optimizer : public Component {
  public:
   ~Optimizer() override;
-  virtual OptimizeResult optimize(const Map& map, const BSplineTrajectory& initial,
+  virtual OptimizeResult optimize(const MapQueries& map, const BSplineTrajectory& initial,
                                   const OptimizeRequest& request) = 0;
   /// The clearance [m] the optimizer's obstacle term aims for (the paper's d_opt): the planner
   /// collects POIs out to it (`planner.poi_radius: d_opt`, PoiPolicy). 0: it declares none, and

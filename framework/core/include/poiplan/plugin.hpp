@@ -27,7 +27,7 @@
 
 /// Bump on any change to Map, Searcher, Optimizer, ParamSchema, ParamSet,
 /// PluginContext, PluginDescriptor or the structs they pass.
-#define POIPLAN_PLUGIN_INTERFACE_VERSION 7
+#define POIPLAN_PLUGIN_INTERFACE_VERSION 8
 /// Set by poiplan_add_plugin() (cmake/poiplanPlugin.cmake) from the headers the plugin is
 /// compiled against; the loader refuses a plugin whose fingerprint is not the host's.
 #ifndef POIPLAN_INTERFACE_FINGERPRINT

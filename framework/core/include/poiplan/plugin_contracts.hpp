@@ -94,7 +94,7 @@ class CheckedSearcher {
       : searcher_(searcher), name_(std::move(name)) {}
   /// search(), checked: no exception, checkSearchResult on a success, checkPunctuality.
   /// On a breach `*out` holds no trajectory (not to be drawn or judged).
-  std::string search(const Map& map, const State& start, const State& goal,
+  std::string search(const MapQueries& map, const State& start, const State& goal,
                      const Deadline& deadline, SearchResult* out) const;
   const std::string& name() const { return name_; }
 
@@ -108,7 +108,7 @@ class CheckedOptimizer {
   CheckedOptimizer(Optimizer& optimizer, std::string name)
       : optimizer_(optimizer), name_(std::move(name)) {}
   /// optimize(), checked: no exception, checkOptimizeResult against `input`, checkPunctuality.
-  std::string optimize(const Map& map, const BSplineTrajectory& input,
+  std::string optimize(const MapQueries& map, const BSplineTrajectory& input,
                        const OptimizeRequest& request, OptimizeResult* out) const;
   const std::string& name() const { return name_; }
 

@@ -129,7 +129,7 @@ class RecedingHorizon {
   /// the map, the free candidate nearest to the goal on the smallest ring (16 directions
   /// horizontally, plus up and down) of radius k voxels around it, up to
   /// `search_radius`; the nominal point when none is free. Sets *moved when it moved it.
-  static Vec3 localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
+  static Vec3 localGoal(const MapQueries& map, const Vec3& p, const Vec3& goal, double horizon,
                         double clearance, double search_radius, bool* moved = nullptr);
   /// A stop from `s` within the limits: a minimum-jerk quintic to rest, the shortest
   /// duration (by steps of 10 %) whose sampled speed and acceleration keep the limits.
@@ -138,7 +138,7 @@ class RecedingHorizon {
   /// long-term distance gradient, or when that end is not clear (between two obstacles) that
   /// direction turned about the vertical, or up or down; within the limits and never closer
   /// to an obstacle than at its start. Nothing when no direction works.
-  static std::optional<PolyTrajectory> escapeTrajectory(const Map& map, const State& s,
+  static std::optional<PolyTrajectory> escapeTrajectory(const MapQueries& map, const State& s,
                                                         const Vehicle& vehicle, double clearance);
 
  private:

@@ -47,7 +47,7 @@ struct SafetyReport {
 /// checks it against FCL's capsule-box collision and against dense sampling.
 double segmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& box_min, const Vec3& box_max);
 
-SafetyReport checkSafety(const Trajectory& trajectory, const Map& map, const Vehicle& vehicle,
+SafetyReport checkSafety(const Trajectory& trajectory, const MapQueries& map, const Vehicle& vehicle,
                          const SafetyOptions& options = {});
 
 }  // namespace poiplan

@@ -37,7 +37,7 @@ struct SearchResult {
 class Searcher : public Component {
  public:
   ~Searcher() override;
-  virtual SearchResult search(const Map& map, const State& start, const State& goal,
+  virtual SearchResult search(const MapQueries& map, const State& start, const State& goal,
                               const Deadline& deadline) = 0;
 };
 

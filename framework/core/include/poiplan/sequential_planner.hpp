@@ -2,11 +2,11 @@
 // "The pipeline"), for any Map, Searcher and Optimizer.
 //
 //   search (POIs -> map) -> fit B-spline -> loop { optimize; closest obstacles
-//   along the result -> map.addPois; stop when none is new or at max_loops }
+//   along the result -> map.pois()->addPois; stop when none is new or at max_loops }
 //   -> safety validation against the inflated long-term occupancy (retry with a
 //   larger obstacle weight, then fall back to the search trajectory) -> result.
 //
-// A map that keeps no POIs returns 0 from addPois, so the loop ends after one
+// A map that keeps no POIs (Map::pois() is nullptr) learns none, so the loop ends after one
 // pass: that is how the ESDF and point-map baselines run through it.
 // Thread safety: one plan at a time per instance (it mutates the map's POIs).
 #pragma once
@@ -196,7 +196,7 @@ class SequentialPlanner {
   /// closestObstacle; else closestObstacleWithin, at least out to the band), judged against
   /// the map's distance before the POIs are added; with a radius, also those of the points
   /// `corridor` to the sides (PoiPolicy::corridor; not counted as informative).
-  static Exposed exposeObstacles(const Map& map, const Trajectory& traj, double spacing,
+  static Exposed exposeObstacles(const MapQueries& map, const Trajectory& traj, double spacing,
                                  double radius, double tolerance, double corridor = 0.0);
 
   /// The box the optimizer keeps control points in: `map_bounds` shrunk by the
@@ -216,6 +216,7 @@ class SequentialPlanner {
   PlannerOptions options_;
   ComponentNames names_;
   double poi_radius_;  ///< options_.poi.radiusFor(optimizer's clearance target)
+  PoiMemory* poi_memory_ = nullptr;  ///< map_.pois(): nullptr when the map keeps none
 };
 
 }  // namespace poiplan

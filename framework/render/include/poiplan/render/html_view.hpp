@@ -138,10 +138,10 @@ PointList subsample(const PointList& points, std::size_t budget);
 
 /// The centres of the voxels holding `points_W` that `map` says are occupied and that lie
 /// within `radius` [m] of the polyline `path_W` (all of them when the path is empty), each once.
-PointList occupiedVoxelsNear(const Map& map, const PointList& points_W, const PointList& path_W,
+PointList occupiedVoxelsNear(const MapQueries& map, const PointList& points_W, const PointList& path_W,
                              double radius);
 
 /// map.distance() on cells of `cell` [m] over the map's x-y extent at height z.
-DistanceSlice distanceSlice(const Map& map, double z, double cell, double max_distance);
+DistanceSlice distanceSlice(const MapQueries& map, double z, double cell, double max_distance);
 
 }  // namespace poiplan::render

@@ -62,7 +62,7 @@ class TopView {
   /// map.distance() on a horizontal slice at height z: colours over [0, max_distance]
   /// (farther saturates), invalid answers grey. One query per cell of
   /// max(map.resolution(), 1 pixel).
-  void drawDistanceSlice(const Map& map, double z, double max_distance = 2.0);
+  void drawDistanceSlice(const MapQueries& map, double z, double max_distance = 2.0);
   /// A field's error against the truth at one point (Eq. 14's e_d or Eq. 15's e_g, as
   /// sim::fieldError computes them); nothing where it is undefined.
   using ErrorField = std::function<std::optional<double>(const Vec3&)>;

@@ -234,14 +234,14 @@ class FlightSimulator {
   const Map& map() const { return map_; }
 
   /// RecedingHorizon's (kept here for callers of the simulator).
-  static Vec3 localGoal(const Map& map, const Vec3& p, const Vec3& goal, double horizon,
+  static Vec3 localGoal(const MapQueries& map, const Vec3& p, const Vec3& goal, double horizon,
                         double clearance, double search_radius, bool* moved = nullptr) {
     return RecedingHorizon::localGoal(map, p, goal, horizon, clearance, search_radius, moved);
   }
   static PolyTrajectory brakingTrajectory(const State& s, const Vehicle& vehicle) {
     return RecedingHorizon::brakingTrajectory(s, vehicle);
   }
-  static std::optional<PolyTrajectory> escapeTrajectory(const Map& map, const State& s,
+  static std::optional<PolyTrajectory> escapeTrajectory(const MapQueries& map, const State& s,
                                                         const Vehicle& vehicle, double clearance) {
     return RecedingHorizon::escapeTrajectory(map, s, vehicle, clearance);
   }

@@ -66,6 +66,6 @@ struct FieldError {
   std::optional<double> e_g;  ///< nothing where the map's distance is invalid or a gradient is zero
 };
 /// Compares map.distance(p) (the estimate the optimizer uses) against the truth.
-FieldError fieldError(const Map& map, const GroundTruth& truth, const Vec3& p_W);
+FieldError fieldError(const MapQueries& map, const GroundTruth& truth, const Vec3& p_W);
 
 }  // namespace poiplan::sim

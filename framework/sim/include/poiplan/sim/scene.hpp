@@ -171,10 +171,26 @@ Scene loadSceneFile(const std::string& path, double resolution, double margin,
 /// @throw ConfigError "= ... " naming the axis where bounds_max is not above bounds_min.
 std::optional<Box3> sceneFileBounds(const ParamSet& scene);
 
-/// The configuration's `scene` section (registered by the experiments library); its defaults
-/// are SceneOptions'.
+/// The configuration's `scene` section: a generated scene (`generate`) or a point-cloud file.
+/// Its schema (sceneSchema()) is a ParamTable over these members: each key's name, range, unit
+/// and meaning are stated once, its default is the member's.
+struct SceneSection {
+  SceneOptions generate;  ///< generator, density, size, seed, resolution (keep_out: the query's)
+  std::string file;       ///< a point cloud instead of a generated scene ("" : generate)
+  double margin = 1.0;    ///< [m] file scenes: the map is the cloud's box grown by this
+  /// [m] File scenes: the map's corners; both zero: the cloud's box grown by margin.
+  Vec3 bounds_min{Vec3::Zero()}, bounds_max{Vec3::Zero()};
+
+  /// @throw ConfigError (as sceneFileBounds) for corners that do not make a box.
+  static SceneSection fromParams(const ParamSet& scene);
+  /// The explicit bounds of a file scene, or nothing when both corners are zero.
+  /// @throw ConfigError "= ... " naming the axis where bounds_max is not above bounds_min.
+  std::optional<Box3> fileBounds() const;
+};
+
+/// The configuration's `scene` section (registered by the experiments library).
 const ParamSchema& sceneSchema();
-/// The configuration's `query` section; the random pairs' defaults are QueryOptions'.
+/// The configuration's `query` section.
 const ParamSchema& querySchema();
 
 /// Options from the configuration's `scene` section; keep-out points are the
@@ -183,6 +199,11 @@ SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query);
 /// The configured scene: loads scene.file when it is set, generates otherwise.
 /// @throw FileError, ConfigError.
 Scene makeScene(const ParamSet& scene, const ParamSet& query);
+/// The box makeScene() would give, without generating the scene: a generated scene's is its
+/// size (centred on the origin in x and y, z from 0); a file scene's its corners, or the cloud's
+/// box grown by margin (the cloud is read for that). For a host that maps from its own sensor
+/// (the ROS node). @throw FileError, ConfigError.
+Box3 sceneBounds(const ParamSet& scene);
 
 /// A start and goal position (both at rest).
 struct QueryPair {
@@ -203,6 +224,17 @@ struct QueryOptions {
 };
 /// Options from the configuration's `query` section (random_pairs, distance, min_clearance, seed).
 QueryOptions queryOptions(const ParamSet& query);
+
+/// The configuration's `query` section: one start and goal, or random pairs (`pairs`).
+struct QuerySection {
+  Vec3 start{-18.0, 0.0, 1.5};  ///< [m] at rest
+  Vec3 goal{18.0, 0.0, 1.5};    ///< [m] at rest
+  std::int64_t random_pairs = 0;  ///< > 0: this many random pairs instead of start and goal
+  QueryOptions pairs;             ///< distance, min_clearance, seed (count from random_pairs)
+
+  static QuerySection fromParams(const ParamSet& query);
+  bool randomPairs() const { return random_pairs > 0; }
+};
 
 /// Draws `count` pairs: start uniform in the bounds (x, y at least min_clearance
 /// inside them, z in the height band), goal at exactly `distance` from it in a

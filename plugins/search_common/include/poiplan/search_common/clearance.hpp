@@ -47,7 +47,7 @@ namespace poiplan::search {
 /// Thread safety: const methods may run concurrently if the map's queries may.
 class ClearanceChecker {
  public:
-  ClearanceChecker(const Map& map, double d_sear);
+  ClearanceChecker(const MapQueries& map, double d_sear);
 
   /// The feasibility test of one position; records c_oc(p) into `pois` when p is in the band,
   /// and tells whether it is in `in_band`.
@@ -59,7 +59,7 @@ class ClearanceChecker {
   /// spacing() apart in travel given `max_speed` (an upper bound of |v| on the segment).
   bool isSegmentFree(const PolySegment& segment, double max_speed, PoiRecorder* pois = nullptr) const;
 
-  const Map& map() const { return map_; }
+  const MapQueries& map() const { return map_; }
   double dSear() const { return d_sear_; }
   double spacing() const { return spacing_; }
   bool inBounds(const Vec3& p) const { return bounds_.contains(p); }
@@ -72,7 +72,7 @@ class ClearanceChecker {
   template <class At>
   bool allFreeCertified(int n, double step, At at) const;
 
-  const Map& map_;
+  const MapQueries& map_;
   double d_sear_;
   double spacing_;
   double band_;

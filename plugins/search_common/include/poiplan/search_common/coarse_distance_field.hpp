@@ -72,7 +72,7 @@ class CoarseDistanceField {
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
   /// Builds the field toward `goal` over the region of `start` and `goal`.
-  void build(const Map& map, const Vec3& start, const Vec3& goal, const CoarseFieldConfig& config);
+  void build(const MapQueries& map, const Vec3& start, const Vec3& goal, const CoarseFieldConfig& config);
   bool built() const { return !dist_.empty(); }
 
   /// D of the cell holding p (metres along the walk); infinity when that cell is blocked or

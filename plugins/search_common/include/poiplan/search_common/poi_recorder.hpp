@@ -14,7 +14,7 @@ namespace poiplan::search {
 /// Thread safety: none; one recorder per search.
 class PoiRecorder {
  public:
-  explicit PoiRecorder(const Map& map);
+  explicit PoiRecorder(const MapQueries& map);
 
   /// Records c_oc(p) when the map knows it (p inside the band). Returns true when it was new.
   bool recordNear(const Vec3& p);
@@ -33,7 +33,7 @@ class PoiRecorder {
  private:
   std::uint64_t key(const Vec3& centre) const;
 
-  const Map& map_;
+  const MapQueries& map_;
   Vec3 origin_;
   double inv_resolution_;
   std::unordered_set<std::uint64_t> seen_;
