@@ -1,6 +1,6 @@
 add_library(poiplan_ego_rebound_core STATIC rebound_optimizer.cpp local_astar.cpp)
 target_include_directories(poiplan_ego_rebound_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poiplan_ego_rebound_core PUBLIC poiplan_lbfgs_common PRIVATE poiplan_warnings)
+target_link_libraries(poiplan_ego_rebound_core PUBLIC poiplan_lbfgs_common PRIVATE poiplan_search_common poiplan_warnings)
 set_target_properties(poiplan_ego_rebound_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 poiplan_add_plugin(ego_rebound SOURCES plugin.cpp LIBRARIES poiplan_ego_rebound_core)
 if(POIPLAN_BUILD_TESTS)

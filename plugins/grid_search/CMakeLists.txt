@@ -7,6 +7,6 @@ poiplan_add_plugin(grid_search SOURCES plugin.cpp LIBRARIES poiplan_grid_search_
 
 if(POIPLAN_BUILD_TESTS)
   poiplan_add_test(grid_search_tests
-    SOURCES tests/test_jps_rules.cpp tests/test_grid_search.cpp tests/test_open_list.cpp
+    SOURCES tests/test_jps_rules.cpp tests/test_grid_search.cpp tests/test_grid_astar.cpp
     LIBRARIES poiplan_grid_search_core)
 endif()

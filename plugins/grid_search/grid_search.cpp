@@ -12,15 +12,6 @@
 namespace poiplan::grid_search {
 namespace {
 
-// Heap order: smallest f, then largest g (deeper first), as one integer: the bit patterns of
-// non-negative floats order like their values, so key = bits(f) << 32 | ~bits(g).
-std::uint64_t openKey(float f, float g) {
-  std::uint32_t fb, gb;
-  std::memcpy(&fb, &f, sizeof fb);
-  std::memcpy(&gb, &g, sizeof gb);
-  return (static_cast<std::uint64_t>(fb) << 32) | static_cast<std::uint64_t>(~gb);
-}
-
 constexpr std::size_t kDeadlineCheckEvery = 64;
 
 }  // namespace
@@ -76,17 +67,13 @@ double GridSearch::clearance(const Map& map) const {
   return std::max(config_.common.d_sear, body);
 }
 
-double GridSearch::heuristic(const Vec3i& c) const {
-  // Octile distance in 3-D: sqrt 3 per step along the smallest offset, sqrt 2 along the middle
-  // one's excess, 1 along the largest's.
-  const int a = std::abs(goal_cell_.x() - c.x()), b = std::abs(goal_cell_.y() - c.y()),
-            d = std::abs(goal_cell_.z() - c.z());
-  const int lo = std::min(a, std::min(b, d)), hi = std::max(a, std::max(b, d));
-  const int mid = a + b + d - lo - hi;
-  constexpr double kS2 = 1.4142135623730951, kS3 = 1.7320508075688772;
-  const double oct = grid_.resolution() * ((kS3 - kS2) * lo + (kS2 - 1.0) * mid + hi);
+std::int64_t GridSearch::heuristic(const Vec3i& c) const {
+  // The 3-D octile distance in the shared grid A*'s fixed-point costs (exact for its moves).
+  const std::int64_t oct = search::grid_cost::octile(c, goal_cell_);
   if (!use_field_ || c == goal_cell_) return oct;
-  return std::max(oct, field_.lowerBound(grid_.centre(c)));
+  const double L = field_.lowerBound(grid_.centre(c));
+  if (std::isinf(L)) return search::grid_cost::kUnreachable;  // cannot reach the goal's coarse cell
+  return std::max(oct, search::grid_cost::floorOf(L / grid_.resolution()));
 }
 
 bool GridSearch::hasForced(const Vec3i& c, int dir) {
@@ -171,132 +158,119 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
   };
   if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
 
-  grid_.reset(checker);
-  nodes_.clear();
-  open_.clear();
+  grid_.reset(checker, astar_.cells);
+  astar_.nodes.clear();
+  astar_.open.clear();
   jump_steps_ = 0;
   const Directions& dirs = Directions::get();
   const Vec3i start_cell = grid_.cellOf(start.p);
   goal_cell_ = grid_.cellOf(goal.p);
-  const double w = config_.heuristic_weight;
-  const double r = grid_.resolution();
   use_field_ = config_.obstacle_heuristic;
   field_ = search::CoarseDistanceField();
   if (use_field_) field_.build(map, start.p, goal.p, config_.obstacle_field);
+  std::vector<search::GridNode>& nodes = astar_.nodes;
 
   // Node positions: cell centres, but the start and goal nodes sit at the exact endpoints.
-  auto position = [&](const Node& n) {
+  auto position = [&](const search::GridNode& n) {
     if (n.cell == start_cell && n.parent < 0) return start.p;
     if (n.cell == goal_cell_) return goal.p;
     return grid_.centre(n.cell);
   };
-  auto push = [&](const Vec3i& cell, std::int64_t lin, double g, std::int32_t parent,
-                  int dir) -> bool {
-    bool inserted = false;
-    std::int32_t& slot = grid_.nodeAt(lin, cell, &inserted);
-    if (inserted) {
-      if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) return false;
-      slot = static_cast<std::int32_t>(nodes_.size());
-      nodes_.push_back(Node{cell, static_cast<float>(std::numeric_limits<float>::infinity()), -1,
-                            -1, false, heuristic(cell)});
-    }
-    Node& n = nodes_[static_cast<std::size_t>(slot)];
-    if (n.closed || !(g < n.g)) return true;
-    const double h = n.h;
-    if (std::isinf(h)) return true;  // its coarse cell cannot reach the goal's
-    n.g = static_cast<float>(g);
-    n.parent = parent;
-    n.dir = static_cast<std::int8_t>(dir);
-    const float f = static_cast<float>(g + w * h);
-    open_.push(openKey(f, n.g), slot);
-    return true;
-  };
-
   // The start and goal cells may be expanded although their centres are blocked: their band
   // membership is read in full (POIs), unlike other blocked cells'.
   grid_.evaluateFully(start_cell);
   grid_.evaluateFully(goal_cell_);
-  const std::int64_t goal_lin = grid_.linear(goal_cell_);
-  goal_lin_ = goal_lin;
-  // The A* loop's step costs: the same doubles as r * dirs.length[d] computed in place.
-  double step_cost[26];
-  for (int d = 0; d < 26; ++d) step_cost[d] = r * dirs.length[d];
+  goal_lin_ = grid_.linear(goal_cell_);
+  const bool record = config_.poi_source == search::PoiSource::kSearch;
+  auto expandedNear = [&](const search::GridNode& n) {
+    // Expanded nodes near obstacles contribute their closest occupied voxel.
+    if (record && (grid_.inBand(n.cell) || n.parent < 0)) recorder.recordNear(position(n));
+  };
 
   SearchResult result;
-  push(start_cell, grid_.linear(start_cell), 0.0, -1, -1);
   std::int32_t reached = -1;
-  while (!open_.empty()) {
-    const std::int32_t idx = open_.pop().node;
-    if (nodes_[static_cast<std::size_t>(idx)].closed) continue;
-    nodes_[static_cast<std::size_t>(idx)].closed = true;
-    const Node cur = nodes_[static_cast<std::size_t>(idx)];
-    const std::int64_t here = grid_.linear(cur.cell);
-    grid_.close(here);
-    ++result.expanded_nodes;
-    // Expanded nodes near obstacles contribute their closest occupied voxel.
-    if (config_.poi_source == search::PoiSource::kSearch &&
-        (grid_.inBand(cur.cell) || cur.parent < 0))
-      recorder.recordNear(position(cur));
-    if (cur.cell == goal_cell_) {
-      reached = idx;
-      break;
+  if (algorithm_ == Algorithm::kAStar) {
+    struct Problem {
+      GridSearch& self;
+      const Deadline& deadline;
+      decltype(expandedNear)& expanded_near;
+      std::uint8_t evaluate(const Vec3i& c) const { return self.grid_.evaluate(c); }
+      std::int64_t heuristic(const Vec3i& c) const { return self.heuristic(c); }
+      void expanded(const search::GridNode& n) { expanded_near(n); }
+      bool expired() const { return deadline.expired(); }
+    } problem{*this, deadline, expandedNear};
+    search::GridAstarOptions options;
+    options.weight = config_.heuristic_weight;
+    options.max_nodes = config_.max_nodes;
+    options.goal_may_be_blocked = true;
+    options.poll_every = static_cast<std::int64_t>(kDeadlineCheckEvery);
+    const search::GridAstarOutcome out = astar_.run(problem, start_cell, goal_cell_, options);
+    result.expanded_nodes = static_cast<std::size_t>(out.expanded);
+    result.generated_nodes = static_cast<std::size_t>(out.generated);
+    switch (out.stop) {
+      case search::GridAstarStop::kReached:
+        reached = out.reached;
+        break;
+      case search::GridAstarStop::kExpired:
+        result.status = SearchStatus::kBudgetExceeded;
+        result.message = "time budget exceeded after " + std::to_string(out.expanded) +
+                         " expansions";
+        return done(result);
+      case search::GridAstarStop::kNodeBudget:
+      case search::GridAstarStop::kExpansionBudget:
+        result.status = SearchStatus::kBudgetExceeded;
+        result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
+        return done(result);
+      case search::GridAstarStop::kExhausted:
+        break;
     }
-    if (result.expanded_nodes % kDeadlineCheckEvery == 0 && deadline.expired()) {
+  } else {
+    const double w = config_.heuristic_weight;
+    search::GridCells& cells = astar_.cells;
+    // Returns false at the node budget.
+    auto push = [&](const Vec3i& cell, std::int64_t g, std::int32_t parent, int dir) -> bool {
+      const std::int64_t lin = grid_.linear(cell);
+      std::int32_t slot;
+      if ((grid_.stateOf(lin, cell) & search::GridCells::kHasNode) != 0) {
+        slot = cells.slotOf(lin);
+      } else {
+        slot = astar_.makeNode(lin, cell, heuristic(cell), config_.max_nodes);
+        if (slot < 0) return false;
+      }
+      search::GridNode& n = nodes[static_cast<std::size_t>(slot)];
+      if ((cells.rawState(lin) & search::GridCells::kClosed) != 0 || g >= n.g ||
+          n.h >= search::grid_cost::kUnreachable)
+        return true;
+      n.g = g;
+      n.parent = parent;
+      n.dir = static_cast<std::int8_t>(dir);
+      astar_.open.push(search::gridOpenKey(g, n.h, w), slot);
+      return true;
+    };
+    if (!push(start_cell, 0, -1, -1)) {
       result.status = SearchStatus::kBudgetExceeded;
-      result.message = "time budget exceeded after " + std::to_string(result.expanded_nodes) +
-                       " expansions";
+      result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
       return done(result);
     }
-    bool budget = false;
-    auto successor = [&](const Vec3i& cell, int dir) {
-      // A jump's step is a multiple of one of the 26 offsets.
-      const double g = cur.g + r * (cell - cur.cell).cast<double>().norm();
-      if (!push(cell, grid_.linear(cell), g, idx, dir)) budget = true;
-      ++result.generated_nodes;
-    };
-    if (algorithm_ == Algorithm::kAStar) {
-      // Away from the grid's border every neighbour is inside: its index is an offset of ours.
-      // One state byte per neighbour answers blocked and closed; only an open or new neighbour
-      // goes on to push() (a closed one would leave it unchanged), in the same order as before.
-      const bool interior = grid_.interior(cur.cell);
-      const double g0 = cur.g;
-      for (int d = 0; d < 26; ++d) {
-        if (!interior && !grid_.inside(cur.cell + dirs.offset[d])) continue;
-        const std::int64_t lin = here + grid_.delta(d);
-        std::uint8_t s = grid_.rawState(lin);
-        if (!grid_.current(s)) s = grid_.evaluateAt(lin, cur.cell + dirs.offset[d]);
-        if ((s & (SearchGrid::kBlocked | SearchGrid::kClosed)) != 0) {
-          // Blocked cells are skipped (the goal's centre excepted), closed ones counted only.
-          if ((s & SearchGrid::kBlocked) != 0 && lin != goal_lin) continue;
-          ++result.generated_nodes;
-          if ((s & SearchGrid::kClosed) != 0) continue;
-        } else {
-          ++result.generated_nodes;
-        }
-        // push() written out for a cell known to be inside and not closed.
-        std::int32_t slot;
-        if ((s & SearchGrid::kHasNode) != 0) {
-          slot = grid_.slotOf(lin);
-        } else {
-          if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) {
-            budget = true;
-            break;
-          }
-          const Vec3i cell = cur.cell + dirs.offset[d];
-          slot = static_cast<std::int32_t>(nodes_.size());
-          grid_.addNode(lin, slot);
-          nodes_.push_back(Node{cell, std::numeric_limits<float>::infinity(), -1, -1, false,
-                                heuristic(cell)});
-        }
-        Node& n = nodes_[static_cast<std::size_t>(slot)];
-        const double g = g0 + step_cost[d];
-        if (!(g < n.g) || std::isinf(n.h)) continue;
-        n.g = static_cast<float>(g);
-        n.parent = idx;
-        n.dir = static_cast<std::int8_t>(d);
-        open_.push(openKey(static_cast<float>(g + w * n.h), n.g), slot);
+    while (!astar_.open.empty()) {
+      const std::int32_t idx = astar_.open.pop().node;
+      const search::GridNode cur = nodes[static_cast<std::size_t>(idx)];
+      const std::int64_t here = grid_.linear(cur.cell);
+      if ((cells.rawState(here) & search::GridCells::kClosed) != 0) continue;
+      cells.close(here);
+      ++result.expanded_nodes;
+      expandedNear(cur);
+      if (here == goal_lin_) {
+        reached = idx;
+        break;
       }
-    } else {
+      if (result.expanded_nodes % kDeadlineCheckEvery == 0 && deadline.expired()) {
+        result.status = SearchStatus::kBudgetExceeded;
+        result.message = "time budget exceeded after " + std::to_string(result.expanded_nodes) +
+                         " expansions";
+        return done(result);
+      }
+      bool budget = false;
       auto tryDirection = [&](int d) {
         const Vec3i n = cur.cell + dirs.offset[d];
         if (n != goal_cell_ && grid_.blocked(n)) return true;
@@ -304,7 +278,14 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
         Vec3i found;
         const JumpStop s = jump(cur.cell, d, &found, deadline);
         if (s == JumpStop::kBudget) return false;
-        if (s == JumpStop::kFound) successor(found, d);
+        if (s == JumpStop::kFound) {
+          // A jump is a multiple of one of the 26 offsets: steps times that move's cost.
+          const Vec3i delta = found - cur.cell;
+          const std::int64_t steps = delta.cwiseAbs().maxCoeff();
+          if (!push(found, cur.g + steps * search::grid_cost::kStep[dirs.nonzero[d]], idx, d))
+            budget = true;
+          ++result.generated_nodes;
+        }
         return true;
       };
       bool in_time = true;
@@ -320,9 +301,9 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
         for (const ForcedCandidate& f : rules.forced) {
           if (!in_time || budget || open) break;
           bool all_blocked = true;
-          for (const auto& cells : f.blockers)
-            if (!(grid_.blocked(cur.cell + dirs.offset[cells[0]]) ||
-                  (cells[1] >= 0 && grid_.blocked(cur.cell + dirs.offset[cells[1]])))) {
+          for (const auto& cells_of : f.blockers)
+            if (!(grid_.blocked(cur.cell + dirs.offset[cells_of[0]]) ||
+                  (cells_of[1] >= 0 && grid_.blocked(cur.cell + dirs.offset[cells_of[1]])))) {
               all_blocked = false;
               break;
             }
@@ -334,11 +315,11 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
         result.message = "time budget exceeded while jumping";
         return done(result);
       }
-    }
-    if (budget) {
-      result.status = SearchStatus::kBudgetExceeded;
-      result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
-      return done(result);
+      if (budget) {
+        result.status = SearchStatus::kBudgetExceeded;
+        result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
+        return done(result);
+      }
     }
   }
   if (reached < 0) {
@@ -348,8 +329,8 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
     return done(result);
   }
   PointList path;
-  for (std::int32_t i = reached; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
-    path.push_back(position(nodes_[static_cast<std::size_t>(i)]));
+  for (std::int32_t i = reached; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent)
+    path.push_back(position(nodes[static_cast<std::size_t>(i)]));
   std::reverse(path.begin(), path.end());
   if (path.size() == 1) path.push_back(goal.p);  // start and goal in one cell
   path.front() = start.p;

@@ -5,8 +5,12 @@
 // when its centre is inflated-occupied or closer than d_sear in the long-term
 // map (search::ClearanceChecker). Moves may cut corners (only the target cell
 // must be free); the time parameterisation re-checks every edge it uses at
-// half-voxel samples. Step costs are Euclidean; the heuristic is the 3-D
-// octile distance (consistent), weighted by heuristic_weight (1: optimal).
+// half-voxel samples. Step costs are Euclidean in fixed point (2^20 units per
+// cell, search_common/grid_astar.hpp, so that equal moves tie exactly); the
+// heuristic is the 3-D octile distance (consistent), weighted by
+// heuristic_weight (1: optimal). Both run on the shared grid A*'s cell table,
+// nodes and open list; A* is its loop (GridAstar::run). Ties in f go to the
+// entry pushed last (the deepest), a total order (docs/searchers.md).
 // With obstacle_heuristic, h = max(octile, L), L the coarse field's lower bound
 // of the collision-free distance (coarse_distance_field.hpp): admissible as far
 // as L is, but not consistent (L is constant per coarse cell), so with the
@@ -22,10 +26,10 @@
 #include <vector>
 
 #include "poiplan/search_common/coarse_distance_field.hpp"
+#include "poiplan/search_common/grid_astar.hpp"
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/search_common/time_parameterization.hpp"
 #include "poiplan/searcher.hpp"
-#include "open_list.hpp"
 #include "search_grid.hpp"
 
 namespace poiplan::grid_search {
@@ -61,17 +65,10 @@ class GridSearch {
                               const Deadline& deadline);
 
  private:
-  struct Node {
-    Vec3i cell;
-    float g = 0.0f;
-    std::int32_t parent = -1;
-    std::int8_t dir = -1;  ///< direction index of the move from the parent (JPS pruning)
-    bool closed = false;
-    double h = 0.0;  ///< heuristic(cell), computed once when the node is made
-  };
   enum class JumpStop { kFound, kNone, kBudget };
 
-  double heuristic(const Vec3i& c) const;
+  /// The heuristic of cell c in grid_cost units (search::grid_cost::kUnreachable: never pushed).
+  std::int64_t heuristic(const Vec3i& c) const;
   JumpStop jump(const Vec3i& from, int dir, Vec3i* found, const Deadline& deadline);
   bool hasForced(const Vec3i& c, int dir);
   /// hasForced() for an interior cell c with linear index `lin`.
@@ -85,8 +82,9 @@ class GridSearch {
   /// The clearance a cell keeps: d_sear, and at least what keeps the body off every voxel.
   double clearance(const Map& map) const;
   SearchGrid grid_;
-  std::vector<Node> nodes_;
-  OpenList open_;  ///< keys: f and g, ordered (grid_search.cpp openKey)
+  /// The shared grid A* (search_common/grid_astar.hpp): its cell table, nodes and open list
+  /// serve JPS too.
+  search::GridAstar astar_;
   Vec3i goal_cell_{Vec3i::Zero()};
   std::int64_t goal_lin_ = 0;  ///< grid_.linear(goal_cell_)
   search::CoarseDistanceField field_;

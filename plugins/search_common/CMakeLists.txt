@@ -11,7 +11,8 @@ add_library(poiplan_search_common STATIC
   src/poi_recorder.cpp
   src/time_parameterization.cpp
   src/searcher_config.cpp
-  src/coarse_distance_field.cpp)
+  src/coarse_distance_field.cpp
+  src/grid_astar.cpp)
 target_include_directories(poiplan_search_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(poiplan_search_common PUBLIC poiplan_core PRIVATE poiplan_warnings)
 set_target_properties(poiplan_search_common PROPERTIES POSITION_INDEPENDENT_CODE ON)

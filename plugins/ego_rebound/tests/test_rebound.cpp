@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <map>
+#include <queue>
+
 #include "poiplan/bspline_fit.hpp"
 #include "rebound_optimizer.hpp"
 #include "test_support.hpp"
@@ -28,6 +31,75 @@ BSplineTrajectory straightLine() {
   return fitBSpline(line, 0.12);
 }
 }  // namespace
+
+namespace {
+/// Brute force: Dijkstra over the voxel centres of the box [lo, hi] (26-connected, Euclidean steps,
+/// a centre usable when in bounds and not inflated-occupied), from a's voxel to b's.
+double dijkstraLength(const Map& map, const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
+  const double r = map.resolution();
+  using Key = std::array<int, 3>;
+  auto key = [&](const Vec3& p) {
+    return Key{static_cast<int>(std::lround(p.x() / r - 0.5)), static_cast<int>(std::lround(p.y() / r - 0.5)),
+               static_cast<int>(std::lround(p.z() / r - 0.5))};
+  };
+  auto centre = [&](const Key& k) { return Vec3((k[0] + 0.5) * r, (k[1] + 0.5) * r, (k[2] + 0.5) * r); };
+  std::map<Key, double> dist;
+  using Item = std::pair<double, Key>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  const Key s = key(a), g = key(b);
+  dist[s] = 0.0;
+  q.push({0.0, s});
+  while (!q.empty()) {
+    const auto [d, k] = q.top();
+    q.pop();
+    if (d > dist[k]) continue;
+    if (k == g) return d;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Key n{k[0] + dx, k[1] + dy, k[2] + dz};
+          const Vec3 c = centre(n);
+          if (n == k || (c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+          if (map.occupancy(c) == Occupancy::kOutOfBounds || map.isInflatedOccupied(c)) continue;
+          const double nd = d + r * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          const auto it = dist.find(n);
+          if (it == dist.end() || nd < it->second - 1e-12) {
+            dist[n] = nd;
+            q.push({nd, n});
+          }
+        }
+  }
+  return -1.0;
+}
+}  // namespace
+
+TEST(LocalAstar, ShortestVoxelPathAroundTheWallAsDijkstra) {
+  auto registry = test::testRegistry();
+  auto map = wallMap(*registry, 0.6);
+  const Vec3 from(4.05, 0.15, 1.45), to(5.95, -0.05, 1.55);
+  LocalAstarConfig config;
+  config.margin = 1.0;
+  const PointList path = localAstar(*map, from, to, config);
+  ASSERT_GE(path.size(), 2u);
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec3 step = (path[i + 1] - path[i]) / map->resolution();
+    EXPECT_LE(step.cwiseAbs().maxCoeff(), 1.0 + 1e-9) << i;  // 26-neighbours
+    EXPECT_FALSE(map->isInflatedOccupied(path[i + 1])) << i;
+    length += (path[i + 1] - path[i]).norm();
+  }
+  EXPECT_NEAR(path.front().x(), from.x(), 1e-9);
+  EXPECT_NEAR(path.back().y(), to.y(), 1e-9);
+  // The box searched: the endpoints' box grown by the margin, in voxel centres.
+  const Vec3 lo = from.cwiseMin(to) - Vec3::Constant(config.margin + 0.051);
+  const Vec3 hi = from.cwiseMax(to) + Vec3::Constant(config.margin + 0.051);
+  const double ref = dijkstraLength(*map, from, to, lo, hi);
+  ASSERT_GT(ref, 0.0);
+  EXPECT_NEAR(length, ref, 1e-6);
+  // No way round inside a box too small to leave the wall: an empty path.
+  config.margin = 0.2;
+  EXPECT_TRUE(localAstar(*map, from, to, config).empty());
+}
 
 TEST(ReboundPairs, AnchorOnSurfaceAndDirectionTowardsDetour) {
   auto registry = test::testRegistry();
