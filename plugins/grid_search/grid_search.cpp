@@ -195,7 +195,9 @@ SearchResult GridSearch::searchGridPath(const Map& map, const State& start, cons
       const Deadline& deadline;
       decltype(expandedNear)& expanded_near;
       std::uint8_t evaluate(const Vec3i& c) const { return self.grid_.evaluate(c); }
-      std::int64_t heuristic(const Vec3i& c) const { return self.heuristic(c); }
+      std::int64_t heuristic(const Vec3i& c) const {
+        return self.use_field_ ? self.heuristic(c) : search::grid_cost::octile(c, self.goal_cell_);
+      }
       void expanded(const search::GridNode& n) { expanded_near(n); }
       bool expired() const { return deadline.expired(); }
     } problem{*this, deadline, expandedNear};
