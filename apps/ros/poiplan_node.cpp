@@ -9,7 +9,7 @@
 // MultiDOFJointTrajectory: position, velocity, acceleration, as RotorS' command/trajectory),
 // nav_msgs/Path, RViz markers and a diagnostic_msgs/DiagnosticArray status.
 //
-// Yaw (issue 22): the setpoint's heading is a sim::YawReference, rate- and acceleration-limited
+// Yaw (issue 22): the setpoint's heading is a poiplan::YawReference (poiplan/yaw_reference.hpp), rate- and acceleration-limited
 // (fly.max_yaw_rate, fly.max_yaw_acc) toward the reference velocity, reset to the vehicle's
 // heading when a goal starts from rest; its rate goes out as the setpoint's angular velocity.
 // Frames (issue 22): a sensor message is used only when its frame is ~frame_id or TF places it
@@ -70,6 +70,7 @@
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/sim/flight.hpp"
 #include "poiplan/receding_horizon.hpp"
+#include "poiplan/yaw_reference.hpp"
 #include "poiplan/sim/scene.hpp"
 
 namespace {
@@ -614,7 +615,7 @@ class PlannerNode {
     path.header = msg.header;
     // The points' yaw: a copy of the setpoints' heading filter run forward from its state, so
     // that the trajectory's yaw is the one the setpoints will give.
-    poiplan::sim::YawReference yaw = yaw_ref_;
+    poiplan::YawReference yaw = yaw_ref_;
     double t_yaw = yaw_time_ ? (*yaw_time_ - t_base_).toSec() : loop_->trajectoryStart();
     for (const poiplan::TrajectorySample& s : published_->sampleEvery(options_.trajectory_dt)) {
       const double t = loop_->trajectoryStart() + s.t;
@@ -810,7 +811,7 @@ class PlannerNode {
   std::size_t frames_ = 0, attempts_ = 0, replans_ = 0;
   double last_map_ms_ = 0.0, goal_to_trajectory_ms_ = -1.0;
   /// The setpoints' heading (fly.max_yaw_rate, fly.max_yaw_acc) and when it was last advanced.
-  poiplan::sim::YawReference yaw_ref_;
+  poiplan::YawReference yaw_ref_;
   std::optional<ros::Time> yaw_time_;
   std::size_t refused_frames_ = 0, refused_odometry_ = 0;
   bool refusing_ = false;  ///< the last sensor message was refused

@@ -346,9 +346,9 @@ int main(int argc, char** argv) {
         const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
         const double yaw = std::atan2(R(1, 0), R(0, 0));
         if (rx.setpoints == 0) {
-          rx.first_yaw_error = std::abs(poiplan::sim::wrapAngle(yaw - model->yaw()));
+          rx.first_yaw_error = std::abs(poiplan::wrapAngle(yaw - model->yaw()));
         } else if (m->header.stamp > rx.setpoint_stamp) {
-          const double rate = std::abs(poiplan::sim::wrapAngle(yaw - rx.setpoint_yaw)) /
+          const double rate = std::abs(poiplan::wrapAngle(yaw - rx.setpoint_yaw)) /
                               (m->header.stamp - rx.setpoint_stamp).toSec();
           rx.max_yaw_rate = std::max(rx.max_yaw_rate, rate);
           if (leg) leg->peak_yaw_rate = std::max(leg->peak_yaw_rate, rate);
@@ -389,7 +389,7 @@ int main(int argc, char** argv) {
   const poiplan::PointList dirs_S = camera.directionsS(0);  // fixed for a camera
   const double goal_heading = std::atan2(goal.y() - start.y(), goal.x() - start.x());
   // --turn: facing away from the goal by issue 22's angle (and the pillar out of view).
-  const double start_yaw = poiplan::sim::wrapAngle(goal_heading - (turn ? 2.15 : 0.0));
+  const double start_yaw = poiplan::wrapAngle(goal_heading - (turn ? 2.15 : 0.0));
   model.emplace(fly.quadrotor);
   model->reset(start, start_yaw);
   // The model's acceleration from its velocity differences at the driver's step (the spin

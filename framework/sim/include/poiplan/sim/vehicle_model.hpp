@@ -1,13 +1,5 @@
-// What a real vehicle makes of a reference (issue 22): a heading reference it can follow, and
-// a quadrotor that follows references the way a real one does.
-//
-// YawReference: the heading a vehicle should face, filtered so that a controller can track
-//   it. The target is the direction of the reference velocity (held below min_speed); the yaw
-//   runs toward it at no more than max_rate and changes its rate by no more than max_acc, and
-//   it brakes in time so that it stops on the target (time-optimal for a double integrator,
-//   discretised). Its state persists: the yaw is continuous across replans, at the start and
-//   when the reference stops. max_rate 0 is the old rule, the velocity's heading at once (it
-//   steps, and a real controller punishes that: see QuadrotorModel).
+// What a real vehicle makes of a reference (issue 22): a quadrotor that follows references the
+// way a real one does, from the heading of poiplan/yaw_reference.hpp.
 //
 // QuadrotorModel: a rigid body of mass m and inertia J with four rotors in an X, each a thrust
 //   in [0, f_max] that follows its command with a first-order lag (motor_time_constant). On it
@@ -28,32 +20,9 @@
 #include <cstddef>
 
 #include "poiplan/types.hpp"
+#include "poiplan/yaw_reference.hpp"
 
 namespace poiplan::sim {
-
-struct YawLimits {
-  double max_rate = 3.14159265358979323846;       ///< [rad/s]; 0: no filter (the old rule)
-  double max_acc = 3.0 * 3.14159265358979323846;  ///< [rad/s^2]
-  double min_speed = 0.1;  ///< [m/s] below this the target heading is held
-};
-
-class YawReference {
- public:
-  explicit YawReference(YawLimits limits = {}) : limits_(limits) {}
-  /// At rest facing `yaw`.
-  void reset(double yaw);
-  /// Advances by dt toward the heading of `velocity`; returns the yaw [rad, in (-pi, pi]].
-  double update(double dt, const Vec3& velocity);
-  double yaw() const { return yaw_; }
-  double rate() const { return rate_; }
-
- private:
-  YawLimits limits_;
-  double yaw_ = 0.0, rate_ = 0.0, target_ = 0.0;
-};
-
-/// Angle in (-pi, pi].
-double wrapAngle(double a);
 
 struct QuadrotorParams {
   double mass = 1.0;                  ///< [kg]
