@@ -155,8 +155,15 @@ const std::vector<SensorFrame>& lidarFlight() {
   return frames;
 }
 
+/// 0: raycast exact; n > 0: raycast merge with merge_run n.
+void setStopRule(map_common::OccupancyConfig* c, int stop_after) {
+  c->raycast = stop_after == 0 ? map_common::OccupancyConfig::Raycast::kExact
+                               : map_common::OccupancyConfig::Raycast::kMerge;
+  c->merge_run = std::max(stop_after, 1);
+}
+
 /// The raycaster alone (map_common::OccupancyGrid, no distance layer) over a flight, with a
-/// stop rule (OccupancyConfig::stop_after_traversed: 0 walks every ray to the sensor). The
+/// stop rule (OccupancyConfig::merge_run, or 0: raycast exact, every ray to the sensor). The
 /// counters: rays, voxel steps and misses per frame, and `lost`, the share of the voxels the
 /// full walk leaves free after the flight that this rule does not (the price of stopping).
 void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& frames) {
@@ -166,7 +173,7 @@ void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& fram
   double rays_per_frame = 0;
   const auto fly = [&](int stop_after, double* steps, double* misses) {
     map_common::OccupancyConfig c = config;
-    c.stop_after_traversed = stop_after;
+    setStopRule(&c, stop_after);
     auto grid = std::make_unique<map_common::OccupancyGrid>(c);
     grid->reset(forest().bounds);
     map_common::OccupancyChanges changes;
@@ -189,7 +196,7 @@ void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& fram
     if (candidate->occupancyAt(i) != Occupancy::kFree) ++lost;
   }
   map_common::OccupancyConfig c = config;
-  c.stop_after_traversed = stop_after;
+  setStopRule(&c, stop_after);
   map_common::OccupancyGrid grid(c);
   map_common::OccupancyChanges changes;
   std::size_t k = 0;

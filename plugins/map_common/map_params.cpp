@@ -23,6 +23,15 @@ const ParamTable<OccupancyConfig>& occupancyTable() {
         .number("max_range", &C::max_range, 0.1, 1000.0, "m",
                 "rays are cut at the smaller of this and the frame's max_range; the cut end is "
                 "free space")
+        .choice("raycast", &C::raycast, {{"merge", C::Raycast::kMerge}, {"exact", C::Raycast::kExact}},
+                "how far each ray of free space is walked: exact, every ray to the sensor (the "
+                "union of the rays' voxel walks); merge, a ray walked from its end stops once it "
+                "has run merge_run voxels along earlier rays of the frame (each voxel it updates "
+                "gets the exact walk's update; docs/maps.md measures what it leaves out)")
+        .integer("merge_run", &C::merge_run, 1, 1000, "voxels",
+                 "raycast merge: the run of voxels that earlier rays of the frame traversed "
+                 "which ends a walk; 1 is Fast-Planner's shortcut, which leaves walls standing "
+                 "behind a dense fan of rays")
         .flag("rolling", &C::rolling,
               "keep only a window of voxels centred on the sensor, moved as it flies (memory "
               "independent of the world's size and the flight's length); every insertFrame "

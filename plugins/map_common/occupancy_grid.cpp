@@ -265,8 +265,8 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
   // voxel included.
   detail::DdaWalk<kWraps> w(grid_, s);
   const int total = w.total;
-  const int stop_after = config_.stop_after_traversed > 0 ? config_.stop_after_traversed
-                                                          : std::numeric_limits<int>::max();
+  const int stop_after = config_.stopAfterTraversed() > 0 ? config_.stopAfterTraversed()
+                                                         : std::numeric_limits<int>::max();
   Cell* const cells = cells_.data();
   FrameBits* const frame = frame_.data();
   int run = 0, i = 0;
@@ -277,7 +277,7 @@ void OccupancyGrid::castFreeSpace(const ClippedSegment& s, FrameStats* stats,
     const std::uint64_t bit = frameBit(std::uint32_t(idx));
     if (fw.miss & bit) {
       // Traversed by an earlier ray of this frame: a long enough run of these ends the walk
-      // (OccupancyConfig::stop_after_traversed); the sensor's voxel is visited regardless.
+      // (OccupancyConfig::merge_run); the sensor's voxel is visited regardless.
       if (++run >= stop_after && i < total) {
         ++i;
         break;
@@ -379,7 +379,7 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     ray_ends_.push_back(endOf(k, hit));
   }
   // A run of voxels that earlier rays of this frame traversed (FrameBits::miss) ends the walk:
-  // the ray has joined their path to the same sensor (OccupancyConfig::stop_after_traversed).
+  // the ray has joined their path to the same sensor (OccupancyConfig::raycast, merge_run).
   // Another ray's end voxel (FrameBits::hit) keeps its hit and the walk goes through it.
   const auto cast = [&](const Vec3& end, bool from_outside) {
     ClippedSegment s;

@@ -15,10 +15,11 @@
 // first point that lands in it; for a ray from beyond the grid, the voxel where
 // it enters): points of a depth image crowd into the same far voxels, and their
 // rays differ by less than a voxel there. A ray walked from its end toward the
-// sensor stops after OccupancyConfig::stop_after_traversed voxels in a row that
-// earlier rays of the frame traversed (it has merged into their path). Stopping at
-// the first such voxel (Fast-Planner's shortcut) leaves most of a wall standing
-// behind a dense fan of parallel rays (docs/maps.md has the measurements).
+// sensor stops after OccupancyConfig::merge_run voxels in a row that earlier rays
+// of the frame traversed (it has merged into their path; OccupancyConfig::raycast =
+// kMerge, the default), or walks on to the sensor (kExact). Stopping at the first
+// such voxel (Fast-Planner's shortcut) leaves most of a wall standing behind a dense
+// fan of parallel rays (docs/maps.md has the measurements).
 //
 // Every insert reports the voxels whose occupied state flipped
 // (OccupancyChanges): that is all the distance layers need to update.
@@ -47,13 +48,24 @@ struct OccupancyConfig {
   double clamp_max = 0.97;  ///< upper clamp: four misses clear a long-occupied voxel
   double p_occupied = 0.8;  ///< occupied above this: two hits from unknown
   double max_range = 10.0;  ///< [m] cap on a frame's own max_range
-  /// A ray, walked from its end toward the sensor, stops after this many voxels in a row that
-  /// earlier rays of the same frame have traversed: it has joined their path, which goes on to
-  /// the same sensor. 0: every ray is walked to the sensor (the reference). 1 is the shortcut
-  /// of Fast-Planner's and EGO-Planner's grid maps, which leaves walls standing behind a dense
-  /// fan of nearly parallel rays (they touch an earlier ray's path and part again); a longer
-  /// run asks that the ray has really merged (docs/maps.md, "Raycasting", measured).
-  int stop_after_traversed = 8;
+  /// How far insertFrame walks each ray of free space (docs/maps.md, "Raycasting").
+  enum class Raycast {
+    /// Every ray to the sensor: the union of the rays' Amanatides-Woo walks (the reference).
+    kExact,
+    /// A ray, walked from its end toward the sensor, stops after merge_run voxels in a row
+    /// that earlier rays of the same frame traversed: it has joined their path, which goes on
+    /// to the same sensor. Every voxel it updates gets the update the exact walk gives it; the
+    /// voxels it leaves out are the price (measured in docs/maps.md).
+    kMerge,
+  };
+  Raycast raycast = Raycast::kMerge;
+  /// kMerge: the run of traversed voxels that ends a walk. 1 is the shortcut of Fast-Planner's
+  /// and EGO-Planner's grid maps, which leaves walls standing behind a dense fan of nearly
+  /// parallel rays (they touch an earlier ray's path and part again); a longer run asks that
+  /// the ray has really merged.
+  int merge_run = 8;
+  /// The run that ends a walk: merge_run, or 0 (never) for kExact.
+  int stopAfterTraversed() const { return raycast == Raycast::kExact ? 0 : merge_run; }
   /// A rolling map keeps a window of voxels centred on the sensor instead of the whole box
   /// given at reset (OccupancyMap: "Rolling window").
   bool rolling = false;

@@ -141,7 +141,7 @@ class PlainRaycaster {
       int run = 0;
       walkSegment(g, s, true, [&](std::uint32_t i) {
         if (misses.count(i)) {
-          return c_.stop_after_traversed <= 0 || ++run < c_.stop_after_traversed;
+          return c_.stopAfterTraversed() <= 0 || ++run < c_.stopAfterTraversed();
         }
         run = 0;
         if (!hits.count(i)) {
@@ -177,7 +177,8 @@ TEST(OccupancyGridRaycasting, AgreesWithAPlainImplementationOnRandomFrames) {
   for (const bool moved : {false, true}) {
     for (const int stop_after : {0, 1, 8}) {
       OccupancyConfig c;
-      c.stop_after_traversed = stop_after;
+      c.raycast = stop_after == 0 ? OccupancyConfig::Raycast::kExact : OccupancyConfig::Raycast::kMerge;
+      c.merge_run = std::max(stop_after, 1);
       c.max_range = 2.5;
       c.rolling = moved;
       c.window_xy = 3.2;
