@@ -27,6 +27,7 @@
 #include "occupancy_map.hpp"
 #include "point_map.hpp"
 #include "poiplan/sim/scene.hpp"
+#include "poiplan/sim/sensors.hpp"
 
 namespace {
 
@@ -155,6 +156,33 @@ const std::vector<SensorFrame>& lidarFlight() {
   return frames;
 }
 
+/// Frames as `poiplan fly configs/fly/forest_40m.yaml --set fly.camera_width=320 --set
+/// fly.camera_height=240` sees them: the simulator's depth camera (87 x 58 degrees, 320 x 240,
+/// 5 m, range noise 0.005 r^2) in the same forest, flown level at 1.5 m along the flight's
+/// diagonal at 2 m/s and 15 Hz (0.133 m between frames), looking ahead, stepping aside from
+/// the trunks as flightPath() does. No planner: the same frames in every run.
+const std::vector<SensorFrame>& simDepthFlight() {
+  static const std::vector<SensorFrame> frames = [] {
+    sim::DepthCameraConfig camera;
+    camera.width = 320;
+    camera.height = 240;
+    camera.max_range = 5.0;
+    camera.noise.quadratic = 0.005;
+    sim::SimulatedSensor sensor = sim::SimulatedSensor::depthCamera(camera, 1);
+    const sim::RaycastWorld world(forest());
+    const Vec3 dir = Vec3(1, 1, 0).normalized(), side(-dir.y(), dir.x(), 0.0);
+    const double yaw = std::atan2(dir.y(), dir.x());
+    std::vector<SensorFrame> f;
+    Vec3 p(-14.14, -14.14, 1.5);
+    for (int k = 0; k < 60; ++k, p += dir * (2.0 / 15.0)) {
+      while (forest().primitiveDistance(p) < 0.4) p += 0.1 * side;
+      f.push_back(sensor.capture(world, sim::sensorPose(p, yaw)).frame);
+    }
+    return f;
+  }();
+  return frames;
+}
+
 /// 0: raycast exact; n > 0: raycast merge with merge_run n.
 void setStopRule(map_common::OccupancyConfig* c, int stop_after) {
   c->raycast = stop_after == 0 ? map_common::OccupancyConfig::Raycast::kExact
@@ -166,12 +194,14 @@ void setStopRule(map_common::OccupancyConfig* c, int stop_after) {
 /// stop rule (OccupancyConfig::merge_run, or 0: raycast exact, every ray to the sensor). The
 /// counters: rays, voxel steps and misses per frame, and `lost`, the share of the voxels the
 /// full walk leaves free after the flight that this rule does not (the price of stopping).
-void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& frames) {
+void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& frames,
+                   bool reset_each_flight = true) {
   map_common::OccupancyConfig config;
   config.resolution = kRes;
   config.max_range = 20.0;
   double rays_per_frame = 0;
-  const auto fly = [&](int stop_after, double* steps, double* misses) {
+  // Per frame, the voxels each rule gave a miss (the hits are the same under every rule).
+  const auto fly = [&](int stop_after, double* steps, std::vector<double>* misses) {
     map_common::OccupancyConfig c = config;
     setStopRule(&c, stop_after);
     auto grid = std::make_unique<map_common::OccupancyGrid>(c);
@@ -180,13 +210,14 @@ void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& fram
     for (const auto& f : frames) {
       grid->insertFrame(f, &changes);
       *steps += double(grid->lastFrame().steps) / double(frames.size());
-      *misses += double(grid->lastFrame().misses) / double(frames.size());
+      misses->push_back(double(grid->lastFrame().misses));
       rays_per_frame = double(grid->lastFrame().rays);
     }
     return grid;
   };
   const int stop_after = int(state.range(0));
-  double ref_steps = 0, ref_misses = 0, steps = 0, misses = 0;
+  double ref_steps = 0, steps = 0;
+  std::vector<double> ref_misses, misses;
   const auto reference = fly(0, &ref_steps, &ref_misses);
   const auto candidate = fly(stop_after, &steps, &misses);
   std::size_t free_ref = 0, lost = 0;
@@ -195,13 +226,24 @@ void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& fram
     ++free_ref;
     if (candidate->occupancyAt(i) != Occupancy::kFree) ++lost;
   }
+  // A frame's update under a merge rule is a subset of the exact walk's (the voxels it gives
+  // a miss, the exact walk gives one too; OccupancyGridRaycasting.MergeUpdatesASubsetOfTheExactWalk),
+  // whatever the map's state: the share it leaves out is the exact misses it lacks.
+  double diff_sum = 0.0, diff_max = 0.0, mean_misses = 0.0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const double d = ref_misses[k] > 0 ? 1.0 - misses[k] / ref_misses[k] : 0.0;
+    diff_sum += d;
+    diff_max = std::max(diff_max, d);
+    mean_misses += misses[k] / double(frames.size());
+  }
   map_common::OccupancyConfig c = config;
   setStopRule(&c, stop_after);
   map_common::OccupancyGrid grid(c);
   map_common::OccupancyChanges changes;
   std::size_t k = 0;
+  if (!reset_each_flight) grid.reset(forest().bounds);
   for (auto _ : state) {
-    if (k % frames.size() == 0) {
+    if (k % frames.size() == 0 && (reset_each_flight || k == 0)) {
       state.PauseTiming();
       grid.reset(forest().bounds);
       state.ResumeTiming();
@@ -211,14 +253,20 @@ void raycastFlight(benchmark::State& state, const std::vector<SensorFrame>& fram
   }
   state.counters["rays"] = rays_per_frame;
   state.counters["steps"] = steps;
-  state.counters["misses"] = misses;
+  state.counters["misses"] = mean_misses;
   state.counters["lost_pct"] = 100.0 * double(lost) / double(std::max<std::size_t>(1, free_ref));
-  state.SetLabel(stop_after == 0 ? "full walk" : "stop after " + std::to_string(stop_after));
+  state.counters["frame_diff_pct"] = 100.0 * diff_sum / double(frames.size());
+  state.counters["frame_diff_max_pct"] = 100.0 * diff_max;
+  state.SetLabel(stop_after == 0 ? "exact" : "merge after " + std::to_string(stop_after));
 }
 void BM_RaycastDepthFrame(benchmark::State& state) { raycastFlight(state, depthFlight()); }
 void BM_RaycastLidarScan(benchmark::State& state) { raycastFlight(state, lidarFlight()); }
 BENCHMARK(BM_RaycastDepthFrame)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RaycastLidarScan)->DenseRange(0, 4)->Arg(8)->Unit(benchmark::kMillisecond);
+/// The simulator's frames (simDepthFlight), the map kept over the whole 60-frame flight and
+/// its repeats, as in `poiplan fly` (free space settles at the lower clamp).
+void BM_RaycastSimDepth(benchmark::State& state) { raycastFlight(state, simDepthFlight(), false); }
+BENCHMARK(BM_RaycastSimDepth)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 /// The plain reference raycaster of issue 23 (benchmark only): a dense array of log-odds over
 /// the same grid, the sensor model of OccupancyConfig's defaults, and for every point of the

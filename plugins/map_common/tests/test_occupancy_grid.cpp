@@ -1,7 +1,9 @@
 // Log-odds updates, raycasting rules and the reported state changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
@@ -230,6 +232,81 @@ TEST(OccupancyGridRaycasting, AgreesWithAPlainImplementationOnRandomFrames) {
       for (std::uint32_t i = 0; i < g.size(); ++i) occupied += grid.isOccupied(i);
       EXPECT_EQ(occupied, grid.occupiedCount());
       EXPECT_GT(occupied, 0u);  // some voxels were hit in two frames
+    }
+  }
+}
+
+/// One frame of a depth camera at `origin` looking along +x (w x h pixels, 60 x 45 degrees)
+/// at a bumpy surface 1.2 to 2.6 m away with range noise: a dense fan of nearly parallel
+/// rays, the frames the merge rule is for.
+SensorFrame cameraFrame(const Vec3& origin, int w, int h, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double phase = 6.0 * u(rng), fx = 0.5 * w / std::tan(M_PI / 6), fy = 0.5 * h / std::tan(M_PI / 8);
+  SensorFrame f;
+  f.T_W_S.translation() = origin;
+  f.max_range = 2.4;
+  for (int v = 0; v < h; ++v)
+    for (int x = 0; x < w; ++x) {
+      const Vec3 dir = Vec3(1.0, -(x - 0.5 * w) / fx, -(v - 0.5 * h) / fy).normalized();
+      const double depth = 1.9 + 0.7 * std::sin(phase + 0.09 * x) * std::cos(0.13 * v) +
+                           0.01 * (u(rng) - 0.5);
+      f.points_W.push_back(origin + dir * (depth / dir.x()));
+    }
+  return f;
+}
+
+/// Per voxel, the log-odds one frame leaves in a fresh grid: the frame's update, which under
+/// each rule depends on the frame alone, not on the map's state (occupancy_grid.hpp).
+std::vector<int> frameUpdate(const OccupancyConfig& c, const Box3& box, const SensorFrame& f) {
+  OccupancyGrid grid(c);
+  grid.reset(box);
+  OccupancyChanges changes;
+  grid.insertFrame(f, &changes);
+  std::vector<int> l(grid.grid().size());
+  for (std::uint32_t i = 0; i < l.size(); ++i)
+    l[i] = int(std::lround(grid.logOdds(i) * OccupancyGrid::kLogOddsScale));
+  return l;
+}
+
+TEST(OccupancyGridRaycasting, MergeUpdatesASubsetOfTheExactWalk) {
+  // raycast merge stops walks early: every voxel it updates must get the exact walk's update
+  // (a miss, or the same hit), and what it leaves out is bounded. Measured with this test's
+  // frames (2026-12-21): merge_run 8 leaves out at most 0.51 % of a frame's updated voxels, 1
+  // (Fast-Planner's rule) up to 27 %; docs/maps.md has the simulator's frames.
+  const Box3 box(Vec3(0, 0, 0), Vec3(3.2, 3.2, 1.6));
+  OccupancyConfig exact;
+  exact.raycast = OccupancyConfig::Raycast::kExact;
+  exact.max_range = 2.5;
+  for (const int run : {1, 8}) {
+    OccupancyConfig merge = exact;
+    merge.raycast = OccupancyConfig::Raycast::kMerge;
+    merge.merge_run = run;
+    std::mt19937 rng(5 + run);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double worst = 0.0;
+    for (int frame = 0; frame < 8; ++frame) {
+      const Vec3 o(0.1 + 0.3 * u(rng), 0.6 + 2.0 * u(rng), 0.3 + 1.0 * u(rng));
+      const SensorFrame f = cameraFrame(o, 96, 72, rng);
+      const std::vector<int> e = frameUpdate(exact, box, f), m = frameUpdate(merge, box, f);
+      int updated = 0, left_out = 0, wrong = 0;
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        updated += e[i] != 0;
+        if (m[i] == 0) {
+          left_out += e[i] != 0;
+        } else {
+          wrong += m[i] != e[i];  // an update the exact walk does not make
+        }
+      }
+      ASSERT_GT(updated, 2000);
+      EXPECT_EQ(wrong, 0) << "merge_run " << run << ", frame " << frame;
+      worst = std::max(worst, double(left_out) / updated);
+    }
+    std::printf("merge_run %d: at most %.2f %% of a frame's updated voxels left out\n", run,
+                100.0 * worst);
+    if (run == 8) {
+      EXPECT_LT(worst, 0.03);
+    } else {
+      EXPECT_GT(worst, 0.03);  // the bound above does tell the rules apart
     }
   }
 }
