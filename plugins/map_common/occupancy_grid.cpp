@@ -25,11 +25,13 @@ int quantise(double log_odds) {
 }
 
 /// End codes of endVoxels(): a voxel index (below 2^27) or kEndOutside, with kHitBit for a
-/// hit; or kEndJunk.
+/// hit; or kEndJunk. With the sensor inside the grid, a ray that ends beyond it has the voxel
+/// where it enters the grid (walked from its end) with kEntryBit instead of kEndOutside.
 constexpr std::uint32_t kHitBit = 0x80000000u;
+constexpr std::uint32_t kEntryBit = 0x40000000u;
 constexpr std::uint32_t kEndOutside = 0x7ffffffeu;  ///< the ray ends beyond the grid
 constexpr std::uint32_t kEndJunk = 0x7fffffffu;     ///< not finite, or at the sensor itself
-static_assert(VoxelGrid::kMaxVoxels < kEndOutside);
+static_assert(VoxelGrid::kMaxVoxels < kEntryBit);
 
 /// What endVoxels() needs of the frame and the grid.
 struct EndFrame {
@@ -39,6 +41,10 @@ struct EndFrame {
   double range, range2;  ///< [m], [m^2]
   double nx, ny, nz;     ///< dims
   std::int32_t sy, sz, ring, size;  ///< strides, ring offset, voxel count (all below 2^28)
+  /// The sensor lies in the grid, at (bx, by, bz) in voxel units: rays that end beyond the
+  /// grid get the voxel where they enter it (kEntryBit), as clipSegment finds it.
+  bool sensor_inside;
+  double bx, by, bz;
 };
 
 /// The first half of insertFrame's pass over the points, without a branch: for each point,
@@ -61,12 +67,34 @@ void endVoxelsScalar(const double* __restrict p, std::size_t n, const EndFrame& 
     const double ux = (ex - e.gx) * e.inv, uy = (ey - e.gy) * e.inv, uz = (ez - e.gz) * e.inv;
     const bool inside = (ux >= 0.0) & (uy >= 0.0) & (uz >= 0.0) & (ux < e.nx) & (uy < e.ny) &
                         (uz < e.nz);
+    // Beyond the grid, with the sensor inside: where the ray from the end to the sensor enters
+    // the grid, computed as clipSegment does for a segment that ends inside (the start moved
+    // to the last face it lies beyond, one division per such face, then truncated and clamped).
+    double ax = ux, ay = uy, az = uz;
+    if (!inside && e.sensor_inside) {
+      const double d[3] = {e.bx - ux, e.by - uy, e.bz - uz}, u[3] = {ux, uy, uz},
+                   extent[3] = {e.nx, e.ny, e.nz};
+      double t0 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double face = u[a] < 0.0 ? 0.0 : extent[a];
+        if (u[a] < 0.0 || u[a] >= extent[a]) t0 = std::max(t0, (face - u[a]) / d[a]);
+      }
+      if (t0 > 0.0) {
+        ax = ux + t0 * d[0];
+        ay = uy + t0 * d[1];
+        az = uz + t0 * d[2];
+      }
+    }
+    const bool entry = !inside && e.sensor_inside;
+    const bool located = inside || entry;
     // Inside the grid truncation is floor; elsewhere the coordinates are not used.
-    const std::int32_t ix = std::int32_t(inside ? ux : 0.0), iy = std::int32_t(inside ? uy : 0.0),
-                       iz = std::int32_t(inside ? uz : 0.0);
+    const std::int32_t ix = std::clamp(std::int32_t(located && ax < 2e9 ? ax : 0.0), 0, std::int32_t(e.nx) - 1),
+                       iy = std::clamp(std::int32_t(located && ay < 2e9 ? ay : 0.0), 0, std::int32_t(e.ny) - 1),
+                       iz = std::clamp(std::int32_t(located && az < 2e9 ? az : 0.0), 0, std::int32_t(e.nz) - 1);
     std::int32_t i = ix + iy * e.sy + iz * e.sz + e.ring;
     i -= i >= e.size ? e.size : 0;
-    const std::uint32_t voxel = (inside ? std::uint32_t(i) : kEndOutside) | (hit ? kHitBit : 0u);
+    const std::uint32_t voxel =
+        (located ? std::uint32_t(i) | (entry ? kEntryBit : 0u) : kEndOutside) | (hit ? kHitBit : 0u);
     code[k] = valid ? voxel : kEndJunk;
   }
 }
@@ -82,6 +110,21 @@ __attribute__((target("avx2"))) inline __m128i narrowMask(__m256d m) {
   return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(m), even));
 }
 
+/// Per lane, the ray parameter of the face a coordinate `c` lies beyond ([0, extent) in voxel
+/// units), along `d`: (face - c) / d, or 0 when it lies within (endVoxelsScalar's loop).
+__attribute__((target("avx2"))) inline __m256d faceT(__m256d c, __m256d extent, __m256d d) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d lo = _mm256_cmp_pd(c, zero, _CMP_LT_OQ),
+                out = _mm256_or_pd(lo, _mm256_cmp_pd(c, extent, _CMP_GE_OQ));
+  const __m256d face = _mm256_andnot_pd(lo, extent);
+  return _mm256_and_pd(out, _mm256_div_pd(_mm256_sub_pd(face, c), d));
+}
+
+/// Four 32-bit lanes clamped to [0, hi].
+__attribute__((target("avx2"))) inline __m128i clampLane(__m128i v, __m128i hi) {
+  return _mm_max_epi32(_mm_min_epi32(v, hi), _mm_setzero_si128());
+}
+
 __attribute__((target("avx2"))) void endVoxelsAvx2(const double* __restrict p, std::size_t n,
                                                     const EndFrame& e,
                                                     std::uint32_t* __restrict code) {
@@ -92,6 +135,12 @@ __attribute__((target("avx2"))) void endVoxelsAvx2(const double* __restrict p, s
   const __m256d nx = _mm256_set1_pd(e.nx), ny = _mm256_set1_pd(e.ny), nz = _mm256_set1_pd(e.nz);
   const __m128i sy = _mm_set1_epi32(e.sy), sz = _mm_set1_epi32(e.sz), ring = _mm_set1_epi32(e.ring),
                 size = _mm_set1_epi32(e.size), size_minus_1 = _mm_set1_epi32(e.size - 1);
+  const __m256d sensor_in = _mm256_castsi256_pd(_mm256_set1_epi64x(e.sensor_inside ? -1 : 0));
+  const __m256d bx = _mm256_set1_pd(e.bx), by = _mm256_set1_pd(e.by), bz = _mm256_set1_pd(e.bz);
+  const __m128i dmax_x = _mm_set1_epi32(std::int32_t(e.nx) - 1),
+                dmax_y = _mm_set1_epi32(std::int32_t(e.ny) - 1),
+                dmax_z = _mm_set1_epi32(std::int32_t(e.nz) - 1),
+                entry_bit = _mm_set1_epi32(std::int32_t(kEntryBit));
   const __m128i outside = _mm_set1_epi32(std::int32_t(kEndOutside)),
                 hit_bit = _mm_set1_epi32(std::int32_t(kHitBit)),
                 junk = _mm_set1_epi32(std::int32_t(kEndJunk));
@@ -127,14 +176,30 @@ __attribute__((target("avx2"))) void endVoxelsAvx2(const double* __restrict p, s
                       _mm256_and_pd(_mm256_cmp_pd(uz, zero, _CMP_GE_OQ),
                                     _mm256_cmp_pd(ux, nx, _CMP_LT_OQ))),
         _mm256_and_pd(_mm256_cmp_pd(uy, ny, _CMP_LT_OQ), _mm256_cmp_pd(uz, nz, _CMP_LT_OQ)));
-    const __m128i ix = _mm256_cvttpd_epi32(_mm256_and_pd(ux, inside)),
-                  iy = _mm256_cvttpd_epi32(_mm256_and_pd(uy, inside)),
-                  iz = _mm256_cvttpd_epi32(_mm256_and_pd(uz, inside));
+    // Beyond the grid with the sensor inside: the entry voxel (endVoxelsScalar), all lanes.
+    const __m256d entry = _mm256_andnot_pd(inside, sensor_in),
+                  located = _mm256_or_pd(inside, entry);
+    __m256d ax = ux, ay = uy, az = uz;
+    if (_mm256_movemask_pd(entry) != 0) {  // most groups of four end inside: no divisions
+      const __m256d ddx = _mm256_sub_pd(bx, ux), ddy = _mm256_sub_pd(by, uy),
+                    ddz = _mm256_sub_pd(bz, uz);
+      const __m256d t0 = _mm256_max_pd(
+          _mm256_max_pd(_mm256_max_pd(zero, faceT(ux, nx, ddx)), faceT(uy, ny, ddy)),
+          faceT(uz, nz, ddz));
+      const __m256d moved = _mm256_and_pd(entry, _mm256_cmp_pd(t0, zero, _CMP_GT_OQ));
+      ax = _mm256_blendv_pd(ux, _mm256_add_pd(ux, _mm256_mul_pd(t0, ddx)), moved);
+      ay = _mm256_blendv_pd(uy, _mm256_add_pd(uy, _mm256_mul_pd(t0, ddy)), moved);
+      az = _mm256_blendv_pd(uz, _mm256_add_pd(uz, _mm256_mul_pd(t0, ddz)), moved);
+    }
+    const __m128i ix = clampLane(_mm256_cvttpd_epi32(_mm256_and_pd(ax, located)), dmax_x),
+                  iy = clampLane(_mm256_cvttpd_epi32(_mm256_and_pd(ay, located)), dmax_y),
+                  iz = clampLane(_mm256_cvttpd_epi32(_mm256_and_pd(az, located)), dmax_z);
     __m128i i = _mm_add_epi32(_mm_add_epi32(ix, _mm_mullo_epi32(iy, sy)),
                               _mm_add_epi32(_mm_mullo_epi32(iz, sz), ring));
     i = _mm_sub_epi32(i, _mm_and_si128(_mm_cmpgt_epi32(i, size_minus_1), size));
+    i = _mm_or_si128(i, _mm_and_si128(narrowMask(entry), entry_bit));
     const __m128i voxel =
-        _mm_or_si128(_mm_blendv_epi8(outside, i, narrowMask(inside)), _mm_and_si128(narrowMask(hit), hit_bit));
+        _mm_or_si128(_mm_blendv_epi8(outside, i, narrowMask(located)), _mm_and_si128(narrowMask(hit), hit_bit));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(code + k),
                      _mm_blendv_epi8(junk, voxel, narrowMask(valid)));
   }
@@ -206,7 +271,8 @@ Occupancy OccupancyGrid::occupancy(const Vec3& p_W) const {
 
 std::size_t OccupancyGrid::memoryBytes() const {
   return cells_.capacity() * sizeof(Cell) + frame_.capacity() * sizeof(FrameBits) +
-         (frame_words_.capacity() + end_codes_.capacity()) * sizeof(std::uint32_t);
+         (frame_words_.capacity() + end_codes_.capacity() + entry_points_.capacity()) *
+             sizeof(std::uint32_t);
 }
 
 void OccupancyGrid::setState(std::uint32_t index, int log_odds, OccupancyChanges* changes) {
@@ -328,11 +394,16 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
   FrameStats stats;
   const double range2 = range * range;
   ray_ends_.clear();
+  entry_ends_.clear();
   outside_ends_.clear();
   // The end voxel of every point first (endVoxels: branch-free, vectorised), then the hits
   // and the rays in point order.
   const std::size_t n = frame.points_W.size();
   end_codes_.resize(n);
+  // The sensor in voxel units, inside the grid as clipSegment tests it.
+  const Vec3 sensor_u = grid_.toVoxelUnits(origin);
+  const bool sensor_inside = (sensor_u.array() >= 0.0).all() &&
+                             (sensor_u.array() < grid_.dims().cast<double>().array()).all();
   {
     const Vec3& g = grid_.origin();
     const Vec3i& d = grid_.dims();
@@ -340,7 +411,8 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
                      1.0 / grid_.resolution(), range,        range2, double(d.x()),
                      double(d.y()),          double(d.z()),  std::int32_t(grid_.strideY()),
                      std::int32_t(grid_.strideZ()), std::int32_t(grid_.ring()),
-                     std::int32_t(grid_.size())};
+                     std::int32_t(grid_.size()),    sensor_inside, sensor_u.x(),
+                     sensor_u.y(),                  sensor_u.z()};
     if (n > 0) endVoxels(frame.points_W.data()->data(), n, e, end_codes_.data());
   }
   // The end point itself, for the points that cast a ray (as endVoxels computes it).
@@ -361,8 +433,13 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     const bool hit = (code & kHitBit) != 0;
     const std::uint32_t i = code & ~kHitBit;
     if (i == kEndOutside) {
-      // From beyond the grid: one per entry voxel, found below.
+      // From beyond the grid, the sensor outside it too: one per entry voxel, found below.
       outside_ends_.push_back(endOf(k, hit));
+      continue;
+    }
+    if (i & kEntryBit) {  // (kEndOutside has that bit too)
+      // From beyond the grid, entering it at voxel i: one ray per entry voxel, chosen below.
+      entry_points_.push_back(std::uint32_t(k));
       continue;
     }
     if (i == previous && (previous_hit || !hit)) continue;
@@ -378,6 +455,17 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     fw.ray |= bit;
     ray_ends_.push_back(endOf(k, hit));
   }
+  // Rays from beyond the grid, one per voxel where they enter it (the first point in order);
+  // a voxel some ray ends in casts no second one. (The ray bits are those the casts below would
+  // see: casting sets none.)
+  for (const std::uint32_t k : entry_points_) {
+    const std::uint32_t code = end_codes_[k], e = code & ~(kHitBit | kEntryBit);
+    FrameBits& fw = frameWord(e);
+    if (fw.ray & frameBit(e)) continue;
+    fw.ray |= frameBit(e);
+    entry_ends_.push_back(endOf(k, (code & kHitBit) != 0));
+  }
+  entry_points_.clear();
   // A run of voxels that earlier rays of this frame traversed (FrameBits::miss) ends the walk:
   // the ray has joined their path to the same sensor (OccupancyConfig::raycast, merge_run).
   // Another ray's end voxel (FrameBits::hit) keeps its hit and the walk goes through it.
@@ -401,6 +489,7 @@ void OccupancyGrid::insertFrame(const SensorFrame& frame, OccupancyChanges* chan
     }
   };
   for (const Vec3& end : ray_ends_) cast(end, false);
+  for (const Vec3& end : entry_ends_) cast(end, false);
   for (const Vec3& end : outside_ends_) cast(end, true);
   for (const std::uint32_t w : frame_words_) {
     FrameBits& b = frame_[w];

@@ -181,7 +181,11 @@ class OccupancyGrid {
   /// insertFrame(): per point, its end voxel and whether it is a hit (endVoxels() in the .cpp)
   std::vector<std::uint32_t> end_codes_;
   PointList ray_ends_;      ///< the frame's rays, one per end voxel (kept for the allocation)
-  PointList outside_ends_;  ///< the frame's rays that end beyond the grid
+  PointList outside_ends_;  ///< the frame's rays from beyond the grid, the sensor outside it
+  /// With the sensor inside the grid: the points that end beyond it (their end codes hold
+  /// the voxel where they enter), then one ray per entry voxel.
+  std::vector<std::uint32_t> entry_points_;
+  PointList entry_ends_;
 };
 
 }  // namespace poiplan::map_common
