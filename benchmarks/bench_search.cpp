@@ -21,7 +21,8 @@
 // scene's points and the trajectories closer than the searchers' promise (collisions). The
 // third argument 1 drops the time budgets (the node budgets stay), so that a loaded machine's
 // wall clock does not decide what is planned; planned_in_budget_pct then counts the plans whose
-// CPU time is within the default budget; 2 is that with the obstacle-aware heuristic on.
+// CPU time is within the default budget; 2 is that with the obstacle-aware heuristic on, 3 the
+// obstacle-aware heuristic with the default budgets. BM_FreePathField: the field alone.
 //
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
@@ -37,6 +38,7 @@
 #include "grid_search.hpp"
 #include "heuristic_map.hpp"
 #include "hybrid_astar.hpp"
+#include "poiplan/search_common/free_path_field.hpp"
 #include "poiplan/cpu_clock.hpp"
 #include "poiplan/sim/ground_truth.hpp"
 #include "poiplan/sim/scene.hpp"
@@ -204,8 +206,8 @@ const Table1& structure(int kind) {
 
 void BM_Search3D(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0)), which = static_cast<int>(state.range(1));
-  const bool unbudgeted = state.range(2) >= 1;
-  const bool field = state.range(2) == 2;  // and the obstacle-aware heuristic
+  const bool unbudgeted = state.range(2) == 1 || state.range(2) == 2;
+  const bool field = state.range(2) >= 2;  // the obstacle-aware heuristic (3: with the budget)
   const Table1& t = structure(kind);
   state.SetLabel(std::string(kind == 0 ? "hall " : "canopy ") +
                  (which == 0 ? "hybrid_astar" : which == 1 ? "astar" : "jps") +
@@ -229,9 +231,37 @@ void BM_Search3D(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Search3D)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+/// The free-path field of hybrid A*'s obstacle heuristic alone, built for each of the 40
+/// queries of BM_Search3D (hall 0, canopy 1) with cells of range(1) voxels: build CPU time
+/// median / p99 and the cells settled and voxels read per query.
+void BM_FreePathField(benchmark::State& state) {
+  const Table1& t = structure(static_cast<int>(state.range(0)));
+  search::FreePathFieldConfig config;
+  config.cell_voxels = static_cast<int>(state.range(1));
+  search::FreePathField field;
+  std::vector<double> cpu;
+  double reached = 0, voxels = 0, cells = 0;
+  for (auto _ : state)
+    for (const QueryPair& q : t.queries) {
+      const double c0 = threadCpuMs();
+      field.build(*t.map, q.start, q.goal, config);
+      cpu.push_back(threadCpuMs() - c0);
+      reached += static_cast<double>(field.stats().reached);
+      voxels += static_cast<double>(field.stats().voxel_queries);
+      cells += static_cast<double>(field.stats().cells);
+    }
+  const double n = static_cast<double>(cpu.size());
+  state.counters["cpu_median_ms"] = quantile(cpu, 0.5);
+  state.counters["cpu_p99_ms"] = quantile(cpu, 0.99);
+  state.counters["cells"] = cells / n;
+  state.counters["reached"] = reached / n;
+  state.counters["voxel_reads"] = voxels / n;
+}
+BENCHMARK(BM_FreePathField)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 #ifdef POIPLAN_BENCH_WITH_OMPL
 void BM_SearchOmpl(benchmark::State& state, const char* planner) {

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "poiplan/error.hpp"
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/dynamic_limits.hpp"
 #include "poiplan/search_common/poi_recorder.hpp"
+#include "poiplan/search_common/coarse_distance_field.hpp"
 #include "pontryagin_heuristic.hpp"
 
 namespace poiplan::hybrid_astar {
@@ -58,10 +60,22 @@ const ParamTable<HybridAStarConfig>& table() {
         .number("prune_resolution", &C::prune_resolution, 0.0, 10.0, "m",
                 "voxel size of pruning (one node per voxel); 0 = the map's resolution")
         .flag("obstacle_heuristic", &C::obstacle_heuristic,
-              "raise the heuristic by a coarse collision-free distance to the goal (Dijkstra "
-              "per query; h = least Pontryagin cost over durations >= that distance / max_vel)");
+              "raise the heuristic by the free-path distance to the goal on the map's voxels "
+              "(a Dijkstra per query over cells of 1 or 2 voxels that see every wall)")
+        .choice("obstacle_bound", &C::obstacle_bound,
+                {{"stretch", C::ObstacleBound::kStretch}, {"duration", C::ObstacleBound::kDuration}},
+                "how the field raises h: stretch = Pontryagin to the goal moved out by the detour "
+                "ratio (inflated, guides the search through windows); duration = least Pontryagin "
+                "cost over durations >= the free-path length / max_vel (admissible as far as that "
+                "length bound is, docs/searchers.md; weak at the default time_weight)");
+    t.integer("obstacle_after_expansions", &C::obstacle_after_expansions, 0, 100000000, "",
+              "build the field only when the search has not ended after this many expansions "
+              "(0: before the first); the open nodes are then reordered by the new heuristic");
+    t.number("obstacle_lookahead", &C::obstacle_lookahead, 0.0, 100.0, "m",
+             "stretch: aim the stretched goal at the point this far down the field's walk (0: "
+             "along the straight line to the goal)");
     search::bindPoiSource(t, &C::poi_source);
-    t.include(&C::obstacle_field, search::coarseFieldTable());
+    t.include(&C::obstacle_field, search::freePathFieldTable());
     return t;
   }();
   return t;
@@ -96,12 +110,34 @@ std::uint64_t HybridAStar::voxelKey(const Vec3& p) const {
   return axis(0) | (axis(1) << 21) | (axis(2) << 42);
 }
 
+HeuristicValue HybridAStar::heuristicAt(const State& s, const State& goal) const {
+  const double rho = config_.time_weight;
+  if (!config_.obstacle_heuristic || !field_.built()) return pontryaginHeuristic(s, goal, rho);
+  const double b = field_.gridBound(s.p);
+  if (std::isinf(b)) return {std::numeric_limits<double>::infinity(), 0.0};
+  const Vec3 dp = goal.p - s.p;
+  const double straight = dp.norm();
+  if (config_.obstacle_bound == HybridAStarConfig::ObstacleBound::kDuration) {
+    const double length = std::max(straight, b / search::CoarseDistanceField::kWalkRatio - field_slack_);
+    return obstacleAwareHeuristic(s, goal, rho, limits_.max_vel, length);
+  }
+  const double o = field_.octileToGoal(s.p);
+  // The field sums float steps: B within 1e-4 m of O is free space.
+  if (!(o > 0.0) || !(b > o + 1e-4)) return pontryaginHeuristic(s, goal, rho);
+  State stretched = goal;
+  // Aimed down the field's walk (toward the window) when a lookahead is set, else along the
+  // straight line; either way the detour ratio b / o lengthens the straight distance.
+  const double lookahead = config_.obstacle_lookahead;
+  const auto w = lookahead > 0.0 ? field_.waypoint(s.p, lookahead) : std::nullopt;
+  if (w && (*w - s.p).norm() > 1e-6)
+    stretched.p = s.p + (*w - s.p).normalized() * (straight * b / o);
+  else
+    stretched.p = s.p + dp * (b / o);
+  return pontryaginHeuristic(s, stretched, rho);
+}
+
 double HybridAStar::heuristic(const State& s, const State& goal) const {
-  if (!config_.obstacle_heuristic || !field_.built())
-    return pontryaginHeuristic(s, goal, config_.time_weight).cost;
-  return obstacleAwareHeuristic(s, goal, config_.time_weight, limits_.max_vel,
-                                field_.lowerBound(s.p))
-      .cost;
+  return heuristicAt(s, goal).cost;
 }
 
 double HybridAStar::trajectoryCost(const PolyTrajectory& trajectory) const {
@@ -152,13 +188,12 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
   index_.clear();
   open_.clear();
   nodes_.reserve(static_cast<std::size_t>(std::min<std::int64_t>(config_.max_nodes, 8192)));
-  field_ = search::CoarseDistanceField();
-  if (config_.obstacle_heuristic) field_.build(map, start.p, goal.p, config_.obstacle_field);
-  auto heuristicOf = [&](const State& s) {
-    if (!config_.obstacle_heuristic) return pontryaginHeuristic(s, goal, config_.time_weight);
-    return obstacleAwareHeuristic(s, goal, config_.time_weight, limits_.max_vel,
-                                  field_.lowerBound(s.p));
-  };
+  field_ = search::FreePathField();
+  field_slack_ = std::sqrt(3.0) * map.resolution();
+  const auto build_after = static_cast<std::size_t>(config_.obstacle_after_expansions);
+  if (config_.obstacle_heuristic && build_after == 0)
+    field_.build(map, start.p, goal.p, config_.obstacle_field);
+  auto heuristicOf = [&](const State& s) { return heuristicAt(s, goal); };
 
   const double rho = config_.time_weight;
   const double eps = config_.heuristic_weight;
@@ -170,8 +205,8 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
     const HeuristicValue h = heuristicOf(start);
     if (std::isinf(h.cost)) {
       result.status = SearchStatus::kNoPath;
-      result.message = "the goal is not reachable from the start on the obstacle heuristic's "
-                       "coarse grid";
+      result.message = "the goal is not reachable from the start on the map's voxels (the "
+                       "obstacle heuristic's free-path field)";
       return done(result);
     }
     n.f = eps * h.cost;
@@ -215,6 +250,25 @@ SearchResult HybridAStar::search(const Map& map, const State& start, const State
       result.status = SearchStatus::kBudgetExceeded;
       result.message = "time budget exceeded after " + std::to_string(expansions) + " expansions";
       return done(result);
+    }
+    if (config_.obstacle_heuristic && !field_.built() && expansions > build_after) {
+      // The plain heuristic did not end the search soon: build the field and order the open
+      // nodes by the new heuristic (nodes whose cell cannot reach the goal's leave the list).
+      field_.build(map, start.p, goal.p, config_.obstacle_field);
+      open_.clear();
+      for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        Node& n = nodes_[i];
+        if (n.closed) continue;
+        const HeuristicValue h = heuristicOf(n.state);
+        if (std::isinf(h.cost)) {
+          n.closed = true;
+          continue;
+        }
+        n.f = n.g + eps * h.cost;
+        n.one_shot_T = h.duration;
+        open_.emplace_back(n.f, static_cast<std::int32_t>(i));
+      }
+      std::make_heap(open_.begin(), open_.end(), HeapLess{});
     }
     if ((expansions - 1) % static_cast<std::size_t>(config_.one_shot_interval) == 0) {
       PolySegment last;

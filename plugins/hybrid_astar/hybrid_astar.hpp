@@ -14,11 +14,19 @@
 //   energy without the division by the duration, plus the time term rho T
 //   (docs/searchers.md says why). Heuristic: h = min_T E(T) + rho T, the cost
 //   of the best unconstrained connection (pontryagin_heuristic.hpp); priority
-//   f = g + heuristic_weight * h. With obstacle_heuristic, the path is at least as
-//   long as the coarse field's lower bound L of the collision-free distance, so it
-//   lasts at least L / max_vel: h is the same minimum restricted to T >= L / max_vel
-//   (>= max(Pontryagin, rho L / max_vel)); positions whose cell cannot reach the
-//   goal's are not generated.
+//   f = g + heuristic_weight * h. With obstacle_heuristic, the free-path field
+//   (free_path_field.hpp) gives B, a lower bound of the free walk's length on the map's
+//   voxel grid, and O, the same walk's length without obstacles (octile), and:
+//    - obstacle_bound = stretch (default): h = Pontryagin to a goal moved to |p - goal| B / O
+//      from p (the detour ratio B / O applied to the straight distance; B = O in free space,
+//      where h is unchanged), in the direction of the point obstacle_lookahead down the
+//      field's cell walk (toward the window; the straight line with lookahead 0). Inflated,
+//      not admissible: docs/searchers.md says what it costs in path quality;
+//    - obstacle_bound = duration: the path is at least L = max(|p - goal|,
+//      B / kWalkRatio - sqrt3 r) long, so it lasts at least L / max_vel: h is the minimum
+//      restricted to T >= L / max_vel (>= max(Pontryagin, rho L / max_vel)), admissible as
+//      far as L is (docs/searchers.md).
+//   Either way positions whose cell cannot reach the goal's are not generated.
 // CheckFeasible: |a| <= max_acc (ends of the primitive; a is linear),
 //   |v| <= max_vel (exact maximum), and every sample, spaced half a voxel in
 //   travel, free by search::ClearanceChecker (d_sear in the long-term map).
@@ -35,9 +43,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "poiplan/search_common/coarse_distance_field.hpp"
+#include "poiplan/search_common/free_path_field.hpp"
 #include "poiplan/search_common/searcher_config.hpp"
 #include "poiplan/searcher.hpp"
+#include "pontryagin_heuristic.hpp"
 
 namespace poiplan::hybrid_astar {
 
@@ -52,12 +61,17 @@ struct HybridAStarConfig {
   int one_shot_interval = 1;           ///< expansions between one-shot attempts
   std::int64_t max_nodes = 100000;     ///< node pool size
   double prune_resolution = 0.0;       ///< [m] pruning voxel; 0 = the map's resolution
-  /// Raise h by the coarse collision-free distance to the goal (coarse_distance_field.hpp):
-  /// h = min over T >= L / max_vel of E(T) + rho T (pontryagin_heuristic.hpp).
-  bool obstacle_heuristic = false;  // off by default: docs/searchers.md (cost measured on the forest)
+  /// How the free-path field raises h (above; docs/searchers.md "A field that sees walls").
+  enum class ObstacleBound { kStretch, kDuration };
+  /// Raise h by the free-path field's distance to the goal (free_path_field.hpp).
+  bool obstacle_heuristic = false;
+  ObstacleBound obstacle_bound = ObstacleBound::kStretch;
+  /// Build the field only after this many expansions without success (0: at the start).
+  std::int64_t obstacle_after_expansions = 0;
+  double obstacle_lookahead = 1.0;  ///< [m] stretch: aim this far down the field's walk (0: straight)
   /// POIs along the returned path (default), or of every examined sample (docs/searchers.md).
   search::PoiSource poi_source = search::PoiSource::kPath;
-  search::CoarseFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
+  search::FreePathFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
 
   static HybridAStarConfig fromParams(const ParamSet& params);
   void validate(const std::string& owner) const;
@@ -75,7 +89,7 @@ class HybridAStar {
   /// The cost the search assigns a trajectory: integral of |jerk|^2 plus rho * duration.
   double trajectoryCost(const PolyTrajectory& trajectory) const;
   /// The field of the last search (empty when obstacle_heuristic is off), for tests.
-  const search::CoarseDistanceField& obstacleField() const { return field_; }
+  const search::FreePathField& obstacleField() const { return field_; }
   /// The heuristic h of the last search's goal at `s` (without the weight), for tests.
   double heuristic(const State& s, const State& goal) const;
 
@@ -96,6 +110,7 @@ class HybridAStar {
   };
 
   std::uint64_t voxelKey(const Vec3& p) const;
+  HeuristicValue heuristicAt(const State& s, const State& goal) const;
   SearchResult finish(std::int32_t node, const PolySegment& last, SearchResult r) const;
 
   HybridAStarConfig config_;
@@ -107,7 +122,8 @@ class HybridAStar {
   std::vector<std::pair<double, std::int32_t>> open_;
   Vec3 origin_{Vec3::Zero()};
   double inv_prune_ = 10.0;
-  search::CoarseDistanceField field_;
+  search::FreePathField field_;
+  double field_slack_ = 0.0;  ///< sqrt3 r for the duration bound
 };
 
 }  // namespace poiplan::hybrid_astar

@@ -11,7 +11,8 @@ add_library(poiplan_search_common STATIC
   src/poi_recorder.cpp
   src/time_parameterization.cpp
   src/searcher_config.cpp
-  src/coarse_distance_field.cpp)
+  src/coarse_distance_field.cpp
+  src/free_path_field.cpp)
 target_include_directories(poiplan_search_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(poiplan_search_common PUBLIC poiplan_core PRIVATE poiplan_warnings)
 set_target_properties(poiplan_search_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -21,5 +22,6 @@ if(POIPLAN_BUILD_TESTS)
     SOURCES tests/test_polynomial.cpp tests/test_dynamic_limits.cpp tests/test_time_parameterization.cpp
             tests/test_poi_recorder.cpp tests/test_reference_map.cpp
             tests/test_coarse_distance_field.cpp tests/test_clearance.cpp
+            tests/test_free_path_field.cpp
     LIBRARIES poiplan_search_common)
 endif()

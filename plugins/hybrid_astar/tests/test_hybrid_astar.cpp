@@ -279,6 +279,7 @@ TEST(HybridAStar, ObstacleHeuristicIsBelowFoundCosts) {
       on.max_nodes = 60000;
       on.time_weight = 2000.0;
       on.obstacle_heuristic = true;
+      on.obstacle_bound = HybridAStarConfig::ObstacleBound::kDuration;  // the admissible one
       HybridAStarConfig off = on;
       off.obstacle_heuristic = false;
       HybridAStar with(on, Vehicle{}), without(off, Vehicle{});
@@ -297,6 +298,65 @@ TEST(HybridAStar, ObstacleHeuristicIsBelowFoundCosts) {
   }
   EXPECT_GE(found, 16);
   EXPECT_GE(raised, 4);
+}
+
+// The stretched bound (the default obstacle_bound): in free space h is the plain Pontryagin
+// cost (B = O); in front of a wall with a window to one side it is raised, more the farther the
+// window; the search through the window expands fewer nodes with it than without, and every
+// result is valid.
+TEST(HybridAStar, StretchedObstacleHeuristicGuidesThroughAWindow) {
+  auto empty = makeMap(Box3(Vec3(0, 0, 0), Vec3(10, 6, 4)));
+  HybridAStarConfig on = untimed();
+  on.obstacle_heuristic = true;
+  {
+    HybridAStar search(on, Vehicle{});
+    const State start = rest(Vec3(1, 1, 1)), goal = rest(Vec3(8, 5, 3));
+    ASSERT_TRUE(search.search(*empty, start, goal, Deadline()).ok());
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(0.2, 0.8);
+    for (int i = 0; i < 200; ++i) {
+      const State s{Vec3(10 * u(rng), 6 * u(rng), 4 * u(rng)), Vec3(u(rng), -u(rng), 0.3), Vec3::Zero()};
+      EXPECT_NEAR(search.heuristic(s, goal), pontryaginHeuristic(s, goal, on.time_weight).cost, 1e-9);
+    }
+  }
+  // A wall at x = 5 across the hall, a window at y in [4.8, 5.6], z in [1.5, 2.5].
+  auto hall = makeMap(Box3(Vec3(0, 0, 0), Vec3(10, 6, 4)));
+  hall->insertBox(Box3(Vec3(5.0, 0, 0), Vec3(5.2, 4.8, 4)));
+  hall->insertBox(Box3(Vec3(5.0, 5.6, 0), Vec3(5.2, 6, 4)));
+  hall->insertBox(Box3(Vec3(5.0, 4.8, 0), Vec3(5.2, 5.6, 1.5)));
+  hall->insertBox(Box3(Vec3(5.0, 4.8, 2.5), Vec3(5.2, 5.6, 4)));
+  const State start = rest(Vec3(2, 1, 2)), goal = rest(Vec3(8, 1, 2));
+  HybridAStarConfig off = on;
+  off.obstacle_heuristic = false;
+  HybridAStar with(on, Vehicle{}), without(off, Vehicle{});
+  const SearchResult a = with.search(*hall, start, goal, Deadline());
+  const SearchResult b = without.search(*hall, start, goal, Deadline());
+  expectValid(a, start, goal, Vehicle{});
+  expectValid(b, start, goal, Vehicle{});
+  const double plain = pontryaginHeuristic(start, goal, on.time_weight).cost;
+  const double h_far = with.heuristic(rest(Vec3(4.5, 1, 2)), goal);
+  const double h_near = with.heuristic(rest(Vec3(4.5, 4, 2)), goal);
+  EXPECT_GT(with.heuristic(start, goal), plain * 1.05);
+  // In front of the wall, farther from the window costs more although nearer the goal.
+  EXPECT_GT(h_far, h_near);
+  EXPECT_LT(a.expanded_nodes, b.expanded_nodes);
+  std::printf("window: %zu expansions with the field, %zu without; cost %.1f / %.1f\n",
+              a.expanded_nodes, b.expanded_nodes, a.cost, b.cost);
+
+  // obstacle_after_expansions: a search that ends before the threshold never builds the field
+  // (the same search as without it); one that does not builds it once and still plans.
+  HybridAStarConfig late = on;
+  late.obstacle_after_expansions = static_cast<std::int64_t>(b.expanded_nodes) + 10;
+  HybridAStar never(late, Vehicle{});
+  const SearchResult c = never.search(*hall, start, goal, Deadline());
+  EXPECT_FALSE(never.obstacleField().built());
+  EXPECT_EQ(c.expanded_nodes, b.expanded_nodes);
+  EXPECT_EQ(c.cost, b.cost);
+  late.obstacle_after_expansions = 20;
+  HybridAStar midway(late, Vehicle{});
+  const SearchResult d = midway.search(*hall, start, goal, Deadline());
+  EXPECT_TRUE(midway.obstacleField().built());
+  expectValid(d, start, goal, Vehicle{});
 }
 
 }  // namespace

@@ -44,6 +44,19 @@ const ParamTable<CoarseFieldConfig>& coarseFieldTable() {
   return table;
 }
 
+const ParamTable<FreePathFieldConfig>& freePathFieldTable() {
+  static const ParamTable<FreePathFieldConfig> table = [] {
+    ParamTable<FreePathFieldConfig> t;
+    t.integer("obstacle_cell_voxels", &FreePathFieldConfig::cell_voxels, 1, 2, "",
+              "cell edge of the free-path field in map voxels: 1 is the voxels' own Dijkstra "
+              "(exact), 2 has 8 times fewer cells and the same connectivity")
+        .number("obstacle_margin", &FreePathFieldConfig::margin, 0.0, 1000.0, "m",
+                "the field covers the start/goal box grown by this on each side");
+    return t;
+  }();
+  return table;
+}
+
 const ParamTable<TimeParameterizationConfig>& timingTable() {
   static const ParamTable<TimeParameterizationConfig> table = [] {
     ParamTable<TimeParameterizationConfig> t;

@@ -11,6 +11,7 @@
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/coarse_distance_field.hpp"
 #include "poiplan/search_common/dynamic_limits.hpp"
+#include "poiplan/search_common/free_path_field.hpp"
 #include "poiplan/search_common/time_parameterization.hpp"
 #include "poiplan/searcher.hpp"
 
@@ -42,6 +43,9 @@ ParamTable<Config>& bindPoiSource(ParamTable<Config>& table, PoiSource Config::*
 
 /// The obstacle heuristic's coarse grid: `obstacle_cell_voxels` and `obstacle_margin`.
 const ParamTable<CoarseFieldConfig>& coarseFieldTable();
+/// The free-path field (hybrid A*'s obstacle heuristic): `obstacle_cell_voxels` (1 or 2) and
+/// `obstacle_margin`.
+const ParamTable<FreePathFieldConfig>& freePathFieldTable();
 /// The grid and sampling searchers' time parameterisation: `corner_speed_ratio`.
 const ParamTable<TimeParameterizationConfig>& timingTable();
 
