@@ -26,11 +26,13 @@
 // that leaves the region through an open face, one not on the map's bounds, is at least the
 // octile distance from v to the mirror image of the goal voxel in that face: the octile norm is
 // symmetric in each axis), s = the slack of the cells: 0 for k = 1, where D = G exactly
-// (always tight); sqrt3 r for k = 2, the octile length of the offsets of v and of the goal voxel
-// from their cells' centres. For k = 2, B <= G holds for walks whose cells follow the voxel
-// walk's straight runs; a voxel walk that zigzags across a cell face at every step (a tube one
-// voxel wide) can make D exceed G by more than s. That is not proven away: the tests compare B
-// with G on random maps with thin turned walls and windows and count how often B is tight.
+// (always tight); 2 sqrt3 r for k = 2. sqrt3 r is the octile length of the offsets of v and of
+// the goal voxel from their cells' centres, enough for a straight walk; every bend of a walk
+// can add up to that again, and a voxel walk that zigzags across a cell face at every step (a
+// tube one voxel wide) makes D exceed G by a growing amount. So for k = 2, B <= G is NOT
+// proven: with slack sqrt3 r, 2.8 % of the samples of the random test maps (thin turned walls
+// with windows) were above G, by up to 0.16 m; with 2 sqrt3 r, 4 of 210,000 over 7 seeds, by
+// at most 5 mm. k = 1 is the proven lower bound.
 // Outside the region B = O. A free cell not connected to the goal's with no open face: infinity
 // (the goal is not reachable on the fine grid).
 //
