@@ -22,7 +22,8 @@
 // third argument 1 drops the time budgets (the node budgets stay), so that a loaded machine's
 // wall clock does not decide what is planned; planned_in_budget_pct then counts the plans whose
 // CPU time is within the default budget; 2 is that with the obstacle-aware heuristic on, 3 the
-// obstacle-aware heuristic with the default budgets. BM_FreePathField: the field alone.
+// obstacle-aware heuristic with the default budgets, 4 that with hybrid A*'s field built only
+// after 300 expansions. BM_FreePathField: the field alone.
 //
 // Run: poiplan_benchmarks --benchmark_filter=Search
 #include <benchmark/benchmark.h>
@@ -207,16 +208,21 @@ const Table1& structure(int kind) {
 void BM_Search3D(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0)), which = static_cast<int>(state.range(1));
   const bool unbudgeted = state.range(2) == 1 || state.range(2) == 2;
-  const bool field = state.range(2) >= 2;  // the obstacle-aware heuristic (3: with the budget)
+  // The obstacle-aware heuristic (3: with the budget; 4: with the budget, and hybrid A* builds
+  // its field only after 300 expansions).
+  const bool field = state.range(2) >= 2;
+  const bool late_field = state.range(2) == 4;
   const Table1& t = structure(kind);
   state.SetLabel(std::string(kind == 0 ? "hall " : "canopy ") +
                  (which == 0 ? "hybrid_astar" : which == 1 ? "astar" : "jps") +
-                 (unbudgeted ? " unbudgeted" : "") + (field ? " obstacle_heuristic" : ""));
+                 (unbudgeted ? " unbudgeted" : "") + (field ? " obstacle_heuristic" : "") +
+                 (late_field ? " after 300" : ""));
   if (which == 0) {
     hybrid_astar::HybridAStarConfig config;
     const double budget = config.common.time_budget_ms;
     if (unbudgeted) config.common.time_budget_ms = 0.0;
     config.obstacle_heuristic = field;
+    if (late_field) config.obstacle_after_expansions = 300;
     hybrid_astar::HybridAStar search(config, Vehicle{});
     runQueries(state, search, t, true, unbudgeted ? budget : 0.0);
   } else {
@@ -231,7 +237,7 @@ void BM_Search3D(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Search3D)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2, 3, 4}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

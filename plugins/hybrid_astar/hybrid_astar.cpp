@@ -123,16 +123,18 @@ HeuristicValue HybridAStar::heuristicAt(const State& s, const State& goal) const
   }
   const double o = field_.octileToGoal(s.p);
   // The field sums float steps: B within 1e-4 m of O is free space.
+  // (Aiming down the walk there too was tried: docs/searchers.md.)
   if (!(o > 0.0) || !(b > o + 1e-4)) return pontryaginHeuristic(s, goal, rho);
   State stretched = goal;
+  const double ratio = b / o;
   // Aimed down the field's walk (toward the window) when a lookahead is set, else along the
   // straight line; either way the detour ratio b / o lengthens the straight distance.
   const double lookahead = config_.obstacle_lookahead;
   const auto w = lookahead > 0.0 ? field_.waypoint(s.p, lookahead) : std::nullopt;
   if (w && (*w - s.p).norm() > 1e-6)
-    stretched.p = s.p + (*w - s.p).normalized() * (straight * b / o);
+    stretched.p = s.p + (*w - s.p).normalized() * (straight * ratio);
   else
-    stretched.p = s.p + dp * (b / o);
+    stretched.p = s.p + dp * ratio;
   return pontryaginHeuristic(s, stretched, rho);
 }
 

@@ -68,7 +68,7 @@ struct HybridAStarConfig {
   ObstacleBound obstacle_bound = ObstacleBound::kStretch;
   /// Build the field only after this many expansions without success (0: at the start).
   std::int64_t obstacle_after_expansions = 0;
-  double obstacle_lookahead = 1.0;  ///< [m] stretch: aim this far down the field's walk (0: straight)
+  double obstacle_lookahead = 1.5;  ///< [m] stretch: aim this far down the field's walk (0: straight)
   /// POIs along the returned path (default), or of every examined sample (docs/searchers.md).
   search::PoiSource poi_source = search::PoiSource::kPath;
   search::FreePathFieldConfig obstacle_field;  ///< its cell size (voxels) and region margin
