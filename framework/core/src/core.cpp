@@ -21,6 +21,16 @@ PlanningError::~PlanningError() = default;
 
 Component::~Component() = default;
 MapQueries::~MapQueries() = default;
+
+void MapQueries::inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                                        std::uint8_t* out) const {
+  const double r = resolution();
+  std::size_t n = 0;
+  for (int k = 0; k < size.z(); ++k)
+    for (int j = 0; j < size.y(); ++j)
+      for (int i = 0; i < size.x(); ++i)
+        out[n++] = isInflatedOccupied(first_W + r * Vec3(i, j, k)) ? 1 : 0;
+}
 MapUpdates::~MapUpdates() = default;
 PoiMemory::~PoiMemory() = default;
 Map::~Map() = default;

@@ -278,6 +278,16 @@ class WorkspaceMap final : public MapQueries {
   bool isInflatedOccupied(const Vec3& p) const override {
     return !box_.contains(p) || inner_.isInflatedOccupied(p);
   }
+  void inflatedOccupancyBlock(const Vec3& first, const Vec3i& size,
+                              std::uint8_t* out) const override {
+    inner_.inflatedOccupancyBlock(first, size, out);
+    const double r = inner_.resolution();
+    std::size_t n = 0;
+    for (int k = 0; k < size.z(); ++k)
+      for (int j = 0; j < size.y(); ++j)
+        for (int i = 0; i < size.x(); ++i, ++n)
+          if (!box_.contains(first + r * Vec3(i, j, k))) out[n] = 1;
+  }
   DistanceResult distance(const Vec3& p) const override { return inner_.distance(p); }
   DistanceResult longTermDistance(const Vec3& p) const override {
     return inner_.longTermDistance(p);

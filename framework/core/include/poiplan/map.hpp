@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -95,6 +96,15 @@ class MapQueries {
   virtual Occupancy occupancy(const Vec3& p_W) const = 0;
   /// True when p lies in an occupied voxel after inflation (the collision check).
   virtual bool isInflatedOccupied(const Vec3& p_W) const = 0;
+  /// isInflatedOccupied at a block of points in one call, for a caller that reads many voxels
+  /// (a searcher's free-space field): the points first_W + resolution() * (i, j, k) for
+  /// 0 <= i < size.x(), 0 <= j < size.y(), 0 <= k < size.z(), answered as 0 or 1 in
+  /// out[i + size.x() * (j + size.y() * k)] (out holds size.prod() bytes). `first_W` is
+  /// normally a voxel centre (voxelCenter()). The answers equal the one-point calls exactly,
+  /// outside the bounds too; the default makes those calls, and a map that keeps its
+  /// occupancy in rows overrides it to read them directly.
+  virtual void inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                                      std::uint8_t* out) const;
   /// Distance and gradient the optimizer uses (for the heuristic map: d_hat, Eq. 2-3).
   virtual DistanceResult distance(const Vec3& p_W) const = 0;
   /// Distance known to the long-term map only (no POIs); defaults to distance().
