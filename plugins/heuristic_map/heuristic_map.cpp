@@ -92,6 +92,11 @@ void HeuristicMap::reset(const Box3& bounds_W) {
         std::uint32_t(kx + ky * g.strideY() + std::ptrdiff_t(kz) * g.strideZ());
   }
   inv_resolution_ = 1.0 / g.resolution();
+  for (int a = 0; a < 3; ++a) {
+    dims_[std::size_t(a)] = double(n[a]);
+    corner_max_[std::size_t(a)] = std::max(n[a] - 2, 0);
+  }
+  quad_loads_ = sx == 1;
 }
 
 void HeuristicMap::applyChanges(const map_common::OccupancyChanges& changes) {
@@ -122,63 +127,57 @@ bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
   return c.known() && c.sqDistance() <= inflationSq();
 }
 
+template <bool kPlain>
 std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
   const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3& o = g.origin();
   const double inv = inv_resolution_;
   const double ux = (p_W.x() - o.x()) * inv, uy = (p_W.y() - o.y()) * inv,
                uz = (p_W.z() - o.z()) * inv;
-  const Vec3i& n = g.dims();
-  if (!(ux >= 0.0 && uy >= 0.0 && uz >= 0.0 && ux < n.x() && uy < n.y() && uz < n.z()))
+  if (!(ux >= 0.0 && uy >= 0.0 && uz >= 0.0 && ux < dims_[0] && uy < dims_[1] && uz < dims_[2]))
     return std::nullopt;
   // The voxels whose centres are the corners of the cell around p, clamped at the border.
-  // u - 0.5 >= -0.5 here, so truncation is floor wherever the clamp does not decide.
-  const auto corner = [](double u, int dim) {
-    return std::clamp(int(u - 0.5), 0, std::max(dim - 2, 0));
-  };
-  const int x0 = corner(ux, n.x()), y0 = corner(uy, n.y()), z0 = corner(uz, n.z());
+  // u - 0.5 >= -0.5 here, so truncation is floor (and never below 0) wherever the clamp does
+  // not decide.
+  const int x0 = std::min(int(ux - 0.5), corner_max_[0]), y0 = std::min(int(uy - 0.5), corner_max_[1]),
+            z0 = std::min(int(uz - 0.5), corner_max_[2]);
   const std::uint32_t base = g.index(x0, y0, z0), size = std::uint32_t(g.size());
-  // The 8 corners are read straight from the band: base + a fixed step each (corner_steps_),
-  // taken modulo the voxel count for a moved window (base < size, step < size).
-  std::uint32_t at[8];
-  for (int k = 0; k < 8; ++k) {
-    const std::uint32_t i = base + corner_steps_[std::size_t(k)];
-    at[k] = i >= size ? i - size : i;
-  }
-  const auto cellAt = [&](int k) { return band_.cell(at[k]); };
   // Which corner's obstacle is nearest: chosen in float, relative to corner 0's centre (the
   // query's offset f from it is in [-0.5, 1.5), the obstacles' offsets are small integers),
-  // without a branch (whether a corner is in the band is data dependent and mispredicts),
-  // four corners per SSE register. The winner's distance is then computed in double as
-  // before; float can only pick another corner among obstacles whose distances agree to
-  // about 1e-5 voxel (test: a brute force over the 8 corners in double,
-  // test_heuristic_map.cpp). Ties keep the first corner, as the scalar loop does.
+  // without a branch (whether a corner is in the band is data dependent and mispredicts).
+  // The winner's distance is then computed in double; float can only pick another corner
+  // among obstacles whose distances agree to about 1e-5 voxel (test: a brute force over the
+  // 8 corners in double, test_heuristic_map.cpp). Ties keep the first corner.
   const float fx = float(ux - (x0 + 0.5)), fy = float(uy - (y0 + 0.5)),
               fz = float(uz - (z0 + 0.5));
   constexpr float kInf = std::numeric_limits<float>::infinity();
   float best = kInf;
   int winner = 0;
+  DistanceBand::Cell c;
 #if defined(__SSE2__)
-  {
+  // Four 8-byte loads: corners k and k + 1 are neighbours along x, adjacent in storage unless
+  // the grid is one voxel thick along x or the 8 corners cross the seam where a moved
+  // window's indices wrap (then the plain loop below, which gives the same bits:
+  // HeuristicMap.BandQueryIsThePlainLoopBitForBit). The lanes are cells 0-3 and 4-7, the
+  // order of corner_steps_, and the arithmetic is the plain loop's lane by lane.
+  if (!kPlain && quad_loads_ && base + corner_steps_[7] < size) {
     static_assert(sizeof(DistanceBand::Cell) == 4);
-    // The cells go into the registers one by one (a 16-byte load of 4-byte stores would stall).
-    const auto word = [&](int k) {
-      std::int32_t w;
-      std::memcpy(&w, &band_.cell(at[k]), sizeof(w));
-      return w;
+    const DistanceBand::Cell* c0 = &band_.cell(base);
+    const auto pair = [&](std::uint32_t step) {
+      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(c0 + step));
     };
+    const __m128i v[2] = {_mm_unpacklo_epi64(pair(0), pair(corner_steps_[2])),
+                          _mm_unpacklo_epi64(pair(corner_steps_[4]), pair(corner_steps_[6]))};
     const __m128 vf[3] = {_mm_set1_ps(fx), _mm_set1_ps(fy), _mm_set1_ps(fz)};
     const __m128 inf = _mm_set1_ps(kInf);
+    const __m128i* lanes = reinterpret_cast<const __m128i*>(corner_lanes_.data());
     __m128 sq[2];
     for (int h = 0; h < 2; ++h) {
-      const int k = 4 * h;
-      const __m128i v = _mm_set_epi32(word(k + 3), word(k + 2), word(k + 1), word(k));
       // Bytes 0, 1, 2 of each cell: dx, dy, dz, sign-extended.
-      const __m128i dx = _mm_srai_epi32(_mm_slli_epi32(v, 24), 24);
-      const __m128i dy = _mm_srai_epi32(_mm_slli_epi32(v, 16), 24);
-      const __m128i dz = _mm_srai_epi32(_mm_slli_epi32(v, 8), 24);
+      const __m128i dx = _mm_srai_epi32(_mm_slli_epi32(v[h], 24), 24);
+      const __m128i dy = _mm_srai_epi32(_mm_slli_epi32(v[h], 16), 24);
+      const __m128i dz = _mm_srai_epi32(_mm_slli_epi32(v[h], 8), 24);
       const __m128i unknown = _mm_cmpeq_epi32(dx, _mm_set1_epi32(DistanceBand::Cell::kNone));
-      const __m128i* lanes = reinterpret_cast<const __m128i*>(corner_lanes_.data());
       const __m128 ex = _mm_sub_ps(vf[0], _mm_cvtepi32_ps(_mm_add_epi32(dx, _mm_load_si128(lanes + 3 * h))));
       const __m128 ey = _mm_sub_ps(vf[1], _mm_cvtepi32_ps(_mm_add_epi32(dy, _mm_load_si128(lanes + 3 * h + 1))));
       const __m128 ez = _mm_sub_ps(vf[2], _mm_cvtepi32_ps(_mm_add_epi32(dz, _mm_load_si128(lanes + 3 * h + 2))));
@@ -190,24 +189,30 @@ std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W
     m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
     m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
     best = _mm_cvtss_f32(m);
+    if (best == kInf) return std::nullopt;
     const int equal = _mm_movemask_ps(_mm_cmpeq_ps(sq[0], m)) |
                       (_mm_movemask_ps(_mm_cmpeq_ps(sq[1], m)) << 4);
-    winner = equal != 0 ? __builtin_ctz(unsigned(equal)) : 0;
-  }
-#else
-  for (int k = 0; k < 8; ++k) {
-    const DistanceBand::Cell c = cellAt(k);
-    const float ex = fx - float(corner_offsets_[std::size_t(k)][0] + c.dx);
-    const float ey = fy - float(corner_offsets_[std::size_t(k)][1] + c.dy);
-    const float ez = fz - float(corner_offsets_[std::size_t(k)][2] + c.dz);
-    const float sq = c.known() ? ex * ex + ey * ey + ez * ez : kInf;
-    const bool closer = sq < best;
-    best = closer ? sq : best;
-    winner = closer ? k : winner;
-  }
+    winner = __builtin_ctz(unsigned(equal));
+    c = c0[corner_steps_[std::size_t(winner)]];
+  } else
 #endif
-  if (best == kInf) return std::nullopt;
-  const DistanceBand::Cell c = cellAt(winner);
+  {
+    // The 8 corners: base + a fixed step each (corner_steps_), taken modulo the voxel count for
+    // a moved window (base < size, step < size).
+    for (int k = 0; k < 8; ++k) {
+      const std::uint32_t s = base + corner_steps_[std::size_t(k)];
+      const DistanceBand::Cell ck = band_.cell(s >= size ? s - size : s);
+      const float ex = fx - float(corner_offsets_[std::size_t(k)][0] + ck.dx);
+      const float ey = fy - float(corner_offsets_[std::size_t(k)][1] + ck.dy);
+      const float ez = fz - float(corner_offsets_[std::size_t(k)][2] + ck.dz);
+      const float sq = ck.known() ? ex * ex + ey * ey + ez * ez : kInf;
+      const bool closer = sq < best;
+      best = closer ? sq : best;
+      winner = closer ? k : winner;
+      c = closer ? ck : c;
+    }
+    if (best == kInf) return std::nullopt;
+  }
   const auto& a = corner_offsets_[std::size_t(winner)];
   // Obstacle centre in voxel units: its coordinates + 0.5.
   const double cx = x0 + a[0] + c.dx + 0.5, cy = y0 + a[1] + c.dy + 0.5, cz = z0 + a[2] + c.dz + 0.5;
@@ -227,15 +232,24 @@ namespace {
 }
 }  // namespace
 
-DistanceResult HeuristicMap::longTermDistance(const Vec3& p_W) const {
+template <bool kPlain>
+DistanceResult HeuristicMap::longTermDistanceImpl(const Vec3& p_W) const {
   DistanceResult r;
-  const auto hit = nearestInBand(p_W);
+  const auto hit = nearestInBand<kPlain>(p_W);
   if (!hit) return r;
   r.distance = hit->distance;
   r.gradient = unitFrom(p_W, hit->obstacle, hit->distance);
   r.valid = true;
   r.source = DistanceSource::kLongTerm;
   return r;
+}
+
+DistanceResult HeuristicMap::longTermDistance(const Vec3& p_W) const {
+  return longTermDistanceImpl<false>(p_W);
+}
+
+DistanceResult HeuristicMap::longTermDistanceByPlainLoop(const Vec3& p_W) const {
+  return longTermDistanceImpl<true>(p_W);
 }
 
 DistanceResult HeuristicMap::shortTermDistance(const Vec3& p_W) const {
@@ -273,7 +287,7 @@ DistanceResult HeuristicMap::distance(const Vec3& p_W) const {
 }
 
 std::optional<Vec3> HeuristicMap::closestObstacle(const Vec3& p_W) const {
-  const auto hit = nearestInBand(p_W);
+  const auto hit = nearestInBand<false>(p_W);
   if (!hit) return std::nullopt;
   return hit->obstacle;
 }

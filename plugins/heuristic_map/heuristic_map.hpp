@@ -74,6 +74,9 @@ class HeuristicMap final : public map_common::OccupancyMap {
 
   /// d_S of Eq. (1) alone: the nearest POI (kShortTerm), invalid without POIs.
   DistanceResult shortTermDistance(const Vec3& p_W) const;
+  /// longTermDistance() computed by the plain loop over the 8 corners, never vectorised: the
+  /// reference the fast query is tested against bit for bit.
+  DistanceResult longTermDistanceByPlainLoop(const Vec3& p_W) const;
   const HeuristicMapConfig& config() const { return config_; }
   const DistanceBand& band() const { return band_; }
   /// Forces how the band applies changes (tests, benchmarks); kAuto by default.
@@ -85,8 +88,12 @@ class HeuristicMap final : public map_common::OccupancyMap {
     double distance = 0.0;  ///< [m]
     Vec3 obstacle{Vec3::Zero()};
   };
-  /// d_L(p) and its c_oc where d_L(p) <= d_map.
-  std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  /// d_L(p) and its c_oc where d_L(p) <= d_map; kPlain: by the plain loop over the corners
+  /// (what the vectorised path must equal bit for bit).
+  template <bool kPlain>
+  [[gnu::always_inline]] inline std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  template <bool kPlain>
+  DistanceResult longTermDistanceImpl(const Vec3& p_W) const;
   void applyChanges(const map_common::OccupancyChanges& changes) override;
   void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
 
@@ -98,6 +105,9 @@ class HeuristicMap final : public map_common::OccupancyMap {
   std::array<std::uint32_t, 8> corner_steps_{};
   alignas(16) std::array<std::int32_t, 24> corner_lanes_{};  ///< corner_offsets_ as SSE lanes
   double inv_resolution_ = 1.0;
+  std::array<double, 3> dims_{};     ///< the grid's dims as doubles (nearestInBand's bounds test)
+  std::array<int, 3> corner_max_{};  ///< the largest first corner per axis: max(dim - 2, 0)
+  bool quad_loads_ = false;          ///< corners k and k + 1 adjacent in storage (dims.x > 1)
 };
 
 }  // namespace poiplan::heuristic_map

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -309,6 +310,62 @@ TEST(HeuristicMap, BandQueryAgreesWithABruteForceOverTheEightCorners) {
   }
   EXPECT_EQ(compared, 20000);
   EXPECT_GT(valid, 2000);
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(a)) == 0; }
+
+TEST(HeuristicMap, BandQueryIsThePlainLoopBitForBit) {
+  // The query reads the corners four 8-byte loads at a time where they do not cross a moved
+  // window's seam; elsewhere, and in grids one voxel thick along x, the plain loop. Both must
+  // give the same bits: distance, gradient, validity and source, at random points, voxel
+  // centres and faces (where corners tie and the first of them must win), in a fixed grid, in
+  // windows whose indices wrap (the seam crosses the corners of some cells) and in thin grids.
+  struct Case {
+    Box3 box;
+    Vec3i moves[2];
+    bool rolling;
+  };
+  const Case cases[] = {
+      {Box3(Vec3(0, 0, 0), Vec3(6.4, 6.4, 1.6)), {Vec3i::Zero(), Vec3i::Zero()}, false},
+      {Box3(Vec3(0, 0, 0), Vec3(6.4, 6.4, 1.6)), {Vec3i(8, 8, 0), Vec3i(8, -8, 0)}, true},
+      {Box3(Vec3(0, 0, 0), Vec3(6.4, 6.4, 1.6)), {Vec3i(-8, 16, 0), Vec3i(0, 0, 0)}, true},
+      {Box3(Vec3(0, 0, 0), Vec3(0.1, 3.2, 1.6)), {Vec3i::Zero(), Vec3i::Zero()}, false},
+      {Box3(Vec3(0, 0, 0), Vec3(3.2, 0.1, 0.1)), {Vec3i::Zero(), Vec3i::Zero()}, false},
+  };
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (const Case& k : cases) {
+    HeuristicMapConfig c = config(0.5, 0.1);
+    c.occupancy.rolling = k.rolling;
+    c.occupancy.window_xy = 3.2;
+    HeuristicMap map(c);
+    map.reset(k.box);
+    for (const Vec3i& m : k.moves)
+      if (m != Vec3i::Zero()) map.moveWindow(m);
+    ASSERT_EQ(map.band().grid().wraps(), k.rolling);
+    const auto& g = map.band().grid();
+    const Vec3 lo = g.bounds().min(), extent = g.bounds().max() - lo;
+    PointList obstacles;
+    for (int i = 0; i < 80; ++i)
+      obstacles.push_back(lo + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(extent));
+    map.insertObstacles(obstacles);
+    int valid = 0;
+    for (int i = 0; i < 40000; ++i) {
+      Vec3 p = lo + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(extent);
+      if (i % 4 == 1) p = g.centre(g.coordOf(p));
+      if (i % 4 == 2) p.y() = lo.y() + std::round((p.y() - lo.y()) / 0.1) * 0.1;
+      if (i % 4 == 3) p.x() = lo.x() + std::round((p.x() - lo.x()) / 0.1) * 0.1;
+      if (i % 97 == 0) p.z() = lo.z() - 0.01;  // outside
+      const DistanceResult fast = map.longTermDistance(p), plain = map.longTermDistanceByPlainLoop(p);
+      ASSERT_EQ(fast.valid, plain.valid) << p.transpose();
+      ASSERT_EQ(fast.source, plain.source) << p.transpose();
+      ASSERT_TRUE(sameBits(fast.distance, plain.distance)) << p.transpose();
+      for (int a = 0; a < 3; ++a)
+        ASSERT_TRUE(sameBits(fast.gradient[a], plain.gradient[a])) << p.transpose();
+      valid += fast.valid ? 1 : 0;
+    }
+    EXPECT_GT(valid, 2000);
+  }
 }
 
 TEST(HeuristicMap, AMovedWindowEqualsAWindowBuiltAfreshWithTheSameFrames) {
