@@ -127,102 +127,126 @@ bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
   return c.known() && c.sqDistance() <= inflationSq();
 }
 
-template <bool kPlain>
-std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
+bool HeuristicMap::queryCell(const Vec3& p_W, QueryCell* q) const {
   const map_common::VoxelGrid& g = occupancyGrid().grid();
   const Vec3& o = g.origin();
   const double inv = inv_resolution_;
-  const double ux = (p_W.x() - o.x()) * inv, uy = (p_W.y() - o.y()) * inv,
-               uz = (p_W.z() - o.z()) * inv;
-  if (!(ux >= 0.0 && uy >= 0.0 && uz >= 0.0 && ux < dims_[0] && uy < dims_[1] && uz < dims_[2]))
-    return std::nullopt;
+  q->ux = (p_W.x() - o.x()) * inv;
+  q->uy = (p_W.y() - o.y()) * inv;
+  q->uz = (p_W.z() - o.z()) * inv;
+  if (!(q->ux >= 0.0 && q->uy >= 0.0 && q->uz >= 0.0 && q->ux < dims_[0] && q->uy < dims_[1] &&
+        q->uz < dims_[2]))
+    return false;
   // The voxels whose centres are the corners of the cell around p, clamped at the border.
   // u - 0.5 >= -0.5 here, so truncation is floor (and never below 0) wherever the clamp does
   // not decide.
-  const int x0 = std::min(int(ux - 0.5), corner_max_[0]), y0 = std::min(int(uy - 0.5), corner_max_[1]),
-            z0 = std::min(int(uz - 0.5), corner_max_[2]);
-  const std::uint32_t base = g.index(x0, y0, z0), size = std::uint32_t(g.size());
-  // Which corner's obstacle is nearest: chosen in float, relative to corner 0's centre (the
-  // query's offset f from it is in [-0.5, 1.5), the obstacles' offsets are small integers),
-  // without a branch (whether a corner is in the band is data dependent and mispredicts).
-  // The winner's distance is then computed in double; float can only pick another corner
-  // among obstacles whose distances agree to about 1e-5 voxel (test: a brute force over the
-  // 8 corners in double, test_heuristic_map.cpp). Ties keep the first corner.
-  const float fx = float(ux - (x0 + 0.5)), fy = float(uy - (y0 + 0.5)),
-              fz = float(uz - (z0 + 0.5));
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  float best = kInf;
-  int winner = 0;
-  DistanceBand::Cell c;
-#if defined(__SSE2__)
-  // Four 8-byte loads: corners k and k + 1 are neighbours along x, adjacent in storage unless
-  // the grid is one voxel thick along x or the 8 corners cross the seam where a moved
-  // window's indices wrap (then the plain loop below, which gives the same bits:
-  // HeuristicMap.BandQueryIsThePlainLoopBitForBit). The lanes are cells 0-3 and 4-7, the
-  // order of corner_steps_, and the arithmetic is the plain loop's lane by lane.
-  if (!kPlain && quad_loads_ && base + corner_steps_[7] < size) {
-    static_assert(sizeof(DistanceBand::Cell) == 4);
-    const DistanceBand::Cell* c0 = &band_.cell(base);
-    const auto pair = [&](std::uint32_t step) {
-      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(c0 + step));
-    };
-    const __m128i v[2] = {_mm_unpacklo_epi64(pair(0), pair(corner_steps_[2])),
-                          _mm_unpacklo_epi64(pair(corner_steps_[4]), pair(corner_steps_[6]))};
-    const __m128 vf[3] = {_mm_set1_ps(fx), _mm_set1_ps(fy), _mm_set1_ps(fz)};
-    const __m128 inf = _mm_set1_ps(kInf);
-    const __m128i* lanes = reinterpret_cast<const __m128i*>(corner_lanes_.data());
-    __m128 sq[2];
-    for (int h = 0; h < 2; ++h) {
-      // Bytes 0, 1, 2 of each cell: dx, dy, dz, sign-extended.
-      const __m128i dx = _mm_srai_epi32(_mm_slli_epi32(v[h], 24), 24);
-      const __m128i dy = _mm_srai_epi32(_mm_slli_epi32(v[h], 16), 24);
-      const __m128i dz = _mm_srai_epi32(_mm_slli_epi32(v[h], 8), 24);
-      const __m128i unknown = _mm_cmpeq_epi32(dx, _mm_set1_epi32(DistanceBand::Cell::kNone));
-      const __m128 ex = _mm_sub_ps(vf[0], _mm_cvtepi32_ps(_mm_add_epi32(dx, _mm_load_si128(lanes + 3 * h))));
-      const __m128 ey = _mm_sub_ps(vf[1], _mm_cvtepi32_ps(_mm_add_epi32(dy, _mm_load_si128(lanes + 3 * h + 1))));
-      const __m128 ez = _mm_sub_ps(vf[2], _mm_cvtepi32_ps(_mm_add_epi32(dz, _mm_load_si128(lanes + 3 * h + 2))));
-      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
-      const __m128 mask = _mm_castsi128_ps(unknown);
-      sq[h] = _mm_or_ps(_mm_and_ps(mask, inf), _mm_andnot_ps(mask, d2));
-    }
-    __m128 m = _mm_min_ps(sq[0], sq[1]);
-    m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
-    m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
-    best = _mm_cvtss_f32(m);
-    if (best == kInf) return std::nullopt;
-    const int equal = _mm_movemask_ps(_mm_cmpeq_ps(sq[0], m)) |
-                      (_mm_movemask_ps(_mm_cmpeq_ps(sq[1], m)) << 4);
-    winner = __builtin_ctz(unsigned(equal));
-    c = c0[corner_steps_[std::size_t(winner)]];
-  } else
-#endif
-  {
-    // The 8 corners: base + a fixed step each (corner_steps_), taken modulo the voxel count for
-    // a moved window (base < size, step < size).
-    for (int k = 0; k < 8; ++k) {
-      const std::uint32_t s = base + corner_steps_[std::size_t(k)];
-      const DistanceBand::Cell ck = band_.cell(s >= size ? s - size : s);
-      const float ex = fx - float(corner_offsets_[std::size_t(k)][0] + ck.dx);
-      const float ey = fy - float(corner_offsets_[std::size_t(k)][1] + ck.dy);
-      const float ez = fz - float(corner_offsets_[std::size_t(k)][2] + ck.dz);
-      const float sq = ck.known() ? ex * ex + ey * ey + ez * ez : kInf;
-      const bool closer = sq < best;
-      best = closer ? sq : best;
-      winner = closer ? k : winner;
-      c = closer ? ck : c;
-    }
-    if (best == kInf) return std::nullopt;
-  }
+  q->x0 = std::min(int(q->ux - 0.5), corner_max_[0]);
+  q->y0 = std::min(int(q->uy - 0.5), corner_max_[1]);
+  q->z0 = std::min(int(q->uz - 0.5), corner_max_[2]);
+  q->base = g.index(q->x0, q->y0, q->z0);
+  // The query relative to corner 0's centre, in [-0.5, 1.5) (the corners' selection).
+  q->fx = float(q->ux - (q->x0 + 0.5));
+  q->fy = float(q->uy - (q->y0 + 0.5));
+  q->fz = float(q->uz - (q->z0 + 0.5));
+  return true;
+}
+
+std::optional<HeuristicMap::BandHit> HeuristicMap::hitOf(const QueryCell& q, int winner,
+                                                         DistanceBand::Cell c) const {
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
   const auto& a = corner_offsets_[std::size_t(winner)];
   // Obstacle centre in voxel units: its coordinates + 0.5.
-  const double cx = x0 + a[0] + c.dx + 0.5, cy = y0 + a[1] + c.dy + 0.5, cz = z0 + a[2] + c.dz + 0.5;
-  const double dx = ux - cx, dy = uy - cy, dz = uz - cz;
+  const double cx = q.x0 + a[0] + c.dx + 0.5, cy = q.y0 + a[1] + c.dy + 0.5,
+               cz = q.z0 + a[2] + c.dz + 0.5;
+  const double dx = q.ux - cx, dy = q.uy - cy, dz = q.uz - cz;
   const double r = g.resolution();
   const double d = std::sqrt(dx * dx + dy * dy + dz * dz) * r;
   // The tolerance keeps a voxel centre exactly d_map from an obstacle inside the band
   // whatever the rounding of its coordinates.
   if (!(d <= config_.d_map + kBandEdgeTolerance)) return std::nullopt;
-  return BandHit{d, o + Vec3(cx, cy, cz) * r};
+  return BandHit{d, g.origin() + Vec3(cx, cy, cz) * r};
+}
+
+// Which corner's obstacle is nearest is chosen in float, relative to corner 0's centre (the
+// obstacles' offsets are small integers), without a branch (whether a corner is in the band is
+// data dependent and mispredicts). The winner's distance is then computed in double (hitOf);
+// float can only pick another corner among obstacles whose distances agree to about 1e-5
+// voxel (test: a brute force over the 8 corners in double, test_heuristic_map.cpp). Ties keep
+// the first corner.
+std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBandPlain(const Vec3& p_W) const {
+  QueryCell q;
+  if (!queryCell(p_W, &q)) return std::nullopt;
+  // The 8 corners: base + a fixed step each (corner_steps_), taken modulo the voxel count for
+  // a moved window (base < size, step < size).
+  const std::uint32_t size = std::uint32_t(occupancyGrid().grid().size());
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float best = kInf;
+  int winner = 0;
+  DistanceBand::Cell c;
+  for (int k = 0; k < 8; ++k) {
+    const std::uint32_t s = q.base + corner_steps_[std::size_t(k)];
+    const DistanceBand::Cell ck = band_.cell(s >= size ? s - size : s);
+    const float ex = q.fx - float(corner_offsets_[std::size_t(k)][0] + ck.dx);
+    const float ey = q.fy - float(corner_offsets_[std::size_t(k)][1] + ck.dy);
+    const float ez = q.fz - float(corner_offsets_[std::size_t(k)][2] + ck.dz);
+    const float sq = ck.known() ? ex * ex + ey * ey + ez * ez : kInf;
+    const bool closer = sq < best;
+    best = closer ? sq : best;
+    winner = closer ? k : winner;
+    c = closer ? ck : c;
+  }
+  if (best == kInf) return std::nullopt;
+  return hitOf(q, winner, c);
+}
+
+template <bool kPlain>
+std::optional<HeuristicMap::BandHit> HeuristicMap::nearestInBand(const Vec3& p_W) const {
+#if defined(__SSE2__)
+  QueryCell q;
+  if (kPlain || !queryCell(p_W, &q)) return nearestInBandPlain(p_W);
+  // Four 8-byte loads: corners k and k + 1 are neighbours along x, adjacent in storage unless
+  // the grid is one voxel thick along x or the 8 corners cross the seam where a moved
+  // window's indices wrap (then the plain loop, which gives the same bits:
+  // HeuristicMap.BandQueryIsThePlainLoopBitForBit). The lanes are cells 0-3 and 4-7, the
+  // order of corner_steps_, and the arithmetic is the plain loop's lane by lane.
+  if (!quad_loads_ || q.base + corner_steps_[7] >= std::uint32_t(occupancyGrid().grid().size()))
+    return nearestInBandPlain(p_W);
+  static_assert(sizeof(DistanceBand::Cell) == 4);
+  const DistanceBand::Cell* c0 = &band_.cell(q.base);
+  const auto pair = [&](std::uint32_t step) {
+    return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(c0 + step));
+  };
+  const __m128i v[2] = {_mm_unpacklo_epi64(pair(0), pair(corner_steps_[2])),
+                        _mm_unpacklo_epi64(pair(corner_steps_[4]), pair(corner_steps_[6]))};
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const __m128 vf[3] = {_mm_set1_ps(q.fx), _mm_set1_ps(q.fy), _mm_set1_ps(q.fz)};
+  const __m128 inf = _mm_set1_ps(kInf);
+  const __m128i* lanes = reinterpret_cast<const __m128i*>(corner_lanes_.data());
+  __m128 sq[2];
+  for (int h = 0; h < 2; ++h) {
+    // Bytes 0, 1, 2 of each cell: dx, dy, dz, sign-extended.
+    const __m128i dx = _mm_srai_epi32(_mm_slli_epi32(v[h], 24), 24);
+    const __m128i dy = _mm_srai_epi32(_mm_slli_epi32(v[h], 16), 24);
+    const __m128i dz = _mm_srai_epi32(_mm_slli_epi32(v[h], 8), 24);
+    const __m128i unknown = _mm_cmpeq_epi32(dx, _mm_set1_epi32(DistanceBand::Cell::kNone));
+    const __m128 ex = _mm_sub_ps(vf[0], _mm_cvtepi32_ps(_mm_add_epi32(dx, _mm_load_si128(lanes + 3 * h))));
+    const __m128 ey = _mm_sub_ps(vf[1], _mm_cvtepi32_ps(_mm_add_epi32(dy, _mm_load_si128(lanes + 3 * h + 1))));
+    const __m128 ez = _mm_sub_ps(vf[2], _mm_cvtepi32_ps(_mm_add_epi32(dz, _mm_load_si128(lanes + 3 * h + 2))));
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ex, ex), _mm_mul_ps(ey, ey)), _mm_mul_ps(ez, ez));
+    const __m128 mask = _mm_castsi128_ps(unknown);
+    sq[h] = _mm_or_ps(_mm_and_ps(mask, inf), _mm_andnot_ps(mask, d2));
+  }
+  __m128 m = _mm_min_ps(sq[0], sq[1]);
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  if (_mm_cvtss_f32(m) == kInf) return std::nullopt;
+  const int equal = _mm_movemask_ps(_mm_cmpeq_ps(sq[0], m)) |
+                    (_mm_movemask_ps(_mm_cmpeq_ps(sq[1], m)) << 4);
+  const int winner = __builtin_ctz(unsigned(equal));
+  return hitOf(q, winner, c0[corner_steps_[std::size_t(winner)]]);
+#else
+  return nearestInBandPlain(p_W);
+#endif
 }
 
 namespace {
@@ -265,7 +289,7 @@ DistanceResult HeuristicMap::shortTermDistance(const Vec3& p_W) const {
 }
 
 DistanceResult HeuristicMap::distance(const Vec3& p_W) const {
-  const DistanceResult lt = longTermDistance(p_W);
+  const DistanceResult lt = longTermDistanceImpl<false>(p_W);
   if (!lt.valid) return shortTermDistance(p_W);
   const double w = config_.blend_width;
   // Inside the band's core (d_map - d_L >= w) alpha is 1 without the division: a correctly

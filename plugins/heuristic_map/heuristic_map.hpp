@@ -88,12 +88,28 @@ class HeuristicMap final : public map_common::OccupancyMap {
     double distance = 0.0;  ///< [m]
     Vec3 obstacle{Vec3::Zero()};
   };
+  /// The cell of the band's lattice around a query: p in voxel units, its first corner and
+  /// that corner's index, and p relative to the corner's centre.
+  struct QueryCell {
+    double ux, uy, uz;
+    int x0, y0, z0;
+    std::uint32_t base;
+    float fx, fy, fz;
+  };
+  /// False when p is outside the grid (or not finite).
+  [[gnu::always_inline]] inline bool queryCell(const Vec3& p_W, QueryCell* q) const;
+  /// The answer for corner `winner` of q's cell, whose band cell is c: the distance in double.
+  [[gnu::always_inline]] inline std::optional<BandHit> hitOf(const QueryCell& q, int winner,
+                                                             DistanceBand::Cell c) const;
   /// d_L(p) and its c_oc where d_L(p) <= d_map; kPlain: by the plain loop over the corners
   /// (what the vectorised path must equal bit for bit).
   template <bool kPlain>
   [[gnu::always_inline]] inline std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  /// The plain loop (out of line: the fast path then needs fewer registers).
+  [[gnu::noinline]] std::optional<BandHit> nearestInBandPlain(const Vec3& p_W) const;
+  /// longTermDistance() (kPlain = false, inlined into distance() too) or the plain loop's.
   template <bool kPlain>
-  DistanceResult longTermDistanceImpl(const Vec3& p_W) const;
+  [[gnu::always_inline]] inline DistanceResult longTermDistanceImpl(const Vec3& p_W) const;
   void applyChanges(const map_common::OccupancyChanges& changes) override;
   void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
 
