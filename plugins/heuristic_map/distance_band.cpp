@@ -402,9 +402,48 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   };
 
   // The x and y passes of plane z, into ring slot z % ring.
+  // Calls f(y0, n) for each run of consecutive rows y0 .. y0 + n - 1 in [y_lo, y_hi] whose
+  // flag live[y - y_base] is set.
+  const auto forLiveRows = [](const std::uint8_t* live, int y_base, int y_lo, int y_hi, auto&& f) {
+    for (int y = y_lo; y <= y_hi;) {
+      if (!live[y - y_base]) {
+        ++y;
+        continue;
+      }
+      const int y0 = y;
+      while (y <= y_hi && live[y - y_base]) ++y;
+      f(y0, y - y0);
+    }
+  };
+  // A box at most one chunk wide (the frames' boxes around a few changed voxels, 10 to 30
+  // voxels across): its rows are contiguous in the scratch planes, so that each tap runs over
+  // a run of live rows at once instead of row by row (11 calls of a few voxels per row and
+  // pass). Each voxel sees the same taps in the same order, so the cells are the same.
+  const bool narrow = chunks == 1;
+
   const auto passXY = [&](int z) {
     for (int y = in_lo.y(); y <= in_hi.y(); ++y) passX(y, z);
     const std::size_t slot = std::size_t(z % ring);
+    if (narrow) {
+      std::int16_t* best = sq_y_.data() + slot * plane;
+      std::uint8_t* live = live_y_.data() + slot * by;
+      std::fill(best, best + plane, kFar);
+      std::fill(live, live + by, std::uint8_t(0));
+      for (int k = 0; k <= 2 * r; ++k) {
+        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+        // Rows y whose y + d lies in the input.
+        const int y_lo = std::max(lo.y(), in_lo.y() - d), y_hi = std::min(hi.y(), in_hi.y() - d);
+        for (int y = y_lo; y <= y_hi; ++y) live[y - lo.y()] |= live_x_[std::size_t(y + d - in_lo.y())];
+        forLiveRows(live_x_.data(), in_lo.y() - d, y_lo, y_hi, [&](int y0, int n) {
+          const std::size_t in = std::size_t(y0 + d - in_lo.y()) * bx;
+          const std::size_t row = slot * plane + std::size_t(y0 - lo.y()) * bx;
+          minTap(n * bx, sq_x_.data() + in, std::int16_t(d * d), dx_x_.data() + in,
+                 sq_y_.data() + row, dx_y_.data() + row, dy_y_.data() + row, std::int8_t(d));
+        });
+      }
+      for (std::size_t i = 0; i < plane; ++i) best[i] = best[i] > band_sq_ ? kFar : best[i];
+      return;
+    }
     for (int y = lo.y(); y <= hi.y(); ++y) {
       const std::size_t row = slot * plane + std::size_t(y - lo.y()) * bx;
       std::uint8_t* live = live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks;
@@ -436,13 +475,41 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   std::vector<std::uint8_t> live_z(static_cast<std::size_t>(chunks));
   // Ring offset of plane z + d, at index d + r.
   std::vector<std::size_t> slot_base(static_cast<std::size_t>(ring));
+  // A narrow box's z pass runs over whole planes: best and offsets per voxel of the plane,
+  // a live flag per row.
+  std::vector<std::int16_t> best_plane(narrow ? plane : 0);
+  std::vector<std::int8_t> offset_plane(narrow ? plane : 0);
+  std::vector<std::uint8_t> live_rows(narrow ? std::size_t(by) : 0);
   int computed = in_lo.z() - 1;  // planes up to here are in the ring
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (; computed < std::min(z + r, in_hi.z());) passXY(++computed);
     for (int d = -r; d <= r; ++d)
       slot_base[std::size_t(d + r)] = std::size_t((z + d + ring) % ring) * plane;
+    if (narrow) {
+      std::fill(best_plane.begin(), best_plane.end(), kFar);
+      std::fill(offset_plane.begin(), offset_plane.end(), std::int8_t(0));
+      std::fill(live_rows.begin(), live_rows.end(), std::uint8_t(0));
+      for (int k = 0; k <= 2 * r; ++k) {
+        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+        const int zz = z + d;
+        if (zz < in_lo.z() || zz > in_hi.z()) continue;
+        const std::size_t slot = std::size_t(zz % ring);
+        const std::uint8_t* live = live_y_.data() + slot * by;
+        for (int y = 0; y < by; ++y) live_rows[std::size_t(y)] |= live[y];
+        forLiveRows(live, lo.y(), lo.y(), hi.y(), [&](int y0, int n) {
+          const std::size_t row = std::size_t(y0 - lo.y()) * bx;
+          minTap(n * bx, sq_y_.data() + slot * plane + row, std::int16_t(d * d), nullptr,
+                 best_plane.data() + row, nullptr, offset_plane.data() + row, std::int8_t(d));
+        });
+      }
+    }
     for (int y = lo.y(); y <= hi.y(); ++y) {
       const std::size_t row = std::size_t(y - lo.y()) * bx;
+      if (narrow) {
+        best = best_plane.data() + row;
+        bdz = offset_plane.data() + row;
+        live_z[0] = live_rows[std::size_t(y - lo.y())];
+      } else {
       std::fill(best, best + bx, kFar);
       std::fill(live_z.begin(), live_z.end(), std::uint8_t(0));
       for (int k = 0; k <= 2 * r; ++k) {
@@ -456,6 +523,7 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
           minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d), nullptr, best + x0,
                  nullptr, bdz + x0, std::int8_t(d));
         });
+      }
       }
       // A row that crosses a moved window's seam is worked on in seam_row_ and copied back.
       const std::size_t first = grid_.index(lo.x(), y, z), n = grid_.size();
