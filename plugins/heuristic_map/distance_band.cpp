@@ -415,26 +415,37 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
       f(y0, y - y0);
     }
   };
-  // A box at most one chunk wide (the frames' boxes around a few changed voxels, 10 to 30
+  // A box at most two chunks wide (the frames' boxes around a few changed voxels, 10 to 60
   // voxels across): its rows are contiguous in the scratch planes, so that each tap runs over
   // a run of live rows at once instead of row by row (11 calls of a few voxels per row and
-  // pass). Each voxel sees the same taps in the same order, so the cells are the same.
-  const bool narrow = chunks == 1;
+  // pass). A row is live when any of its chunks is (the skipped work is only ever taps that
+  // cannot win), and each voxel sees the same taps in the same order: the cells are the same.
+  const bool narrow = chunks <= 2;
+  std::vector<std::uint8_t> x_row_live(narrow ? std::size_t(iy) : 0);  // plane z's x pass
 
   const auto passXY = [&](int z) {
     for (int y = in_lo.y(); y <= in_hi.y(); ++y) passX(y, z);
     const std::size_t slot = std::size_t(z % ring);
     if (narrow) {
+      for (int i = 0; i < iy; ++i) {
+        std::uint8_t any = 0;
+        for (int c = 0; c < chunks; ++c) any |= live_x_[std::size_t(i) * chunks + std::size_t(c)];
+        x_row_live[std::size_t(i)] = any;
+      }
+      // The row flags of the y pass go into every chunk of the row (the z pass reads chunk 0).
       std::int16_t* best = sq_y_.data() + slot * plane;
-      std::uint8_t* live = live_y_.data() + slot * by;
+      std::uint8_t* live = live_y_.data() + slot * by * chunks;
       std::fill(best, best + plane, kFar);
-      std::fill(live, live + by, std::uint8_t(0));
+      std::fill(live, live + std::size_t(by) * chunks, std::uint8_t(0));
       for (int k = 0; k <= 2 * r; ++k) {
         const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
         // Rows y whose y + d lies in the input.
         const int y_lo = std::max(lo.y(), in_lo.y() - d), y_hi = std::min(hi.y(), in_hi.y() - d);
-        for (int y = y_lo; y <= y_hi; ++y) live[y - lo.y()] |= live_x_[std::size_t(y + d - in_lo.y())];
-        forLiveRows(live_x_.data(), in_lo.y() - d, y_lo, y_hi, [&](int y0, int n) {
+        for (int y = y_lo; y <= y_hi; ++y)
+          for (int c = 0; c < chunks; ++c)
+            live[std::size_t(y - lo.y()) * chunks + std::size_t(c)] |=
+                x_row_live[std::size_t(y + d - in_lo.y())];
+        forLiveRows(x_row_live.data(), in_lo.y() - d, y_lo, y_hi, [&](int y0, int n) {
           const std::size_t in = std::size_t(y0 + d - in_lo.y()) * bx;
           const std::size_t row = slot * plane + std::size_t(y0 - lo.y()) * bx;
           minTap(n * bx, sq_x_.data() + in, std::int16_t(d * d), dx_x_.data() + in,
@@ -479,7 +490,7 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   // a live flag per row.
   std::vector<std::int16_t> best_plane(narrow ? plane : 0);
   std::vector<std::int8_t> offset_plane(narrow ? plane : 0);
-  std::vector<std::uint8_t> live_rows(narrow ? std::size_t(by) : 0);
+  std::vector<std::uint8_t> live_rows(narrow ? std::size_t(by) : 0), slot_rows(live_rows.size());
   int computed = in_lo.z() - 1;  // planes up to here are in the ring
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (; computed < std::min(z + r, in_hi.z());) passXY(++computed);
@@ -494,9 +505,13 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         const int zz = z + d;
         if (zz < in_lo.z() || zz > in_hi.z()) continue;
         const std::size_t slot = std::size_t(zz % ring);
-        const std::uint8_t* live = live_y_.data() + slot * by;
-        for (int y = 0; y < by; ++y) live_rows[std::size_t(y)] |= live[y];
-        forLiveRows(live, lo.y(), lo.y(), hi.y(), [&](int y0, int n) {
+        // Row y's flag in its chunk 0 (every chunk of a row holds it, passXY).
+        const std::uint8_t* live = live_y_.data() + slot * by * chunks;
+        for (int y = 0; y < by; ++y) {
+          slot_rows[std::size_t(y)] = live[std::size_t(y) * chunks];
+          live_rows[std::size_t(y)] |= slot_rows[std::size_t(y)];
+        }
+        forLiveRows(slot_rows.data(), lo.y(), lo.y(), hi.y(), [&](int y0, int n) {
           const std::size_t row = std::size_t(y0 - lo.y()) * bx;
           minTap(n * bx, sq_y_.data() + slot * plane + row, std::int16_t(d * d), nullptr,
                  best_plane.data() + row, nullptr, offset_plane.data() + row, std::int8_t(d));
@@ -508,7 +523,7 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
       if (narrow) {
         best = best_plane.data() + row;
         bdz = offset_plane.data() + row;
-        live_z[0] = live_rows[std::size_t(y - lo.y())];
+        std::fill(live_z.begin(), live_z.end(), live_rows[std::size_t(y - lo.y())]);
       } else {
       std::fill(best, best + bx, kFar);
       std::fill(live_z.begin(), live_z.end(), std::uint8_t(0));

@@ -123,6 +123,52 @@ TEST_P(DistanceBandTest, IncrementalEqualsRebuildAfterEveryBatch) {
   }
 }
 
+TEST(DistanceBand, BoxRebuildsOfEveryWidthEqualAWholeRebuildCellForCell) {
+  // rebuild() runs boxes up to two chunks of 32 voxels wide row run by row run, wider ones
+  // chunk by chunk. Batches confined to x ranges of several widths (boxes 11 to 110 voxels
+  // wide once grown by the radius) are rebuilt in a 160-voxel-long band, and every cell
+  // (distance and offset, so the ties too) must equal a rebuild of the whole grid from
+  // scratch, and the distances brute force.
+  const VoxelGrid g(Box3(Vec3(0, 0, 0), Vec3(16.0, 2.0, 1.2)), 0.1);
+  std::mt19937 rng(17);
+  DistanceBand band;
+  band.reset(g, 0.5);
+  band.setMethod(Method::kRebuild);
+  std::set<std::uint32_t> current = randomObstacles(g, rng, 60, 80);
+  for (const auto i : current) band.setObstacle(i);
+  band.update();
+  for (const int width : {1, 10, 22, 23, 40, 54, 55, 90, 100}) {
+    const int x0 = int(rng() % std::uint32_t(g.dims().x() - width));
+    std::uniform_int_distribution<int> ux(x0, x0 + width - 1), uy(0, g.dims().y() - 1),
+        uz(0, g.dims().z() - 1);
+    for (int k = 0; k < 12; ++k) {
+      const std::uint32_t i = g.index(ux(rng), uy(rng), uz(rng));
+      if (current.erase(i)) {
+        band.removeObstacle(i);
+      } else {
+        current.insert(i);
+        band.setObstacle(i);
+      }
+    }
+    band.update();
+    ASSERT_TRUE(band.lastUpdateRebuilt());
+    DistanceBand whole;
+    whole.reset(g, 0.5);
+    whole.setMethod(Method::kRebuild);
+    for (const auto i : current) whole.setObstacle(i);
+    whole.update();
+    const auto truth = bruteForce(g, current, band.bandSq());
+    int vs_whole = 0, vs_truth = 0;
+    for (std::uint32_t i = 0; i < g.size(); ++i) {
+      const auto &a = band.cell(i), &b = whole.cell(i);
+      vs_whole += a.dx != b.dx || a.dy != b.dy || a.dz != b.dz || a.flags != b.flags;
+      vs_truth += (a.known() ? a.sqDistance() : INT_MAX) != truth[i];
+    }
+    EXPECT_EQ(vs_whole, 0) << "changes " << width << " voxels wide";
+    EXPECT_EQ(vs_truth, 0) << "changes " << width << " voxels wide";
+  }
+}
+
 TEST_P(DistanceBandTest, RemovingEverythingEmptiesTheBand) {
   std::mt19937 rng(8);
   DistanceBand band;
