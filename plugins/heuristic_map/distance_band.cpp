@@ -401,7 +401,6 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
     }
   };
 
-  // The x and y passes of plane z, into ring slot z % ring.
   // Calls f(y0, n) for each run of consecutive rows y0 .. y0 + n - 1 in [y_lo, y_hi] whose
   // flag live[y - y_base] is set.
   const auto forLiveRows = [](const std::uint8_t* live, int y_base, int y_lo, int y_hi, auto&& f) {
@@ -423,6 +422,7 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
   const bool narrow = chunks <= 2;
   std::vector<std::uint8_t> x_row_live(narrow ? std::size_t(iy) : 0);  // plane z's x pass
 
+  // The x and y passes of plane z, into ring slot z % ring.
   const auto passXY = [&](int z) {
     for (int y = in_lo.y(); y <= in_hi.y(); ++y) passX(y, z);
     const std::size_t slot = std::size_t(z % ring);
@@ -525,20 +525,21 @@ void DistanceBand::rebuild(const Vec3i& lo, const Vec3i& hi) {
         bdz = offset_plane.data() + row;
         std::fill(live_z.begin(), live_z.end(), live_rows[std::size_t(y - lo.y())]);
       } else {
-      std::fill(best, best + bx, kFar);
-      std::fill(live_z.begin(), live_z.end(), std::uint8_t(0));
-      for (int k = 0; k <= 2 * r; ++k) {
-        const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
-        const int zz = z + d;
-        if (zz < in_lo.z() || zz > in_hi.z()) continue;
-        const std::size_t slot = std::size_t(zz % ring);
-        const std::uint8_t* live = live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks;
-        for (int c = 0; c < chunks; ++c) live_z[std::size_t(c)] |= live[c];
-        forLiveRuns(live, [&](int x0, int n) {
-          minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d), nullptr, best + x0,
-                 nullptr, bdz + x0, std::int8_t(d));
-        });
-      }
+        std::fill(best, best + bx, kFar);
+        std::fill(live_z.begin(), live_z.end(), std::uint8_t(0));
+        for (int k = 0; k <= 2 * r; ++k) {
+          const int d = (k & 1) ? -(k + 1) / 2 : k / 2;
+          const int zz = z + d;
+          if (zz < in_lo.z() || zz > in_hi.z()) continue;
+          const std::size_t slot = std::size_t(zz % ring);
+          const std::uint8_t* live =
+              live_y_.data() + (slot * by + std::size_t(y - lo.y())) * chunks;
+          for (int c = 0; c < chunks; ++c) live_z[std::size_t(c)] |= live[c];
+          forLiveRuns(live, [&](int x0, int n) {
+            minTap(n, sq_y_.data() + slot * plane + row + x0, std::int16_t(d * d), nullptr,
+                   best + x0, nullptr, bdz + x0, std::int8_t(d));
+          });
+        }
       }
       // A row that crosses a moved window's seam is worked on in seam_row_ and copied back.
       const std::size_t first = grid_.index(lo.x(), y, z), n = grid_.size();

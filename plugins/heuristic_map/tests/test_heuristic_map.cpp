@@ -356,7 +356,8 @@ TEST(HeuristicMap, BandQueryIsThePlainLoopBitForBit) {
       if (i % 4 == 2) p.y() = lo.y() + std::round((p.y() - lo.y()) / 0.1) * 0.1;
       if (i % 4 == 3) p.x() = lo.x() + std::round((p.x() - lo.x()) / 0.1) * 0.1;
       if (i % 97 == 0) p.z() = lo.z() - 0.01;  // outside
-      const DistanceResult fast = map.longTermDistance(p), plain = map.longTermDistanceByPlainLoop(p);
+      const DistanceResult fast = map.longTermDistance(p),
+                           plain = map.longTermDistanceByPlainLoop(p);
       ASSERT_EQ(fast.valid, plain.valid) << p.transpose();
       ASSERT_EQ(fast.source, plain.source) << p.transpose();
       ASSERT_TRUE(sameBits(fast.distance, plain.distance)) << p.transpose();
