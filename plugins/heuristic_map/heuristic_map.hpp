@@ -74,6 +74,9 @@ class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
 
   /// d_S of Eq. (1) alone: the nearest POI (kShortTerm), invalid without POIs.
   DistanceResult shortTermDistance(const Vec3& p_W) const;
+  /// longTermDistance() computed by the plain loop over the 8 corners, never vectorised: the
+  /// reference the fast query is tested against bit for bit.
+  DistanceResult longTermDistanceByPlainLoop(const Vec3& p_W) const;
   const HeuristicMapConfig& config() const { return config_; }
   const DistanceBand& band() const { return band_; }
   /// Forces how the band applies changes (tests, benchmarks); kAuto by default.
@@ -85,8 +88,28 @@ class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
     double distance = 0.0;  ///< [m]
     Vec3 obstacle{Vec3::Zero()};
   };
-  /// d_L(p) and its c_oc where d_L(p) <= d_map.
-  std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  /// The cell of the band's lattice around a query: p in voxel units, its first corner and
+  /// that corner's index, and p relative to the corner's centre.
+  struct QueryCell {
+    double ux, uy, uz;
+    int x0, y0, z0;
+    std::uint32_t base;
+    float fx, fy, fz;
+  };
+  /// False when p is outside the grid (or not finite).
+  [[gnu::always_inline]] inline bool queryCell(const Vec3& p_W, QueryCell* q) const;
+  /// The answer for corner `winner` of q's cell, whose band cell is c: the distance in double.
+  [[gnu::always_inline]] inline std::optional<BandHit> hitOf(const QueryCell& q, int winner,
+                                                             DistanceBand::Cell c) const;
+  /// d_L(p) and its c_oc where d_L(p) <= d_map; kPlain: by the plain loop over the corners
+  /// (what the vectorised path must equal bit for bit).
+  template <bool kPlain>
+  [[gnu::always_inline]] inline std::optional<BandHit> nearestInBand(const Vec3& p_W) const;
+  /// The plain loop (out of line: the fast path then needs fewer registers).
+  [[gnu::noinline]] std::optional<BandHit> nearestInBandPlain(const Vec3& p_W) const;
+  /// longTermDistance() (kPlain = false, inlined into distance() too) or the plain loop's.
+  template <bool kPlain>
+  [[gnu::always_inline]] inline DistanceResult longTermDistanceImpl(const Vec3& p_W) const;
   void applyChanges(const map_common::OccupancyChanges& changes) override;
   void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
 
@@ -98,6 +121,9 @@ class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
   std::array<std::uint32_t, 8> corner_steps_{};
   alignas(16) std::array<std::int32_t, 24> corner_lanes_{};  ///< corner_offsets_ as SSE lanes
   double inv_resolution_ = 1.0;
+  std::array<double, 3> dims_{};     ///< the grid's dims as doubles (nearestInBand's bounds test)
+  std::array<int, 3> corner_max_{};  ///< the largest first corner per axis: max(dim - 2, 0)
+  bool quad_loads_ = false;          ///< corners k and k + 1 adjacent in storage (dims.x > 1)
 };
 
 }  // namespace poiplan::heuristic_map
