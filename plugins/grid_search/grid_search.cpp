@@ -8,6 +8,7 @@
 #include "jps_rules.hpp"
 #include "poiplan/error.hpp"
 #include "poiplan/search_common/poi_recorder.hpp"
+#include "poiplan/search_common/search_run.hpp"
 
 namespace poiplan::grid_search {
 namespace {
@@ -21,7 +22,7 @@ const char* toString(Algorithm a) { return a == Algorithm::kAStar ? "astar" : "j
 namespace {
 /// astar and jps: each parameter stated once (param_table.hpp).
 const ParamTable<GridSearchConfig>& table() {
-  static const ParamTable<GridSearchConfig> t = [] {
+  static const ParamTable<GridSearchConfig> built = [] {
     using C = GridSearchConfig;
     ParamTable<C> t;
     t.include(&C::common, search::commonSearchTable())
@@ -36,7 +37,7 @@ const ParamTable<GridSearchConfig>& table() {
     t.include(&C::obstacle_field, search::coarseFieldTable());
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 
@@ -147,16 +148,12 @@ GridSearch::JumpStop GridSearch::jump(const Vec3i& from, int dir, Vec3i* found,
 
 SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& start, const State& goal,
                                         const Deadline& host_deadline) {
-  const Stopwatch watch;
-  const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
-  const search::ClearanceChecker checker(map, clearance(map));
-  search::PoiRecorder recorder(map);
-  auto done = [&](SearchResult r) {
-    r.pois = recorder.take();
-    r.time_ms = watch.elapsedMs();
-    return r;
-  };
-  if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
+  // The POIs of poi_source path are recorded by search(), along the parameterised path.
+  search::SearchRun run(map, host_deadline, config_.common, clearance(map));
+  if (auto bad = run.screen(start, goal, limits_)) return *bad;
+  const Deadline& deadline = run.deadline();
+  const search::ClearanceChecker& checker = run.checker();
+  search::PoiRecorder& recorder = run.recorder();
 
   grid_.reset(checker, astar_.cells);
   astar_.nodes.clear();
@@ -217,12 +214,12 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
         result.status = SearchStatus::kBudgetExceeded;
         result.message = "time budget exceeded after " + std::to_string(out.expanded) +
                          " expansions";
-        return done(result);
+        return run.finish(result);
       case search::GridAstarStop::kNodeBudget:
       case search::GridAstarStop::kExpansionBudget:
         result.status = SearchStatus::kBudgetExceeded;
         result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
-        return done(result);
+        return run.finish(result);
       case search::GridAstarStop::kExhausted:
         break;
     }
@@ -252,7 +249,7 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
     if (!push(start_cell, 0, -1, -1)) {
       result.status = SearchStatus::kBudgetExceeded;
       result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
-      return done(result);
+      return run.finish(result);
     }
     while (!astar_.open.empty()) {
       const std::int32_t idx = astar_.open.pop().node;
@@ -270,7 +267,7 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
         result.status = SearchStatus::kBudgetExceeded;
         result.message = "time budget exceeded after " + std::to_string(result.expanded_nodes) +
                          " expansions";
-        return done(result);
+        return run.finish(result);
       }
       bool budget = false;
       auto tryDirection = [&](int d) {
@@ -315,12 +312,12 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
       if (!in_time) {
         result.status = SearchStatus::kBudgetExceeded;
         result.message = "time budget exceeded while jumping";
-        return done(result);
+        return run.finish(result);
       }
       if (budget) {
         result.status = SearchStatus::kBudgetExceeded;
         result.message = "node budget of " + std::to_string(config_.max_nodes) + " exhausted";
-        return done(result);
+        return run.finish(result);
       }
     }
   }
@@ -328,7 +325,7 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
     result.status = SearchStatus::kNoPath;
     result.message = "open set exhausted after " + std::to_string(result.expanded_nodes) +
                      " expansions: the goal is not reachable on the grid";
-    return done(result);
+    return run.finish(result);
   }
   PointList path;
   for (std::int32_t i = reached; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent)
@@ -341,7 +338,7 @@ SearchResult GridSearch::searchGridPath(const MapQueries& map, const State& star
   for (std::size_t i = 0; i + 1 < path.size(); ++i) result.cost += (path[i + 1] - path[i]).norm();
   result.waypoints = std::move(path);
   result.status = SearchStatus::kSuccess;
-  return done(result);
+  return run.finish(result);
 }
 
 SearchResult GridSearch::search(const MapQueries& map, const State& start, const State& goal,

@@ -9,6 +9,7 @@
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/dynamic_limits.hpp"
 #include "poiplan/search_common/poi_recorder.hpp"
+#include "poiplan/search_common/search_run.hpp"
 #include "poiplan/search_common/coarse_distance_field.hpp"
 #include "pontryagin_heuristic.hpp"
 
@@ -39,7 +40,7 @@ struct HeapLess {
 namespace {
 /// hybrid_astar: each parameter stated once (param_table.hpp).
 const ParamTable<HybridAStarConfig>& table() {
-  static const ParamTable<HybridAStarConfig> t = [] {
+  static const ParamTable<HybridAStarConfig> built = [] {
     using C = HybridAStarConfig;
     ParamTable<C> t;
     t.include(&C::common, search::commonSearchTable())
@@ -78,7 +79,7 @@ const ParamTable<HybridAStarConfig>& table() {
     t.include(&C::obstacle_field, search::freePathFieldTable());
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 
@@ -169,20 +170,13 @@ SearchResult HybridAStar::finish(std::int32_t node, const PolySegment& last, Sea
 
 SearchResult HybridAStar::search(const MapQueries& map, const State& start, const State& goal,
                                  const Deadline& host_deadline) {
-  const Stopwatch watch;
-  const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
-  const search::ClearanceChecker checker(map, config_.common.d_sear);
-  search::PoiRecorder recorder(map);
-  // poi_source: search records while checking; path records along the result only.
-  const bool along_path = config_.poi_source == search::PoiSource::kPath;
-  search::PoiRecorder* const examined = along_path ? nullptr : &recorder;
-  auto done = [&](SearchResult r) {
-    if (along_path && r.ok()) recorder.recordAlong(r.waypoints, r.trajectory, checker.spacing());
-    r.pois = recorder.take();
-    r.time_ms = watch.elapsedMs();
-    return r;
-  };
-  if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
+  // poi_source: search records while checking (run.examined()); path records along the result.
+  search::SearchRun run(map, host_deadline, config_.common, config_.common.d_sear,
+                        config_.poi_source);
+  if (auto bad = run.screen(start, goal, limits_)) return *bad;
+  const Deadline& deadline = run.deadline();
+  const search::ClearanceChecker& checker = run.checker();
+  search::PoiRecorder* const examined = run.examined();
 
   origin_ = map.bounds().min();
   inv_prune_ = 1.0 / (config_.prune_resolution > 0.0 ? config_.prune_resolution : map.resolution());
@@ -209,7 +203,7 @@ SearchResult HybridAStar::search(const MapQueries& map, const State& start, cons
       result.status = SearchStatus::kNoPath;
       result.message = "the goal is not reachable from the start on the map's voxels (the "
                        "obstacle heuristic's free-path field)";
-      return done(result);
+      return run.finish(result);
     }
     n.f = eps * h.cost;
     n.one_shot_T = h.duration;
@@ -251,7 +245,7 @@ SearchResult HybridAStar::search(const MapQueries& map, const State& start, cons
     if (deadline.expired()) {
       result.status = SearchStatus::kBudgetExceeded;
       result.message = "time budget exceeded after " + std::to_string(expansions) + " expansions";
-      return done(result);
+      return run.finish(result);
     }
     if (config_.obstacle_heuristic && !field_.built() && expansions > build_after) {
       // The plain heuristic did not end the search soon: build the field and order the open
@@ -274,7 +268,7 @@ SearchResult HybridAStar::search(const MapQueries& map, const State& start, cons
     }
     if ((expansions - 1) % static_cast<std::size_t>(config_.one_shot_interval) == 0) {
       PolySegment last;
-      if (oneShot(cur, &last)) return done(finish(idx, last, result));
+      if (oneShot(cur, &last)) return run.finish(finish(idx, last, result));
     }
     const State s = cur.state;  // `cur` may move when nodes_ grows
     const double g = cur.g;
@@ -306,7 +300,7 @@ SearchResult HybridAStar::search(const MapQueries& map, const State& start, cons
         if (static_cast<std::int64_t>(nodes_.size()) >= config_.max_nodes) {
           result.status = SearchStatus::kBudgetExceeded;
           result.message = "node pool of " + std::to_string(config_.max_nodes) + " nodes exhausted";
-          return done(result);
+          return run.finish(result);
         }
         target = static_cast<std::int32_t>(nodes_.size());
         nodes_.emplace_back();
@@ -327,7 +321,7 @@ SearchResult HybridAStar::search(const MapQueries& map, const State& start, cons
   }
   result.status = SearchStatus::kNoPath;
   result.message = "open set exhausted after " + std::to_string(expansions) + " expansions";
-  return done(result);
+  return run.finish(result);
 }
 
 }  // namespace poiplan::hybrid_astar

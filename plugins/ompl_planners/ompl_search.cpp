@@ -19,6 +19,7 @@
 #include "poiplan/log.hpp"
 #include "poiplan/search_common/clearance.hpp"
 #include "poiplan/search_common/poi_recorder.hpp"
+#include "poiplan/search_common/search_run.hpp"
 
 namespace poiplan::ompl_planners {
 namespace ob = ompl::base;
@@ -108,7 +109,7 @@ const std::vector<std::string>& omplPlannerNames() {
 namespace {
 /// ompl_*: each parameter stated once (param_table.hpp).
 const ParamTable<OmplConfig>& table() {
-  static const ParamTable<OmplConfig> t = [] {
+  static const ParamTable<OmplConfig> built = [] {
     using C = OmplConfig;
     ParamTable<C> t;
     t.include(&C::common, search::commonSearchTable())
@@ -122,7 +123,7 @@ const ParamTable<OmplConfig>& table() {
         .include(&C::timing, search::timingTable());
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 
@@ -144,16 +145,11 @@ OmplSearch::~OmplSearch() { releaseHandler(); }
 
 SearchResult OmplSearch::search(const MapQueries& map, const State& start, const State& goal,
                                 const Deadline& host_deadline) {
-  const Stopwatch watch;
-  const Deadline deadline = search::searchDeadline(host_deadline, config_.common.time_budget_ms);
-  const search::ClearanceChecker checker(map, config_.common.d_sear);
-  search::PoiRecorder recorder(map);
-  auto done = [&](SearchResult r) {
-    r.pois = recorder.take();
-    r.time_ms = watch.elapsedMs();
-    return r;
-  };
-  if (auto bad = search::screenEndpoints(checker, start, goal, limits_)) return done(*bad);
+  search::SearchRun run(map, host_deadline, config_.common, config_.common.d_sear);
+  if (auto bad = run.screen(start, goal, limits_)) return *bad;
+  const Deadline& deadline = run.deadline();
+  const search::ClearanceChecker& checker = run.checker();
+  search::PoiRecorder& recorder = run.recorder();
 
   // Before any OMPL object exists: every RNG they create derives from this seed.
   ompl::RNG::setSeed(seed_);
@@ -207,7 +203,7 @@ SearchResult OmplSearch::search(const MapQueries& map, const State& start, const
     ss.setup();
     ss.solve(ptc);
   } catch (const ompl::Exception& e) {
-    return done(search::failure(SearchStatus::kNoPath, std::string("OMPL: ") + e.what()));
+    return run.finish(search::failure(SearchStatus::kNoPath, std::string("OMPL: ") + e.what()));
   }
   {
     ob::PlannerData data(si);
@@ -221,7 +217,7 @@ SearchResult OmplSearch::search(const MapQueries& map, const State& start, const
     result.message = std::string(config_.planner) + " found no path within " +
                      (clock ? "the time budget" : std::to_string(max_evaluations) + " iterations") +
                      " (a sampling planner cannot prove that none exists)";
-    return done(result);
+    return run.finish(result);
   }
   og::PathGeometric path = ss.getSolutionPath();
   if (config_.simplify) {
@@ -247,12 +243,12 @@ SearchResult OmplSearch::search(const MapQueries& map, const State& start, const
   if (!traj) {
     result.status = SearchStatus::kNoPath;
     result.message = config_.planner + " found a path, but no feasible trajectory along it: " + why;
-    return done(result);
+    return run.finish(result);
   }
   for (const Vec3& p : traj->samplePositionsByArcLength(checker.spacing())) recorder.recordNear(p);
   result.trajectory = std::move(*traj);
   result.status = SearchStatus::kSuccess;
-  return done(result);
+  return run.finish(result);
 }
 
 }  // namespace poiplan::ompl_planners

@@ -13,7 +13,8 @@ add_library(poiplan_search_common STATIC
   src/searcher_config.cpp
   src/coarse_distance_field.cpp
   src/grid_astar.cpp
-  src/free_path_field.cpp)
+  src/free_path_field.cpp
+  src/search_run.cpp)
 target_include_directories(poiplan_search_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(poiplan_search_common PUBLIC poiplan_core PRIVATE poiplan_warnings)
 set_target_properties(poiplan_search_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
