@@ -60,7 +60,7 @@ FlightOptions testOptions() {
   o.camera.height = 36;
   o.sensor_rate_hz = 15.0;
   o.time_limit = 25.0;
-  o.local_goal_clearance = 0.3;
+  o.loop.local_goal_clearance = 0.3;
   return o;
 }
 
@@ -405,7 +405,7 @@ TEST(FlightOptions, FromTheFlySection) {
   ParamSet p = ParamSet::defaults(flySchema(), "section 'fly'");
   FlightOptions o = FlightOptions::fromParams(p);
   EXPECT_EQ(o.sensor, SensorKind::kDepthCamera);
-  EXPECT_DOUBLE_EQ(o.horizon, 5.0);
+  EXPECT_DOUBLE_EQ(o.loop.horizon, 5.0);
   EXPECT_EQ(o.camera.width, 160);
   EXPECT_DOUBLE_EQ(o.lidar.elevation_max_deg, 52.0);
   p.set("sensor", std::string("lidar"));

@@ -12,6 +12,26 @@
 
 namespace poiplan {
 
+const ParamTable<RecedingHorizonOptions>& RecedingHorizonOptions::table() {
+  static const ParamTable<RecedingHorizonOptions> built = [] {
+    using O = RecedingHorizonOptions;
+    ParamTable<O> t;
+    t.number("horizon", &O::horizon, 0.1, 1000.0, "m",
+             "planning horizon: distance to the local goal")
+        .number("replan_interval", &O::replan_interval, 0.01, 1000.0, "s",
+                "replan on a timer at least this often (unless the trajectory ends at the goal)")
+        .number("replan_distance", &O::replan_distance, 0.0, 1000.0, "m",
+                "replan when less than this path is left on a trajectory that does not end at "
+                "the goal")
+        .flag("keep_pois", &O::keep_pois,
+              "keep POIs from one replan to the next (default: clear them before each)")
+        .number("local_goal_search", &O::local_goal_search, 0.0, 100.0, "m",
+                "farthest a blocked local goal is moved to free space");
+    return t;
+  }();
+  return built;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;

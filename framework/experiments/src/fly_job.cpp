@@ -92,7 +92,7 @@ void appendNumber(std::string& out, double v, int decimals) {
 FlightOptions flightOptions(const Configuration& config, double map_resolution) {
   FlightOptions options = FlightOptions::fromParams(config.section("fly"));
   const ParamSet& sp = config.searcher().params;
-  if (sp.has("d_sear")) options.local_goal_clearance = sp.getDouble("d_sear") + map_resolution;
+  if (sp.has("d_sear")) options.loop.local_goal_clearance = sp.getDouble("d_sear") + map_resolution;
   return options;
 }
 

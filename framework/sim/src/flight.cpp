@@ -123,13 +123,7 @@ const ParamTable<FlightOptions>& flyTable() {
           "range noise: constant part of the standard deviation");
     noise("noise_quadratic", &RangeNoise::quadratic, "1/m",
           "range noise: part growing with range^2 (stereo depth; D455 about 0.005)");
-    t.number("horizon", &O::horizon, 0.1, 1000.0, "m",
-             "planning horizon: distance to the local goal")
-        .number("replan_interval", &O::replan_interval, 0.01, 1000.0, "s",
-                "replan on a timer at least this often (unless the trajectory ends at the goal)")
-        .number("replan_distance", &O::replan_distance, 0.0, 1000.0, "m",
-                "replan when less than this path is left on a trajectory that does not end at "
-                "the goal")
+    t.include(&O::loop, RecedingHorizonOptions::table())
         .number("goal_tolerance", &O::goal_tolerance, 0.001, 100.0, "m",
                 "the flight ends when the vehicle is this close to the goal")
         .number("time_limit", &O::time_limit, 0.1, 100000.0, "s",
@@ -159,10 +153,6 @@ const ParamTable<FlightOptions>& flyTable() {
             [](O& o, const ParamValue& v) {
               o.start_yaw = parseStartYawText(std::get<std::string>(v));
             })
-        .flag("keep_pois", &O::keep_pois,
-              "keep POIs from one replan to the next (default: clear them before each)")
-        .number("local_goal_search", &O::local_goal_search, 0.0, 100.0, "m",
-                "farthest a blocked local goal is moved to free space")
         .number("stall_time", &O::stall_time, 0.0, 100000.0, "s",
                 "the flight ends as 'stalled' when for this long the vehicle has not come "
                 "stall_progress nearer the goal than ever before; 0: never")
@@ -206,13 +196,7 @@ SimulatedSensor FlightOptions::makeSensor() const {
 }
 
 RecedingHorizonOptions FlightOptions::recedingHorizon() const {
-  RecedingHorizonOptions o;
-  o.horizon = horizon;
-  o.replan_interval = replan_interval;
-  o.replan_distance = replan_distance;
-  o.keep_pois = keep_pois;
-  o.local_goal_search = local_goal_search;
-  o.local_goal_clearance = local_goal_clearance;
+  RecedingHorizonOptions o = loop;
   o.frame_period = 1.0 / sensor_rate_hz;
   return o;
 }

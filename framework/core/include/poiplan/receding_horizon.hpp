@@ -33,6 +33,7 @@
 #include <string>
 
 #include "poiplan/map.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/optimizer.hpp"
 #include "poiplan/searcher.hpp"
 #include "poiplan/sequential_planner.hpp"
@@ -80,6 +81,12 @@ struct RecedingHorizonOptions {
   double local_goal_clearance = 0.0;
   /// [s] between map updates: how long a stop may wait for the next frame's plan.
   double frame_period = 1.0 / 15.0;
+
+  /// horizon, replan_interval, replan_distance, keep_pois and local_goal_search, each stated
+  /// once (param_table.hpp): a host's configuration section include()s it (fly's does).
+  /// local_goal_clearance and frame_period come from the host (the searcher's clearance, the
+  /// sensor's rate).
+  static const ParamTable<RecedingHorizonOptions>& table();
 };
 
 /// The decisions over given components, which must outlive it.

@@ -73,9 +73,10 @@ struct FlightOptions {
   LidarConfig lidar;
   double sensor_rate_hz = 15.0;
   std::uint64_t seed = 1;        ///< sensor noise and LiDAR pattern
-  double horizon = 5.0;          ///< [m] distance to the local goal
-  double replan_interval = 0.5;  ///< [s] timer
-  double replan_distance = 2.0;  ///< [m] replan when less path than this is left
+  /// The replanning rules (horizon, replan_interval, replan_distance, keep_pois,
+  /// local_goal_search; local_goal_clearance: the fly command sets it from the searcher's d_sear
+  /// and the map's voxel, 0: one voxel). frame_period is set by recedingHorizon().
+  RecedingHorizonOptions loop;
   double goal_tolerance = 0.2;   ///< [m]
   double time_limit = 60.0;      ///< [s] of simulated time
   double step = 0.01;            ///< [s] control and log step
@@ -85,15 +86,10 @@ struct FlightOptions {
   YawLimits yaw;                   ///< the heading reference's (max_rate 0: the old step)
   /// [rad] the vehicle's heading at the start; NaN: toward the goal.
   double start_yaw = std::numeric_limits<double>::quiet_NaN();
-  bool keep_pois = false;
-  double local_goal_search = 2.0;  ///< [m] farthest a blocked local goal is moved
   /// [s] The flight ends as kStalled when for this long the vehicle has come no nearer the goal
   /// than stall_progress closer than it ever was (hovering, a goal it cannot reach). 0: never.
   double stall_time = 40.0;
   double stall_progress = 0.5;  ///< [m]
-  /// Clearance [m] a local goal needs in the map; the fly command sets it from the
-  /// searcher's d_sear and the vehicle's radius (0: one voxel).
-  double local_goal_clearance = 0.0;
 
   /// From the configuration's `fly` section. @throw ConfigError for values that do not fit.
   static FlightOptions fromParams(const ParamSet& params);
