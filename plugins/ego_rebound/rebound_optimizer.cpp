@@ -119,7 +119,7 @@ ObstacleTerm pairTerm(const std::vector<std::vector<ReboundPair>>& pairs, double
 namespace {
 /// ego_rebound: each parameter stated once (param_table.hpp).
 const ParamTable<ReboundConfig>& table() {
-  static const ParamTable<ReboundConfig> t = [] {
+  static const ParamTable<ReboundConfig> built = [] {
     ParamTable<LbfgsConfig> solver;  // the shared parameters; the solver keeps its defaults
     includeCommon(solver);
     ParamTable<LocalAstarConfig> detour;
@@ -134,7 +134,7 @@ const ParamTable<ReboundConfig>& table() {
         .include(&ReboundConfig::astar, detour);
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 

@@ -17,14 +17,14 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 namespace {
 /// esdf_map: each parameter stated once (param_table.hpp).
 const ParamTable<EsdfMapConfig>& table() {
-  static const ParamTable<EsdfMapConfig> t = [] {
+  static const ParamTable<EsdfMapConfig> built = [] {
     ParamTable<EsdfMapConfig> t;
     map_common::includeOccupancy(t).number(
         "d_map", &EsdfMapConfig::d_map, std::nullopt, 50.0, "m",
         "truncation of the distance field; <= 0 computes it untruncated over the whole map");
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 

@@ -17,7 +17,7 @@ namespace poiplan::heuristic_map {
 namespace {
 /// heuristic_map: each parameter stated once (param_table.hpp).
 const ParamTable<HeuristicMapConfig>& table() {
-  static const ParamTable<HeuristicMapConfig> t = [] {
+  static const ParamTable<HeuristicMapConfig> built = [] {
     using C = HeuristicMapConfig;
     ParamTable<C> t;
     map_common::includeOccupancy(t)
@@ -32,7 +32,7 @@ const ParamTable<HeuristicMapConfig>& table() {
                  "tree (the measured crossover, docs/maps.md)");
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 

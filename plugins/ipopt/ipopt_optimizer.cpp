@@ -314,7 +314,7 @@ class SplineNlp final : public Ipopt::TNLP {
 namespace {
 /// ipopt: each parameter stated once (param_table.hpp).
 const ParamTable<IpoptConfig>& table() {
-  static const ParamTable<IpoptConfig> t = [] {
+  static const ParamTable<IpoptConfig> built = [] {
     ParamTable<IpoptConfig> t;
     includeCommon(t)
         .number("tol", &IpoptConfig::tol, 1e-12, 1.0, "",
@@ -323,7 +323,7 @@ const ParamTable<IpoptConfig>& table() {
                 "Ipopt stops early at this tolerance after 15 acceptable iterations");
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 

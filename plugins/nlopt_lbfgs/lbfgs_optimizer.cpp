@@ -5,7 +5,7 @@ namespace poiplan::optim {
 namespace {
 /// nlopt_lbfgs: each parameter stated once (param_table.hpp).
 const ParamTable<LbfgsConfig>& table() {
-  static const ParamTable<LbfgsConfig> t = [] {
+  static const ParamTable<LbfgsConfig> built = [] {
     ParamTable<LbfgsConfig> t;
     includeCommon(t)
         .number("ftol_rel", &LbfgsConfig::ftol_rel, 0.0, 1.0, "",
@@ -20,7 +20,7 @@ const ParamTable<LbfgsConfig>& table() {
                 "the paper's solver)");
     return t;
   }();
-  return t;
+  return built;
 }
 
 /// The plugin's defaults: LbfgsConfig's, with our own solver (ego_rebound keeps NLopt's).

@@ -12,12 +12,12 @@ namespace poiplan::point_map {
 namespace {
 /// point_map: the maps' shared parameters only (param_table.hpp).
 const ParamTable<PointMapConfig>& table() {
-  static const ParamTable<PointMapConfig> t = [] {
+  static const ParamTable<PointMapConfig> built = [] {
     ParamTable<PointMapConfig> t;
     map_common::includeOccupancy(t);
     return t;
   }();
-  return t;
+  return built;
 }
 }  // namespace
 
