@@ -67,6 +67,7 @@
 #include "poiplan/error.hpp"
 #include "poiplan/experiments/fly_job.hpp"
 #include "poiplan/experiments/sections.hpp"
+#include "poiplan/param_table.hpp"
 #include "poiplan/plugin_registry.hpp"
 #include "poiplan/sim/flight.hpp"
 #include "poiplan/receding_horizon.hpp"
@@ -152,52 +153,87 @@ struct NodeOptions {
   std::string odom_topic = "odom";
   std::string goal_topic = "/move_base_simple/goal";
   bool use_tf = true;
-  double tf_timeout = 0.05;  ///< [s] wait for a sensor's transform at its stamp
-  /// The sensor's offset from the odometry's body frame, when no TF is available; the sensor's
-  /// S frame (x forward, y left, z up) is then the body's axes.
-  std::vector<double> sensor_offset{0.0, 0.0, 0.0};
-  double setpoint_rate = 50.0;  ///< [Hz]
-  double status_rate = 2.0;     ///< [Hz]
-  double marker_rate = 1.0;     ///< [Hz], only while someone listens
-  double marker_range = 4.0;    ///< [m] half-width of the occupied-voxel box around the vehicle
-  double trajectory_dt = 0.05;  ///< [s] between points of the published trajectory
-  double frame_timeout = 1.0;   ///< [s] without a frame during a flight: brake and hover
+  double tf_timeout = 0.05;
+  poiplan::Vec3 sensor_offset{0.0, 0.0, 0.0};
+  double setpoint_rate = 50.0;
+  double status_rate = 2.0;
+  double marker_rate = 1.0;
+  double marker_range = 4.0;
+  double trajectory_dt = 0.05;
+  double frame_timeout = 1.0;
+
+  /// The private parameters with a value of their own, each stated once (param_table.hpp):
+  /// name, range, unit and meaning here, the default the member's.
+  static const poiplan::ParamTable<NodeOptions>& table() {
+    static const poiplan::ParamTable<NodeOptions> built = [] {
+      using O = NodeOptions;
+      poiplan::ParamTable<O> t;
+      t.text("frame_id", &O::frame_id, {}, "the frame the node plans and publishes in")
+          .text("depth_topic", &O::depth_topic, {}, "depth image (16UC1 mm or 32FC1 m)")
+          .text("camera_info_topic", &O::camera_info_topic, {}, "the depth image's intrinsics")
+          .text("cloud_topic", &O::cloud_topic, {}, "sensor_msgs/PointCloud2, float32 x, y, z")
+          .text("odom_topic", &O::odom_topic, {}, "nav_msgs/Odometry of the body")
+          .text("goal_topic", &O::goal_topic, {}, "geometry_msgs/PoseStamped goals")
+          .flag("use_tf", &O::use_tf, "place sensor messages through TF at their stamp")
+          .number("tf_timeout", &O::tf_timeout, 0.0, 10.0, "s",
+                  "longest wait for a sensor's transform at its stamp")
+          .vec3("sensor_offset", &O::sensor_offset, -100.0, 100.0, "m",
+                "with use_tf false: the sensor's offset from the body, along the body's axes")
+          .number("setpoint_rate", &O::setpoint_rate, 0.1, 10000.0, "Hz", "rate of ~setpoint")
+          .number("status_rate", &O::status_rate, 0.01, 1000.0, "Hz", "rate of ~status")
+          .number("marker_rate", &O::marker_rate, 0.01, 1000.0, "Hz",
+                  "rate of ~markers, only while someone listens")
+          .number("marker_range", &O::marker_range, 0.1, 1000.0, "m",
+                  "half-width of the occupied-voxel box drawn around the vehicle")
+          .number("trajectory_dt", &O::trajectory_dt, 0.001, 10.0, "s",
+                  "between points of the published trajectory")
+          .number("frame_timeout", &O::frame_timeout, 0.01, 1000.0, "s",
+                  "without a frame for this long during a flight: brake and hover");
+      return t;
+    }();
+    return built;
+  }
 
   static NodeOptions fromParams(const ros::NodeHandle& p) {
     NodeOptions o;
     p.getParam("config", o.config_path);
     o.overrides = stringList(p, "overrides");
     o.plugin_path = stringList(p, "plugin_path");
-    p.param("frame_id", o.frame_id, o.frame_id);
-    p.param("depth_topic", o.depth_topic, o.depth_topic);
-    p.param("camera_info_topic", o.camera_info_topic, o.camera_info_topic);
-    p.param("cloud_topic", o.cloud_topic, o.cloud_topic);
-    p.param("odom_topic", o.odom_topic, o.odom_topic);
-    p.param("goal_topic", o.goal_topic, o.goal_topic);
-    p.param("use_tf", o.use_tf, o.use_tf);
-    p.param("tf_timeout", o.tf_timeout, o.tf_timeout);
-    p.param("sensor_offset", o.sensor_offset, o.sensor_offset);
-    p.param("setpoint_rate", o.setpoint_rate, o.setpoint_rate);
-    p.param("status_rate", o.status_rate, o.status_rate);
-    p.param("marker_rate", o.marker_rate, o.marker_rate);
-    p.param("marker_range", o.marker_range, o.marker_range);
-    p.param("trajectory_dt", o.trajectory_dt, o.trajectory_dt);
-    p.param("frame_timeout", o.frame_timeout, o.frame_timeout);
     if (o.config_path.empty())
       throw poiplan::ConfigError(
           "~config: no configuration given; set the node's private parameter 'config' to a "
           "poiplan YAML file (_config:=configs/ros/pillars_depth.yaml, or <param name=\"config\"> "
           "in a launch file)");
-    if (o.sensor_offset.size() != 3)
-      throw poiplan::ConfigError("~sensor_offset: needs 3 numbers [x, y, z] in metres, got " +
-                                 std::to_string(o.sensor_offset.size()));
-    for (const auto& [name, value] :
-         {std::pair{"setpoint_rate", o.setpoint_rate}, std::pair{"status_rate", o.status_rate},
-          std::pair{"marker_rate", o.marker_rate}, std::pair{"trajectory_dt", o.trajectory_dt},
-          std::pair{"frame_timeout", o.frame_timeout}})
-      if (!(value > 0.0))
-        throw poiplan::ConfigError(std::string("~") + name + " = " + std::to_string(value) +
-                                   " must be positive");
+    for (const auto& e : table().entries()) {
+      const std::string& name = e.spec.name;
+      const poiplan::ParamValue d = e.get(o);
+      if (const auto* text = std::get_if<std::string>(&d)) {
+        std::string v = *text;
+        p.param(name, v, v);
+        e.set(o, poiplan::ParamValue(v));
+      } else if (const auto* flag = std::get_if<bool>(&d)) {
+        bool v = *flag;
+        p.param(name, v, v);
+        e.set(o, poiplan::ParamValue(v));
+      } else if (const auto* number = std::get_if<double>(&d)) {
+        double v = *number;
+        p.param(name, v, v);
+        e.set(o, poiplan::ParamValue(v));
+      } else if (const auto* vec = std::get_if<poiplan::Vec3>(&d)) {
+        std::vector<double> v{vec->x(), vec->y(), vec->z()};
+        p.param(name, v, v);
+        if (v.size() != 3)
+          throw poiplan::ConfigError("~" + name + ": needs 3 numbers [x, y, z], got " +
+                                     std::to_string(v.size()));
+        e.set(o, poiplan::ParamValue(poiplan::Vec3(v[0], v[1], v[2])));
+      }
+    }
+    try {
+      table().check(o, "poiplan_node");
+    } catch (const poiplan::ParamError& e) {
+      throw poiplan::ConfigError(std::string(e.what()) + "; fix the private parameter ~" +
+                                 e.key());
+    }
     return o;
   }
 };
@@ -401,7 +437,7 @@ class PlannerNode {
   std::optional<Eigen::Isometry3d> fallbackSensorPose() const {
     if (!T_W_B_) return std::nullopt;
     Eigen::Isometry3d T = *T_W_B_;
-    T.translate(Vec3(options_.sensor_offset[0], options_.sensor_offset[1], options_.sensor_offset[2]));
+    T.translate(options_.sensor_offset);
     return T;
   }
 
