@@ -19,5 +19,11 @@ function(poiplan_add_test NAME)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${NAME} ${ARG_SOURCES})
   target_link_libraries(${NAME} PRIVATE poiplan_test_support poiplan_warnings ${ARG_LIBRARIES})
-  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # NO_PRETTY_VALUES (CMake 3.18), as the contract suites: a parameterised case is named by
+  # its suite's own name generator, without gtest's "# GetParam() = ..." comment.
+  set(pretty "")
+  if(NOT CMAKE_VERSION VERSION_LESS 3.18)
+    set(pretty NO_PRETTY_VALUES)
+  endif()
+  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 ${pretty} PROPERTIES TIMEOUT 300)
 endfunction()
