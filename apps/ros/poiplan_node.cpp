@@ -248,7 +248,7 @@ class PlannerNode {
         options_(std::move(options)),
         vehicle_(config.vehicle()),
         components_(poiplan::buildComponents(config, registry)),
-        fly_(poiplan::experiments::flightOptions(config, components_.map->resolution())),
+        fly_(poiplan::experiments::flightOptions(config, *components_.map, *components_.searcher)),
         bounds_(poiplan::sim::sceneBounds(config.section("scene"))),
         loop_(makeLoop(config)),
         t_base_(ros::Time::now()),

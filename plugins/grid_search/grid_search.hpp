@@ -59,6 +59,7 @@ class GridSearch {
   GridSearch(Algorithm algorithm, GridSearchConfig config, const Vehicle& vehicle);
   SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline);
+  const GridSearchConfig& config() const { return config_; }
   /// The grid path only (cell centres; first and last replaced by start.p and goal.p), for
   /// tests comparing A* and JPS; `cost` is its length in metres.
   SearchResult searchGridPath(const MapQueries& map, const State& start, const State& goal,

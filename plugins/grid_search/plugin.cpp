@@ -14,6 +14,7 @@ class GridSearcher final : public Searcher {
                       const Deadline& deadline) override {
     return search_.search(map, start, goal, deadline);
   }
+  double clearance() const override { return search_.config().common.d_sear; }
 
  private:
   GridSearch search_;

@@ -13,6 +13,7 @@ class HybridAStarSearcher final : public Searcher {
                       const Deadline& deadline) override {
     return search_.search(map, start, goal, deadline);
   }
+  double clearance() const override { return search_.config().common.d_sear; }
 
  private:
   HybridAStar search_;

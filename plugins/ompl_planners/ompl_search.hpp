@@ -55,6 +55,7 @@ class OmplSearch {
   OmplSearch& operator=(const OmplSearch&) = delete;
   SearchResult search(const MapQueries& map, const State& start, const State& goal,
                       const Deadline& deadline);
+  const OmplConfig& config() const { return config_; }
 
  private:
   OmplConfig config_;

@@ -89,10 +89,19 @@ void appendNumber(std::string& out, double v, int decimals) {
 
 }  // namespace
 
-FlightOptions flightOptions(const Configuration& config, double map_resolution) {
+FlightOptions flightOptions(const Configuration& config, const Map& map, const Searcher& searcher) {
   FlightOptions options = FlightOptions::fromParams(config.section("fly"));
-  const ParamSet& sp = config.searcher().params;
-  if (sp.has("d_sear")) options.loop.local_goal_clearance = sp.getDouble("d_sear") + map_resolution;
+  const std::string name = "searcher '" + config.searcher().plugin + "'";
+  double clearance = 0.0;
+  try {
+    clearance = searcher.clearance();
+  } catch (const std::exception& e) {
+    throw PluginError(name + " threw in clearance(): " + e.what());
+  }
+  if (!std::isfinite(clearance) || clearance < 0.0)
+    throw PluginError(name + " declares the clearance " + formatValue(ParamValue(clearance)) +
+                      " m; it must be finite and >= 0 (0: none)");
+  if (clearance > 0.0) options.loop.local_goal_clearance = clearance + map.resolution();
   return options;
 }
 
@@ -106,7 +115,7 @@ FlightRun runFlight(const Configuration& config, const PluginRegistry& registry)
   run.searcher = std::move(components.searcher);
   run.optimizer = std::move(components.optimizer);
   const double resolution = run.map->resolution();
-  run.options = flightOptions(config, resolution);
+  run.options = flightOptions(config, *run.map, *run.searcher);
 
   run.world = std::make_shared<FlightWorld>(makeScene(config.section("scene"), config.section("query")));
   const FlightWorld& world = *run.world;

@@ -39,6 +39,10 @@ class Searcher : public Component {
   ~Searcher() override;
   virtual SearchResult search(const MapQueries& map, const State& start, const State& goal,
                               const Deadline& deadline) = 0;
+  /// The clearance [m] the searcher keeps every sample of its trajectory from obstacles in the
+  /// map (the paper's d_sear), and so asks of a start and a goal: a host that picks goals for it
+  /// (a receding horizon's local goal) keeps at least this. 0: it declares none.
+  virtual double clearance() const { return 0.0; }
 };
 
 }  // namespace poiplan

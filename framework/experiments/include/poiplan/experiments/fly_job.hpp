@@ -28,10 +28,11 @@ struct FlightRun {
   FlightResult result;
 };
 
-/// The `fly` section's options with the local goal's clearance the configuration's searcher
-/// needs: a searcher refuses a goal closer than d_sear (the common name) to an obstacle, so a
-/// local goal keeps d_sear plus one voxel of `map_resolution`. `poiplan fly` and the ROS node.
-FlightOptions flightOptions(const Configuration& config, double map_resolution);
+/// The `fly` section's options with the local goal's clearance the searcher needs: a searcher
+/// refuses a goal closer than its clearance() to an obstacle, so a local goal keeps that plus
+/// one voxel of the map's resolution. `poiplan fly` and the ROS node.
+/// @throw PluginError when the searcher's clearance() is not finite and >= 0.
+FlightOptions flightOptions(const Configuration& config, const Map& map, const Searcher& searcher);
 
 /// Builds the scene, the plugins and the options from a configuration (the `fly`
 /// section for the flight, query.start/goal or the first random pair) and flies.
