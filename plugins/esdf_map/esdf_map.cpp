@@ -162,9 +162,13 @@ void EsdfMap::shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shif
 bool EsdfMap::isInflatedOccupied(const Vec3& p_W) const {
   const std::uint32_t i = occupancyGrid().grid().indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
-  if (inflationSq() == 0) return occupancyGrid().isOccupied(i);
-  const double d = distance_[i] / config_.occupancy.resolution;
-  return d * d <= inflationSq() + 1e-3;
+  return inflatedAt(i);
+}
+
+void EsdfMap::inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                                     std::uint8_t* out) const {
+  occupancyGrid().grid().forEachBlockVoxel(first_W, resolution(), size, out,
+                                           [this](std::uint32_t i) { return inflatedAt(i); });
 }
 
 DistanceResult EsdfMap::distance(const Vec3& p_W) const {

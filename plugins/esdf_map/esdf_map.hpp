@@ -61,6 +61,10 @@ class EsdfMap final : public map_common::OccupancyMap {
   void reset(const Box3& bounds_W) override;
 
   bool isInflatedOccupied(const Vec3& p_W) const override;
+  /// Reads the band's rows directly (VoxelGrid::forEachBlockVoxel): the same answers as
+  /// isInflatedOccupied at every point, at a few instructions a voxel.
+  void inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                              std::uint8_t* out) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
 
@@ -73,6 +77,12 @@ class EsdfMap final : public map_common::OccupancyMap {
   std::size_t lastRecomputedVoxels() const { return last_recomputed_; }
 
  private:
+  /// isInflatedOccupied of voxel `index`: occupied, or its distance within the inflation.
+  bool inflatedAt(std::uint32_t index) const {
+    if (inflationSq() == 0) return occupancyGrid().isOccupied(index);
+    const double d = distance_[index] / config_.occupancy.resolution;
+    return d * d <= inflationSq() + 1e-3;
+  }
   void applyChanges(const map_common::OccupancyChanges& changes) override;
   void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
   /// Recomputes the field over voxels [lo, hi] (inclusive), reading obstacles in [in_lo, in_hi].

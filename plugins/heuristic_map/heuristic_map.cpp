@@ -123,8 +123,13 @@ void HeuristicMap::shiftLayers(const map_common::VoxelGrid&, const Vec3i& shift)
 bool HeuristicMap::isInflatedOccupied(const Vec3& p_W) const {
   const std::uint32_t i = occupancyGrid().grid().indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
-  const DistanceBand::Cell& c = band_.cell(i);
-  return c.known() && c.sqDistance() <= inflationSq();
+  return inflatedAt(i);
+}
+
+void HeuristicMap::inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                                          std::uint8_t* out) const {
+  occupancyGrid().grid().forEachBlockVoxel(first_W, resolution(), size, out,
+                                           [this](std::uint32_t i) { return inflatedAt(i); });
 }
 
 bool HeuristicMap::queryCell(const Vec3& p_W, QueryCell* q) const {

@@ -61,6 +61,10 @@ class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
 
   void reset(const Box3& bounds_W) override;
   bool isInflatedOccupied(const Vec3& p_W) const override;
+  /// Reads the band's rows directly (VoxelGrid::forEachBlockVoxel): the same answers as
+  /// isInflatedOccupied at every point, at a few instructions a voxel.
+  void inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                              std::uint8_t* out) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   DistanceResult longTermDistance(const Vec3& p_W) const override;
   std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
@@ -84,6 +88,11 @@ class HeuristicMap final : public map_common::OccupancyMap, public PoiMemory {
   const PoiSet& pois() const { return pois_; }
 
  private:
+  /// isInflatedOccupied of voxel `index`: in the band within the inflation radius.
+  bool inflatedAt(std::uint32_t index) const {
+    const DistanceBand::Cell& c = band_.cell(index);
+    return c.known() && c.sqDistance() <= inflationSq();
+  }
   struct BandHit {
     double distance = 0.0;  ///< [m]
     Vec3 obstacle{Vec3::Zero()};

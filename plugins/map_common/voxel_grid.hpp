@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "poiplan/types.hpp"
 
@@ -129,6 +130,56 @@ class VoxelGrid {
         if (keep_lo > 0) f(y, z, 0, keep_lo - 1);
         if (keep_hi < nx - 1) f(y, z, keep_hi + 1, nx - 1);
       }
+  }
+  /// The block of points first_W + step * (i, j, k), 0 <= i < size.x() (fastest), j <
+  /// size.y(), k < size.z() (MapQueries::inflatedOccupancyBlock's order): out[n] = f(index of
+  /// the voxel holding point n), and 0 for a point outside the grid or not finite. Each point is
+  /// computed, and its voxel found, with the very operations of indexOf(first_W + step *
+  /// Vec3(i, j, k)), so the voxels are exactly indexOf's, first_W on a voxel centre or not;
+  /// but the coordinate along an axis depends on one of i, j, k only, so it is computed once
+  /// per axis position, and a row costs a table read and an add per point. Nothing is written
+  /// when a size is not positive.
+  template <class F>
+  void forEachBlockVoxel(const Vec3& first_W, double step, const Vec3i& size, std::uint8_t* out,
+                         F&& f) const {
+    if (size.x() <= 0 || size.y() <= 0 || size.z() <= 0) return;
+    std::vector<int> axes[3];  // per axis position: the voxel coordinate, -1 outside
+    for (int a = 0; a < 3; ++a) {
+      axes[a].resize(static_cast<std::size_t>(size[a]));
+      for (int t = 0; t < size[a]; ++t) {
+        const double u = (first_W[a] + step * double(t) - origin_[a]) * inv_resolution_;
+        axes[a][static_cast<std::size_t>(t)] = u >= 0.0 && u < dims_[a] ? int(u) : -1;
+      }
+    }
+    const int* xs = axes[0].data();
+    const std::size_t nx = static_cast<std::size_t>(size.x());
+    for (int k = 0; k < size.z(); ++k) {
+      const int z = axes[2][static_cast<std::size_t>(k)];
+      for (int j = 0; j < size.y(); ++j, out += nx) {
+        const int y = axes[1][static_cast<std::size_t>(j)];
+        if (z < 0 || y < 0) {
+          std::fill(out, out + nx, std::uint8_t(0));
+          continue;
+        }
+        // index(x, y, z) = row + x, less size_ once it reaches size_ (the seam).
+        const std::size_t row =
+            std::size_t(dims_.x()) * (std::size_t(y) + std::size_t(dims_.y()) * std::size_t(z)) +
+            ring_;
+        if (ring_ == 0) {
+          for (std::size_t i = 0; i < nx; ++i)
+            out[i] = xs[i] < 0 ? 0 : f(std::uint32_t(row + std::size_t(xs[i])));
+        } else {
+          for (std::size_t i = 0; i < nx; ++i) {
+            if (xs[i] < 0) {
+              out[i] = 0;
+              continue;
+            }
+            const std::size_t v = row + std::size_t(xs[i]);
+            out[i] = f(std::uint32_t(v >= size_ ? v - size_ : v));
+          }
+        }
+      }
+    }
   }
   /// Calls f(first, count) for the one or two runs of consecutive indices that hold voxels x0
   /// to x1 of row (y, z) (two when the row crosses the seam).

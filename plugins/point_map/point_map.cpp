@@ -98,12 +98,25 @@ bool PointMap::isInflatedOccupied(const Vec3& p_W) const {
   const map_common::VoxelGrid& g = occupancyGrid().grid();
   const std::uint32_t i = g.indexOf(p_W);
   if (i == map_common::kNoVoxel) return false;
-  if (inflationSq() == 0) return occupancyGrid().isOccupied(i);
-  const Vec3 c = g.centre(i);
+  return inflatedAt(i);
+}
+
+bool PointMap::inflatedAt(std::uint32_t index) const {
+  if (inflationSq() == 0) return occupancyGrid().isOccupied(index);
+  const map_common::VoxelGrid& g = occupancyGrid().grid();
+  const Vec3 c = g.centre(index);
   const auto o = nearest(c);
   if (!o) return false;
   const double sq = (c - *o).squaredNorm() / (g.resolution() * g.resolution());
   return sq <= inflationSq() + 1e-6;
+}
+
+void PointMap::inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                                      std::uint8_t* out) const {
+  // Without inflation a row read; with it, one nearest-neighbour search per voxel as before
+  // (no virtual call or bounds test, though).
+  occupancyGrid().grid().forEachBlockVoxel(first_W, resolution(), size, out,
+                                           [this](std::uint32_t i) { return inflatedAt(i); });
 }
 
 DistanceResult PointMap::distance(const Vec3& p_W) const {

@@ -42,6 +42,10 @@ class PointMap final : public map_common::OccupancyMap {
   void reset(const Box3& bounds_W) override;
 
   bool isInflatedOccupied(const Vec3& p_W) const override;
+  /// Reads the band's rows directly (VoxelGrid::forEachBlockVoxel): the same answers as
+  /// isInflatedOccupied at every point, at a few instructions a voxel.
+  void inflatedOccupancyBlock(const Vec3& first_W, const Vec3i& size,
+                              std::uint8_t* out) const override;
   DistanceResult distance(const Vec3& p_W) const override;
   std::optional<Vec3> closestObstacle(const Vec3& p_W) const override;
 
@@ -49,6 +53,9 @@ class PointMap final : public map_common::OccupancyMap {
   MapStats stats() const override;
 
  private:
+  /// isInflatedOccupied of voxel `index`: occupied, or its centre within the inflation of the
+  /// nearest occupied voxel centre.
+  bool inflatedAt(std::uint32_t index) const;
   void applyChanges(const map_common::OccupancyChanges& changes) override;
   void shiftLayers(const map_common::VoxelGrid& before, const Vec3i& shift) override;
   /// The nearest occupied voxel centre to p within the grid.

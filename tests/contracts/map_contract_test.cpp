@@ -127,8 +127,10 @@ class MapContract : public ::testing::TestWithParam<std::string> {
     return p;
   }
   PluginPtr<Map> make(const ParamSet& p) const { return registry().makeMap(plugin(), p, {}); }
-  PluginPtr<Map> make() const {
-    auto m = make(params());
+  PluginPtr<Map> make() const { return makeReset(params()); }
+  /// A map with parameters `p`, reset as make() resets it.
+  PluginPtr<Map> makeReset(const ParamSet& p) const {
+    auto m = make(p);
     // The rolling window starts centred on the larger box: offset by one brick, on kBounds.
     m->reset(rollingVariant() ? Box3(kBounds.min() - Vec3(0.8, 0, 0), kBounds.max()) : kBounds);
     if (!m->bounds().isApprox(kBounds))
@@ -532,6 +534,98 @@ TEST_P(MapContract, InflationCoversOneVoxelByDefault) {
     }
     EXPECT_FALSE(m->isInflatedOccupied(c + kRes * Vec3(1, 1, 0)));  // sqrt(2) voxels
     EXPECT_EQ(m->occupancy(c + kRes * Vec3::UnitX()), Occupancy::kUnknown);
+  });
+}
+
+// MapQueries::inflatedOccupancyBlock against isInflatedOccupied at each point of the block:
+// random blocks inside, across and beyond the bounds, from voxel centres and from points off
+// them, on a scene of obstacles partly cleared by frames, with the default inflation and a
+// larger one.
+TEST_P(MapContract, InflatedOccupancyBlockEqualsThePointCalls) {
+  contract::guarded(who(), [&] {
+    std::mt19937 rng(29);
+    const ParamSchema& schema = registry().find(PluginKind::kMap, plugin()).descriptor.schema;
+    for (const double inflation : {0.0, 0.22}) {
+      ParamSet p = params();
+      if (inflation > 0.0) contract::setIfDeclared(schema, &p, "inflation", inflation);
+      const auto m = makeReset(p);
+      const std::string setting =
+          inflation > 0.0 ? "inflation " + num(inflation, 2) + " m" : "default inflation";
+      const PointList obstacles = centresOf(randomVoxels(rng, 40, 80));
+      m->insertObstacles(obstacles);
+      const Vec3 sensor(1.65, 1.25, 0.85);
+      SensorFrame f;
+      f.T_W_S.translation() = sensor;
+      f.max_range = 10.0;
+      for (std::size_t i = 0; i < obstacles.size(); i += 3)
+        f.points_W.push_back(sensor + (obstacles[i] - sensor).normalized() * 12.0);
+      for (int k = 0; k < 5; ++k) m->insertFrame(f);
+
+      const double r = m->resolution();
+      std::uniform_int_distribution<int> vx(-8, 39), vy(-8, 31), vz(-8, 23), extent(1, 14),
+          kind(0, 5);
+      std::uniform_real_distribution<double> off(-0.5, 0.5);
+      RuleTally same(breach("inflatedOccupancyBlock answers isInflatedOccupied at each point of "
+                            "the block (" + setting + ")"));
+      RuleTally bytes(breach("inflatedOccupancyBlock writes size.prod() bytes of 0 or 1 (" +
+                             setting + ")"));
+      std::size_t occupied = 0, free_inside = 0, outside = 0;
+      constexpr std::uint8_t kUntouched = 0xa5;
+      constexpr std::size_t kGuard = 16;
+      for (int b = 0; b < 400; ++b) {
+        const Vec3i size(extent(rng), extent(rng), extent(rng));
+        // The centre of voxel v (inside the box or up to 8 voxels beyond it), or a point off
+        // a centre by up to half a voxel per axis (1 block in 3), or on a voxel face.
+        const Vec3i v(vx(rng), vy(rng), vz(rng));
+        Vec3 first = (v.cast<double>() + Vec3::Constant(0.5)) * r;
+        const int k = kind(rng);
+        if (k < 2) first += r * Vec3(off(rng), off(rng), off(rng));
+        if (k == 2) first = v.cast<double>() * r;
+        const std::size_t n = static_cast<std::size_t>(size.prod());
+        std::vector<std::uint8_t> out(n + kGuard, kUntouched);
+        m->inflatedOccupancyBlock(first, size, out.data());
+        const auto block = [&] { return "the block of " + std::to_string(size.x()) + " x " +
+                                        std::to_string(size.y()) + " x " +
+                                        std::to_string(size.z()) + " from " + str(first); };
+        std::size_t q = 0;
+        for (int z = 0; z < size.z(); ++z)
+          for (int y = 0; y < size.y(); ++y)
+            for (int x = 0; x < size.x(); ++x, ++q) {
+              const Vec3 pt = first + r * Vec3(x, y, z);
+              const bool want = m->isInflatedOccupied(pt);
+              bytes.check(out[q] <= 1, [&] {
+                return block() + ": byte " + std::to_string(q) + " is " + std::to_string(out[q]);
+              });
+              same.check((out[q] != 0) == want, [&] {
+                return block() + ", point (" + std::to_string(x) + ", " + std::to_string(y) +
+                       ", " + std::to_string(z) + ") at " + str(pt) + ": the block says " +
+                       (out[q] ? "occupied" : "free") + ", isInflatedOccupied " +
+                       (want ? "occupied" : "free");
+              });
+              if (!kBounds.contains(pt)) ++outside;
+              else if (want) ++occupied;
+              else ++free_inside;
+            }
+        for (std::size_t g = n; g < out.size(); ++g)
+          bytes.check(out[g] == kUntouched,
+                      [&] { return block() + ": wrote beyond its " + std::to_string(n) + " bytes"; });
+      }
+      // The blocks saw both answers inside and points outside.
+      EXPECT_GT(occupied, 500u) << setting;
+      EXPECT_GT(free_inside, 500u) << setting;
+      EXPECT_GT(outside, 1000u) << setting;
+      // A block of no points writes nothing; one from a point that is not finite answers as
+      // isInflatedOccupied there.
+      std::vector<std::uint8_t> out(8, kUntouched);
+      m->inflatedOccupancyBlock(Vec3(1, 1, 1), Vec3i(0, 3, 3), out.data());
+      bytes.check(out[0] == kUntouched, [&] { return std::string("a block of 0 x 3 x 3 wrote"); });
+      const Vec3 nan_first(std::nan(""), 1, 1);
+      m->inflatedOccupancyBlock(nan_first, Vec3i(2, 2, 2), out.data());
+      for (int q = 0; q < 8; ++q)
+        same.check((out[q] != 0) == m->isInflatedOccupied(
+                                        nan_first + r * Vec3(q % 2, (q / 2) % 2, q / 4)),
+                   [&] { return "the block from (nan, 1, 1), point " + std::to_string(q); });
+    }
   });
 }
 
