@@ -67,23 +67,75 @@ double FreePathField::octile(const Vec3i& a, const Vec3i& b) const {
 double FreePathField::octileToGoal(const Vec3& p) const { return octile(voxelOf(p), goal_voxel_); }
 
 std::uint8_t FreePathField::readMask(const MapQueries& map, const Vec3i& cell) {
-  std::uint8_t m = 0;
+  // The cell's voxels inside the map, in one block.
   const Vec3i v0 = (first_ + cell) * k_;
-  const bool inside = (v0.array() >= 0).all() && ((v0.array() + k_) <= map_voxels_.array()).all();
-  const Vec3 c0 = map_origin_ + (v0.cast<double>() + Vec3::Constant(0.5)) * r_;
-  int bit = 0;
-  for (int z = 0; z < k_; ++z)
-    for (int y = 0; y < k_; ++y)
-      for (int x = 0; x < k_; ++x, ++bit) {
-        if (!inside) {
-          const Vec3i v = v0 + Vec3i(x, y, z);
-          if ((v.array() < 0).any() || (v.array() >= map_voxels_.array()).any()) continue;
-        }
-        ++stats_.voxel_queries;
-        if (!map.isInflatedOccupied(c0 + Vec3(x, y, z) * r_))
-          m |= static_cast<std::uint8_t>(1u << bit);
-      }
+  const Vec3i lo = v0.cwiseMax(Vec3i::Zero());
+  const Vec3i hi = (v0 + Vec3i::Constant(k_)).cwiseMin(map_voxels_);
+  if ((hi.array() <= lo.array()).any()) return 0;
+  std::uint8_t free_of[8];
+  const Vec3i size = hi - lo;
+  map.inflatedOccupancyBlock(map_origin_ + (lo.cast<double>() + Vec3::Constant(0.5)) * r_, size,
+                             free_of);
+  stats_.voxel_queries += static_cast<std::size_t>(size.prod());
+  std::uint8_t m = 0;
+  std::size_t n = 0;
+  for (int z = lo.z(); z < hi.z(); ++z)
+    for (int y = lo.y(); y < hi.y(); ++y)
+      for (int x = lo.x(); x < hi.x(); ++x, ++n)
+        if (!free_of[n])
+          m |= static_cast<std::uint8_t>(1u << ((x - v0.x()) + k_ * (y - v0.y()) +
+                                                k_ * k_ * (z - v0.z())));
   return m;
+}
+
+void FreePathField::readAllMasks(const MapQueries& map) {
+  // The region's voxels inside the map; a cell's voxels outside it stay out of its mask.
+  Vec3i lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, first_[a] * k_);
+    hi[a] = std::min(map_voxels_[a], (first_[a] + dims_[a]) * k_);
+  }
+  std::fill(mask_.begin(), mask_.end(), std::uint16_t(0));
+  if ((hi.array() <= lo.array()).any()) return;
+  const int nx = hi.x() - lo.x(), ny = hi.y() - lo.y();
+  // Per x and per y of the block: the cell's offset in mask_ and the voxel's bit in the cell.
+  std::vector<std::size_t> cell_x(static_cast<std::size_t>(nx)), cell_y(static_cast<std::size_t>(ny));
+  std::vector<int> bit_x(static_cast<std::size_t>(nx)), bit_y(static_cast<std::size_t>(ny));
+  for (int x = 0; x < nx; ++x) {
+    cell_x[static_cast<std::size_t>(x)] = static_cast<std::size_t>((lo.x() + x) / k_ - first_.x());
+    bit_x[static_cast<std::size_t>(x)] = (lo.x() + x) % k_;
+  }
+  for (int y = 0; y < ny; ++y) {
+    cell_y[static_cast<std::size_t>(y)] =
+        static_cast<std::size_t>((lo.y() + y) / k_ - first_.y()) * static_cast<std::size_t>(dims_.x());
+    bit_y[static_cast<std::size_t>(y)] = k_ * ((lo.y() + y) % k_);
+  }
+  const std::size_t layer = static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y());
+  block_.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(k_));
+  // One layer of cells (k voxel layers) per call.
+  for (int cz = 0; cz < dims_.z(); ++cz) {
+    const int z0 = std::max(lo.z(), (first_.z() + cz) * k_);
+    const int z1 = std::min(hi.z(), (first_.z() + cz + 1) * k_);
+    if (z1 <= z0) continue;
+    map.inflatedOccupancyBlock(
+        map_origin_ + (Vec3(lo.x(), lo.y(), z0) + Vec3::Constant(0.5)) * r_,
+        Vec3i(nx, ny, z1 - z0), block_.data());
+    stats_.voxel_queries += static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+                            static_cast<std::size_t>(z1 - z0);
+    std::uint16_t* masks = mask_.data() + static_cast<std::size_t>(cz) * layer;
+    const std::uint8_t* occupied = block_.data();
+    for (int z = z0; z < z1; ++z) {
+      const int bit_z = k_ * k_ * (z % k_);
+      for (int y = 0; y < ny; ++y, occupied += nx) {
+        std::uint16_t* row = masks + cell_y[static_cast<std::size_t>(y)];
+        const int bit_yz = bit_y[static_cast<std::size_t>(y)] + bit_z;
+        for (int x = 0; x < nx; ++x)
+          if (!occupied[x])
+            row[cell_x[static_cast<std::size_t>(x)]] |=
+                static_cast<std::uint16_t>(1u << (bit_x[static_cast<std::size_t>(x)] + bit_yz));
+      }
+    }
+  }
 }
 
 void FreePathField::build(const MapQueries& map, const Vec3& start, const Vec3& goal,
@@ -137,6 +189,9 @@ void FreePathField::build(const MapQueries& map, const Vec3& start, const Vec3& 
     const Vec3i gl = goal_voxel_ - (first_ + gc) * k_;
     const int goal_bit = gl.x() + k_ * gl.y() + k_ * k_ * gl.z();
     if (mask_[g] & (1u << goal_bit)) {
+      // The Dijkstra floods the region (all of it but what walls enclose), so every cell is
+      // read, in bulk: far fewer instructions a voxel than the goal cell's read alone.
+      readAllMasks(map);
       const auto& reach = reachTable().reach[static_cast<std::size_t>(k_ - 1)];
       const float step[4] = {0.0f, static_cast<float>(h), static_cast<float>(h * std::sqrt(2.0)),
                              static_cast<float>(h * std::sqrt(3.0))};

@@ -12,9 +12,10 @@
 //
 // Cells: cubes of k = cell_voxels voxels (k = 1 or 2), aligned with the voxels, over the
 // query's region (the start/goal box grown by `margin`, clipped to the map). Each cell keeps the
-// free mask of its k^3 voxels (read on first touch). The edge from cell A to a 26-neighbour B
-// is OPEN when some free voxel of A is 26-adjacent to some free voxel of B. With k = 2 every two
-// voxels of a cell are 26-adjacent, so the cells a free walk visits form an open cell walk and,
+// free mask of its k^3 voxels (all read in bulk, MapQueries::inflatedOccupancyBlock, once the
+// goal's voxel is known free). The edge from cell A to a 26-neighbour B is OPEN when some free
+// voxel of A is 26-adjacent to some free voxel of B. With k = 2 every two voxels of a cell
+// are 26-adjacent, so the cells a free walk visits form an open cell walk and,
 // conversely, an open cell walk holds a free voxel walk: the cells see exactly the fine grid's
 // connectivity, a cell straddling a wall cannot join its two sides unless a voxel path does
 // (the first field's leak). D(c) = the shortest open cell walk from c to the goal's cell, steps
@@ -56,7 +57,7 @@ struct FreePathFieldConfig {
 struct FreePathFieldStats {
   std::size_t cells = 0;          ///< cells in the region
   std::size_t reached = 0;        ///< cells the Dijkstra settled
-  std::size_t voxel_queries = 0;  ///< isInflatedOccupied calls
+  std::size_t voxel_queries = 0;  ///< voxels read (MapQueries::inflatedOccupancyBlock points)
   double build_ms = 0.0;
 };
 
@@ -87,7 +88,10 @@ class FreePathField {
   Vec3i voxelOf(const Vec3& p) const;
   double octile(const Vec3i& a, const Vec3i& b) const;
   double exitBound(const Vec3i& v) const;
+  /// The free mask of one cell (MapQueries::inflatedOccupancyBlock over its voxels in the map).
   std::uint8_t readMask(const MapQueries& map, const Vec3i& cell);
+  /// The free masks of every cell of the region, one layer of cells per block read.
+  void readAllMasks(const MapQueries& map);
 
   double r_ = 0.1;
   int k_ = 2;
@@ -104,6 +108,7 @@ class FreePathField {
   /// Open faces: axis and the face plane's coordinate in voxel units (from the map origin).
   std::vector<std::pair<int, double>> open_faces_;
   FreePathFieldStats stats_;
+  std::vector<std::uint8_t> block_;  ///< readAllMasks: one layer of cells' inflated occupancy
 };
 
 }  // namespace poiplan::search
