@@ -750,6 +750,47 @@ BENCHMARK(BM_MapDistanceQuery)
     ->Args({kPoint, 1})
     ->Args({kPoint, 0});
 
+/// Inflated occupancy of a 20 x 20 x 4 m block of the medium forest (200 x 200 x 40 voxels,
+/// 1.6 M), as a searcher's field reads it: range(1) = 1 through one
+/// MapQueries::inflatedOccupancyBlock call per layer of 2 voxels, 0 through one
+/// isInflatedOccupied call per voxel (the interface's default). Counter per_voxel [s].
+void BM_MapInflatedBlock(benchmark::State& state) {
+  const auto map = makeMap(int(state.range(0)), 0.5);
+  map->reset(forest().bounds);
+  map->insertObstacles(forest().points);
+  const MapQueries& q = *map;
+  const Vec3i size(200, 200, 2);
+  const Vec3 first = q.voxelCenter(Vec3(-10.0, -10.0, 0.0));
+  const double r = q.resolution();
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(size.prod()));
+  std::size_t occupied = 0;
+  for (auto _ : state)
+    for (int layer = 0; layer < 20; ++layer) {
+      const Vec3 f = first + Vec3(0.0, 0.0, 2.0 * layer * r);
+      if (state.range(1)) {
+        q.inflatedOccupancyBlock(f, size, out.data());
+      } else {
+        std::size_t n = 0;
+        for (int k = 0; k < size.z(); ++k)
+          for (int j = 0; j < size.y(); ++j)
+            for (int i = 0; i < size.x(); ++i)
+              out[n++] = q.isInflatedOccupied(f + r * Vec3(i, j, k)) ? 1 : 0;
+      }
+      benchmark::DoNotOptimize(out.data());
+      occupied += out[static_cast<std::size_t>(layer) * 997 % out.size()];
+    }
+  benchmark::DoNotOptimize(occupied);
+  // Voxels per second, inverted: the time per voxel.
+  const double voxels = 20.0 * static_cast<double>(size.prod());
+  state.counters["per_voxel"] = benchmark::Counter(
+      voxels, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::string(kindName(int(state.range(0)))) +
+                 (state.range(1) ? ", block" : ", point calls"));
+}
+BENCHMARK(BM_MapInflatedBlock)
+    ->ArgsProduct({{kHeuristic, kEsdf}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
 /// The closest occupied voxel within r (the planner's POIs out to d_opt, issue 12), at points
 /// along random straight lines at flight height, as the planner samples trajectories.
 /// Arguments: r [cm], 1 = only points outside the 0.5 m band (where the bricks are needed).
