@@ -607,8 +607,9 @@ TEST_P(MapContract, InflatedOccupancyBlockEqualsThePointCalls) {
               else ++free_inside;
             }
         for (std::size_t g = n; g < out.size(); ++g)
-          bytes.check(out[g] == kUntouched,
-                      [&] { return block() + ": wrote beyond its " + std::to_string(n) + " bytes"; });
+          bytes.check(out[g] == kUntouched, [&] {
+            return block() + ": wrote beyond its " + std::to_string(n) + " bytes";
+          });
       }
       // The blocks saw both answers inside and points outside.
       EXPECT_GT(occupied, 500u) << setting;

@@ -99,19 +99,20 @@ void FreePathField::readAllMasks(const MapQueries& map) {
   if ((hi.array() <= lo.array()).any()) return;
   const int nx = hi.x() - lo.x(), ny = hi.y() - lo.y();
   // Per x and per y of the block: the cell's offset in mask_ and the voxel's bit in the cell.
-  std::vector<std::size_t> cell_x(static_cast<std::size_t>(nx)), cell_y(static_cast<std::size_t>(ny));
-  std::vector<int> bit_x(static_cast<std::size_t>(nx)), bit_y(static_cast<std::size_t>(ny));
+  using Size = std::size_t;
+  std::vector<Size> cell_x(static_cast<Size>(nx)), cell_y(static_cast<Size>(ny));
+  std::vector<int> bit_x(static_cast<Size>(nx)), bit_y(static_cast<Size>(ny));
   for (int x = 0; x < nx; ++x) {
-    cell_x[static_cast<std::size_t>(x)] = static_cast<std::size_t>((lo.x() + x) / k_ - first_.x());
-    bit_x[static_cast<std::size_t>(x)] = (lo.x() + x) % k_;
+    cell_x[static_cast<Size>(x)] = static_cast<Size>((lo.x() + x) / k_ - first_.x());
+    bit_x[static_cast<Size>(x)] = (lo.x() + x) % k_;
   }
   for (int y = 0; y < ny; ++y) {
-    cell_y[static_cast<std::size_t>(y)] =
-        static_cast<std::size_t>((lo.y() + y) / k_ - first_.y()) * static_cast<std::size_t>(dims_.x());
-    bit_y[static_cast<std::size_t>(y)] = k_ * ((lo.y() + y) % k_);
+    cell_y[static_cast<Size>(y)] =
+        static_cast<Size>((lo.y() + y) / k_ - first_.y()) * static_cast<Size>(dims_.x());
+    bit_y[static_cast<Size>(y)] = k_ * ((lo.y() + y) % k_);
   }
-  const std::size_t layer = static_cast<std::size_t>(dims_.x()) * static_cast<std::size_t>(dims_.y());
-  block_.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(k_));
+  const Size layer = static_cast<Size>(dims_.x()) * static_cast<Size>(dims_.y());
+  block_.resize(static_cast<Size>(nx) * static_cast<Size>(ny) * static_cast<Size>(k_));
   // One layer of cells (k voxel layers) per call.
   for (int cz = 0; cz < dims_.z(); ++cz) {
     const int z0 = std::max(lo.z(), (first_.z() + cz) * k_);
