@@ -1,6 +1,7 @@
 #include "poiplan/sequential_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -281,12 +282,22 @@ class WorkspaceMap final : public MapQueries {
   void inflatedOccupancyBlock(const Vec3& first, const Vec3i& size,
                               std::uint8_t* out) const override {
     inner_.inflatedOccupancyBlock(first, size, out);
+    // Inside the box per axis (the same coordinates as the one-point calls', component by
+    // component), then every point outside it on some axis is blocked.
     const double r = inner_.resolution();
+    std::array<std::vector<char>, 3> in;
+    for (int a = 0; a < 3; ++a) {
+      in[a].resize(static_cast<std::size_t>(std::max(size[a], 0)));
+      for (int i = 0; i < size[a]; ++i) {
+        const double c = first[a] + r * static_cast<double>(i);
+        in[a][i] = c >= box_.min()[a] && c <= box_.max()[a];
+      }
+    }
     std::size_t n = 0;
     for (int k = 0; k < size.z(); ++k)
       for (int j = 0; j < size.y(); ++j)
         for (int i = 0; i < size.x(); ++i, ++n)
-          if (!box_.contains(first + r * Vec3(i, j, k))) out[n] = 1;
+          if (!(in[0][i] && in[1][j] && in[2][k])) out[n] = 1;
   }
   DistanceResult distance(const Vec3& p) const override { return inner_.distance(p); }
   DistanceResult longTermDistance(const Vec3& p) const override {

@@ -242,15 +242,14 @@ void FreePathField::build(const MapQueries& map, const Vec3& start, const Vec3& 
         const std::uint8_t own = static_cast<std::uint8_t>(mask_[i]);
         for (const Neighbour& e : nb) {
           if (border) {
-            const Vec3i n = c + e.d;
-            if ((n.array() < 0).any() || (n.array() >= dims_.array()).any()) continue;
+            const Vec3i cn = c + e.d;
+            if ((cn.array() < 0).any() || (cn.array() >= dims_.array()).any()) continue;
           }
           const std::size_t j = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + e.offset);
           const float nd = d + e.step;
           if (!(nd < dist_[j])) continue;
           if (mask_[j] == kUnread) {
-            const Vec3i n = c + e.d;
-            mask_[j] = readMask(map, n);
+            mask_[j] = readMask(map, c + e.d);
           }
           if ((reach[e.dir][own] & mask_[j]) == 0) continue;
           dist_[j] = nd;
