@@ -12,12 +12,14 @@ if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   poiplan_build_sanitized "$POIPLAN_ROOT/build-asan"
   # The install test rebuilds a plugin outside the tree, and the browser test drives Chromium on
   # pages the plain build wrote the same way: once, in the plain build, is enough.
-  # use_tls=0: LeakSanitizer's tracer crashed (signal 11) scanning thread-local storage at the
-  # exit of map_contract_test's heuristic_map cases under ctest (2026-12-21, not understood yet,
-  # see the issue-25 note). Not scanning TLS can only add leak reports (objects held only by a
-  # thread_local look leaked), never hide one; tests/lsan.supp names the one such report
-  # (glibc's per-thread dlerror buffer).
-  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1 \
-     LSAN_OPTIONS="use_tls=0:suppressions=$POIPLAN_ROOT/tests/lsan.supp" \
+  # intercept_tls_get_addr=0: GCC 12's sanitizer runtime (up to GCC 13 and LLVM 16) takes a
+  # dynamic TLS block whose address is 16 mod 4096 for a pre-2.25 glibc block with a header, reads
+  # a bogus range from the two words before it, and LeakSanitizer's tracer dies scanning it
+  # ("Tracer caught signal 11" at exit; google/sanitizers#1322). A plugin's thread_local (the
+  # brick index's scratch list) is such a block; where malloc puts it depends on the
+  # environment's size (it crashed under ctest, never from a shell). Without the interceptor the blocks are plain heap
+  # chunks that glibc's DTV points to, and the DTV is reached from the thread's static TLS,
+  # which LeakSanitizer still scans: nothing is hidden and nothing extra is reported.
+  (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 \
      ctest -j "$jobs" --output-on-failure -E '^(install|browser)\.')
 fi
