@@ -16,10 +16,11 @@ if [ "${POIPLAN_SKIP_SANITIZERS:-0}" != 1 ]; then
   # dynamic TLS block whose address is 16 mod 4096 for a pre-2.25 glibc block with a header, reads
   # a bogus range from the two words before it, and LeakSanitizer's tracer dies scanning it
   # ("Tracer caught signal 11" at exit; google/sanitizers#1322). A plugin's thread_local (the
-  # brick index's scratch list) is such a block; where malloc puts it depends on the
-  # environment's size (it crashed under ctest, never from a shell). Without the interceptor the blocks are plain heap
-  # chunks that glibc's DTV points to, and the DTV is reached from the thread's static TLS,
-  # which LeakSanitizer still scans: nothing is hidden and nothing extra is reported.
+  # brick index's scratch list) is such a block; where malloc puts it depends on what the
+  # process allocated before (it crashed under ctest, never from a shell). Without the
+  # interceptor the blocks are plain heap chunks that glibc's DTV points to, and the DTV is
+  # reached from the thread's static TLS, which LeakSanitizer still scans: nothing is hidden
+  # and nothing extra is reported.
   (cd "$POIPLAN_ROOT/build-asan" && ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 \
      ctest -j "$jobs" --output-on-failure -E '^(install|browser)\.')
 fi
