@@ -219,6 +219,10 @@ struct NodeOptions {
         double v = *number;
         p.param(name, v, v);
         e.set(o, poiplan::ParamValue(v));
+      } else if (const auto* whole = std::get_if<std::int64_t>(&d)) {
+        int v = static_cast<int>(*whole);
+        p.param(name, v, v);
+        e.set(o, poiplan::ParamValue(static_cast<std::int64_t>(v)));
       } else if (const auto* vec = std::get_if<poiplan::Vec3>(&d)) {
         std::vector<double> v{vec->x(), vec->y(), vec->z()};
         p.param(name, v, v);

@@ -15,6 +15,7 @@
 #include "poiplan/experiments/plan_job.hpp"
 #include "poiplan/experiments/sections.hpp"
 #include "poiplan/io/trajectory_io.hpp"
+#include "poiplan/plugin_contracts.hpp"
 #include "poiplan/render/render.hpp"
 #include "param_json.hpp"
 
@@ -95,8 +96,8 @@ FlightOptions flightOptions(const Configuration& config, const Map& map, const S
   double clearance = 0.0;
   try {
     clearance = searcher.clearance();
-  } catch (const std::exception& e) {
-    throw PluginError(name + " threw in clearance(): " + e.what());
+  } catch (...) {
+    throw PluginError(name + " threw in clearance(): " + contracts::describeCurrentException());
   }
   if (!std::isfinite(clearance) || clearance < 0.0)
     throw PluginError(name + " declares the clearance " + formatValue(ParamValue(clearance)) +

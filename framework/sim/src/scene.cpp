@@ -795,7 +795,9 @@ const ParamTable<SceneOptions>& generateTable() {
             "canopy"},
            "scene generator; ignored when `file` is given")
         .choice("density", &SceneOptions::density,
-                {{"low", Density::kLow}, {"medium", Density::kMedium}, {"high", Density::kHigh}},
+                {{toString(Density::kLow), Density::kLow},
+                 {toString(Density::kMedium), Density::kMedium},
+                 {toString(Density::kHigh), Density::kHigh}},
                 "obstacle density; the counts per generator are in docs/scenes.md")
         .vec3("size", &SceneOptions::size, 0.5, 1000.0, "m",
               "extent of a generated scene, centred on the origin in x and y, z from 0")
@@ -892,11 +894,18 @@ const ParamSchema& querySchema() {
   return schema;
 }
 
-SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query) {
-  SceneOptions o = SceneSection::fromParams(scene).generate;
+namespace {
+/// What to generate: the scene section's options, kept clear of the fixed query's endpoints.
+SceneOptions generationOf(const SceneSection& scene, const ParamSet& query) {
+  SceneOptions o = scene.generate;
   const QuerySection q = QuerySection::fromParams(query);
   if (!q.randomPairs()) o.keep_out = {q.start, q.goal};
   return o;
+}
+}  // namespace
+
+SceneOptions sceneOptions(const ParamSet& scene, const ParamSet& query) {
+  return generationOf(SceneSection::fromParams(scene), query);
 }
 
 std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
@@ -906,7 +915,7 @@ std::optional<Box3> sceneFileBounds(const ParamSet& scene) {
 Scene makeScene(const ParamSet& scene, const ParamSet& query) {
   const SceneSection s = SceneSection::fromParams(scene);
   if (!s.file.empty()) return loadSceneFile(s.file, s.generate.resolution, s.margin, s.fileBounds());
-  return generateScene(sceneOptions(scene, query));
+  return generateScene(generationOf(s, query));
 }
 
 Box3 sceneBounds(const ParamSet& scene) {
